@@ -1,0 +1,46 @@
+#include <iostream>
+
+#include "commands.hpp"
+#include "delam/coarse/commands.hpp"
+
+namespace delam::cli {
+
+void add_coarse_commands(CLI::App& app) {
+  auto* coarse = app.add_subcommand("coarse", "The native coarse-grained model (paper, Appendix A)");
+  coarse->require_subcommand(1);
+
+  struct Args {
+    std::string scenario, data, out;
+    std::int64_t steps = -1;
+    bool quiet = false;
+  };
+  auto args = std::make_shared<Args>();
+
+  auto* eval = coarse->add_subcommand("eval", "Evaluate the model on a LAMMPS data file (like LAMMPS `run 0`)");
+  eval->add_option("SCENARIO", args->scenario, "scenario TOML file")->required();
+  eval->add_option("--data", args->data, "LAMMPS data file (atom_style molecular, Bonds, Impropers)")->required();
+  eval->add_option("-o,--output", args->out, "output LAMMPS text dump")->required();
+  eval->callback([args] {
+    coarse::eval_data_file(load_scenario(args->scenario), args->data, args->out, std::cout);
+  });
+
+  auto* run = coarse->add_subcommand("run", "Damped dynamics from the flat start (paper protocol)");
+  run->add_option("SCENARIO", args->scenario, "scenario TOML file (default: the built-in two-particle scenario)");
+  run->add_option("-o,--output", args->out, "output directory (must not exist or be empty)")->required();
+  run->add_option("--steps", args->steps, "run exactly this many steps instead of the stop criterion")
+      ->check(CLI::NonNegativeNumber);
+  run->add_flag("-q,--quiet", args->quiet, "no progress lines");
+  run->callback([args] {
+    coarse::RunOptions opt;
+    if (args->steps >= 0) opt.steps = args->steps;
+    opt.quiet = args->quiet;
+    coarse::run_scenario(load_scenario(args->scenario), args->out, opt, std::cout);
+  });
+
+  auto* exp = coarse->add_subcommand("export-lammps", "Write the model as a LAMMPS deck (data file + input)");
+  exp->add_option("SCENARIO", args->scenario, "scenario TOML file")->required();
+  exp->add_option("-o,--output", args->out, "output directory (must not exist or be empty)")->required();
+  exp->callback([args] { coarse::export_lammps(load_scenario(args->scenario), args->out, std::cout); });
+}
+
+}  // namespace delam::cli

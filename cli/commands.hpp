@@ -1,0 +1,15 @@
+#pragma once
+// Each component registers its subcommands on the CLI11 app; the callbacks call library code.
+#include <CLI/CLI.hpp>
+
+#include "delam/scenario/scenario.hpp"
+
+namespace delam::cli {
+
+void add_coarse_commands(CLI::App& app);
+void add_scenario_commands(CLI::App& app);
+
+/// Read the scenario at `path`, or the built-in default when `path` is empty.
+scenario::Scenario load_scenario(const std::string& path);
+
+}  // namespace delam::cli

@@ -1,0 +1,37 @@
+#pragma once
+// Damped molecular dynamics exactly as LAMMPS runs the paper's deck.
+#include <cstdint>
+#include <functional>
+
+#include "delam/coarse/model.hpp"
+
+namespace delam::coarse {
+
+/// Velocity Verlet with viscous damping: LAMMPS fix nve + fix viscous + the model's fixes.
+/// Per step (dt in ps, dtf = dt/2 * ftm2v):
+///   v += dtf/m f;  x += dt v;  f = F(x) - gamma v;  v += dtf/m f
+/// where the damping uses the half-step velocity, as LAMMPS' post_force does. Every `run` starts
+/// with LAMMPS' setup: f = F(x) - gamma v at the current (full-step) velocity.
+class DampedDynamics {
+ public:
+  explicit DampedDynamics(System& sys);
+
+  /// LAMMPS `run n`: setup, then n steps. Throws delam::Error naming the step and particle if a
+  /// particle reaches the substrate plane or a coordinate becomes non-finite.
+  void run(std::int64_t n);
+
+  /// Potential-energy terms and the largest potential force |F| (no damping) at the current x.
+  Energies energies(double* max_force = nullptr) const;
+
+ private:
+  void compute_forces();
+  System& sys_;
+};
+
+/// Largest |x_i - y_i| over particles, A.
+double max_displacement(std::span<const Vec3> x, std::span<const Vec3> y);
+
+/// Index of the first particle with a non-finite coordinate, or -1.
+std::int64_t first_non_finite(std::span<const Vec3> x);
+
+}  // namespace delam::coarse

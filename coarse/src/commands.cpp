@@ -1,0 +1,123 @@
+#include "delam/coarse/commands.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+
+#include <nlohmann/json.hpp>
+
+#include "delam/coarse/lammps_files.hpp"
+#include "delam/coarse/protocol.hpp"
+#include "delam/common/atomic_output.hpp"
+#include "delam/common/error.hpp"
+#include "delam/common/version.hpp"
+#include "delam/io/lammps_data.hpp"
+
+namespace delam::coarse {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+void print_energies(std::ostream& out, const Energies& e, double kinetic) {
+  fmt::print(out, "energy (eV): bond {:.10g}  improper {:.10g}  wall {:.10g}  indent {:.10g}  "
+                  "adhesion {:.10g}  edge_springs {:.10g}  nuclei {:.10g}  potential {:.10g}  kinetic {:.10g}\n",
+             e.bond, e.improper, e.wall, e.indent, e.adhesion, e.edge_springs, e.nuclei, e.potential(), kinetic);
+}
+
+json energies_json(const Energies& e) {
+  return {{"bond", e.bond}, {"improper", e.improper}, {"wall", e.wall}, {"indent", e.indent},
+          {"adhesion", e.adhesion}, {"edge_springs", e.edge_springs}, {"nuclei", e.nuclei},
+          {"potential", e.potential()}};
+}
+
+json parameters_json(const scenario::Scenario& s) {
+  const auto& c = s.coarse;
+  return {{"layers", s.sheet.layers},
+          {"boundary", s.sheet.boundary == scenario::Boundary::open ? "open" : "periodic"},
+          {"lattice_A", c.lattice}, {"mass_g_per_mol", c.mass},
+          {"k_stretch_eV_per_A2", c.k_stretch * s.sheet.layers},
+          {"k_bend_eV_per_rad2", c.k_bend * s.sheet.layers * s.sheet.layers * s.sheet.layers},
+          {"bending_kernel", c.bending_kernel == scenario::BendingKernel::lammps ? "lammps" : "exact"},
+          {"adhesion_force_eV_per_A", c.adhesion_force}, {"wall_epsilon_eV_per_A2", c.wall_epsilon},
+          {"wall_cutoff_A", c.wall_cutoff}, {"indent_k_eV_per_A3", c.indent_k},
+          {"edge_spring_k_eV_per_A2", c.edge_spring_k}, {"edge_band_nm", c.edge_band_nm},
+          {"damping_eV_ps_per_A2", c.damping}, {"timestep_ps", c.timestep},
+          {"snapshot_interval_steps", c.snapshot_interval}, {"displacement_tolerance_A", c.displacement_tolerance},
+          {"max_steps", c.max_steps}, {"stress_volume_A3", c.stress_area * c.layer_thickness * s.sheet.layers}};
+}
+
+}  // namespace
+
+void eval_data_file(const scenario::Scenario& s, const fs::path& data, const fs::path& out,
+                    std::ostream& report) {
+  const io::LammpsData file = io::read_lammps_data(data);
+  System sys = system_from_data(s, file, data.string());
+  const StateReport r = report_state(sys);
+  write_file_atomically(out, format_state_dump(sys, r));
+  fmt::print(report, "{} particles, {} bonds, {} impropers from {}\n", sys.state.x.size(),
+             sys.topology.bonds.size(), sys.topology.quads.size(), data.string());
+  print_energies(report, r.eval.energy, r.kinetic);
+  fmt::print(report, "wrote {}\n", out.string());
+}
+
+void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOptions& options,
+                  std::ostream& report) {
+  StagedDirectory staged(dir, ExistingOutput::refuse);
+  System sys = build_flat_sheet(s);
+  const auto lattice = scenario::coarse_lattice(s);
+  fmt::print(report, "scenario {}: sheet {}\n", s.name, scenario::describe_lattice(s, lattice));
+
+  ProtocolOptions popt;
+  popt.snapshot_interval = s.coarse.snapshot_interval;
+  popt.tolerance = s.coarse.displacement_tolerance;
+  popt.max_steps = options.steps.value_or(s.coarse.max_steps);
+  popt.quiet = options.quiet;
+  const ProtocolResult res = run_damped_protocol(sys, popt);
+
+  const StateReport state = report_state(sys);
+  const fs::path tmp = staged.path();
+  write_file_atomically(tmp / "final.data",
+                        io::format_lammps_data(to_lammps_data(
+                            sys, fmt::format("delam {} coarse final state, scenario {}, step {}",
+                                             version(), s.name, sys.step))));
+  write_file_atomically(tmp / "final.dump", format_state_dump(sys, state));
+
+  double zmin = sys.state.x.empty() ? 0 : sys.state.x[0].z, zmax = zmin;
+  for (const Vec3& p : sys.state.x) {
+    zmin = std::min(zmin, p.z);
+    zmax = std::max(zmax, p.z);
+  }
+  json summary = {
+      {"format", "delam-coarse-summary"}, {"version", 1}, {"delam_version", std::string(version())},
+      {"scenario", {{"name", s.name}, {"file", s.source.string()}, {"fnv1a64", fmt::format("{:016x}", s.source_hash)}}},
+      {"integrator", "damped"},
+      {"lattice", {{"nx", lattice.nx}, {"ny", lattice.ny}, {"particles", lattice.count()},
+                   {"size_nm", {lattice.size_x() / 10, lattice.size_y() / 10}}}},
+      {"parameters", parameters_json(s)},
+      {"steps", res.steps}, {"simulated_time_ps", static_cast<double>(res.steps) * s.coarse.timestep},
+      {"criterion", {{"met", res.criterion_met}, {"snapshot_interval_steps", popt.snapshot_interval},
+                     {"tolerance_A", popt.tolerance}, {"last_max_displacement_A", res.last_max_displacement}}},
+      {"wall_seconds", res.wall_seconds}, {"max_force_eV_per_A", res.max_force},
+      {"energy_eV", energies_json(res.energy)}, {"kinetic_eV", state.kinetic},
+      {"z_range_A", {zmin, zmax}},
+  };
+  write_file_atomically(tmp / "summary.json", summary.dump(2) + "\n");
+  staged.commit();
+  fmt::print(report, "{} steps in {:.1f} s; criterion {} (last max displacement {:.3g} A per {} steps); "
+                     "max |F| {:.3g} eV/A\n",
+             res.steps, res.wall_seconds, res.criterion_met ? "met" : "NOT met", res.last_max_displacement,
+             popt.snapshot_interval, res.max_force);
+  print_energies(report, res.energy, state.kinetic);
+  fmt::print(report, "results written to {}\n", fs::absolute(dir).string());
+}
+
+void export_lammps(const scenario::Scenario& s, const fs::path& dir, std::ostream& report) {
+  StagedDirectory staged(dir, ExistingOutput::refuse);
+  System sys = build_flat_sheet(s);
+  write_lammps_deck(s, sys, staged.path(), dir.string());
+  staged.commit();
+  fmt::print(report, "LAMMPS deck for scenario {} ({} particles) written to {}\n  run: cd {} && lmp -in {}\n",
+             s.name, sys.state.x.size(), dir.string(), dir.string(), DeckFiles::input);
+}
+
+}  // namespace delam::coarse

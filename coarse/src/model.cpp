@@ -1,0 +1,134 @@
+#include "delam/coarse/model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "delam/common/units.hpp"
+
+namespace delam::coarse {
+
+double start_height(const scenario::Scenario& s) {
+  double tallest = 0;
+  for (const auto& p : s.particles) tallest = std::max(tallest, p.diameter_nm * 10);
+  if (s.particles.empty()) tallest = s.coarse.wall_cutoff;
+  return tallest + s.coarse.start_gap;
+}
+
+Model build_model(const scenario::Scenario& s, const scenario::SheetLattice& lat,
+                  std::span<const Vec3> x) {
+  const auto& c = s.coarse;
+  const int n = s.sheet.layers;
+  Model m;
+  m.bond = {n * c.k_stretch, c.lattice};
+  m.improper = {static_cast<double>(n) * n * n * c.k_bend, std::numbers::pi, c.bending_kernel};
+  m.wall = {c.wall_epsilon, c.wall_cutoff};
+  for (const auto& p : s.particles) {
+    const double r = p.diameter_nm * 5;  // radius in A
+    m.indenters.push_back({{p.center_nm.x * 10, p.center_nm.y * 10, r}, r, c.indent_k});
+  }
+  m.adhesion.force = {0, 0, -c.adhesion_force};
+  m.adhesion.all_particles = true;
+  m.damping = c.damping;
+  m.mass = c.mass;
+  m.timestep = c.timestep;
+  m.stress_volume = c.stress_area * c.layer_thickness * n;
+
+  const double zlo = 0, zhi = start_height(s) + 10;
+  if (lat.periodic) {
+    m.box = {{-lat.size_x() / 2, -lat.size_y() / 2, zlo}, {lat.size_x() / 2, lat.size_y() / 2, zhi}, true};
+  } else {
+    const double pad = lat.a;
+    m.box = {{lat.xmin() - pad, lat.ymin() - pad, zlo}, {lat.xmax() + pad, lat.ymax() + pad, zhi}, false};
+    const double band = c.edge_band_nm * 10;
+    m.inner_xlo = lat.xmin() + band;
+    m.inner_xhi = lat.xmax() - band;
+    m.inner_ylo = lat.ymin() + band;
+    m.inner_yhi = lat.ymax() - band;
+    m.edge.k = c.edge_spring_k;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const bool inside = x[i].x >= m.inner_xlo && x[i].x <= m.inner_xhi && x[i].y >= m.inner_ylo &&
+                          x[i].y <= m.inner_yhi;
+      if (!inside && c.edge_spring_k > 0) {
+        m.edge.members.push_back(static_cast<int>(i));
+        m.edge.anchors.push_back(x[i]);
+      }
+    }
+  }
+
+  for (const auto& nu : s.nuclei) {
+    ConstantForce f;
+    f.force = {0, 0, nu.force};
+    const double x0 = nu.from_nm.x * 10, y0 = nu.from_nm.y * 10;
+    const double dx = nu.to_nm.x * 10 - x0, dy = nu.to_nm.y * 10 - y0;
+    const double length = std::hypot(dx, dy), ux = dx / length, uy = dy / length;
+    const double half_width = nu.width_nm * 5;
+    // Same arithmetic as the deck's atom-style variables, so membership agrees bit for bit.
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const double along = (x[i].x - x0) * ux + (x[i].y - y0) * uy;
+      const double across = -(x[i].x - x0) * uy + (x[i].y - y0) * ux;
+      if (along >= 0 && along <= length && std::abs(across) <= half_width)
+        f.members.push_back(static_cast<int>(i));
+    }
+    m.nuclei.push_back(std::move(f));
+  }
+  return m;
+}
+
+System build_flat_sheet(const scenario::Scenario& s) {
+  const scenario::SheetLattice lat = scenario::coarse_lattice(s);
+  System sys;
+  sys.topology = build_sheet_topology(lat);
+  sys.state.resize(static_cast<std::size_t>(lat.count()));
+  const double z0 = start_height(s);
+  for (int j = 0; j < lat.ny; ++j)
+    for (int i = 0; i < lat.nx; ++i) sys.state.x[lat.index(i, j)] = lat.position(i, j, z0);
+  sys.ids.resize(sys.state.x.size());
+  for (std::size_t i = 0; i < sys.ids.size(); ++i) sys.ids[i] = static_cast<std::int64_t>(i) + 1;
+  sys.model = build_model(s, lat, sys.state.x);
+  return sys;
+}
+
+Evaluation evaluate_reference(const System& sys, std::span<Vec3> f, const EvalOptions& opt) {
+  const Model& m = sys.model;
+  const std::size_t n = sys.state.x.size();
+  std::span<const Vec3> x = sys.state.x;
+  std::fill(f.begin(), f.end(), Vec3{});
+  Evaluation ev;
+  if (opt.virial) ev.virial.assign(n, Virial{});
+  if (opt.per_atom_energy) ev.pe.assign(n, 0.0);
+  const Accumulators acc{f, ev.virial, ev.pe};
+  ev.energy.bond = compute_bonds(m.bond, sys.topology.bonds, m.box, x, acc);
+  ev.energy.improper = compute_impropers(m.improper, sys.topology.quads, m.box, x, acc);
+  ev.energy.adhesion = compute_constant_force(m.adhesion, x, f);
+  ev.energy.wall = compute_wall(m.wall, x, f);
+  ev.energy.indent = compute_indenters(m.indenters, m.box, x, f);
+  ev.energy.edge_springs = compute_edge_springs(m.edge, x, f);
+  for (const auto& nu : m.nuclei) ev.energy.nuclei += compute_constant_force(nu, x, f);
+  if (opt.damping && m.damping > 0) apply_viscous_damping(m.damping, sys.state.v, f);
+  return ev;
+}
+
+double kinetic_energy(const System& sys) {
+  double sum = 0;
+  for (const Vec3& v : sys.state.v) sum += dot(v, v);
+  return 0.5 * metal::mvv2e * sys.model.mass * sum;
+}
+
+std::vector<Virial> stress_per_atom(const System& sys, std::span<const Virial> virial) {
+  std::vector<Virial> s(virial.size());
+  const double mv = metal::mvv2e * sys.model.mass;
+  for (std::size_t i = 0; i < virial.size(); ++i) {
+    const Vec3& v = sys.state.v[i];
+    const Virial ke{mv * v.x * v.x, mv * v.y * v.y, mv * v.z * v.z,
+                    mv * v.x * v.y, mv * v.x * v.z, mv * v.y * v.z};
+    for (int c = 0; c < 6; ++c) s[i][c] = -(ke[c] + virial[i][c]) * metal::nktv2p;
+  }
+  return s;
+}
+
+double stress_to_GPa(const Model& model, double s_bar_A3) {
+  return s_bar_A3 * metal::bar_to_GPa / model.stress_volume;
+}
+
+}  // namespace delam::coarse

@@ -1,0 +1,85 @@
+#include "delam/coarse/protocol.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+#include "delam/coarse/dynamics.hpp"
+#include "delam/common/progress.hpp"
+#include "delam/io/lammps_dump.hpp"
+
+namespace delam::coarse {
+
+ProtocolResult run_damped_protocol(System& sys, const ProtocolOptions& opt) {
+  ProtocolResult result;
+  DampedDynamics md(sys);
+  Progress progress("coarse damped", opt.max_steps, 2.0, opt.quiet);
+  const std::int64_t first = sys.step;
+  std::vector<Vec3> snapshot;
+  while (sys.step - first < opt.max_steps) {
+    const std::int64_t chunk = std::min(opt.snapshot_interval, opt.max_steps - (sys.step - first));
+    snapshot = sys.state.x;
+    md.run(chunk);
+    result.last_max_displacement = max_displacement(sys.state.x, snapshot);
+    progress.update(sys.step - first, result.last_max_displacement, "max displacement/snapshot (A)");
+    if (chunk == opt.snapshot_interval && result.last_max_displacement < opt.tolerance) {
+      result.criterion_met = true;
+      break;
+    }
+  }
+  result.steps = sys.step - first;
+  result.wall_seconds = progress.elapsed_s();
+  result.energy = md.energies(&result.max_force);
+  return result;
+}
+
+StateReport report_state(const System& sys) {
+  StateReport r;
+  r.force.resize(sys.state.x.size());
+  EvalOptions opt;
+  opt.virial = true;
+  opt.per_atom_energy = true;
+  r.eval = evaluate_reference(sys, r.force, opt);
+  r.stress = stress_per_atom(sys, r.eval.virial);
+  r.kinetic = kinetic_energy(sys);
+  return r;
+}
+
+std::string format_state_dump(const System& sys, const StateReport& r) {
+  io::DumpFrame frame;
+  frame.timestep = sys.step;
+  const Model& m = sys.model;
+  frame.box.lo = m.box.lo;
+  frame.box.hi = m.box.hi;
+  if (!m.box.periodic_xy) {
+    frame.box.flags = {"mm", "mm", "mm"};
+    for (const Vec3& p : sys.state.x) {
+      frame.box.lo = {std::min(frame.box.lo.x, p.x), std::min(frame.box.lo.y, p.y), std::min(frame.box.lo.z, p.z)};
+      frame.box.hi = {std::max(frame.box.hi.x, p.x), std::max(frame.box.hi.y, p.y), std::max(frame.box.hi.z, p.z)};
+    }
+  } else {
+    frame.box.flags = {"pp", "pp", "mm"};
+    for (const Vec3& p : sys.state.x) {
+      frame.box.lo.z = std::min(frame.box.lo.z, p.z);
+      frame.box.hi.z = std::max(frame.box.hi.z, p.z);
+    }
+  }
+  frame.columns = {"x", "y", "z", "fx", "fy", "fz", "pe", "sxx", "syy", "szz", "sxy", "sxz", "syz"};
+  const std::size_t n = sys.state.x.size(), nc = frame.columns.size();
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return sys.ids[a] < sys.ids[b]; });
+  frame.ids.reserve(n);
+  frame.values.reserve(n * nc);
+  for (std::size_t i : order) {
+    frame.ids.push_back(sys.ids[i]);
+    const Vec3 x = m.box.wrap(sys.state.x[i]);
+    const Vec3& f = r.force[i];
+    for (double v : {x.x, x.y, x.z, f.x, f.y, f.z, r.eval.pe[i]}) frame.values.push_back(v);
+    for (double v : r.stress[i]) frame.values.push_back(v);
+  }
+  std::string out;
+  io::append_dump_frame(out, frame);
+  return out;
+}
+
+}  // namespace delam::coarse

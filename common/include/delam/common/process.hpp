@@ -1,0 +1,32 @@
+#pragma once
+// Child processes started from an argument vector (never through a shell), with their merged
+// stdout/stderr delivered line by line.
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace delam {
+
+struct ProcessResult {
+  int exit_code = -1;    ///< exit status when the child exited normally, else -1
+  int term_signal = 0;   ///< the signal that killed the child, else 0
+  bool ok() const { return exit_code == 0 && term_signal == 0; }
+  std::string describe() const;  ///< "exit code 1" / "killed by signal 9 (Killed)"
+};
+
+struct ProcessOptions {
+  std::filesystem::path working_dir;  ///< empty: the caller's
+};
+
+/// Resolve an executable: a name with '/' is checked as a path, otherwise searched on PATH.
+std::optional<std::filesystem::path> find_executable(std::string_view name);
+
+/// Run argv[0] with arguments argv[1..]; on_line gets each output line (without '\n').
+/// Throws delam::Error when the program cannot be started.
+ProcessResult run_process(const std::vector<std::string>& argv, const ProcessOptions& options,
+                          const std::function<void(std::string_view)>& on_line);
+
+}  // namespace delam

@@ -1,0 +1,7 @@
+#pragma once
+#include <string_view>
+
+namespace delam {
+/// The delam version ("major.minor.patch"), written into every file delam produces.
+std::string_view version();
+}  // namespace delam

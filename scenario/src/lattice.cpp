@@ -1,0 +1,45 @@
+#include "delam/scenario/lattice.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace delam::scenario {
+
+double SheetLattice::row_spacing() const { return a * std::sqrt(3.0) / 2.0; }
+
+// The point set spans [-(nx-1)a/2 - a/4, (nx-1)a/2 + a/4] in x (odd rows are shifted by a/2),
+// so x is offset by -a/4 to centre it; y rows are centred directly.
+Vec3 SheetLattice::position(int i, int j, double z) const {
+  double x = (i - (nx - 1) / 2.0) * a + ((j % 2) ? a / 2 : 0.0) - a / 4;
+  double y = (j - (ny - 1) / 2.0) * row_spacing();
+  return {x, y, z};
+}
+
+double SheetLattice::xmin() const { return -(nx - 1) / 2.0 * a - a / 4; }
+double SheetLattice::xmax() const { return (nx - 1) / 2.0 * a + a / 4; }
+double SheetLattice::ymin() const { return -(ny - 1) / 2.0 * row_spacing(); }
+double SheetLattice::ymax() const { return (ny - 1) / 2.0 * row_spacing(); }
+
+SheetLattice coarse_lattice(const Scenario& s) {
+  SheetLattice lat;
+  lat.a = s.coarse.lattice;
+  lat.periodic = s.sheet.boundary == Boundary::periodic;
+  double lx = s.sheet.size_nm.x * 10, ly = s.sheet.size_nm.y * 10;
+  lat.nx = static_cast<int>(std::lround(lx / lat.a));
+  double rows = ly / lat.row_spacing();
+  lat.ny = lat.periodic ? 2 * static_cast<int>(std::lround(rows / 2)) : static_cast<int>(std::lround(rows));
+  return lat;
+}
+
+std::string describe_lattice(const Scenario& s, const SheetLattice& lat) {
+  std::string text = fmt::format("{:.2f} x {:.2f} nm ({} x {} = {} particles, {})",
+                                 lat.size_x() / 10, lat.size_y() / 10, lat.nx, lat.ny,
+                                 lat.count(), lat.periodic ? "periodic" : "open");
+  if (std::abs(lat.size_x() / 10 - s.sheet.size_nm.x) > 1e-9 ||
+      std::abs(lat.size_y() / 10 - s.sheet.size_nm.y) > 1e-9)
+    text += fmt::format("; requested {} x {} nm", s.sheet.size_nm.x, s.sheet.size_nm.y);
+  return text;
+}
+
+}  // namespace delam::scenario

@@ -1,0 +1,237 @@
+#include "delam/scenario/scenario.hpp"
+
+#include <fmt/format.h>
+
+#include <cctype>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "delam/common/error.hpp"
+#include "delam/scenario/lattice.hpp"
+#include "delam/scenario/toml_reader.hpp"
+#include "particle_field.hpp"
+
+namespace delam::scenario {
+
+std::uint64_t fnv1a64(std::string_view bytes) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+std::string_view builtin_two_particles_toml() {
+  return R"(# Built-in default scenario: the paper's two-particle test case at reduced size.
+schema = 1
+name = "two-particles"
+description = "40 x 40 nm monolayer, open edges, two 8 nm particles 15 nm apart"
+
+[sheet]
+size_nm = [40.0, 40.0]
+layers = 1
+boundary = "open"
+
+[[particles]]
+center_nm = [-7.5, 0.0]
+diameter_nm = 8.0
+
+[[particles]]
+center_nm = [7.5, 0.0]
+diameter_nm = 8.0
+)";
+}
+
+namespace {
+
+Vec2 read_vec2(TomlTable& t, std::string_view key) {
+  auto v = t.numbers(key, 2);
+  return {v[0], v[1]};
+}
+
+void positive(TomlTable& t, std::string_view key, double v) {
+  if (!(v > 0)) t.fail(key, "must be positive");
+}
+
+void read_sheet(TomlTable t, Scenario& s) {
+  s.sheet.size_nm = read_vec2(t, "size_nm");
+  if (!(s.sheet.size_nm.x > 0 && s.sheet.size_nm.y > 0)) t.fail("size_nm", "sizes must be positive");
+  std::int64_t layers = t.integer("layers", 1);
+  if (layers < 1 || layers > 1000) t.fail("layers", "must be an integer from 1 to 1000");
+  s.sheet.layers = static_cast<int>(layers);
+  s.sheet.boundary = static_cast<Boundary>(t.choice("boundary", {"open", "periodic"}, 0));
+  t.finish();
+}
+
+void read_coarse(TomlTable t, CoarseParams& c) {
+  auto pos = [&](std::string_view key, double& field) {
+    field = t.number(key, field);
+    positive(t, key, field);
+  };
+  auto nonneg = [&](std::string_view key, double& field) {
+    field = t.number(key, field);
+    if (field < 0) t.fail(key, "must not be negative");
+  };
+  pos("lattice", c.lattice);
+  pos("mass", c.mass);
+  pos("k_stretch", c.k_stretch);
+  nonneg("k_bend", c.k_bend);
+  c.bending_kernel = static_cast<BendingKernel>(t.choice("bending_kernel", {"lammps", "exact"}, 0));
+  nonneg("adhesion_force", c.adhesion_force);
+  pos("wall_epsilon", c.wall_epsilon);
+  pos("wall_cutoff", c.wall_cutoff);
+  pos("indent_k", c.indent_k);
+  nonneg("edge_spring_k", c.edge_spring_k);
+  nonneg("edge_band_nm", c.edge_band_nm);
+  nonneg("damping", c.damping);
+  pos("timestep", c.timestep);
+  nonneg("start_gap", c.start_gap);
+  c.snapshot_interval = t.integer("snapshot_interval", c.snapshot_interval);
+  if (c.snapshot_interval < 1) t.fail("snapshot_interval", "must be at least 1");
+  pos("displacement_tolerance", c.displacement_tolerance);
+  c.max_steps = t.integer("max_steps", c.max_steps);
+  if (c.max_steps < 0) t.fail("max_steps", "must not be negative");
+  pos("stress_area", c.stress_area);
+  pos("layer_thickness", c.layer_thickness);
+  t.finish();
+}
+
+/// In-plane distance between two points, minimum image across periodic seams.
+double distance(const Vec2& a, const Vec2& b, const SheetLattice& lat) {
+  double dx = (a.x - b.x) * 10.0, dy = (a.y - b.y) * 10.0;
+  if (lat.periodic) {
+    dx -= lat.size_x() * std::round(dx / lat.size_x());
+    dy -= lat.size_y() * std::round(dy / lat.size_y());
+  }
+  return std::hypot(dx, dy) / 10.0;
+}
+
+void check_particle(TomlTable& t, const Particle& p, const SheetLattice& lat) {
+  double hx = lat.size_x() / 20.0, hy = lat.size_y() / 20.0;  // half sizes, nm
+  double r = p.diameter_nm / 2;
+  bool inside = lat.periodic ? (std::abs(p.center_nm.x) <= hx && std::abs(p.center_nm.y) <= hy)
+                             : (std::abs(p.center_nm.x) + r <= hx && std::abs(p.center_nm.y) + r <= hy);
+  if (!inside)
+    t.fail("center_nm", fmt::format("particle (diameter {} nm) is off the {:.2f} x {:.2f} nm sheet",
+                                    p.diameter_nm, 2 * hx, 2 * hy));
+}
+
+void check_nucleus(TomlTable& t, const Nucleus& n, const SheetLattice& lat) {
+  double dx = n.to_nm.x - n.from_nm.x, dy = n.to_nm.y - n.from_nm.y;
+  double len = std::hypot(dx, dy);
+  if (!(len > 0)) t.fail("to_nm", "nucleus has zero length (to_nm equals from_nm)");
+  double hx = lat.size_x() / 20.0, hy = lat.size_y() / 20.0;
+  double px = -dy / len * n.width_nm / 2, py = dx / len * n.width_nm / 2;
+  for (const Vec2& end : {n.from_nm, n.to_nm})
+    for (double sgn : {-1.0, 1.0}) {
+      double cx = end.x + sgn * px, cy = end.y + sgn * py;
+      if (std::abs(cx) > hx || std::abs(cy) > hy)
+        t.fail(&end == &n.from_nm ? "from_nm" : "to_nm",
+               fmt::format("nucleus corner ({:.3f}, {:.3f}) nm is outside the {:.2f} x {:.2f} nm sheet",
+                           cx, cy, 2 * hx, 2 * hy));
+    }
+}
+
+}  // namespace
+
+Scenario parse_scenario(std::string_view text, const std::string& origin) {
+  TomlDocument doc(text, origin);
+  TomlTable root = doc.root();
+  Scenario s;
+  s.source = origin;
+  s.source_hash = fnv1a64(text);
+
+  s.schema = static_cast<int>(root.integer("schema"));
+  if (s.schema != kSchemaVersion)
+    root.fail("schema", fmt::format("unsupported scenario schema (this delam reads schema {})",
+                                    kSchemaVersion));
+  s.name = root.string("name");
+  if (s.name.empty()) root.fail("name", "must not be empty");
+  for (char c : s.name)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.'))
+      root.fail("name", "use only letters, digits, '-', '_' and '.' (it names files)");
+  s.description = root.string("description", "");
+
+  auto sheet = root.table("sheet");
+  if (!sheet)
+    throw InputError(origin, 0, "sheet: required table [sheet] is missing");
+  read_sheet(*sheet, s);
+  if (auto coarse = root.table("coarse")) read_coarse(*coarse, s.coarse);
+
+  SheetLattice lat = coarse_lattice(s);
+  if (lat.nx < 4 || lat.ny < 4)
+    sheet->fail("size_nm", fmt::format("sheet is too small for the {} A lattice (needs at least "
+                                       "4 x 4 particles, got {} x {})",
+                                       s.coarse.lattice, lat.nx, lat.ny));
+  if (!lat.periodic) {
+    double band = s.coarse.edge_band_nm * 10;  // A
+    if (2 * band >= lat.xmax() - lat.xmin() || 2 * band >= lat.ymax() - lat.ymin())
+      throw InputError(origin, sheet->line(),
+                       fmt::format("coarse.edge_band_nm = {}: the edge band leaves no interior on "
+                                   "the {:.2f} x {:.2f} nm sheet",
+                                   s.coarse.edge_band_nm, lat.size_x() / 10, lat.size_y() / 10));
+  }
+
+  std::vector<TomlTable> particle_tables = root.tables("particles");
+  for (TomlTable& t : particle_tables) {
+    Particle p;
+    p.center_nm = read_vec2(t, "center_nm");
+    p.diameter_nm = t.number("diameter_nm");
+    positive(t, "diameter_nm", p.diameter_nm);
+    t.finish();
+    check_particle(t, p, lat);
+    s.particles.push_back(p);
+  }
+  for (std::size_t i = 0; i < s.particles.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j) {
+      double d = distance(s.particles[i].center_nm, s.particles[j].center_nm, lat);
+      if (d < (s.particles[i].diameter_nm + s.particles[j].diameter_nm) / 2)
+        particle_tables[i].fail("center_nm",
+                                fmt::format("overlaps particles[{}] (centres {:.3f} nm apart)", j, d));
+    }
+
+  if (auto field = root.table("particle_field")) {
+    ParticleField f;
+    f.density_per_um2 = field->number("density_per_um2");
+    positive(*field, "density_per_um2", f.density_per_um2);
+    f.diameter_nm = field->number("diameter_nm");
+    positive(*field, "diameter_nm", f.diameter_nm);
+    std::int64_t seed = field->integer("seed", 1);
+    if (seed < 0) field->fail("seed", "must not be negative");
+    f.seed = static_cast<std::uint64_t>(seed);
+    f.min_separation_nm = field->number("min_separation_nm", f.diameter_nm);
+    if (f.min_separation_nm < f.diameter_nm)
+      field->fail("min_separation_nm", "must be at least diameter_nm (particles may not overlap)");
+    f.margin_nm = field->number("margin_nm", 0.0);
+    if (f.margin_nm < 0) field->fail("margin_nm", "must not be negative");
+    field->finish();
+    s.particle_field = f;
+    place_particle_field(*field, f, lat, s.particles);
+  }
+
+  for (TomlTable& t : root.tables("nuclei")) {
+    Nucleus n;
+    n.from_nm = read_vec2(t, "from_nm");
+    n.to_nm = read_vec2(t, "to_nm");
+    n.width_nm = t.number("width_nm");
+    positive(t, "width_nm", n.width_nm);
+    n.force = t.number("force", n.force);
+    t.finish();
+    check_nucleus(t, n, lat);
+    s.nuclei.push_back(n);
+  }
+  root.finish();
+  return s;
+}
+
+Scenario read_scenario(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string(), 0, "cannot open scenario file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_scenario(text.str(), file.string());
+}
+
+}  // namespace delam::scenario

@@ -1,0 +1,36 @@
+find_package(GTest CONFIG REQUIRED)
+include(GoogleTest)
+
+add_library(delam_test_support STATIC support/support.cpp)
+target_include_directories(delam_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(delam_test_support PUBLIC delam::coarse delam::io delam::common GTest::gtest fmt::fmt)
+target_compile_definitions(delam_test_support PUBLIC
+  DELAM_BINARY="$<TARGET_FILE:delam>"
+  DELAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+delam_set_target_options(delam_test_support)
+
+# unit: fast, pure C++ (analytic values, finite differences, invariants, file formats)
+add_executable(delam_unit_tests
+  unit/scenario_test.cpp
+  unit/topology_test.cpp
+  unit/terms_test.cpp
+  unit/dynamics_test.cpp
+  unit/lammps_data_test.cpp)
+target_link_libraries(delam_unit_tests PRIVATE delam_test_support GTest::gtest_main)
+delam_set_target_options(delam_unit_tests)
+gtest_discover_tests(delam_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# xval: against the real LAMMPS executable (lmp on PATH, or DELAM_LMP)
+add_executable(delam_xval_tests
+  xval/coarse_parity_test.cpp)
+target_link_libraries(delam_xval_tests PRIVATE delam_test_support GTest::gtest_main)
+delam_set_target_options(delam_xval_tests)
+gtest_discover_tests(delam_xval_tests PROPERTIES LABELS xval DISCOVERY_TIMEOUT 60)
+
+# smoke: the delam CLI end to end on reduced inputs, including every bad-input path
+add_executable(delam_smoke_tests
+  smoke/cli_test.cpp)
+target_link_libraries(delam_smoke_tests PRIVATE delam_test_support GTest::gtest_main)
+add_dependencies(delam_smoke_tests delam)
+delam_set_target_options(delam_smoke_tests)
+gtest_discover_tests(delam_smoke_tests PROPERTIES LABELS smoke DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,197 @@
+// The native coarse model against the real LAMMPS executable: per-atom forces, energies and
+// stress/atom of `run 0` on perturbed sheets, and a 2000-step damped trajectory.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "delam/coarse/dynamics.hpp"
+#include "delam/coarse/lammps_files.hpp"
+#include "delam/coarse/protocol.hpp"
+#include "delam/io/lammps_data.hpp"
+#include "delam/scenario/scenario.hpp"
+#include "support.hpp"
+
+namespace delam::test {
+namespace {
+
+struct Case {
+  std::string name;
+  std::string boundary;
+  int layers;
+  double velocity;  // A/ps noise (exercises ke stress and the viscous force in run 0)
+};
+
+std::string case_scenario(const Case& c) {
+  // 12 x 12 nm sheet, two 3 nm particles (one across the seam when periodic), one nucleus.
+  const bool periodic = c.boundary == "periodic";
+  return fmt::format(R"(schema = 1
+name = "xval-{0}"
+[sheet]
+size_nm = [12.0, 12.0]
+layers = {1}
+boundary = "{2}"
+[[particles]]
+center_nm = [-2.5, 0.0]
+diameter_nm = 2.0
+[[particles]]
+center_nm = [{3}, -1.0]
+diameter_nm = 2.0
+[[nuclei]]
+from_nm = [-4.5, 3.0]
+to_nm = [-1.0, 4.0]
+width_nm = 1.0
+force = 0.01
+[coarse]
+edge_band_nm = 2.0
+)",
+                     c.name, c.layers, c.boundary, periodic ? 5.6 : 2.5);
+}
+
+class CoarseParity : public ::testing::TestWithParam<Case> {};
+
+/// Perturbed sheet of the case, written as a LAMMPS data file; returns the scenario.
+/// `smooth`: a flat state in gentle contact (for dynamics), else a rough drape over the spheres
+/// with large forces and deep contacts (for run 0).
+scenario::Scenario make_perturbed(const Case& c, const std::filesystem::path& data, std::uint64_t seed,
+                                  bool smooth) {
+  scenario::Scenario s = scenario::parse_scenario(case_scenario(c), "xval-" + c.name);
+  coarse::System sys = coarse::build_flat_sheet(s);
+  if (smooth)
+    flat_in_contact(sys, seed, 0.05, c.velocity);
+  else
+    perturb_into_contact(sys, seed, 0.3, 0.3, c.velocity);
+  write_text(data, io::format_lammps_data(coarse::to_lammps_data(sys, "xval perturbed sheet")));
+  return s;
+}
+
+TEST_P(CoarseParity, Run0ForcesEnergiesAndStressMatchLammps) {
+  const Case c = GetParam();
+  TempDir dir("delam-xval-run0");
+  const scenario::Scenario s = make_perturbed(c, dir / "perturbed.data", 17 + c.layers, false);
+  const io::LammpsData data = io::read_lammps_data(dir / "perturbed.data");
+  coarse::System sys = coarse::system_from_data(s, data, "perturbed.data");
+  ASSERT_FALSE(sys.model.nuclei[0].members.empty());
+  if (c.boundary == "open") {
+    ASSERT_FALSE(sys.model.edge.members.empty());
+  }
+
+  write_text(dir / "model.lmp", coarse::format_model_lmp(s, sys));
+  write_text(dir / "in.run0", R"LMP(variable data index perturbed.data
+include model.lmp
+thermo_style custom step pe v_e_bond v_e_improper v_e_wall v_e_indent v_e_adhesion v_e_edge v_e_nuclei
+dump d all custom 1 run0.dump id x y z fx fy fz c_pe_atom c_stress[*]
+dump_modify d sort id format float %.17g
+run 0
+print "DELAM_ENERGY $(v_e_bond:%.17g) $(v_e_improper:%.17g) $(v_e_wall:%.17g) $(v_e_indent:%.17g) $(v_e_adhesion:%.17g) $(v_e_edge:%.17g) $(v_e_nuclei:%.17g)"
+)LMP");
+  const CommandOutput out = run_lammps(dir.path(), "in.run0");
+  ASSERT_TRUE(out.result.ok());
+  const std::vector<double> lmp_e = tagged_values(out.output, "DELAM_ENERGY");
+  ASSERT_EQ(lmp_e.size(), 7u);
+
+  const coarse::StateReport mine = coarse::report_state(sys);
+  const coarse::Energies& e = mine.eval.energy;
+  // Contact is real: every term is active.
+  EXPECT_GT(e.wall, 0);
+  EXPECT_GT(e.indent, 0);
+  EXPECT_NE(e.nuclei, 0);
+  auto rel = [](double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); };
+  EXPECT_LT(rel(e.bond, lmp_e[0]), 1e-10) << e.bond << " vs " << lmp_e[0];
+  EXPECT_LT(rel(e.improper, lmp_e[1]), 1e-10) << e.improper << " vs " << lmp_e[1];
+  EXPECT_LT(rel(e.wall, lmp_e[2]), 1e-10);
+  EXPECT_LT(rel(e.indent, lmp_e[3]), 1e-10);
+  EXPECT_LT(rel(e.adhesion, lmp_e[4]), 1e-10);
+  if (c.boundary == "open") {
+    EXPECT_LT(rel(e.edge_springs, lmp_e[5]), 1e-10);
+  }
+  EXPECT_LT(rel(e.nuclei, lmp_e[6]), 1e-10);
+
+  const auto frames = io::read_dump((dir / "run0.dump").string());
+  ASSERT_EQ(frames.size(), 1u);
+  const io::DumpFrame& f = frames[0];
+  ASSERT_EQ(f.ids.size(), sys.state.x.size());
+  // Both sides sorted by id; our particles are in id order.
+  for (std::size_t i = 0; i < f.ids.size(); ++i) ASSERT_EQ(f.ids[i], sys.ids[i]);
+
+  const char* force_cols[] = {"fx", "fy", "fz"};
+  double fmax = 0, ferr = 0;
+  for (int d = 0; d < 3; ++d) {
+    auto col = dump_column(f, force_cols[d]);
+    for (std::size_t i = 0; i < col.size(); ++i) {
+      const Vec3& fi = mine.force[i];
+      const double v = d == 0 ? fi.x : d == 1 ? fi.y : fi.z;
+      fmax = std::max(fmax, std::abs(col[i]));
+      ferr = std::max(ferr, std::abs(v - col[i]));
+    }
+  }
+  EXPECT_GT(fmax, 1.0);
+  EXPECT_LT(ferr, 1e-9 * fmax) << "max force error " << ferr << " of " << fmax;
+
+  double smax = 0, serr = 0;
+  for (int k = 0; k < 6; ++k) {
+    auto col = dump_column(f, fmt::format("c_stress[{}]", k + 1));
+    for (std::size_t i = 0; i < col.size(); ++i) {
+      smax = std::max(smax, std::abs(col[i]));
+      serr = std::max(serr, std::abs(mine.stress[i][k] - col[i]));
+    }
+  }
+  EXPECT_GT(smax, 1.0);
+  EXPECT_LT(serr, 1e-9 * smax) << "max stress error " << serr << " of " << smax;
+
+  auto pe = dump_column(f, "c_pe_atom");
+  double pmax = 0, perr = 0;
+  for (std::size_t i = 0; i < pe.size(); ++i) {
+    pmax = std::max(pmax, std::abs(pe[i]));
+    perr = std::max(perr, std::abs(mine.eval.pe[i] - pe[i]));
+  }
+  EXPECT_LT(perr, 1e-9 * pmax);
+  std::fprintf(stderr, "[%s] max |F| %.3g eV/A err %.2e; max |S| %.3g bar*A^3 err %.2e\n",
+               c.name.c_str(), fmax, ferr, smax, serr);
+}
+
+TEST_P(CoarseParity, DampedTrajectoryMatchesExportedDeck) {
+  const Case c = GetParam();
+  TempDir dir("delam-xval-traj");
+  const scenario::Scenario s = make_perturbed(c, dir / "start.data", 101 + c.layers, true);
+  coarse::System sys = coarse::system_from_data(s, io::read_lammps_data(dir / "start.data"), "start.data");
+  coarse::write_lammps_deck(s, sys, dir.path(), dir.path().string());
+
+  // Two criterion chunks of 1000 steps, as the deck's protocol loop runs them.
+  const CommandOutput out = run_lammps(dir.path(), coarse::DeckFiles::input,
+                                       {"-var", "chunk", "1000", "-var", "maxsteps", "2000"});
+  ASSERT_TRUE(out.result.ok());
+  coarse::ProtocolOptions opt;
+  opt.snapshot_interval = 1000;
+  opt.max_steps = 2000;
+  opt.tolerance = 1e-12;
+  opt.quiet = true;
+  const coarse::ProtocolResult res = coarse::run_damped_protocol(sys, opt);
+  ASSERT_EQ(res.steps, 2000);
+
+  const auto frames = io::read_dump((dir / "final.dump").string());
+  ASSERT_EQ(frames.back().timestep, 2000);
+  const auto xu = dump_column(frames.back(), "xu"), yu = dump_column(frames.back(), "yu"),
+             zu = dump_column(frames.back(), "zu");
+  ASSERT_EQ(xu.size(), sys.state.x.size());
+  double err = 0, moved = 0;
+  coarse::System start = coarse::system_from_data(s, io::read_lammps_data(dir / "start.data"), "start.data");
+  for (std::size_t i = 0; i < xu.size(); ++i) {
+    const Vec3& x = sys.state.x[i];
+    err = std::max({err, std::abs(x.x - xu[i]), std::abs(x.y - yu[i]), std::abs(x.z - zu[i])});
+    moved = std::max(moved, norm(x - start.state.x[i]));
+  }
+  EXPECT_GT(moved, 0.1);  // the run did something
+  EXPECT_LT(err, 1e-6) << "max coordinate difference " << err << " A after 2000 steps";
+  std::fprintf(stderr, "[%s] 2000 steps: max move %.3g A, max |dx| vs LAMMPS %.2e A\n", c.name.c_str(),
+               moved, err);
+}
+
+INSTANTIATE_TEST_SUITE_P(Sheets, CoarseParity,
+                         ::testing::Values(Case{"open_n1", "open", 1, 0.0}, Case{"periodic_n1", "periodic", 1, 0.0},
+                                           Case{"open_n5", "open", 5, 0.5}, Case{"periodic_n5", "periodic", 5, 0.5}),
+                         [](const auto& p) { return p.param.name; });
+
+}  // namespace
+}  // namespace delam::test
