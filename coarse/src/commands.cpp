@@ -9,6 +9,7 @@
 #include "delam/coarse/protocol.hpp"
 #include "delam/common/atomic_output.hpp"
 #include "delam/common/error.hpp"
+#include "delam/common/run_manifest.hpp"
 #include "delam/common/version.hpp"
 #include "delam/io/lammps_data.hpp"
 
@@ -102,6 +103,13 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
       {"z_range_A", {zmin, zmax}},
   };
   write_file_atomically(tmp / "summary.json", summary.dump(2) + "\n");
+  write_file_atomically(tmp / "scenario.toml", s.text);
+  RunManifest manifest;
+  manifest.model = "coarse";
+  manifest.outputs = {{"final_data", "final.data"}, {"final_dump", "final.dump"}, {"summary", "summary.json"}};
+  manifest.status = "complete";
+  manifest.message = res.criterion_met ? "criterion met" : "criterion NOT met";
+  write_run_manifest(tmp, manifest);
   staged.commit();
   fmt::print(report, "{} steps in {:.1f} s; criterion {} (last max displacement {:.3g} A per {} steps); "
                      "max |F| {:.3g} eV/A\n",
@@ -115,6 +123,15 @@ void export_lammps(const scenario::Scenario& s, const fs::path& dir, std::ostrea
   StagedDirectory staged(dir, ExistingOutput::refuse);
   System sys = build_flat_sheet(s);
   write_lammps_deck(s, sys, staged.path(), dir.string());
+  write_file_atomically(staged.path() / "scenario.toml", s.text);
+  RunManifest manifest;
+  manifest.model = "coarse-lammps";
+  manifest.outputs = {{"input", DeckFiles::input}, {"model", DeckFiles::model}, {"start_data", DeckFiles::data},
+                      {"final_data", "final.data"}, {"final_dump", "final.dump"}, {"trajectory_dump", "traj.dump"},
+                      {"log", "log.lammps"}};
+  manifest.status = "generated";
+  manifest.message = "run it with: lmp -in in.coarse.lmp (in this directory)";
+  write_run_manifest(staged.path(), manifest);
   staged.commit();
   fmt::print(report, "LAMMPS deck for scenario {} ({} particles) written to {}\n  run: cd {} && lmp -in {}\n",
              s.name, sys.state.x.size(), dir.string(), dir.string(), DeckFiles::input);

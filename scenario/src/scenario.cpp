@@ -142,6 +142,7 @@ Scenario parse_scenario(std::string_view text, const std::string& origin) {
   Scenario s;
   s.source = origin;
   s.source_hash = fnv1a64(text);
+  s.text = std::string(text);
 
   s.schema = static_cast<int>(root.integer("schema"));
   if (s.schema != kSchemaVersion)

@@ -86,6 +86,7 @@ struct Scenario {
   CoarseParams coarse;
 
   std::filesystem::path source;  ///< the file it was read from ("<built-in>" for defaults)
+  std::string text;              ///< the file's text (copied into run directories)
   std::uint64_t source_hash = 0; ///< FNV-1a 64 of the file's bytes
 };
 
