@@ -26,7 +26,8 @@ void add_coarse_commands(CLI::App& app) {
 
   auto* run = coarse->add_subcommand("run", "Damped dynamics from the flat start (paper protocol)");
   run->add_option("SCENARIO", args->scenario, "scenario TOML file (default: the built-in two-particle scenario)");
-  run->add_option("-o,--output", args->out, "output directory (must not exist or be empty)")->required();
+  run->add_option("-o,--output", args->out,
+                  "output directory (must not exist or be empty; default runs/<scenario>-<date>-<time>)");
   run->add_option("--steps", args->steps, "run exactly this many steps instead of the stop criterion")
       ->check(CLI::NonNegativeNumber);
   run->add_flag("-q,--quiet", args->quiet, "no progress lines");
@@ -34,7 +35,8 @@ void add_coarse_commands(CLI::App& app) {
     coarse::RunOptions opt;
     if (args->steps >= 0) opt.steps = args->steps;
     opt.quiet = args->quiet;
-    coarse::run_scenario(load_scenario(args->scenario), args->out, opt, std::cout);
+    const auto s = load_scenario(args->scenario);
+    coarse::run_scenario(s, args->out.empty() ? default_run_dir(s.name) : args->out, opt, std::cout);
   });
 
   auto* exp = coarse->add_subcommand("export-lammps", "Write the model as a LAMMPS deck (data file + input)");

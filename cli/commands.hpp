@@ -12,4 +12,7 @@ void add_scenario_commands(CLI::App& app);
 /// Read the scenario at `path`, or the built-in default when `path` is empty.
 scenario::Scenario load_scenario(const std::string& path);
 
+/// "runs/<name>-YYYYmmdd-HHMMSS": a fresh output directory when -o is not given.
+std::string default_run_dir(const std::string& name);
+
 }  // namespace delam::cli

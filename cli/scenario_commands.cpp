@@ -1,5 +1,7 @@
 #include <fmt/format.h>
 
+#include <ctime>
+
 #include "commands.hpp"
 #include "delam/scenario/lattice.hpp"
 
@@ -8,6 +10,15 @@ namespace delam::cli {
 scenario::Scenario load_scenario(const std::string& path) {
   if (path.empty()) return scenario::parse_scenario(scenario::builtin_two_particles_toml(), "<built-in two-particles>");
   return scenario::read_scenario(path);
+}
+
+std::string default_run_dir(const std::string& name) {
+  const std::time_t now = std::time(nullptr);
+  std::tm local{};
+  localtime_r(&now, &local);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &local);
+  return fmt::format("runs/{}-{}", name, stamp);
 }
 
 void add_scenario_commands(CLI::App& app) {

@@ -8,7 +8,8 @@ add_library(delam_coarse
   src/dynamics.cpp
   src/protocol.cpp
   src/lammps_files.cpp
-  src/commands.cpp)
+  src/commands.cpp
+  src/stability.cpp)
 add_library(delam::coarse ALIAS delam_coarse)
 target_include_directories(delam_coarse PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(delam_coarse

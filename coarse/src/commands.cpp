@@ -7,6 +7,7 @@
 
 #include "delam/coarse/lammps_files.hpp"
 #include "delam/coarse/protocol.hpp"
+#include "delam/coarse/stability.hpp"
 #include "delam/common/atomic_output.hpp"
 #include "delam/common/error.hpp"
 #include "delam/common/run_manifest.hpp"
@@ -63,6 +64,7 @@ void eval_data_file(const scenario::Scenario& s, const fs::path& data, const fs:
 
 void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOptions& options,
                   std::ostream& report) {
+  check_timestep_stability(s);
   StagedDirectory staged(dir, ExistingOutput::refuse);
   System sys = build_flat_sheet(s);
   const auto lattice = scenario::coarse_lattice(s);
@@ -98,6 +100,7 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
       {"steps", res.steps}, {"simulated_time_ps", static_cast<double>(res.steps) * s.coarse.timestep},
       {"criterion", {{"met", res.criterion_met}, {"snapshot_interval_steps", popt.snapshot_interval},
                      {"tolerance_A", popt.tolerance}, {"last_max_displacement_A", res.last_max_displacement}}},
+      {"omega_max_dt", max_angular_frequency(s) * s.coarse.timestep},
       {"wall_seconds", res.wall_seconds}, {"max_force_eV_per_A", res.max_force},
       {"energy_eV", energies_json(res.energy)}, {"kinetic_eV", state.kinetic},
       {"z_range_A", {zmin, zmax}},
@@ -120,6 +123,7 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
 }
 
 void export_lammps(const scenario::Scenario& s, const fs::path& dir, std::ostream& report) {
+  check_timestep_stability(s);
   StagedDirectory staged(dir, ExistingOutput::refuse);
   System sys = build_flat_sheet(s);
   write_lammps_deck(s, sys, staged.path(), dir.string());

@@ -63,7 +63,7 @@ std::string format_state_dump(const System& sys, const StateReport& r) {
       frame.box.hi.z = std::max(frame.box.hi.z, p.z);
     }
   }
-  frame.columns = {"x", "y", "z", "fx", "fy", "fz", "pe", "sxx", "syy", "szz", "sxy", "sxz", "syz"};
+  frame.columns = {"type", "x", "y", "z", "fx", "fy", "fz", "pe", "sxx", "syy", "szz", "sxy", "sxz", "syz"};
   const std::size_t n = sys.state.x.size(), nc = frame.columns.size();
   std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), 0);
@@ -74,7 +74,7 @@ std::string format_state_dump(const System& sys, const StateReport& r) {
     frame.ids.push_back(sys.ids[i]);
     const Vec3 x = m.box.wrap(sys.state.x[i]);
     const Vec3& f = r.force[i];
-    for (double v : {x.x, x.y, x.z, f.x, f.y, f.z, r.eval.pe[i]}) frame.values.push_back(v);
+    for (double v : {1.0, x.x, x.y, x.z, f.x, f.y, f.z, r.eval.pe[i]}) frame.values.push_back(v);
     for (double v : r.stress[i]) frame.values.push_back(v);
   }
   std::string out;

@@ -4,6 +4,7 @@
 
 #include "delam/common/format.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -128,6 +129,9 @@ LammpsData read_lammps_data(const std::filesystem::path& path) {
     for (std::int64_t k = 0; k < count; ++k) {
       if (!p.next_nonblank())
         p.fail(fmt::format("file ends inside the {} section ({} of {} lines read)", name, k, count));
+      if (!p.fields.empty() && std::isalpha(static_cast<unsigned char>(p.fields[0][0])))
+        p.fail(fmt::format("the {} section has {} lines where the header promises {} (found \"{}\")",
+                           name, k, count, trim(p.line)));
       handle();
     }
   };

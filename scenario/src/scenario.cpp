@@ -124,11 +124,12 @@ void check_nucleus(TomlTable& t, const Nucleus& n, const SheetLattice& lat) {
   if (!(len > 0)) t.fail("to_nm", "nucleus has zero length (to_nm equals from_nm)");
   double hx = lat.size_x() / 20.0, hy = lat.size_y() / 20.0;
   double px = -dy / len * n.width_nm / 2, py = dx / len * n.width_nm / 2;
-  for (const Vec2& end : {n.from_nm, n.to_nm})
+  for (int e = 0; e < 2; ++e)
     for (double sgn : {-1.0, 1.0}) {
+      const Vec2& end = e == 0 ? n.from_nm : n.to_nm;
       double cx = end.x + sgn * px, cy = end.y + sgn * py;
       if (std::abs(cx) > hx || std::abs(cy) > hy)
-        t.fail(&end == &n.from_nm ? "from_nm" : "to_nm",
+        t.fail(e == 0 ? "from_nm" : "to_nm",
                fmt::format("nucleus corner ({:.3f}, {:.3f}) nm is outside the {:.2f} x {:.2f} nm sheet",
                            cx, cy, 2 * hx, 2 * hy));
     }

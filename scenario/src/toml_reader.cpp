@@ -48,6 +48,7 @@ int TomlTable::line(std::string_view key) const {
 std::string TomlTable::value_text(std::string_view key) const {
   const toml::node* n = table_->get(key);
   if (!n) return "(missing)";
+  if (auto str = n->as_string()) return fmt::format("\"{}\"", str->get());
   std::ostringstream out;
   n->visit([&](const auto& v) { out << v; });
   return one_line(out.str());

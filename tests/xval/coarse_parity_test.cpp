@@ -49,6 +49,8 @@ edge_band_nm = 2.0
                      c.name, c.layers, c.boundary, periodic ? 5.6 : 2.5);
 }
 
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
+
 class CoarseParity : public ::testing::TestWithParam<Case> {};
 
 /// Perturbed sheet of the case, written as a LAMMPS data file; returns the scenario.

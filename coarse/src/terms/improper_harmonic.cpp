@@ -45,7 +45,7 @@ QuadForces lammps_kernel(const ImproperHarmonic& p, const Vec3& u, const Vec3& w
 }
 
 // Exact kernel: signed dihedral phi of I-J-K-L (b1 = x_J - x_I = -u, b2 = w, b3 = t),
-// chi = |phi|, with the Blondel-Karplus gradient of phi.
+// chi = |phi|, with the Blondel-Karplus gradient of phi (J. Comput. Chem. 17, 1132 (1996)).
 QuadForces exact_kernel(const ImproperHarmonic& p, const Vec3& u, const Vec3& w, const Vec3& t) {
   const Vec3 b1 = -u, b2 = w, b3 = t;
   const Vec3 m = cross(b1, b2), n = cross(b2, b3);
@@ -57,8 +57,8 @@ QuadForces exact_kernel(const ImproperHarmonic& p, const Vec3& u, const Vec3& w,
   const Vec3 dphi_di = (-b2n / dot(m, m)) * m;
   const Vec3 dphi_dl = (b2n / dot(n, n)) * n;
   const double p1 = dot(b1, b2) / (b2n * b2n), p3 = dot(b3, b2) / (b2n * b2n);
-  const Vec3 dphi_dj = (p1 - 1) * dphi_di - p3 * dphi_dl;
-  const Vec3 dphi_dk = (p3 - 1) * dphi_dl - p1 * dphi_di;
+  const Vec3 dphi_dj = -(1 + p1) * dphi_di + p3 * dphi_dl;
+  const Vec3 dphi_dk = p1 * dphi_di - (1 + p3) * dphi_dl;
   QuadForces out;
   out.energy = p.k * dchi * dchi;
   out.fi = -de_dphi * dphi_di;

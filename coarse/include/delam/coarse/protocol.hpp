@@ -39,7 +39,8 @@ struct StateReport {
 };
 StateReport report_state(const System& sys);
 
-/// A LAMMPS text dump of the state: id x y z fx fy fz pe sxx syy szz sxy sxz syz, sorted by id.
+/// A LAMMPS text dump of the state, sorted by id: id type x y z fx fy fz pe sxx syy szz sxy sxz syz
+/// (type 1 for every particle, so that ase can read it; stress/atom in bar*A^3).
 std::string format_state_dump(const System& sys, const StateReport& report);
 
 }  // namespace delam::coarse

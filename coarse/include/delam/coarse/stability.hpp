@@ -1,0 +1,17 @@
+#pragma once
+// Timestep stability of the damped velocity-Verlet integration.
+#include "delam/scenario/scenario.hpp"
+
+namespace delam::coarse {
+
+/// Largest angular frequency of the flat sheet, rad/ps: sqrt(lambda_max(H) ftm2v / m), with H the
+/// Hessian (eV/A^2) of stretching + bending (exact kernel: the LAMMPS kernel is softer near
+/// flat) + the substrate wall, found by power iteration on a periodic 8 x 8 patch with the
+/// scenario's layers and parameters. Velocity Verlet is stable for omega_max dt < 2.
+double max_angular_frequency(const scenario::Scenario& s);
+
+/// Throws delam::InputError naming coarse.mass (and the smallest stable mass) when
+/// omega_max * timestep >= 2.
+void check_timestep_stability(const scenario::Scenario& s);
+
+}  // namespace delam::coarse

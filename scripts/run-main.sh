@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# The main job on a fresh Debian 12 machine: install what delam needs, build it, and run the
+# built-in default (the coarse-grained two-particle scenario). Prints where it wrote its results.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+./scripts/install-deps.sh
+./scripts/build.sh
+./build/bin/delam coarse run "$@"
