@@ -1,4 +1,6 @@
+#include <algorithm>
 #include <iostream>
+#include <thread>
 
 #include "commands.hpp"
 #include "delam/coarse/commands.hpp"
@@ -13,6 +15,7 @@ void add_coarse_commands(CLI::App& app) {
     std::string scenario, data, out;
     std::int64_t steps = -1;
     bool quiet = false;
+    int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   };
   auto args = std::make_shared<Args>();
 
@@ -31,10 +34,13 @@ void add_coarse_commands(CLI::App& app) {
   run->add_option("--steps", args->steps, "run exactly this many steps instead of the stop criterion")
       ->check(CLI::NonNegativeNumber);
   run->add_flag("-q,--quiet", args->quiet, "no progress lines");
+  run->add_option("--threads", args->threads, "threads for the force kernel (default: all cores; results do not depend on it)")
+      ->check(CLI::Range(1, 1024));
   run->callback([args] {
     coarse::RunOptions opt;
     if (args->steps >= 0) opt.steps = args->steps;
     opt.quiet = args->quiet;
+    opt.threads = args->threads;
     const auto s = load_scenario(args->scenario);
     coarse::run_scenario(s, args->out.empty() ? default_run_dir(s.name) : args->out, opt, std::cout);
   });

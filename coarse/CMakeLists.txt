@@ -1,4 +1,5 @@
 find_package(nlohmann_json CONFIG REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 add_library(delam_coarse
   src/topology.cpp
   src/model.cpp
@@ -9,10 +10,17 @@ add_library(delam_coarse
   src/protocol.cpp
   src/lammps_files.cpp
   src/commands.cpp
-  src/stability.cpp)
+  src/stability.cpp
+  src/lattice_kernel.cpp)
 add_library(delam::coarse ALIAS delam_coarse)
 target_include_directories(delam_coarse PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(delam_coarse
   PUBLIC delam::scenario delam::io delam::common
-  PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
+  PRIVATE fmt::fmt nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 delam_set_target_options(delam_coarse)
+# sqrt() must not set errno, or loops calling it cannot be vectorized (no other effect here).
+set_source_files_properties(src/lattice_kernel.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
+if(DELAM_NATIVE_ARCH)
+  # The SIMD force loops are written for the machine they run on (AVX2/AVX-512 where present).
+  target_compile_options(delam_coarse PRIVATE -march=native)
+endif()

@@ -75,6 +75,7 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
   popt.tolerance = s.coarse.displacement_tolerance;
   popt.max_steps = options.steps.value_or(s.coarse.max_steps);
   popt.quiet = options.quiet;
+  popt.threads = options.threads;
   const ProtocolResult res = run_damped_protocol(sys, popt);
 
   const StateReport state = report_state(sys);

@@ -4,26 +4,105 @@
 
 #include <cmath>
 
+#include "delam/coarse/lattice_kernel.hpp"
 #include "delam/common/error.hpp"
 #include "delam/common/units.hpp"
 
 namespace delam::coarse {
 
-DampedDynamics::DampedDynamics(System& sys) : sys_(sys) {}
+namespace {
+// Below this size thread start-up costs more than it saves.
+constexpr std::size_t kMinParticlesPerThread = 10000;
+}  // namespace
 
-void DampedDynamics::compute_forces() {
-  try {
-    evaluate_reference(sys_, sys_.state.f, EvalOptions{});
-  } catch (const Error& e) {
-    throw Error(fmt::format("step {}: {}", sys_.step, e.what()));
+DampedDynamics::DampedDynamics(System& sys, int threads) : sys_(sys), threads_(std::max(1, threads)) {
+  if (sys_.lattice) {
+    const int usable = static_cast<int>(std::max<std::size_t>(1, sys_.state.x.size() / kMinParticlesPerThread));
+    fast_ = std::make_unique<LatticeForces>(*sys_.lattice, sys_.model, std::min(threads_, usable));
   }
 }
 
+DampedDynamics::~DampedDynamics() = default;
+
 void DampedDynamics::run(std::int64_t n) {
+  if (fast_)
+    run_lattice(n);
+  else
+    run_reference(n);
+}
+
+void DampedDynamics::run_lattice(std::int64_t n) {
+  State& st = sys_.state;
+  const std::size_t count = st.x.size();
+  const auto ncount = static_cast<std::int64_t>(count);
+  const double dt = sys_.model.timestep, gamma = sys_.model.damping;
+  const double dtfm = 0.5 * dt * metal::ftm2v / sys_.model.mass;
+  SoA x = to_soa(st.x), v = to_soa(st.v), f;
+  f.resize(count);
+  double* xs[3] = {x.x.data(), x.y.data(), x.z.data()};
+  double* vs[3] = {v.x.data(), v.y.data(), v.z.data()};
+  double* fs[3] = {f.x.data(), f.y.data(), f.z.data()};
+  const int threads = fast_->threads();
+  auto forces = [&] {
+    try {
+      fast_->compute(x, f);
+    } catch (const Error& e) {
+      throw Error(fmt::format("step {}: {}", sys_.step, e.what()));
+    }
+    if (gamma > 0)
+      for (int d = 0; d < 3; ++d) {
+        double* fd = fs[d];
+        const double* vd = vs[d];
+#pragma omp parallel for simd num_threads(threads) if (threads > 1) schedule(static)
+        for (std::int64_t i = 0; i < ncount; ++i) fd[i] -= gamma * vd[i];
+      }
+  };
+  forces();
+  for (std::int64_t k = 0; k < n; ++k) {
+    for (int d = 0; d < 3; ++d) {
+      double *xd = xs[d], *vd = vs[d];
+      const double* fd = fs[d];
+#pragma omp parallel for simd num_threads(threads) if (threads > 1) schedule(static)
+      for (std::int64_t i = 0; i < ncount; ++i) {
+        vd[i] += dtfm * fd[i];
+        xd[i] += dt * vd[i];
+      }
+    }
+    ++sys_.step;
+    forces();
+    for (int d = 0; d < 3; ++d) {
+      double* vd = vs[d];
+      const double* fd = fs[d];
+#pragma omp parallel for simd num_threads(threads) if (threads > 1) schedule(static)
+      for (std::int64_t i = 0; i < ncount; ++i) vd[i] += dtfm * fd[i];
+    }
+    if ((sys_.step & 1023) == 0) {
+      from_soa(x, st.x);
+      if (auto bad = first_non_finite(st.x); bad >= 0)
+        throw Error(fmt::format("step {}: particle {} has a non-finite position (the run exploded)",
+                                sys_.step, sys_.ids[static_cast<std::size_t>(bad)]));
+    }
+  }
+  from_soa(x, st.x);
+  from_soa(v, st.v);
+  from_soa(f, st.f);
+  if (auto bad = first_non_finite(st.x); bad >= 0)
+    throw Error(fmt::format("step {}: particle {} has a non-finite position (the run exploded)",
+                            sys_.step, sys_.ids[static_cast<std::size_t>(bad)]));
+}
+
+void DampedDynamics::run_reference(std::int64_t n) {
   State& s = sys_.state;
   const std::size_t count = s.x.size();
   const double dt = sys_.model.timestep;
   const double dtfm = 0.5 * dt * metal::ftm2v / sys_.model.mass;
+  auto compute_forces = [&] {
+    try {
+      evaluate_reference(sys_, sys_.state.f, EvalOptions{});
+    } catch (const Error& e) {
+      throw Error(fmt::format("step {}: {}", sys_.step, e.what()));
+    }
+  };
   compute_forces();
   for (std::int64_t k = 0; k < n; ++k) {
     for (std::size_t i = 0; i < count; ++i) {
@@ -45,6 +124,18 @@ void DampedDynamics::run(std::int64_t n) {
 }
 
 Energies DampedDynamics::energies(double* max_force) const {
+  if (fast_) {
+    const SoA x = to_soa(sys_.state.x);
+    SoA f;
+    f.resize(x.size());
+    const Energies e = fast_->compute(x, f);
+    if (max_force) {
+      double m = 0;
+      for (std::size_t i = 0; i < x.size(); ++i) m = std::max(m, f.x[i] * f.x[i] + f.y[i] * f.y[i] + f.z[i] * f.z[i]);
+      *max_force = std::sqrt(m);
+    }
+    return e;
+  }
   std::vector<Vec3> f(sys_.state.x.size());
   EvalOptions opt;
   opt.damping = false;

@@ -78,6 +78,7 @@ Model build_model(const scenario::Scenario& s, const scenario::SheetLattice& lat
 System build_flat_sheet(const scenario::Scenario& s) {
   const scenario::SheetLattice lat = scenario::coarse_lattice(s);
   System sys;
+  sys.lattice = lat;
   sys.topology = build_sheet_topology(lat);
   sys.state.resize(static_cast<std::size_t>(lat.count()));
   const double z0 = start_height(s);

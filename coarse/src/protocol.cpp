@@ -11,7 +11,7 @@ namespace delam::coarse {
 
 ProtocolResult run_damped_protocol(System& sys, const ProtocolOptions& opt) {
   ProtocolResult result;
-  DampedDynamics md(sys);
+  DampedDynamics md(sys, opt.threads);
   Progress progress("coarse damped", opt.max_steps, 2.0, opt.quiet);
   const std::int64_t first = sys.step;
   std::vector<Vec3> snapshot;

@@ -190,6 +190,42 @@ TEST_P(CoarseParity, DampedTrajectoryMatchesExportedDeck) {
                moved, err);
 }
 
+TEST_P(CoarseParity, FastLatticePathTrajectoryMatchesExportedDeck) {
+  const Case c = GetParam();
+  TempDir dir("delam-xval-fast");
+  scenario::Scenario s = scenario::parse_scenario(case_scenario(c), "xval-" + c.name);
+  coarse::System sys = coarse::build_flat_sheet(s);
+  flat_in_contact(sys, 202 + c.layers, 0.05, c.velocity);
+  sys.model = coarse::build_model(s, scenario::coarse_lattice(s), sys.state.x);
+  coarse::write_lammps_deck(s, sys, dir.path(), dir.path().string());
+  const CommandOutput out = run_lammps(dir.path(), coarse::DeckFiles::input,
+                                       {"-var", "chunk", "1000", "-var", "maxsteps", "2000"});
+  ASSERT_TRUE(out.result.ok());
+  const std::vector<Vec3> start = sys.state.x;
+  coarse::ProtocolOptions opt;
+  opt.snapshot_interval = 1000;
+  opt.max_steps = 2000;
+  opt.tolerance = 1e-12;
+  opt.quiet = true;
+  opt.threads = 2;
+  ASSERT_TRUE(sys.lattice.has_value());
+  coarse::run_damped_protocol(sys, opt);
+  const auto frames = io::read_dump((dir / "final.dump").string());
+  const auto xu = dump_column(frames.back(), "xu"), yu = dump_column(frames.back(), "yu"),
+             zu = dump_column(frames.back(), "zu");
+  ASSERT_EQ(xu.size(), sys.state.x.size());
+  double err = 0, moved = 0;
+  for (std::size_t i = 0; i < xu.size(); ++i) {
+    const Vec3& x = sys.state.x[i];
+    err = std::max({err, std::abs(x.x - xu[i]), std::abs(x.y - yu[i]), std::abs(x.z - zu[i])});
+    moved = std::max(moved, norm(x - start[i]));
+  }
+  EXPECT_GT(moved, 0.1);
+  EXPECT_LT(err, 1e-6) << "max coordinate difference " << err << " A after 2000 steps";
+  std::fprintf(stderr, "[%s] fast path, 2000 steps: max move %.3g A, max |dx| vs LAMMPS %.2e A\n", c.name.c_str(),
+               moved, err);
+}
+
 INSTANTIATE_TEST_SUITE_P(Sheets, CoarseParity,
                          ::testing::Values(Case{"open_n1", "open", 1, 0.0}, Case{"periodic_n1", "periodic", 1, 0.0},
                                            Case{"open_n5", "open", 5, 0.5}, Case{"periodic_n5", "periodic", 5, 0.5}),

@@ -18,6 +18,7 @@ void eval_data_file(const scenario::Scenario& s, const std::filesystem::path& da
 struct RunOptions {
   std::optional<std::int64_t> steps;  ///< fixed number of steps instead of the criterion
   bool quiet = false;
+  int threads = 1;                    ///< threads of the force kernel (results do not depend on it)
 };
 
 /// `delam coarse run`: the paper's damped dynamics from the flat start. Writes into `dir`

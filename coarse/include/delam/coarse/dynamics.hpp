@@ -2,6 +2,7 @@
 // Damped molecular dynamics exactly as LAMMPS runs the paper's deck.
 #include <cstdint>
 #include <functional>
+#include <memory>
 
 #include "delam/coarse/model.hpp"
 
@@ -12,9 +13,16 @@ namespace delam::coarse {
 ///   v += dtf/m f;  x += dt v;  f = F(x) - gamma v;  v += dtf/m f
 /// where the damping uses the half-step velocity, as LAMMPS' post_force does. Every `run` starts
 /// with LAMMPS' setup: f = F(x) - gamma v at the current (full-step) velocity.
+///
+/// Sheets on their lattice (System::lattice) use the fast LatticeForces kernel on
+/// structure-of-arrays copies of the state, with `threads` threads (the trajectory is bitwise
+/// independent of the thread count); other systems use evaluate_reference().
 class DampedDynamics {
  public:
-  explicit DampedDynamics(System& sys);
+  explicit DampedDynamics(System& sys, int threads = 1);
+  ~DampedDynamics();
+  DampedDynamics(const DampedDynamics&) = delete;
+  DampedDynamics& operator=(const DampedDynamics&) = delete;
 
   /// LAMMPS `run n`: setup, then n steps. Throws delam::Error naming the step and particle if a
   /// particle reaches the substrate plane or a coordinate becomes non-finite.
@@ -23,9 +31,14 @@ class DampedDynamics {
   /// Potential-energy terms and the largest potential force |F| (no damping) at the current x.
   Energies energies(double* max_force = nullptr) const;
 
+  bool uses_lattice_kernel() const { return fast_ != nullptr; }
+
  private:
-  void compute_forces();
+  void run_reference(std::int64_t n);
+  void run_lattice(std::int64_t n);
   System& sys_;
+  int threads_;
+  std::unique_ptr<class LatticeForces> fast_;
 };
 
 /// Largest |x_i - y_i| over particles, A.

@@ -2,6 +2,7 @@
 // The coarse-grained model of Appendix A as typed parameters, a system (topology + state), and
 // the force evaluation. Strings never get here: scenarios are turned into these structs first.
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -40,6 +41,9 @@ struct State {
 };
 
 struct System {
+  /// Set when the particles are a sheet lattice in index order and topology is
+  /// build_sheet_topology(*lattice): the fast lattice kernel applies.
+  std::optional<scenario::SheetLattice> lattice;
   Topology topology;
   Model model;
   State state;

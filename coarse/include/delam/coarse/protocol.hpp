@@ -14,6 +14,7 @@ struct ProtocolOptions {
   double tolerance = 0.01;                  ///< A
   std::int64_t max_steps = 2000000;
   bool quiet = false;                       ///< no progress lines
+  int threads = 1;                          ///< threads of the lattice kernel
 };
 
 struct ProtocolResult {
