@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <iostream>
+#include <map>
 #include <thread>
 
 #include "commands.hpp"
@@ -16,6 +17,11 @@ void add_coarse_commands(CLI::App& app) {
     std::int64_t steps = -1;
     bool quiet = false;
     int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    coarse::Integrator integrator = coarse::Integrator::damped;
+    bool resume = false;
+    std::int64_t checkpoint_steps = 0;
+    double checkpoint_minutes = 5.0;
+    double fire_tolerance = 0;
   };
   auto args = std::make_shared<Args>();
 
@@ -34,6 +40,17 @@ void add_coarse_commands(CLI::App& app) {
   run->add_option("--steps", args->steps, "run exactly this many steps instead of the stop criterion")
       ->check(CLI::NonNegativeNumber);
   run->add_flag("-q,--quiet", args->quiet, "no progress lines");
+  run->add_option("--integrator", args->integrator,
+                  "damped: the paper's protocol; fast: the same state sooner; fire: nearest low-energy equilibrium")
+      ->transform(CLI::CheckedTransformer(std::map<std::string, coarse::Integrator>{
+          {"damped", coarse::Integrator::damped}, {"fast", coarse::Integrator::fast}, {"fire", coarse::Integrator::fire}}));
+  run->add_flag("--resume", args->resume, "continue an interrupted run from DIR.partial/checkpoint.bin");
+  run->add_option("--checkpoint-steps", args->checkpoint_steps, "checkpoint every N steps (at criterion chunk ends)")
+      ->check(CLI::NonNegativeNumber);
+  run->add_option("--checkpoint-minutes", args->checkpoint_minutes, "checkpoint every M minutes (default 5; 0: off)")
+      ->check(CLI::NonNegativeNumber);
+  run->add_option("--fire-tolerance", args->fire_tolerance, "FIRE stops when max |F| is below this, eV/A (default 1e-6)")
+      ->check(CLI::PositiveNumber);
   run->add_option("--threads", args->threads, "threads for the force kernel (default: all cores; results do not depend on it)")
       ->check(CLI::Range(1, 1024));
   run->callback([args] {
@@ -41,6 +58,11 @@ void add_coarse_commands(CLI::App& app) {
     if (args->steps >= 0) opt.steps = args->steps;
     opt.quiet = args->quiet;
     opt.threads = args->threads;
+    opt.integrator = args->integrator;
+    opt.resume = args->resume;
+    opt.checkpoint_steps = args->checkpoint_steps;
+    opt.checkpoint_minutes = args->checkpoint_minutes;
+    opt.fire_tolerance = args->fire_tolerance;
     const auto s = load_scenario(args->scenario);
     coarse::run_scenario(s, args->out.empty() ? default_run_dir(s.name) : args->out, opt, std::cout);
   });

@@ -11,7 +11,11 @@ add_library(delam_coarse
   src/lammps_files.cpp
   src/commands.cpp
   src/stability.cpp
-  src/lattice_kernel.cpp)
+  src/lattice_kernel.cpp
+  src/minimize.cpp
+  src/checkpoint.cpp
+  src/run.cpp
+  src/vtk.cpp)
 add_library(delam::coarse ALIAS delam_coarse)
 target_include_directories(delam_coarse PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(delam_coarse

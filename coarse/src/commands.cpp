@@ -3,10 +3,14 @@
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "delam/coarse/lammps_files.hpp"
 #include "delam/coarse/protocol.hpp"
+#include "delam/coarse/run.hpp"
+#include "delam/coarse/vtk.hpp"
 #include "delam/coarse/stability.hpp"
 #include "delam/common/atomic_output.hpp"
 #include "delam/common/error.hpp"
@@ -65,60 +69,111 @@ void eval_data_file(const scenario::Scenario& s, const fs::path& data, const fs:
 void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOptions& options,
                   std::ostream& report) {
   check_timestep_stability(s);
-  StagedDirectory staged(dir, ExistingOutput::refuse);
+  StagedDirectory staged(dir, options.resume ? ExistingOutput::resume : ExistingOutput::refuse);
+  const fs::path tmp = staged.path();
+  if (options.resume) {
+    if (!staged.resumed())
+      throw Error(fmt::format("{}: nothing to resume (no {} from an interrupted run)", dir.string(), tmp.string()));
+    std::ifstream in(tmp / "scenario.toml", std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (text.str() != s.text)
+      throw InputError(s.source.string(), 0,
+                       fmt::format("differs from the scenario of the interrupted run in {}", tmp.string()));
+  }
+  // From here a failure keeps DIR.partial (checkpoint, run.json "failed") for --resume; DIR
+  // itself appears only when the run is complete.
+  staged.keep_on_failure();
+  write_file_atomically(tmp / "scenario.toml", s.text);
+  RunManifest manifest;
+  manifest.model = "coarse";
+  manifest.status = "running";
+  write_run_manifest(tmp, manifest);
+
   System sys = build_flat_sheet(s);
   const auto lattice = scenario::coarse_lattice(s);
   fmt::print(report, "scenario {}: sheet {}\n", s.name, scenario::describe_lattice(s, lattice));
 
-  ProtocolOptions popt;
-  popt.snapshot_interval = s.coarse.snapshot_interval;
-  popt.tolerance = s.coarse.displacement_tolerance;
-  popt.max_steps = options.steps.value_or(s.coarse.max_steps);
-  popt.quiet = options.quiet;
-  popt.threads = options.threads;
-  const ProtocolResult res = run_damped_protocol(sys, popt);
+  RunSettings settings;
+  settings.integrator = options.integrator;
+  settings.steps = options.steps;
+  settings.threads = options.threads;
+  settings.quiet = options.quiet;
+  settings.checkpoint_steps = options.checkpoint_steps;
+  settings.checkpoint_minutes = options.checkpoint_minutes;
+  if (options.fire_tolerance > 0) settings.fire_tolerance = options.fire_tolerance;
+  RunOutcome res;
+  try {
+    res = run_to_state(sys, s.source_hash, s.coarse, settings, tmp / "checkpoint.bin", options.resume, {});
+  } catch (const std::exception& e) {
+    manifest.status = "failed";
+    manifest.message = one_line(e.what());
+    write_run_manifest(tmp, manifest);
+    throw;
+  }
 
   const StateReport state = report_state(sys);
-  const fs::path tmp = staged.path();
   write_file_atomically(tmp / "final.data",
                         io::format_lammps_data(to_lammps_data(
                             sys, fmt::format("delam {} coarse final state, scenario {}, step {}",
                                              version(), s.name, sys.step))));
   write_file_atomically(tmp / "final.dump", format_state_dump(sys, state));
+  std::vector<double> trace(sys.state.x.size());
+  for (std::size_t i = 0; i < trace.size(); ++i)
+    trace[i] = stress_to_GPa(sys.model, state.stress[i][0] + state.stress[i][1] + state.stress[i][2]);
+  write_vtk(tmp / "final.vtk", sys, sheet_triangles(lattice), trace,
+            fmt::format("delam {} coarse final state, scenario {}", version(), s.name));
 
   double zmin = sys.state.x.empty() ? 0 : sys.state.x[0].z, zmax = zmin;
   for (const Vec3& p : sys.state.x) {
     zmin = std::min(zmin, p.z);
     zmax = std::max(zmax, p.z);
   }
+  const bool paper_protocol = res.integrator != Integrator::fire;
   json summary = {
       {"format", "delam-coarse-summary"}, {"version", 1}, {"delam_version", std::string(version())},
       {"scenario", {{"name", s.name}, {"file", s.source.string()}, {"fnv1a64", fmt::format("{:016x}", s.source_hash)}}},
-      {"integrator", "damped"},
+      {"integrator", to_string(res.integrator)},
+      {"question", paper_protocol ? "the paper's damped protocol (its stop criterion)"
+                                  : "nearest low-energy equilibrium (FIRE 2.0), not the paper's protocol"},
       {"lattice", {{"nx", lattice.nx}, {"ny", lattice.ny}, {"particles", lattice.count()},
                    {"size_nm", {lattice.size_x() / 10, lattice.size_y() / 10}}}},
       {"parameters", parameters_json(s)},
+      {"threads", options.threads},
       {"steps", res.steps}, {"simulated_time_ps", static_cast<double>(res.steps) * s.coarse.timestep},
-      {"criterion", {{"met", res.criterion_met}, {"snapshot_interval_steps", popt.snapshot_interval},
-                     {"tolerance_A", popt.tolerance}, {"last_max_displacement_A", res.last_max_displacement}}},
+      {"fire_iterations", res.fire_iterations},
+      {"criterion", {{"met", paper_protocol && res.criterion_met}, {"snapshot_interval_steps", s.coarse.snapshot_interval},
+                     {"tolerance_A", s.coarse.displacement_tolerance}, {"last_max_displacement_A", res.last_max_displacement},
+                     {"chunks", res.chunks}}},
+      {"fire", {{"converged", res.fire_converged}, {"force_tolerance_eV_per_A", settings.fire_tolerance}}},
+      {"fast_fell_back_to_damped", res.fast_fell_back},
+      {"resumed", res.resumed},
       {"omega_max_dt", max_angular_frequency(s) * s.coarse.timestep},
       {"wall_seconds", res.wall_seconds}, {"max_force_eV_per_A", res.max_force},
       {"energy_eV", energies_json(res.energy)}, {"kinetic_eV", state.kinetic},
       {"z_range_A", {zmin, zmax}},
   };
   write_file_atomically(tmp / "summary.json", summary.dump(2) + "\n");
-  write_file_atomically(tmp / "scenario.toml", s.text);
-  RunManifest manifest;
-  manifest.model = "coarse";
-  manifest.outputs = {{"final_data", "final.data"}, {"final_dump", "final.dump"}, {"summary", "summary.json"}};
+  manifest.outputs = {{"final_data", "final.data"}, {"final_dump", "final.dump"}, {"final_vtk", "final.vtk"},
+                      {"summary", "summary.json"}};
   manifest.status = "complete";
-  manifest.message = res.criterion_met ? "criterion met" : "criterion NOT met";
+  manifest.message = paper_protocol ? (res.criterion_met ? "criterion met" : "criterion NOT met")
+                                    : (res.fire_converged ? "FIRE converged" : "FIRE did NOT converge");
   write_run_manifest(tmp, manifest);
+  std::error_code ec;
+  fs::remove(tmp / "checkpoint.bin", ec);
   staged.commit();
-  fmt::print(report, "{} steps in {:.1f} s; criterion {} (last max displacement {:.3g} A per {} steps); "
-                     "max |F| {:.3g} eV/A\n",
-             res.steps, res.wall_seconds, res.criterion_met ? "met" : "NOT met", res.last_max_displacement,
-             popt.snapshot_interval, res.max_force);
+  if (paper_protocol)
+    fmt::print(report, "{}: {} steps{} in {:.1f} s; criterion {} (last max displacement {:.3g} A per {} steps); "
+                       "max |F| {:.3g} eV/A\n",
+               to_string(res.integrator), res.steps,
+               res.integrator == Integrator::fast ? fmt::format(" + {} L-BFGS iterations", res.fire_iterations) : "",
+               res.wall_seconds, res.criterion_met ? "met" : "NOT met", res.last_max_displacement,
+               s.coarse.snapshot_interval, res.max_force);
+  else
+    fmt::print(report, "fire: {} iterations in {:.1f} s; {} (max |F| {:.3g} eV/A, tolerance {:.3g})\n",
+               res.fire_iterations, res.wall_seconds, res.fire_converged ? "converged" : "NOT converged",
+               res.max_force, settings.fire_tolerance);
   print_energies(report, res.energy, state.kinetic);
   fmt::print(report, "results written to {}\n", fs::absolute(dir).string());
 }

@@ -1,6 +1,9 @@
 #include "delam/coarse/protocol.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 #include "delam/coarse/dynamics.hpp"
@@ -11,22 +14,42 @@ namespace delam::coarse {
 
 ProtocolResult run_damped_protocol(System& sys, const ProtocolOptions& opt) {
   ProtocolResult result;
+  result.chunks = opt.chunks_done;
   DampedDynamics md(sys, opt.threads);
-  Progress progress("coarse damped", opt.max_steps, 2.0, opt.quiet);
-  const std::int64_t first = sys.step;
+  Progress progress("coarse damped", 0, 2.0, opt.quiet, sys.step);
   std::vector<Vec3> snapshot;
-  while (sys.step - first < opt.max_steps) {
-    const std::int64_t chunk = std::min(opt.snapshot_interval, opt.max_steps - (sys.step - first));
+  double previous = 0;
+  while (sys.step < opt.max_steps) {
+    const std::int64_t chunk = std::min(opt.snapshot_interval, opt.max_steps - sys.step);
     snapshot = sys.state.x;
     md.run(chunk);
+    ++result.chunks;
     result.last_max_displacement = max_displacement(sys.state.x, snapshot);
-    progress.update(sys.step - first, result.last_max_displacement, "max displacement/snapshot (A)");
-    if (chunk == opt.snapshot_interval && result.last_max_displacement < opt.tolerance) {
+    ChunkStatus status{sys.step, result.chunks, result.last_max_displacement, 0, {}};
+    status.energy = md.energies(&status.max_force);
+    // Geometric decay of the displacement gives an estimate of the chunks left.
+    std::string eta;
+    const double d = result.last_max_displacement;
+    if (previous > d && d > opt.tolerance) {
+      const double left = std::log(d / opt.tolerance) / std::log(previous / d);
+      eta = fmt::format(", ~{:.0f} chunks to the criterion", std::ceil(left));
+    }
+    previous = d;
+    progress.message(fmt::format("step {}, {:.0f} steps/s, max displacement {:.3e} A per {} steps, max |F| {:.3e} eV/A, "
+                                 "E {:.6g} eV{}",
+                                 sys.step, progress.rate(sys.step), d, opt.snapshot_interval, status.max_force,
+                                 status.energy.potential(), eta));
+    if (opt.on_chunk) opt.on_chunk(sys, status);
+    if (chunk == opt.snapshot_interval && d < opt.tolerance) {
       result.criterion_met = true;
       break;
     }
+    if (chunk == opt.snapshot_interval && opt.stop_below > 0 && d < opt.stop_below) {
+      result.stopped_below = true;
+      break;
+    }
   }
-  result.steps = sys.step - first;
+  result.steps = sys.step;
   result.wall_seconds = progress.elapsed_s();
   result.energy = md.energies(&result.max_force);
   return result;

@@ -5,6 +5,7 @@
 #include <optional>
 #include <ostream>
 
+#include "delam/coarse/run.hpp"
 #include "delam/scenario/scenario.hpp"
 
 namespace delam::coarse {
@@ -16,13 +17,20 @@ void eval_data_file(const scenario::Scenario& s, const std::filesystem::path& da
                     const std::filesystem::path& out, std::ostream& report);
 
 struct RunOptions {
-  std::optional<std::int64_t> steps;  ///< fixed number of steps instead of the criterion
+  Integrator integrator = Integrator::damped;
+  std::optional<std::int64_t> steps;  ///< fixed number of steps (fire: iterations) instead of the criterion
   bool quiet = false;
   int threads = 1;                    ///< threads of the force kernel (results do not depend on it)
+  bool resume = false;                ///< continue DIR.partial from its checkpoint
+  std::int64_t checkpoint_steps = 0;  ///< checkpoint every this many steps (0: by time only)
+  double checkpoint_minutes = 5.0;    ///< checkpoint every this many minutes (0: by steps only)
+  double fire_tolerance = 0;          ///< eV/A; 0: the default (RunSettings)
 };
 
-/// `delam coarse run`: the paper's damped dynamics from the flat start. Writes into `dir`
-/// (created as dir.partial and renamed when complete): final.data, final.dump, summary.json.
+/// `delam coarse run`: from the flat start to a state (integrator: damped = the paper's protocol,
+/// fast = the same state sooner, fire = nearest equilibrium). Writes into `dir` (built as
+/// dir.partial with checkpoints, renamed when complete): final.data, final.dump, final.vtk,
+/// summary.json, scenario.toml, run.json.
 void run_scenario(const scenario::Scenario& s, const std::filesystem::path& dir,
                   const RunOptions& options, std::ostream& report);
 

@@ -3,23 +3,41 @@
 // snapshots a fixed number of steps apart (Appendix A).
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 
 #include "delam/coarse/model.hpp"
 
 namespace delam::coarse {
 
+/// After each criterion chunk: where the run is.
+struct ChunkStatus {
+  std::int64_t step = 0;             ///< timestep counter after the chunk
+  std::int64_t chunks = 0;           ///< chunks done (all runs)
+  double max_displacement = 0;       ///< A, over the chunk
+  double max_force = 0;              ///< eV/A, potential terms
+  Energies energy;
+};
+
 struct ProtocolOptions {
   std::int64_t snapshot_interval = 10000;  ///< steps between snapshots
   double tolerance = 0.01;                  ///< A
-  std::int64_t max_steps = 2000000;
+  std::int64_t max_steps = 2000000;         ///< stop at this timestep counter (absolute)
   bool quiet = false;                       ///< no progress lines
   int threads = 1;                          ///< threads of the lattice kernel
+  /// Also stop (criterion not met) once a full chunk moved less than this, A (0: never). The
+  /// fast integrator uses it to hand over to its minimizer.
+  double stop_below = 0;
+  /// Called after every chunk (outputs, checkpoints).
+  std::function<void(const System&, const ChunkStatus&)> on_chunk;
+  std::int64_t chunks_done = 0;             ///< when resuming
 };
 
 struct ProtocolResult {
-  std::int64_t steps = 0;
+  std::int64_t steps = 0;            ///< timestep counter at the end
+  std::int64_t chunks = 0;
   bool criterion_met = false;
+  bool stopped_below = false;        ///< ended by stop_below
   double last_max_displacement = 0;  ///< A, between the last two snapshots
   double max_force = 0;              ///< max |F| of the potential terms at the end, eV/A
   double wall_seconds = 0;
@@ -27,7 +45,7 @@ struct ProtocolResult {
 };
 
 /// Run chunks of snapshot_interval steps (each a LAMMPS `run`, as the exported deck does) until
-/// a full chunk moved no particle more than `tolerance`, or max_steps is reached.
+/// a full chunk moved no particle more than `tolerance`, or the step counter reaches max_steps.
 ProtocolResult run_damped_protocol(System& sys, const ProtocolOptions& options);
 
 /// The per-particle outputs of a state: potential forces (with damping at the current velocity,

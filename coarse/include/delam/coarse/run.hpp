@@ -1,0 +1,60 @@
+#pragma once
+// The three ways `delam coarse run` reaches a state, with checkpoints and resume.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "delam/coarse/minimize.hpp"
+#include "delam/coarse/protocol.hpp"
+
+namespace delam::coarse {
+
+enum class Integrator {
+  damped,  ///< the paper's protocol: damped velocity Verlet, stop on its displacement criterion
+  fast,    ///< the damped trajectory until it only creeps, then L-BFGS to the equilibrium it creeps
+           ///< toward, then damped chunks that must meet the criterion there (else it goes on)
+  fire,    ///< FIRE 2.0 from the flat start: the nearest low-energy equilibrium (another question)
+};
+const char* to_string(Integrator i);
+
+struct RunSettings {
+  Integrator integrator = Integrator::damped;
+  std::optional<std::int64_t> steps;   ///< damped/fast: exact step budget; fire: iteration budget
+  int threads = 1;
+  bool quiet = false;
+  /// fast: hand the damped trajectory to FIRE once a criterion chunk moved less than this, A.
+  double fast_handover = 0.5;
+  double fire_tolerance = 1e-6;        ///< eV/A (see README: the damped criterion's residual)
+  std::int64_t checkpoint_steps = 0;   ///< checkpoint at the first chunk end after this many steps
+  double checkpoint_minutes = 5.0;     ///< ... or after this much wall time (0: off)
+};
+
+/// What a run did, for summary.json and the report.
+struct RunOutcome {
+  Integrator integrator = Integrator::damped;
+  std::int64_t steps = 0;              ///< damped timesteps (fast: head + verification)
+  std::int64_t fire_iterations = 0;    ///< fire: FIRE iterations; fast: L-BFGS iterations
+  std::int64_t chunks = 0;
+  bool criterion_met = false;          ///< damped/fast: the paper's criterion held at the end
+  bool fire_converged = false;
+  bool fast_fell_back = false;         ///< fast: the verification failed; damped went on
+  double last_max_displacement = 0;    ///< A
+  double max_force = 0;                ///< eV/A
+  double wall_seconds = 0;             ///< including time before a resume
+  bool resumed = false;
+  Energies energy;
+};
+
+/// Called after every criterion chunk / FIRE report, for trajectory output.
+using FrameSink = std::function<void(const System&, const ChunkStatus&)>;
+
+/// Run `sys` (a flat start, or the state of `checkpoint_file` when it exists and resume is set)
+/// to a state. Checkpoints go to `checkpoint_file` (atomically). Throws delam::Error on
+/// explosions (with the step and particle) and InputError on a checkpoint of another scenario.
+RunOutcome run_to_state(System& sys, std::uint64_t scenario_hash, const scenario::CoarseParams& params,
+                        const RunSettings& settings, const std::filesystem::path& checkpoint_file, bool resume,
+                        const FrameSink& frames);
+
+}  // namespace delam::coarse

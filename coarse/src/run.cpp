@@ -1,0 +1,203 @@
+#include "delam/coarse/run.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+
+#include "delam/coarse/checkpoint.hpp"
+#include "delam/coarse/dynamics.hpp"
+#include "delam/common/error.hpp"
+
+namespace delam::coarse {
+namespace fs = std::filesystem;
+
+const char* to_string(Integrator i) {
+  switch (i) {
+    case Integrator::damped: return "damped";
+    case Integrator::fast: return "fast";
+    case Integrator::fire: return "fire";
+  }
+  return "?";
+}
+
+namespace {
+
+using clock_type = std::chrono::steady_clock;
+
+/// Decides when to checkpoint (first chunk end after N steps or M minutes) and writes them.
+class Checkpointer {
+ public:
+  Checkpointer(fs::path file, std::uint64_t hash, Integrator integrator, const RunSettings& s, double elapsed_before)
+      : file_(std::move(file)), hash_(hash), integrator_(integrator), settings_(s), before_(elapsed_before),
+        start_(clock_type::now()), last_(start_) {}
+
+  double elapsed() const { return before_ + std::chrono::duration<double>(clock_type::now() - start_).count(); }
+
+  bool due(std::int64_t step) const {
+    const double minutes = std::chrono::duration<double>(clock_type::now() - last_).count() / 60;
+    return (settings_.checkpoint_steps > 0 && step - last_step_ >= settings_.checkpoint_steps) ||
+           (settings_.checkpoint_minutes > 0 && minutes >= settings_.checkpoint_minutes);
+  }
+
+  void write(const System& sys, const std::string& phase, std::int64_t chunks, double last_displacement,
+             std::vector<double> scalars = {}, const std::vector<Vec3>* x = nullptr,
+             const std::vector<Vec3>* v = nullptr) {
+    Checkpoint c;
+    c.scenario_hash = hash_;
+    c.integrator = to_string(integrator_);
+    c.phase = phase;
+    c.step = sys.step;
+    c.chunks = chunks;
+    c.last_max_displacement = last_displacement;
+    c.elapsed_seconds = elapsed();
+    c.scalars = std::move(scalars);
+    c.x = x ? *x : sys.state.x;
+    c.v = v ? *v : sys.state.v;
+    write_checkpoint(file_, c);
+    last_ = clock_type::now();
+    last_step_ = sys.step;
+  }
+
+ private:
+  fs::path file_;
+  std::uint64_t hash_;
+  Integrator integrator_;
+  RunSettings settings_;
+  double before_;
+  clock_type::time_point start_, last_;
+  std::int64_t last_step_ = 0;
+};
+
+FireState fire_state_from(const Checkpoint& c) {
+  if (c.scalars.size() != 5) throw InputError("checkpoint", 0, "corrupted checkpoint: FIRE state has the wrong size");
+  return {static_cast<std::int64_t>(c.scalars[0]), c.scalars[1], c.scalars[2], static_cast<int>(c.scalars[3]),
+          static_cast<int>(c.scalars[4]), c.x, c.v};
+}
+
+}  // namespace
+
+RunOutcome run_to_state(System& sys, std::uint64_t scenario_hash, const scenario::CoarseParams& params,
+                        const RunSettings& settings, const fs::path& checkpoint_file, bool resume,
+                        const FrameSink& frames) {
+  RunOutcome out;
+  out.integrator = settings.integrator;
+  std::optional<Checkpoint> ck;
+  if (resume && fs::exists(checkpoint_file)) {
+    ck = read_checkpoint(checkpoint_file);
+    if (ck->scenario_hash != scenario_hash)
+      throw InputError(checkpoint_file.string(), 0, "the checkpoint belongs to another scenario (its input hash differs)");
+    if (ck->integrator != to_string(settings.integrator))
+      throw InputError(checkpoint_file.string(), 0,
+                       fmt::format("the checkpoint is of a --integrator {} run, not {}", ck->integrator,
+                                   to_string(settings.integrator)));
+    if (ck->x.size() != sys.state.x.size())
+      throw InputError(checkpoint_file.string(), 0,
+                       fmt::format("corrupted checkpoint: {} particles, the scenario has {}", ck->x.size(),
+                                   sys.state.x.size()));
+    sys.state.x = ck->x;
+    sys.state.v = ck->v;
+    sys.step = ck->step;
+    out.resumed = true;
+  }
+  Checkpointer saver(checkpoint_file, scenario_hash, settings.integrator, settings, ck ? ck->elapsed_seconds : 0.0);
+
+  ProtocolOptions popt;
+  popt.snapshot_interval = params.snapshot_interval;
+  popt.tolerance = params.displacement_tolerance;
+  popt.max_steps = settings.steps ? *settings.steps : params.max_steps;
+  popt.quiet = settings.quiet;
+  popt.threads = settings.threads;
+  popt.chunks_done = ck ? ck->chunks : 0;
+  if (settings.steps) popt.tolerance = 0;  // exactly N steps; the criterion is reported, not applied
+
+  auto damped_phase = [&](const std::string& phase, double stop_below) {
+    popt.stop_below = stop_below;
+    popt.on_chunk = [&](const System& s, const ChunkStatus& st) {
+      if (frames) frames(s, st);
+      if (saver.due(s.step)) saver.write(s, phase, st.chunks, st.max_displacement);
+    };
+    ProtocolResult r = run_damped_protocol(sys, popt);
+    popt.chunks_done = r.chunks;
+    out.steps = r.steps;
+    out.chunks = r.chunks;
+    out.last_max_displacement = r.last_max_displacement;
+    out.max_force = r.max_force;
+    out.energy = r.energy;
+    out.criterion_met = settings.steps ? r.last_max_displacement < params.displacement_tolerance : r.criterion_met;
+    return r;
+  };
+
+  auto fire_phase = [&](const std::string& phase, std::int64_t max_iterations) {
+    FireOptions fo;
+    fo.force_tolerance = settings.fire_tolerance;
+    fo.max_iterations = max_iterations;
+    fo.threads = settings.threads;
+    fo.quiet = settings.quiet;
+    fo.checkpoint_every = 1000;
+    fo.on_checkpoint = [&](const FireState& st) {
+      if (!saver.due(sys.step)) return;
+      saver.write(sys, phase, popt.chunks_done,
+                  out.last_max_displacement,
+                  {static_cast<double>(st.iteration), st.dt, st.alpha, static_cast<double>(st.positive),
+                   static_cast<double>(st.negative)},
+                  &st.x, &st.v);
+    };
+    FireState resumed;
+    if (ck && ck->phase == phase) {
+      resumed = fire_state_from(*ck);
+      fo.resume = &resumed;
+    }
+    const FireResult r = minimize_fire(sys, fo);
+    out.fire_iterations = r.iterations;
+    out.fire_converged = r.converged;
+    out.max_force = r.max_force;
+    out.energy = r.energy;
+    if (frames) frames(sys, ChunkStatus{sys.step, popt.chunks_done, 0.0, r.max_force, r.energy});
+    return r;
+  };
+
+  const std::string start_phase = ck ? ck->phase : "";
+  switch (settings.integrator) {
+    case Integrator::damped:
+      damped_phase("damped", 0);
+      break;
+    case Integrator::fire:
+      fire_phase("fire", settings.steps ? *settings.steps : 2000000);
+      break;
+    case Integrator::fast: {
+      // 1. The damped trajectory itself, until a chunk moves less than the hand-over distance.
+      bool done = false;
+      if (start_phase.empty() || start_phase == "head") {
+        const ProtocolResult head = damped_phase("head", settings.fast_handover);
+        done = head.criterion_met || !head.stopped_below;  // met already, or out of steps
+        if (!done) {
+          for (Vec3& v : sys.state.v) v = {};
+          saver.write(sys, "minimize", popt.chunks_done, head.last_max_displacement,
+                      {0, sys.model.timestep, 0.25, 0, 0}, &sys.state.x, &sys.state.v);
+        }
+      }
+      if (done) break;
+      // 2. Relax (L-BFGS, force-only) to the equilibrium the trajectory is creeping toward.
+      if (start_phase.empty() || start_phase == "head" || start_phase == "minimize") {
+        LbfgsOptions lo;
+        lo.force_tolerance = settings.fire_tolerance;
+        lo.threads = settings.threads;
+        lo.quiet = settings.quiet;
+        const LbfgsResult relaxed = relax_lbfgs(sys, lo);
+        out.fire_iterations = relaxed.iterations;
+        out.fire_converged = relaxed.converged;
+        saver.write(sys, "verify", popt.chunks_done, out.last_max_displacement);
+      }
+      // 3. Damped chunks from there: the paper's criterion must hold (one chunk if it is the
+      //    damped run's end state); if it does not, the damped run simply goes on.
+      const std::int64_t chunks_before = popt.chunks_done;
+      damped_phase("verify", 0);
+      out.fast_fell_back = popt.chunks_done - chunks_before > 1 || !out.criterion_met;
+      break;
+    }
+  }
+  out.wall_seconds = saver.elapsed();
+  return out;
+}
+
+}  // namespace delam::coarse
