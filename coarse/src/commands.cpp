@@ -167,7 +167,7 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
     fmt::print(report, "{}: {} steps{} in {:.1f} s; criterion {} (last max displacement {:.3g} A per {} steps); "
                        "max |F| {:.3g} eV/A\n",
                to_string(res.integrator), res.steps,
-               res.integrator == Integrator::fast ? fmt::format(" + {} L-BFGS iterations", res.fire_iterations) : "",
+               res.integrator == Integrator::fast ? fmt::format(" + {} Newton iterations", res.fire_iterations) : "",
                res.wall_seconds, res.criterion_met ? "met" : "NOT met", res.last_max_displacement,
                s.coarse.snapshot_interval, res.max_force);
   else

@@ -43,39 +43,35 @@ void DampedDynamics::run_lattice(std::int64_t n) {
   double* vs[3] = {v.x.data(), v.y.data(), v.z.data()};
   double* fs[3] = {f.x.data(), f.y.data(), f.z.data()};
   const int threads = fast_->threads();
+  // f = F(x) (eV/A); LAMMPS adds -gamma v in post_force, fused below into the kick loops.
   auto forces = [&] {
     try {
       fast_->compute(x, f);
     } catch (const Error& e) {
       throw Error(fmt::format("step {}: {}", sys_.step, e.what()));
     }
-    if (gamma > 0)
-      for (int d = 0; d < 3; ++d) {
-        double* fd = fs[d];
-        const double* vd = vs[d];
-#pragma omp parallel for simd num_threads(threads) if (threads > 1) schedule(static)
-        for (std::int64_t i = 0; i < ncount; ++i) fd[i] -= gamma * vd[i];
-      }
   };
+  // Setup (LAMMPS `run`): f = F(x) - gamma v at the current velocity.
   forces();
+  for (int d = 0; d < 3; ++d)
+    for (std::int64_t i = 0; i < ncount; ++i) fs[d][i] -= gamma * vs[d][i];
   for (std::int64_t k = 0; k < n; ++k) {
-    for (int d = 0; d < 3; ++d) {
-      double *xd = xs[d], *vd = vs[d];
-      const double* fd = fs[d];
+    // First half kick and drift (fix nve initial_integrate).
 #pragma omp parallel for simd num_threads(threads) if (threads > 1) schedule(static)
-      for (std::int64_t i = 0; i < ncount; ++i) {
-        vd[i] += dtfm * fd[i];
-        xd[i] += dt * vd[i];
+    for (std::int64_t i = 0; i < ncount; ++i)
+      for (int d = 0; d < 3; ++d) {
+        vs[d][i] += dtfm * fs[d][i];
+        xs[d][i] += dt * vs[d][i];
       }
-    }
     ++sys_.step;
     forces();
-    for (int d = 0; d < 3; ++d) {
-      double* vd = vs[d];
-      const double* fd = fs[d];
+    // Damping at the half-step velocity (fix viscous post_force), second half kick.
 #pragma omp parallel for simd num_threads(threads) if (threads > 1) schedule(static)
-      for (std::int64_t i = 0; i < ncount; ++i) vd[i] += dtfm * fd[i];
-    }
+    for (std::int64_t i = 0; i < ncount; ++i)
+      for (int d = 0; d < 3; ++d) {
+        fs[d][i] -= gamma * vs[d][i];
+        vs[d][i] += dtfm * fs[d][i];
+      }
     if ((sys_.step & 1023) == 0) {
       from_soa(x, st.x);
       if (auto bad = first_non_finite(st.x); bad >= 0)

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <omp.h>
 
 #include "delam/common/error.hpp"
 
@@ -201,6 +202,7 @@ LatticeForces::LatticeForces(const scenario::SheetLattice& lattice, const Model&
     colours_[static_cast<std::size_t>(colour)].push_back({b * kBlockRows, std::min(lat_.ny, (b + 1) * kBlockRows)});
   }
   candidates_.assign(model_.indenters.size(), {});
+  scratch_.assign(static_cast<std::size_t>(threads_), {});
 }
 
 namespace {
@@ -388,42 +390,44 @@ void LatticeForces::update_indenter_candidates(const SoA& x) {
 
 Energies LatticeForces::compute(const SoA& x, SoA& f) {
   const std::size_t n = x.size();
-  f.fill(0.0);
   Energies e;
-  // Internal terms, colour by colour; each block's energies kept apart and summed in block order.
+  // One parallel region per evaluation (fewer barriers on busy machines): internal terms colour
+  // by colour (each block's energies kept apart and summed in block order), then the external
+  // per-particle terms.
   const int nblocks = (lat_.ny + kBlockRows - 1) / kBlockRows;
-  std::vector<double> block_bond(static_cast<std::size_t>(nblocks), 0.0), block_quad(static_cast<std::size_t>(nblocks), 0.0);
-  for (const auto& blocks : colours_) {
-    const int count = static_cast<int>(blocks.size());
-#pragma omp parallel num_threads(threads_) if (threads_ > 1)
-    {
-      std::vector<double> scratch;
-#pragma omp for schedule(static)
-      for (int b = 0; b < count; ++b) {
-        const Block& blk = blocks[static_cast<std::size_t>(b)];
-        const std::size_t id = static_cast<std::size_t>(blk.row_begin / kBlockRows);
-        rows_internal(x, f, blk.row_begin, blk.row_end, block_bond[id], block_quad[id], scratch);
-      }
-    }
-  }
-  for (int b = 0; b < nblocks; ++b) {
-    e.bond += block_bond[static_cast<std::size_t>(b)];
-    e.improper += block_quad[static_cast<std::size_t>(b)];
-  }
-
-  // External terms, particle by particle (no write conflicts).
+  block_bond_.assign(static_cast<std::size_t>(nblocks), 0.0);
+  block_quad_.assign(static_cast<std::size_t>(nblocks), 0.0);
   const double fad = model_.adhesion.force.z, rc = model_.wall.cutoff, eps = model_.wall.epsilon;
   double e_adh = 0, e_wall = 0;
   long below = 0;
   const auto count = static_cast<std::int64_t>(n);
-#pragma omp parallel for simd num_threads(threads_) if (threads_ > 1) reduction(+ : e_adh, e_wall, below) schedule(static)
-  for (std::int64_t i = 0; i < count; ++i) {
-    const double z = x.z[i];
-    e_adh -= fad * z;
-    const double dr = std::max(rc - z, 0.0);
-    f.z[i] += fad + 2 * eps * dr;
-    e_wall += eps * dr * dr;
-    below += z > 0 ? 0 : 1;
+#pragma omp parallel num_threads(threads_) if (threads_ > 1)
+  {
+#pragma omp for schedule(static)
+    for (std::int64_t i = 0; i < count; ++i) f.x[i] = f.y[i] = f.z[i] = 0;
+    std::vector<double>& scratch = scratch_[static_cast<std::size_t>(omp_get_thread_num())];
+    for (const auto& blocks : colours_) {
+      const int nb = static_cast<int>(blocks.size());
+#pragma omp for schedule(static)
+      for (int b = 0; b < nb; ++b) {
+        const Block& blk = blocks[static_cast<std::size_t>(b)];
+        const std::size_t id = static_cast<std::size_t>(blk.row_begin / kBlockRows);
+        rows_internal(x, f, blk.row_begin, blk.row_end, block_bond_[id], block_quad_[id], scratch);
+      }
+    }
+#pragma omp for simd reduction(+ : e_adh, e_wall, below) schedule(static)
+    for (std::int64_t i = 0; i < count; ++i) {
+      const double z = x.z[i];
+      e_adh -= fad * z;
+      const double dr = std::max(rc - z, 0.0);
+      f.z[i] += fad + 2 * eps * dr;
+      e_wall += eps * dr * dr;
+      below += z > 0 ? 0 : 1;
+    }
+  }
+  for (int b = 0; b < nblocks; ++b) {
+    e.bond += block_bond_[static_cast<std::size_t>(b)];
+    e.improper += block_quad_[static_cast<std::size_t>(b)];
   }
   if (below > 0) {
     for (std::size_t i = 0; i < n; ++i)

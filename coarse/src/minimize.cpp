@@ -259,3 +259,161 @@ LbfgsResult relax_lbfgs(System& sys, const LbfgsOptions& o) {
 }
 
 }  // namespace delam::coarse
+
+#include <Eigen/Sparse>
+#include <Eigen/SparseLU>
+#include <algorithm>
+
+namespace delam::coarse {
+
+NewtonResult relax_newton(System& sys, const NewtonOptions& o) {
+  const std::size_t n = sys.state.x.size();
+  const auto dim = static_cast<Eigen::Index>(3 * n);
+  std::unique_ptr<LatticeForces> fast;
+  if (sys.lattice) fast = std::make_unique<LatticeForces>(*sys.lattice, sys.model, o.threads);
+  NewtonResult r;
+  SoA xs = to_soa(sys.state.x), fs;
+  fs.resize(n);
+  std::vector<Vec3> fa(n);
+  auto forces = [&](const SoA& x, SoA& f) {
+    ++r.force_evaluations;
+    if (fast) return fast->compute(x, f);
+    from_soa(x, sys.state.x);
+    EvalOptions opt;
+    opt.damping = false;
+    const Energies e = evaluate_reference(sys, fa, opt).energy;
+    f = to_soa(fa);
+    return e;
+  };
+  auto norms = [&](const SoA& f, double& maxf) {
+    double sum = 0, m = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double q = f.x[i] * f.x[i] + f.y[i] * f.y[i] + f.z[i] * f.z[i];
+      sum += q;
+      m = std::max(m, q);
+    }
+    maxf = std::sqrt(m);
+    return std::sqrt(sum);
+  };
+
+  // Which particles each particle's force depends on (itself and every term partner).
+  std::vector<std::vector<int>> deps(n);
+  for (std::size_t i = 0; i < n; ++i) deps[i].push_back(static_cast<int>(i));
+  auto link = [&](std::initializer_list<int> members) {
+    for (int a : members)
+      for (int b : members)
+        if (a != b) deps[static_cast<std::size_t>(a)].push_back(b);
+  };
+  for (const Bond& b : sys.topology.bonds) link({b.i, b.j});
+  for (const Quad& q : sys.topology.quads) link({q.i, q.j, q.k, q.l});
+  for (auto& d : deps) {
+    std::sort(d.begin(), d.end());
+    d.erase(std::unique(d.begin(), d.end()), d.end());
+  }
+  // Greedy colouring: perturbed particles in one colour touch disjoint sets of forces.
+  std::vector<int> colour(n, -1), owner_mark(n, -1);
+  std::vector<std::vector<int>> members;
+  {
+    std::vector<int> stamp(n, -1);
+    for (std::size_t p = 0; p < n; ++p) {
+      std::vector<char> used;
+      for (int i : deps[p])
+        for (int q : deps[static_cast<std::size_t>(i)]) {
+          const int c = colour[static_cast<std::size_t>(q)];
+          if (c >= 0) {
+            if (static_cast<std::size_t>(c) >= used.size()) used.resize(static_cast<std::size_t>(c) + 1, 0);
+            used[static_cast<std::size_t>(c)] = 1;
+          }
+        }
+      int c = 0;
+      while (static_cast<std::size_t>(c) < used.size() && used[static_cast<std::size_t>(c)]) ++c;
+      colour[p] = c;
+      if (static_cast<std::size_t>(c) >= members.size()) members.resize(static_cast<std::size_t>(c) + 1);
+      members[static_cast<std::size_t>(c)].push_back(static_cast<int>(p));
+    }
+  }
+
+  Energies e = forces(xs, fs);
+  double maxf = 0;
+  double fnorm = norms(fs, maxf);
+  r.max_force = maxf;
+  Progress progress("coarse relax (Newton)", 0, 0.0, o.quiet);
+  SoA xp = xs, fp, fm, trial, ftrial;
+  fp.resize(n);
+  fm.resize(n);
+  ftrial.resize(n);
+  double* coord[3] = {nullptr, nullptr, nullptr};
+  for (int it = 0; it < o.max_iterations && r.max_force >= o.force_tolerance; ++it) {
+    // Jacobian J = dF/dx by coloured central differences.
+    std::vector<Eigen::Triplet<double>> triplets;
+    triplets.reserve(n * 3 * 60);
+    for (const auto& group : members)
+      for (int d = 0; d < 3; ++d) {
+        xp = xs;
+        coord[0] = xp.x.data(), coord[1] = xp.y.data(), coord[2] = xp.z.data();
+        for (int p : group) coord[d][p] += o.fd_step;
+        forces(xp, fp);
+        for (int p : group) coord[d][p] -= 2 * o.fd_step;
+        forces(xp, fm);
+        for (int p : group) {
+          const Eigen::Index col = 3 * p + d;
+          for (int i : deps[static_cast<std::size_t>(p)]) {
+            const double inv = 0.5 / o.fd_step;
+            triplets.emplace_back(3 * i + 0, col, (fp.x[i] - fm.x[i]) * inv);
+            triplets.emplace_back(3 * i + 1, col, (fp.y[i] - fm.y[i]) * inv);
+            triplets.emplace_back(3 * i + 2, col, (fp.z[i] - fm.z[i]) * inv);
+          }
+        }
+      }
+    Eigen::SparseMatrix<double> J(dim, dim);
+    J.setFromTriplets(triplets.begin(), triplets.end());
+    J.makeCompressed();
+    Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
+    lu.compute(J);
+    if (lu.info() != Eigen::Success) break;  // singular: leave it to the dynamics
+    Eigen::VectorXd rhs(dim);
+    for (std::size_t i = 0; i < n; ++i) rhs(3 * i) = -fs.x[i], rhs(3 * i + 1) = -fs.y[i], rhs(3 * i + 2) = -fs.z[i];
+    const Eigen::VectorXd dx = lu.solve(rhs);  // F(x + dx) ~ F + J dx = 0
+    if (lu.info() != Eigen::Success || !dx.allFinite()) break;
+    double dmax = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      dmax = std::max(dmax, dx(3 * i) * dx(3 * i) + dx(3 * i + 1) * dx(3 * i + 1) + dx(3 * i + 2) * dx(3 * i + 2));
+    dmax = std::sqrt(dmax);
+    double alpha = dmax > o.max_move ? o.max_move / dmax : 1.0;
+    bool accepted = false;
+    for (int back = 0; back < 12 && !accepted; ++back, alpha *= 0.5) {
+      trial = xs;
+      for (std::size_t i = 0; i < n; ++i) {
+        trial.x[i] += alpha * dx(3 * i);
+        trial.y[i] += alpha * dx(3 * i + 1);
+        trial.z[i] += alpha * dx(3 * i + 2);
+      }
+      Energies et;
+      try {
+        et = forces(trial, ftrial);
+      } catch (const Error&) {
+        continue;
+      }
+      double tmax = 0;
+      const double tnorm = norms(ftrial, tmax);
+      if (tnorm < (1 - 1e-4 * alpha) * fnorm) {
+        xs = trial;
+        fs = ftrial;
+        fnorm = tnorm;
+        r.max_force = tmax;
+        e = et;
+        accepted = true;
+      }
+    }
+    r.iterations = it + 1;
+    progress.update(it + 1, r.max_force, "max |F| (eV/A)", true);
+    if (!accepted) break;
+  }
+  r.converged = r.max_force < o.force_tolerance;
+  r.energy = e;
+  from_soa(xs, sys.state.x);
+  for (Vec3& v : sys.state.v) v = {};
+  return r;
+}
+
+}  // namespace delam::coarse

@@ -177,13 +177,13 @@ RunOutcome run_to_state(System& sys, std::uint64_t scenario_hash, const scenario
         }
       }
       if (done) break;
-      // 2. Relax (L-BFGS, force-only) to the equilibrium the trajectory is creeping toward.
+      // 2. Newton on F = 0 (force-only) to the equilibrium the trajectory is creeping toward.
       if (start_phase.empty() || start_phase == "head" || start_phase == "minimize") {
-        LbfgsOptions lo;
+        NewtonOptions lo;
         lo.force_tolerance = settings.fire_tolerance;
         lo.threads = settings.threads;
         lo.quiet = settings.quiet;
-        const LbfgsResult relaxed = relax_lbfgs(sys, lo);
+        const NewtonResult relaxed = relax_newton(sys, lo);
         out.fire_iterations = relaxed.iterations;
         out.fire_converged = relaxed.converged;
         saver.write(sys, "verify", popt.chunks_done, out.last_max_displacement);

@@ -53,6 +53,8 @@ class LatticeForces {
   std::vector<std::vector<int>> candidates_; // per indenter: particles within reach
   std::vector<double> cand_x_, cand_y_;      // in-plane positions when candidates were built
   double skin_ = 10.0;                       // A
+  std::vector<std::vector<double>> scratch_; // per thread: 15 x nx row buffers
+  std::vector<double> block_bond_, block_quad_;
 };
 
 }  // namespace delam::coarse

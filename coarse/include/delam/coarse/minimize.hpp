@@ -64,6 +64,30 @@ struct LbfgsResult {
   Energies energy;
 };
 
+struct NewtonOptions {
+  double force_tolerance = 1e-6;  ///< stop when max |F| < this, eV/A
+  int max_iterations = 50;
+  double max_move = 1.0;          ///< largest particle displacement per Newton step, A
+  double fd_step = 1e-5;          ///< central-difference step for the Jacobian, A
+  int threads = 1;
+  bool quiet = false;
+};
+
+struct NewtonResult {
+  int iterations = 0;
+  std::int64_t force_evaluations = 0;
+  bool converged = false;
+  double max_force = 0;  ///< eV/A
+  Energies energy;
+};
+
+/// Newton's method on F(x) = 0 from the current positions: the Jacobian dF/dx (3N x 3N, sparse)
+/// by central differences, with particles coloured so that those sharing no term are perturbed
+/// together (a few dozen colours x 3 x 2 force evaluations), solved by sparse LU; steps are
+/// capped at max_move per particle and backtracked on |F|. Uses only forces, so it serves the
+/// `lammps` kernel exactly; converges to the equilibrium nearest a start already close to one.
+NewtonResult relax_newton(System& sys, const NewtonOptions& options);
+
 /// Drive the forces to zero from the current positions with L-BFGS directions and a force-only
 /// line search (secant on F . d = 0, as LAMMPS' `linesearch forcezero`): it needs no energy,
 /// so it serves the `lammps` bending kernel, whose force is not exactly -grad E near flat.

@@ -13,7 +13,7 @@ namespace delam::coarse {
 
 enum class Integrator {
   damped,  ///< the paper's protocol: damped velocity Verlet, stop on its displacement criterion
-  fast,    ///< the damped trajectory until it only creeps, then L-BFGS to the equilibrium it creeps
+  fast,    ///< the damped trajectory until it only creeps, then Newton to the equilibrium it creeps
            ///< toward, then damped chunks that must meet the criterion there (else it goes on)
   fire,    ///< FIRE 2.0 from the flat start: the nearest low-energy equilibrium (another question)
 };
@@ -35,7 +35,7 @@ struct RunSettings {
 struct RunOutcome {
   Integrator integrator = Integrator::damped;
   std::int64_t steps = 0;              ///< damped timesteps (fast: head + verification)
-  std::int64_t fire_iterations = 0;    ///< fire: FIRE iterations; fast: L-BFGS iterations
+  std::int64_t fire_iterations = 0;    ///< fire: FIRE iterations; fast: Newton iterations
   std::int64_t chunks = 0;
   bool criterion_met = false;          ///< damped/fast: the paper's criterion held at the end
   bool fire_converged = false;

@@ -1,0 +1,196 @@
+// coarse runs: fast lands where damped lands, FIRE converges, thread-count independence,
+// checkpoints, VTK output.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "delam/coarse/checkpoint.hpp"
+#include "delam/coarse/run.hpp"
+#include "delam/coarse/vtk.hpp"
+#include "delam/common/error.hpp"
+#include "delam/scenario/scenario.hpp"
+#include "support.hpp"
+
+namespace delam::coarse {
+namespace {
+
+scenario::Scenario small(double size_nm, const std::string& extra = "") {
+  return scenario::parse_scenario(fmt::format(R"(schema = 1
+name = "small"
+[sheet]
+size_nm = [{0}, {0}]
+[[particles]]
+center_nm = [-1.2, 0.0]
+diameter_nm = 1.5
+[[particles]]
+center_nm = [1.2, 0.3]
+diameter_nm = 1.5
+[coarse]
+edge_band_nm = 1.5
+{1}
+)",
+                                              size_nm, extra),
+                                  "small.toml");
+}
+
+RunOutcome run(System& sys, const scenario::Scenario& s, Integrator integrator, int threads = 1,
+               std::optional<std::int64_t> steps = {}) {
+  RunSettings st;
+  st.integrator = integrator;
+  st.threads = threads;
+  st.quiet = true;
+  st.steps = steps;
+  st.checkpoint_minutes = 0;
+  test::TempDir dir;
+  return run_to_state(sys, s.source_hash, s.coarse, st, dir / "checkpoint.bin", false, {});
+}
+
+TEST(Run, FastLandsWhereDampedLands) {
+  const auto s = small(6.0);
+  System damped = build_flat_sheet(s), fast = build_flat_sheet(s);
+  const RunOutcome d = run(damped, s, Integrator::damped), f = run(fast, s, Integrator::fast);
+  ASSERT_TRUE(d.criterion_met);
+  ASSERT_TRUE(f.criterion_met);
+  EXPECT_FALSE(f.fast_fell_back);
+  EXPECT_LT(f.steps, d.steps);
+  double dz = 0, dxy = 0;
+  for (std::size_t i = 0; i < damped.state.x.size(); ++i) {
+    dz = std::max(dz, std::abs(damped.state.x[i].z - fast.state.x[i].z));
+    dxy = std::max({dxy, std::abs(damped.state.x[i].x - fast.state.x[i].x), std::abs(damped.state.x[i].y - fast.state.x[i].y)});
+  }
+  // The damped run stops once it moves < 0.01 A per 10^4 steps, short of the equilibrium that the
+  // fast path reaches; the issue's bound for "the same state" is 0.2 A in height.
+  EXPECT_LT(dz, 0.2) << "heights differ by " << dz << " A";
+  EXPECT_LT(dxy, 0.2);
+  EXPECT_LT(f.max_force, 1e-5);
+}
+
+TEST(Run, FireReachesItsForceTolerance) {
+  const auto s = small(5.0);
+  System sys = build_flat_sheet(s);
+  FireOptions fo;
+  fo.force_tolerance = 1e-4;
+  fo.quiet = true;
+  const FireResult r = minimize_fire(sys, fo);
+  EXPECT_TRUE(r.converged);
+  EXPECT_LT(r.max_force, 1e-4);
+  // An equilibrium: resting on the two particles (top at 15 A).
+  double zmax = 0;
+  for (const Vec3& x : sys.state.x) zmax = std::max(zmax, x.z);
+  EXPECT_GT(zmax, 14.0);
+  EXPECT_LT(zmax, 15.1);
+}
+
+TEST(Run, DampedTrajectoryIsBitwiseIndependentOfTheThreadCount) {
+  const auto s = small(80.0);  // 160 x 185 particles: large enough for two threads to be used
+  System one = build_flat_sheet(s), two = build_flat_sheet(s);
+  run(one, s, Integrator::damped, 1, 300);
+  run(two, s, Integrator::damped, 2, 300);
+  ASSERT_EQ(one.state.x.size(), 29600u);
+  for (std::size_t i = 0; i < one.state.x.size(); ++i) {
+    ASSERT_EQ(one.state.x[i], two.state.x[i]) << i;
+    ASSERT_EQ(one.state.v[i], two.state.v[i]) << i;
+  }
+}
+
+TEST(Run, ResumingAFromCheckpointIsBitwiseTheSameRun) {
+  const auto s = small(6.0, "snapshot_interval = 2000\n");
+  System whole = build_flat_sheet(s);
+  run(whole, s, Integrator::damped, 1, 8000);
+
+  test::TempDir dir;
+  RunSettings st;
+  st.quiet = true;
+  st.steps = 4000;
+  st.checkpoint_steps = 2000;
+  st.checkpoint_minutes = 0;
+  System first = build_flat_sheet(s);
+  run_to_state(first, s.source_hash, s.coarse, st, dir / "checkpoint.bin", false, {});  // "killed" at 4000
+  st.steps = 8000;
+  System resumed = build_flat_sheet(s);
+  const RunOutcome r = run_to_state(resumed, s.source_hash, s.coarse, st, dir / "checkpoint.bin", true, {});
+  EXPECT_TRUE(r.resumed);
+  for (std::size_t i = 0; i < whole.state.x.size(); ++i) ASSERT_EQ(whole.state.x[i], resumed.state.x[i]) << i;
+}
+
+TEST(Run, CheckpointsRefuseCorruptionAndOtherScenarios) {
+  test::TempDir dir;
+  Checkpoint c;
+  c.scenario_hash = 42;
+  c.integrator = "damped";
+  c.x = {{1, 2, 3}};
+  c.v = {{0, 0, 0}};
+  write_checkpoint(dir / "ck.bin", c);
+  EXPECT_EQ(read_checkpoint(dir / "ck.bin").x[0], (Vec3{1, 2, 3}));
+  std::string bytes = test::read_text(dir / "ck.bin");
+  bytes[bytes.size() / 2] ^= 0x5a;
+  test::write_text(dir / "bad.bin", bytes);
+  try {
+    read_checkpoint(dir / "bad.bin");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("corrupted checkpoint: checksum mismatch"), std::string::npos) << e.what();
+  }
+  test::write_text(dir / "junk.bin", "not a checkpoint at all");
+  EXPECT_THROW(read_checkpoint(dir / "junk.bin"), InputError);
+  // A checkpoint of another scenario is refused.
+  const auto s = small(7.0);
+  System sys = build_flat_sheet(s);
+  RunSettings st;
+  st.quiet = true;
+  EXPECT_THROW(run_to_state(sys, s.source_hash, s.coarse, st, dir / "ck.bin", true, {}), InputError);
+}
+
+TEST(Run, ExplodingRunsAreStoppedWithTheStepAndParticle) {
+  const auto s = small(5.0, "indent_k = 1e12\n");  // a rock-hard sphere: the contact explodes
+  System sys = build_flat_sheet(s);
+  try {
+    run(sys, s, Integrator::damped, 1, 20000);
+    FAIL() << "expected the run to explode";
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("step "), std::string::npos) << msg;
+    EXPECT_NE(msg.find("particle "), std::string::npos) << msg;
+  }
+}
+
+double big_endian_double(const char* p) {
+  unsigned char b[8];
+  std::memcpy(b, p, 8);
+  if constexpr (std::endian::native == std::endian::little) std::reverse(b, b + 8);
+  double v;
+  std::memcpy(&v, b, 8);
+  return v;
+}
+
+TEST(Run, VtkMeshParsesBackWithHeightAndStress) {
+  const auto s = small(5.0);
+  System sys = build_flat_sheet(s);
+  for (std::size_t i = 0; i < sys.state.x.size(); ++i) sys.state.x[i].z = 3.0 + 0.01 * static_cast<double>(i);
+  const auto tris = sheet_triangles(*sys.lattice);
+  EXPECT_EQ(tris.size(), static_cast<std::size_t>(2 * (sys.lattice->nx - 1) * (sys.lattice->ny - 1)));
+  std::vector<double> trace(sys.state.x.size(), 1.5);
+  test::TempDir dir;
+  write_vtk(dir / "m.vtk", sys, tris, trace, "test mesh");
+  const std::string text = test::read_text(dir / "m.vtk");
+  ASSERT_EQ(text.rfind("# vtk DataFile Version 3.0\ntest mesh\nBINARY\nDATASET POLYDATA\n", 0), 0u);
+  const std::string points = fmt::format("POINTS {} double\n", sys.state.x.size());
+  const auto at = text.find(points);
+  ASSERT_NE(at, std::string::npos);
+  const char* p = text.data() + at + points.size();
+  EXPECT_DOUBLE_EQ(big_endian_double(p + 8 * (3 * 5 + 2)), sys.state.x[5].z);
+  EXPECT_NE(text.find(fmt::format("POLYGONS {} {}\n", tris.size(), 4 * tris.size())), std::string::npos);
+  const auto h = text.find("SCALARS height_A double 1\nLOOKUP_TABLE default\n");
+  ASSERT_NE(h, std::string::npos);
+  EXPECT_DOUBLE_EQ(big_endian_double(text.data() + h + std::strlen("SCALARS height_A double 1\nLOOKUP_TABLE default\n") + 8 * 7), sys.state.x[7].z);
+  const auto st = text.find("SCALARS stress_trace_GPa double 1\nLOOKUP_TABLE default\n");
+  ASSERT_NE(st, std::string::npos);
+  EXPECT_DOUBLE_EQ(big_endian_double(text.data() + st + std::strlen("SCALARS stress_trace_GPa double 1\nLOOKUP_TABLE default\n")), 1.5);
+}
+
+}  // namespace
+}  // namespace delam::coarse
