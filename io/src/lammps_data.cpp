@@ -77,6 +77,12 @@ std::string style_comment(std::string_view line) {
 
 }  // namespace
 
+Vec3 unwrapped_position(const DataBox& box, const DataAtom& a) {
+  const Vec3 A{box.hi.x - box.lo.x, 0, 0}, B{box.xy, box.hi.y - box.lo.y, 0}, C{box.xz, box.yz, box.hi.z - box.lo.z};
+  return a.x + static_cast<double>(a.image[0]) * A + static_cast<double>(a.image[1]) * B +
+         static_cast<double>(a.image[2]) * C;
+}
+
 LammpsData read_lammps_data(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string(), 0, "cannot open LAMMPS data file");
@@ -167,6 +173,7 @@ LammpsData read_lammps_data(const std::filesystem::path& path) {
           p.fail(fmt::format("Atoms: expected {} or {} columns for atom style {}, found {}", base,
                              base + 3, to_string(*style), n));
         DataAtom a;
+        a.line = p.cursor.line_number();
         std::size_t c = 0;
         a.id = p.integer(c++, "atom id");
         if (*style != AtomStyle::atomic) a.molecule = p.integer(c++, "molecule id");

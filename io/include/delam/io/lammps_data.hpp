@@ -29,6 +29,7 @@ struct DataAtom {
   double charge = 0;          ///< full only
   Vec3 x;                     ///< A, as written (wrapped when the box is periodic)
   std::array<int, 3> image{}; ///< image flags (0 when absent)
+  int line = 0;               ///< line of the atom in the file (reader only, for messages)
 };
 
 struct DataBond {
@@ -52,6 +53,10 @@ struct LammpsData {
   std::vector<DataImproper> impropers;
   std::int64_t angles = 0, dihedrals = 0;  ///< counted and checked, not kept
 };
+
+/// Unwrapped position of an atom, A: x + ix a + iy b + iz c with the box edge vectors
+/// a = (Lx, 0, 0), b = (xy, Ly, 0), c = (xz, yz, Lz).
+Vec3 unwrapped_position(const DataBox& box, const DataAtom& atom);
 
 /// Read a data file. Throws delam::InputError (file:line) on malformed content, duplicate atom
 /// ids, counts that do not match the header, and topology naming a missing atom.
