@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(delam VERSION 0.1.0 LANGUAGES CXX
+project(delam VERSION 0.1.0 LANGUAGES C CXX
         DESCRIPTION "Coarse-grained vs atomistic (LAMMPS) graphene delamination harness")
 
 option(DELAM_BUILD_TESTS "Build the ctest suite (unit, xval, smoke)" ON)

@@ -37,13 +37,15 @@ gtest_discover_tests(delam_smoke_tests PROPERTIES LABELS smoke DISCOVERY_TIMEOUT
 
 # ---- comparison layer (issue 4): readers, H5MD, height fields, wrinkle metrics, scores ----
 add_executable(delam_compare_unit_tests
-  compare_unit/dump_reader_test.cpp)
+  compare_unit/dump_reader_test.cpp
+  compare_unit/h5md_test.cpp)
 target_link_libraries(delam_compare_unit_tests PRIVATE delam_test_support delam::io GTest::gtest_main)
 delam_set_target_options(delam_compare_unit_tests)
 gtest_discover_tests(delam_compare_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 add_executable(delam_compare_xval_tests
-  compare_xval/readers_xval_test.cpp)
+  compare_xval/readers_xval_test.cpp
+  compare_xval/h5md_xval_test.cpp)
 target_link_libraries(delam_compare_xval_tests PRIVATE delam_test_support delam::io nlohmann_json::nlohmann_json
                       GTest::gtest_main)
 delam_set_target_options(delam_compare_xval_tests)
