@@ -1,1 +1,4 @@
-
+# Benchmarks (not tests): run them by hand, results go to README. See bench/README.md.
+add_executable(delam_bench_dump_reader dump_reader_bench.cpp)
+target_link_libraries(delam_bench_dump_reader PRIVATE delam::io delam::common fmt::fmt)
+delam_set_target_options(delam_bench_dump_reader)
