@@ -1,0 +1,145 @@
+// `delam measure` and `delam compare` (issue 4): argument parsing only; the work is in delam::compare.
+#include <fmt/format.h>
+
+#include <iostream>
+
+#include "commands.hpp"
+#include "delam/common/error.hpp"
+#include "delam/compare/report.hpp"
+
+namespace delam::cli {
+namespace {
+
+struct MeasureArgs {
+  std::string scenario, model, label, sheet_types, pair, out;
+  std::int64_t frame = -1;
+  double spacing = 5.0, threshold = 2.0, min_ridge = 2.0, profile_step = 0;
+  std::optional<double> z_conformed;
+  std::vector<std::string> lines;
+  int threads = 1;
+  bool no_plots = false, quiet = false;
+};
+
+void add_measure_options(CLI::App* cmd, MeasureArgs& a) {
+  cmd->add_option("-o,--output", a.out, "output directory (must not exist or be empty)")->required();
+  cmd->add_option("--scenario", a.scenario, "scenario TOML (required for raw dump/data files; overrides a run directory's)");
+  cmd->add_option("--frame", a.frame, "dump / H5MD frame: 0 = first, -1 = last (default)");
+  cmd->add_option("--model", a.model, "model of a raw file: coarse, coarse-lammps, atomistic-A, atomistic-B (default: guessed)");
+  cmd->add_option("--label", a.label, "name of the run in reports");
+  cmd->add_option("--sheet-types", a.sheet_types, "atom types forming the sheet, e.g. 1 or 1,2 (default: carbon / type 1)");
+  cmd->add_option("--grid-spacing", a.spacing, "height-field grid spacing, A")->check(CLI::PositiveNumber);
+  cmd->add_option("--threshold", a.threshold, "delamination threshold h_thr, A")->check(CLI::PositiveNumber);
+  cmd->add_option("--min-ridge-length", a.min_ridge, "drop skeleton spurs shorter than this, nm")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--z-conformed", a.z_conformed, "use this conformed level (A) instead of measuring it");
+  cmd->add_option("--pair", a.pair, "particle pair i,j of the parallel/perpendicular profiles (default 0,1)");
+  cmd->add_option("--line", a.lines, "extra profile x0,y0,x1,y1 (nm); repeatable");
+  cmd->add_option("--profile-step", a.profile_step, "profile sampling step, A (default: half the grid spacing)");
+  cmd->add_option("--threads", a.threads, "threads for parsing dumps")->check(CLI::PositiveNumber);
+  cmd->add_flag("--no-plots", a.no_plots, "do not make PNG figures");
+  cmd->add_flag("-q,--quiet", a.quiet, "only the summary");
+}
+
+std::vector<double> numbers(const std::string& what, const std::string& text, std::size_t n) {
+  std::vector<double> v;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    std::size_t comma = text.find(',', start);
+    if (comma == std::string::npos) comma = text.size();
+    const std::string item = text.substr(start, comma - start);
+    std::size_t used = 0;
+    double x = 0;
+    try {
+      x = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size()) throw Error(fmt::format("{} = {}: \"{}\" is not a number", what, text, item));
+    v.push_back(x);
+    start = comma + 1;
+  }
+  if (v.size() != n) throw Error(fmt::format("{} = {}: expected {} comma-separated numbers", what, text, n));
+  return v;
+}
+
+compare::MeasureOptions measure_options(const MeasureArgs& a) {
+  compare::MeasureOptions o;
+  o.load.scenario = a.scenario;
+  o.load.frame = a.frame;
+  o.load.model = a.model;
+  o.load.label = a.label;
+  o.load.threads = a.threads;
+  if (!a.sheet_types.empty()) {
+    std::size_t start = 0;
+    while (start <= a.sheet_types.size()) {
+      std::size_t comma = a.sheet_types.find(',', start);
+      if (comma == std::string::npos) comma = a.sheet_types.size();
+      const std::string item = a.sheet_types.substr(start, comma - start);
+      if (item.empty() || item.find_first_not_of("0123456789") != std::string::npos)
+        throw Error(fmt::format("--sheet-types = {}: \"{}\" is not an atom type", a.sheet_types, item));
+      o.load.sheet_types.push_back(std::stoi(item));
+      start = comma + 1;
+    }
+  }
+  o.grid_spacing_A = a.spacing;
+  o.wrinkles.threshold_A = a.threshold;
+  o.wrinkles.min_ridge_length_nm = a.min_ridge;
+  o.conformed.fixed_A = a.z_conformed;
+  if (!a.pair.empty()) {
+    const auto v = numbers("--pair", a.pair, 2);
+    o.pair = std::pair<int, int>{static_cast<int>(v[0]), static_cast<int>(v[1])};
+  }
+  int k = 1;
+  for (const std::string& l : a.lines) {
+    const auto v = numbers("--line", l, 4);
+    o.extra_lines.push_back(compare::line_from_points_nm(fmt::format("line{}", k++), v[0], v[1], v[2], v[3]));
+  }
+  o.profile_step_A = a.profile_step;
+  o.plots = !a.no_plots;
+  o.quiet = a.quiet;
+  return o;
+}
+
+}  // namespace
+
+void add_compare_commands(CLI::App& app) {
+  {
+    auto* cmd = app.add_subcommand("measure", "Height field, profiles, wrinkle metrics and stress of one run");
+    auto args = std::make_shared<MeasureArgs>();
+    auto run = std::make_shared<std::string>();
+    cmd->add_option("RUN", *run, "a delam run directory (run.json), or a LAMMPS dump / data file / delam H5MD file")->required();
+    add_measure_options(cmd, *args);
+    cmd->callback([args, run] { compare::run_measure(*run, args->out, measure_options(*args), std::cout); });
+  }
+  {
+    auto* cmd = app.add_subcommand("compare", "Aligned comparison of runs of one scenario: differences, scores, pass/fail "
+                                              "(exit status 2 when a tolerance fails)");
+    auto args = std::make_shared<MeasureArgs>();
+    auto runs = std::make_shared<std::vector<std::string>>();
+    auto tolerances = std::make_shared<std::string>();
+    auto overrides = std::make_shared<std::vector<std::string>>();
+    auto reg = std::make_shared<compare::RegistrationOptions>();
+    auto do_register = std::make_shared<bool>(false);
+    auto shift_nm = std::make_shared<double>(5.0);
+    cmd->add_option("RUNS", *runs, "two or more runs (the first is the reference)")->required()->expected(2, -1);
+    add_measure_options(cmd, *args);
+    cmd->add_option("--tolerances", *tolerances, "tolerance file (TOML, format delam-tolerances v1)");
+    cmd->add_option("--tol", *overrides, "override one tolerance, table.key=value (e.g. height.rmse_A=1.5); repeatable");
+    cmd->add_flag("--register", *do_register, "register every run onto the first (translation + small rotation)");
+    cmd->add_option("--max-shift", *shift_nm, "registration search range, nm")->check(CLI::NonNegativeNumber);
+    cmd->add_option("--max-rotation", reg->max_rotation_deg, "registration search range, degrees")->check(CLI::NonNegativeNumber);
+    cmd->callback([=] {
+      compare::CompareOptions o;
+      o.measure = measure_options(*args);
+      o.tolerances = *tolerances;
+      o.overrides = *overrides;
+      o.register_runs = *do_register;
+      o.registration = *reg;
+      o.registration.max_shift_A = *shift_nm * 10;
+      std::vector<std::filesystem::path> paths(runs->begin(), runs->end());
+      const compare::CompareResult r = compare::run_compare(paths, args->out, o, std::cout);
+      if (!r.pass) throw CLI::RuntimeError(2);
+    });
+  }
+}
+
+}  // namespace delam::cli

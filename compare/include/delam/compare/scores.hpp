@@ -1,0 +1,87 @@
+#pragma once
+// Scores between two measured runs of one scenario and the pass/fail verdict.
+//
+// Tolerance file (TOML, format "delam-tolerances", version 1); every key optional, `inf`
+// disables a check (it is still reported):
+//   format = "delam-tolerances"
+//   version = 1
+//   [height]   rmse_A, max_abs_dh_A, pearson_r_min, profile_rmse_A, common_fraction_min
+//   [metrics]  z_conformed_A, delaminated_fraction, max_height_A, center_height_A, ridge_count,
+//              total_ridge_length_nm, mean_ridge_fwhm_nm, ridges_per_particle,
+//              joined_particle_pairs, nuclei_mu_nm, nuclei_nu_nm, nuclei_xi_nm, nuclei_joined,
+//              edge_contraction_nm, centroid_drift_nm
+//   [stress]   trace_rmse_GPa
+// Flags override single keys as "table.key=value" (e.g. "height.rmse_A=1.5").
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "delam/compare/height.hpp"
+#include "delam/compare/profiles.hpp"
+#include "delam/compare/wrinkles.hpp"
+
+namespace delam::compare {
+
+inline constexpr int kTolerancesVersion = 1;
+
+struct Tolerances {
+  std::map<std::string, double> value;  ///< "height.rmse_A" -> 2.0, ...
+  std::string source = "defaults";
+};
+
+/// The defaults (documented in docs/compare.md).
+Tolerances default_tolerances();
+/// Defaults overlaid with a tolerance file; unknown keys, wrong types and versions are
+/// delam::InputError naming file, line and key.
+Tolerances read_tolerances(const std::filesystem::path& file);
+/// Apply "table.key=value"; throws delam::Error for an unknown key or a bad number.
+void apply_tolerance_override(Tolerances& t, const std::string& assignment);
+
+/// Everything measured on one run that the scores compare.
+struct RunMeasurement {
+  std::string label;
+  HeightField field;
+  WrinkleMetrics wrinkles;
+  EdgeReport edges;
+  std::vector<Profile> profiles;
+  StressSummary stress;
+};
+
+struct FieldScores {
+  std::size_t common_cells = 0;
+  double common_fraction = 0;  ///< common cells / cells defined in either run
+  double rmse_A = 0, max_abs_dh_A = 0, pearson_r = 0, mean_dh_A = 0;
+  Field dh;                    ///< b - a on the common area, NaN elsewhere
+};
+/// Height-field scores of b against a (same grid) over the cells where both are defined.
+FieldScores score_fields(const HeightField& a, const HeightField& b);
+
+struct ProfileScore {
+  std::string name;
+  std::size_t samples = 0;
+  double rmse_A = 0;
+};
+
+/// One comparison: `value` is |b - a| (or r for pearson, the common fraction, ...), checked
+/// against `tolerance` (`kind` "max" = value <= tol, "min" = value >= tol).
+struct Check {
+  std::string name;    ///< tolerance key
+  double a = 0, b = 0, value = 0, tolerance = 0;
+  std::string kind = "max";
+  bool pass = true;
+  std::string note;
+};
+
+struct PairScores {
+  std::string reference, other;
+  FieldScores field;
+  std::vector<ProfileScore> profiles;
+  std::vector<Check> checks;
+  bool pass = true;
+  std::vector<std::string> failures;  ///< one line per failed check
+};
+
+PairScores score_pair(const RunMeasurement& a, const RunMeasurement& b, const Tolerances& t);
+
+}  // namespace delam::compare

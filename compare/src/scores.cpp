@@ -1,0 +1,292 @@
+#include "delam/compare/scores.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+
+#include "delam/common/error.hpp"
+#include "delam/scenario/toml_reader.hpp"
+
+namespace delam::compare {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+const std::vector<std::pair<std::string, double>>& defaults() {
+  static const std::vector<std::pair<std::string, double>> d = {
+      {"height.rmse_A", 2.0},
+      {"height.max_abs_dh_A", 10.0},
+      {"height.pearson_r_min", 0.8},
+      {"height.profile_rmse_A", 2.5},
+      {"height.common_fraction_min", 0.8},
+      {"metrics.z_conformed_A", kInf},  // each model has its own contact distance
+      {"metrics.delaminated_fraction", 0.05},
+      {"metrics.max_height_A", 3.0},
+      {"metrics.center_height_A", 3.0},
+      {"metrics.ridge_count", 2},
+      {"metrics.total_ridge_length_nm", kInf},
+      {"metrics.mean_ridge_fwhm_nm", kInf},
+      {"metrics.ridges_per_particle", 1},
+      {"metrics.joined_particle_pairs", 0},
+      {"metrics.nuclei_mu_nm", 2.0},
+      {"metrics.nuclei_nu_nm", 2.0},
+      {"metrics.nuclei_xi_nm", 2.0},
+      {"metrics.nuclei_joined", 0},
+      {"metrics.edge_contraction_nm", 1.0},
+      {"metrics.centroid_drift_nm", 1.0},
+      {"stress.trace_rmse_GPa", kInf},
+  };
+  return d;
+}
+}  // namespace
+
+Tolerances default_tolerances() {
+  Tolerances t;
+  for (const auto& [k, v] : defaults()) t.value[k] = v;
+  return t;
+}
+
+Tolerances read_tolerances(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string(), 0, "cannot open tolerance file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  scenario::TomlDocument doc(text.str(), file.string());
+  scenario::TomlTable root = doc.root();
+  const std::string format = root.string("format");
+  if (format != "delam-tolerances") root.fail("format", "expected \"delam-tolerances\"");
+  const std::int64_t version = root.integer("version");
+  if (version != kTolerancesVersion)
+    root.fail("version", fmt::format("unsupported tolerance file version (this delam reads {})", kTolerancesVersion));
+  Tolerances t = default_tolerances();
+  t.source = file.string();
+  for (const char* table : {"height", "metrics", "stress"}) {
+    auto sub = root.table(table);
+    if (!sub) continue;
+    for (const auto& [key, v] : defaults()) {
+      if (key.rfind(std::string(table) + ".", 0) != 0) continue;
+      const std::string name = key.substr(std::string(table).size() + 1);
+      const double value = sub->number(name, v);
+      if (std::isnan(value) || value < 0) sub->fail(name, "must be a non-negative number (inf disables the check)");
+      t.value[key] = value;
+    }
+    sub->finish();
+  }
+  root.finish();
+  return t;
+}
+
+void apply_tolerance_override(Tolerances& t, const std::string& a) {
+  const auto eq = a.find('=');
+  if (eq == std::string::npos) throw Error(fmt::format("--tol {}: expected table.key=value", a));
+  const std::string key = a.substr(0, eq), val = a.substr(eq + 1);
+  if (!t.value.count(key)) {
+    std::vector<std::string> keys;
+    for (const auto& [k, v] : defaults()) keys.push_back(k);
+    throw Error(fmt::format("--tol {}: unknown tolerance \"{}\" (known: {})", a, key, fmt::join(keys, ", ")));
+  }
+  double v = 0;
+  if (val == "inf") {
+    v = kInf;
+  } else {
+    std::size_t used = 0;
+    try {
+      v = std::stod(val, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != val.size() || std::isnan(v) || v < 0)
+      throw Error(fmt::format("--tol {}: \"{}\" is not a non-negative number", a, val));
+  }
+  t.value[key] = v;
+  if (t.source.find("--tol") == std::string::npos) t.source += " + --tol";
+}
+
+FieldScores score_fields(const HeightField& a, const HeightField& b) {
+  if (a.grid.nx != b.grid.nx || a.grid.ny != b.grid.ny || std::abs(a.grid.x0 - b.grid.x0) > 1e-6 ||
+      std::abs(a.grid.y0 - b.grid.y0) > 1e-6 || std::abs(a.grid.dx - b.grid.dx) > 1e-9)
+    throw Error("compare: the runs' height fields are on different grids (different scenarios or periodic boxes?)");
+  FieldScores s;
+  s.dh.assign(a.h.size(), kNaN);
+  std::size_t either = 0;
+  double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0, sdd = 0, sd = 0;
+  for (std::size_t k = 0; k < a.h.size(); ++k) {
+    const bool va = !std::isnan(a.h[k]), vb = !std::isnan(b.h[k]);
+    if (va || vb) ++either;
+    if (!(va && vb)) continue;
+    const double x = a.h[k], y = b.h[k], d = y - x;
+    s.dh[k] = d;
+    ++s.common_cells;
+    sa += x;
+    sb += y;
+    saa += x * x;
+    sbb += y * y;
+    sab += x * y;
+    sdd += d * d;
+    sd += d;
+    s.max_abs_dh_A = std::max(s.max_abs_dh_A, std::abs(d));
+  }
+  const double n = static_cast<double>(s.common_cells);
+  s.common_fraction = either ? n / static_cast<double>(either) : 0;
+  if (s.common_cells == 0) {
+    s.rmse_A = s.max_abs_dh_A = s.pearson_r = s.mean_dh_A = kNaN;
+    return s;
+  }
+  s.rmse_A = std::sqrt(sdd / n);
+  s.mean_dh_A = sd / n;
+  const double va = saa / n - (sa / n) * (sa / n), vb = sbb / n - (sb / n) * (sb / n);
+  const double cov = sab / n - (sa / n) * (sb / n);
+  // Two flat fields correlate perfectly by convention when they also agree.
+  s.pearson_r = (va > 1e-24 && vb > 1e-24) ? cov / std::sqrt(va * vb) : (s.rmse_A < 1e-9 ? 1.0 : 0.0);
+  return s;
+}
+
+PairScores score_pair(const RunMeasurement& A, const RunMeasurement& B, const Tolerances& t) {
+  PairScores p;
+  p.reference = A.label;
+  p.other = B.label;
+  p.field = score_fields(A.field, B.field);
+  auto tol = [&](const std::string& k) { return t.value.at(k); };
+  auto add = [&](const std::string& key, double a, double b, double value, const std::string& kind, std::string note = {}) {
+    Check c;
+    c.name = key;
+    c.a = a;
+    c.b = b;
+    c.value = value;
+    c.tolerance = tol(key);
+    c.kind = kind;
+    c.note = std::move(note);
+    if (std::isinf(c.tolerance)) {
+      c.pass = true;
+    } else if (std::isnan(value)) {
+      c.pass = false;
+      if (c.note.empty()) c.note = "not measurable in one of the runs";
+    } else {
+      c.pass = kind == "min" ? value >= c.tolerance : value <= c.tolerance;
+    }
+    p.checks.push_back(c);
+  };
+  const auto& F = p.field;
+  add("height.common_fraction_min", kNaN, kNaN, F.common_fraction, "min");
+  add("height.rmse_A", kNaN, kNaN, F.rmse_A, "max");
+  add("height.max_abs_dh_A", kNaN, kNaN, F.max_abs_dh_A, "max");
+  add("height.pearson_r_min", kNaN, kNaN, F.pearson_r, "min");
+
+  // Profiles: same lines in both runs (same scenario and options).
+  double worst_profile = 0;
+  bool profile_missing = false;
+  std::string worst_name;
+  for (std::size_t k = 0; k < std::min(A.profiles.size(), B.profiles.size()); ++k) {
+    const Profile& a = A.profiles[k];
+    const Profile& b = B.profiles[k];
+    ProfileScore ps;
+    ps.name = a.line.name;
+    double sum = 0;
+    for (std::size_t m = 0; m < std::min(a.h_A.size(), b.h_A.size()); ++m) {
+      if (std::isnan(a.h_A[m]) || std::isnan(b.h_A[m])) continue;
+      sum += (a.h_A[m] - b.h_A[m]) * (a.h_A[m] - b.h_A[m]);
+      ++ps.samples;
+    }
+    ps.rmse_A = ps.samples ? std::sqrt(sum / static_cast<double>(ps.samples)) : kNaN;
+    if (std::isnan(ps.rmse_A)) {
+      profile_missing = true;
+      worst_name = ps.name;
+    } else if (!profile_missing && (worst_name.empty() || ps.rmse_A > worst_profile)) {
+      worst_profile = ps.rmse_A;
+      worst_name = ps.name;
+    }
+    p.profiles.push_back(ps);
+  }
+  add("height.profile_rmse_A", kNaN, kNaN, p.profiles.empty() || profile_missing ? kNaN : worst_profile, "max",
+      p.profiles.empty() ? "no profiles" : "worst profile: " + worst_name);
+
+  const WrinkleMetrics& wa = A.wrinkles;
+  const WrinkleMetrics& wb = B.wrinkles;
+  auto diff = [&](const std::string& key, double a, double b) { add(key, a, b, std::abs(b - a), "max"); };
+  diff("metrics.z_conformed_A", A.field.z_conformed_A, B.field.z_conformed_A);
+  diff("metrics.delaminated_fraction", wa.delaminated_fraction, wb.delaminated_fraction);
+  diff("metrics.max_height_A", wa.max_height_A, wb.max_height_A);
+  diff("metrics.center_height_A", wa.center_height_A, wb.center_height_A);
+  diff("metrics.ridge_count", static_cast<double>(wa.ridges.size()), static_cast<double>(wb.ridges.size()));
+  auto total_length = [](const WrinkleMetrics& w) {
+    double s = 0;
+    for (const Ridge& r : w.ridges) s += r.length_nm;
+    return s;
+  };
+  auto mean_fwhm = [](const WrinkleMetrics& w) {
+    double s = 0;
+    int n = 0;
+    for (const Ridge& r : w.ridges)
+      if (!std::isnan(r.fwhm_nm)) {
+        s += r.fwhm_nm;
+        ++n;
+      }
+    return n ? s / n : kNaN;
+  };
+  diff("metrics.total_ridge_length_nm", total_length(wa), total_length(wb));
+  diff("metrics.mean_ridge_fwhm_nm", mean_fwhm(wa), mean_fwhm(wb));
+  {
+    double worst = 0;
+    for (std::size_t k = 0; k < std::min(wa.ridges_per_particle.size(), wb.ridges_per_particle.size()); ++k)
+      worst = std::max(worst, std::abs(static_cast<double>(wa.ridges_per_particle[k] - wb.ridges_per_particle[k])));
+    add("metrics.ridges_per_particle", kNaN, kNaN, worst, "max", "largest difference over the particles");
+  }
+  {
+    std::set<std::array<int, 2>> sa(wa.joined_pairs.begin(), wa.joined_pairs.end()), sb(wb.joined_pairs.begin(), wb.joined_pairs.end());
+    std::vector<std::array<int, 2>> only;
+    std::set_symmetric_difference(sa.begin(), sa.end(), sb.begin(), sb.end(), std::back_inserter(only));
+    std::string note;
+    for (const auto& q : only) note += fmt::format("({},{}) ", q[0], q[1]);
+    add("metrics.joined_particle_pairs", static_cast<double>(sa.size()), static_cast<double>(sb.size()),
+        static_cast<double>(only.size()), "max", note.empty() ? "" : "joined in only one run: " + note);
+  }
+  {
+    double mu = 0, nu = 0, xi = 0;
+    for (std::size_t k = 0; k < std::min(wa.nuclei.size(), wb.nuclei.size()); ++k) {
+      mu = std::max(mu, std::abs(wa.nuclei[k].mu_nm - wb.nuclei[k].mu_nm));
+      nu = std::max(nu, std::abs(wa.nuclei[k].nu_nm - wb.nuclei[k].nu_nm));
+      xi = std::max(xi, std::abs(wa.nuclei[k].xi_nm - wb.nuclei[k].xi_nm));
+    }
+    if (!wa.nuclei.empty()) {
+      add("metrics.nuclei_mu_nm", kNaN, kNaN, mu, "max", "largest difference over the nuclei");
+      add("metrics.nuclei_nu_nm", kNaN, kNaN, nu, "max", "largest difference over the nuclei");
+      add("metrics.nuclei_xi_nm", kNaN, kNaN, xi, "max", "largest difference over the nuclei");
+      add("metrics.nuclei_joined", wa.nuclei_joined, wb.nuclei_joined, wa.nuclei_joined == wb.nuclei_joined ? 0 : 1, "max");
+    }
+  }
+  if (A.edges.applicable && B.edges.applicable) {
+    double worst = 0;
+    for (std::size_t k = 0; k < 4; ++k) worst = std::max(worst, std::abs(A.edges.contraction_nm[k] - B.edges.contraction_nm[k]));
+    add("metrics.edge_contraction_nm", kNaN, kNaN, worst, "max", "largest difference over the four edges");
+    add("metrics.centroid_drift_nm", kNaN, kNaN,
+        std::hypot(A.edges.centroid_drift_x_nm - B.edges.centroid_drift_x_nm,
+                   A.edges.centroid_drift_y_nm - B.edges.centroid_drift_y_nm),
+        "max");
+  }
+  if (A.field.has_stress && B.field.has_stress) {
+    double sum = 0;
+    std::size_t n = 0;
+    for (std::size_t k = 0; k < A.field.trace_GPa.size(); ++k) {
+      const double x = A.field.trace_GPa[k], y = B.field.trace_GPa[k];
+      if (std::isnan(x) || std::isnan(y)) continue;
+      sum += (x - y) * (x - y);
+      ++n;
+    }
+    add("stress.trace_rmse_GPa", kNaN, kNaN, n ? std::sqrt(sum / static_cast<double>(n)) : kNaN, "max");
+  }
+  for (const Check& c : p.checks)
+    if (!c.pass) {
+      p.pass = false;
+      p.failures.push_back(fmt::format("{} vs {}: {} = {:.6g} {} {:.6g}{}", B.label, A.label, c.name, c.value,
+                                       c.kind == "min" ? "<" : ">", c.tolerance, c.note.empty() ? "" : " (" + c.note + ")"));
+    }
+  return p;
+}
+
+}  // namespace delam::compare

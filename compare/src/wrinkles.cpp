@@ -1,0 +1,839 @@
+#include "delam/compare/wrinkles.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/ximgproc.hpp>
+#include <queue>
+#include <set>
+
+namespace delam::compare {
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr int kDi[8] = {1, 1, 0, -1, -1, -1, 0, 1};
+constexpr int kDj[8] = {0, 1, 1, 1, 0, -1, -1, -1};
+
+/// Grid topology helpers: neighbours with wrap on periodic grids.
+struct Topo {
+  const Grid& g;
+  template <class F>
+  void neighbours(int i, int j, F&& f) const {
+    for (int k = 0; k < 8; ++k) {
+      int ni = i + kDi[k], nj = j + kDj[k];
+      if (!g.wrap(ni, nj)) continue;
+      f(ni, nj, k);
+    }
+  }
+  std::size_t idx(int i, int j) const { return g.index(i, j); }
+  /// Physical step between neighbouring cells along direction k, A.
+  double step(int k) const {
+    return std::hypot(kDi[k] * g.dx, kDj[k] * g.dy);
+  }
+  /// Displacement from cell a to cell b (minimum image), A.
+  void delta(int ai, int aj, int bi, int bj, double& dx, double& dy) const {
+    int di = bi - ai, dj = bj - aj;
+    if (g.periodic) {
+      di -= g.nx * static_cast<int>(std::lround(static_cast<double>(di) / g.nx));
+      dj -= g.ny * static_cast<int>(std::lround(static_cast<double>(dj) / g.ny));
+    }
+    dx = di * g.dx;
+    dy = dj * g.dy;
+  }
+};
+
+/// Zhang-Suen thinning (OpenCV ximgproc); periodic grids are padded with their wrapped copy so
+/// that the skeleton is continuous across the seams.
+std::vector<std::uint8_t> skeletonize(const Grid& g, const std::vector<std::uint8_t>& mask) {
+  cv::Mat m(g.ny, g.nx, CV_8U);
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) m.at<std::uint8_t>(j, i) = mask[g.index(i, j)] ? 255 : 0;
+  const int pad = g.periodic ? std::min({32, g.nx - 1, g.ny - 1}) : 2;
+  cv::Mat padded, thin;
+  cv::copyMakeBorder(m, padded, pad, pad, pad, pad, g.periodic ? cv::BORDER_WRAP : cv::BORDER_CONSTANT, cv::Scalar(0));
+  cv::ximgproc::thinning(padded, thin, cv::ximgproc::THINNING_ZHANGSUEN);
+  std::vector<std::uint8_t> out(g.size(), 0);
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) out[g.index(i, j)] = thin.at<std::uint8_t>(j + pad, i + pad) ? 1 : 0;
+  return out;
+}
+
+/// Euclidean distance (A) from each mask cell to the nearest cell outside the mask (OpenCV
+/// distanceTransform, precise L2 mask; wrapped padding on periodic grids).
+std::vector<double> distance_to_edge(const Grid& g, const std::vector<std::uint8_t>& mask) {
+  cv::Mat m(g.ny, g.nx, CV_8U);
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) m.at<std::uint8_t>(j, i) = mask[g.index(i, j)] ? 255 : 0;
+  const int pad = g.periodic ? std::min({64, g.nx - 1, g.ny - 1}) : 1;
+  cv::Mat padded, dist;
+  cv::copyMakeBorder(m, padded, pad, pad, pad, pad, g.periodic ? cv::BORDER_WRAP : cv::BORDER_CONSTANT, cv::Scalar(0));
+  cv::distanceTransform(padded, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  std::vector<double> out(g.size(), 0);
+  const double scale = 0.5 * (g.dx + g.dy);
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) out[g.index(i, j)] = dist.at<float>(j + pad, i + pad) * scale;
+  return out;
+}
+
+struct Segment {
+  std::vector<std::array<int, 2>> cells;
+  std::array<int, 2> node{-1, -1};      ///< junction node at each end
+  std::array<int, 2> particle{-1, -1};  ///< particle at each end
+  bool loop = false;
+  double length_A = 0;
+};
+
+struct Graph {
+  std::vector<Segment> segments;
+  std::vector<std::vector<std::array<int, 2>>> junctions;  ///< cells of each junction node
+  std::vector<int> junction_particle;                        ///< particle a junction node touches, -1
+};
+
+/// Split the skeleton into segments between junctions (cells with >= 3 skeleton neighbours,
+/// clustered), particle footprints and free ends; junctions with exactly two segments are
+/// dissolved into one segment.
+Graph build_graph(const Topo& t, const std::vector<std::uint8_t>& skel, const std::vector<int>& near_particle) {
+  const Grid& g = t.g;
+  Graph G;
+  std::vector<int> degree(g.size(), 0);
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      if (!skel[t.idx(i, j)]) continue;
+      int d = 0;
+      t.neighbours(i, j, [&](int a, int b, int) { d += skel[t.idx(a, b)] ? 1 : 0; });
+      degree[t.idx(i, j)] = d;
+    }
+  // Junction clusters.
+  std::vector<int> jnode(g.size(), -1);
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      const std::size_t k = t.idx(i, j);
+      if (!skel[k] || degree[k] < 3 || jnode[k] >= 0) continue;
+      const int id = static_cast<int>(G.junctions.size());
+      G.junctions.emplace_back();
+      G.junction_particle.push_back(-1);
+      std::vector<std::array<int, 2>> stack{{i, j}};
+      jnode[k] = id;
+      while (!stack.empty()) {
+        auto [a, b] = stack.back();
+        stack.pop_back();
+        G.junctions[static_cast<std::size_t>(id)].push_back({a, b});
+        if (near_particle[t.idx(a, b)] >= 0) G.junction_particle[static_cast<std::size_t>(id)] = near_particle[t.idx(a, b)];
+        t.neighbours(a, b, [&](int c, int d, int) {
+          const std::size_t q = t.idx(c, d);
+          if (skel[q] && degree[q] >= 3 && jnode[q] < 0) {
+            jnode[q] = id;
+            stack.push_back({c, d});
+          }
+        });
+      }
+    }
+  // Segments: connected runs of the other skeleton cells.
+  std::vector<int> seg(g.size(), -1);
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      const std::size_t k = t.idx(i, j);
+      if (!skel[k] || jnode[k] >= 0 || seg[k] >= 0) continue;
+      const int id = static_cast<int>(G.segments.size());
+      std::vector<std::array<int, 2>> members;
+      std::vector<std::array<int, 2>> stack{{i, j}};
+      seg[k] = id;
+      while (!stack.empty()) {
+        auto c = stack.back();
+        stack.pop_back();
+        members.push_back(c);
+        t.neighbours(c[0], c[1], [&](int a, int b, int) {
+          const std::size_t q = t.idx(a, b);
+          if (skel[q] && jnode[q] < 0 && seg[q] < 0) {
+            seg[q] = id;
+            stack.push_back({a, b});
+          }
+        });
+      }
+      // Order the cells: start at a cell with one in-segment neighbour (else it is a loop).
+      auto inseg_neighbours = [&](const std::array<int, 2>& c) {
+        int n = 0;
+        t.neighbours(c[0], c[1], [&](int a, int b, int) { n += seg[t.idx(a, b)] == id ? 1 : 0; });
+        return n;
+      };
+      std::array<int, 2> start = members[0];
+      bool loop = true;
+      for (const auto& c : members)
+        if (inseg_neighbours(c) <= 1) {
+          start = c;
+          loop = false;
+          break;
+        }
+      Segment S;
+      S.loop = loop && members.size() > 2;
+      std::set<std::size_t> used;
+      std::array<int, 2> cur = start;
+      used.insert(t.idx(cur[0], cur[1]));
+      S.cells.push_back(cur);
+      while (true) {
+        // Prefer 4-neighbours (staircases), then diagonals.
+        int best = -1, bi = 0, bj = 0;
+        t.neighbours(cur[0], cur[1], [&](int a, int b, int dir) {
+          const std::size_t q = t.idx(a, b);
+          if (seg[q] != id || used.count(q)) return;
+          const int rank = (dir % 2 == 0) ? 0 : 1;
+          if (best < 0 || rank < best) {
+            best = rank;
+            bi = a;
+            bj = b;
+          }
+        });
+        if (best < 0) break;
+        cur = {bi, bj};
+        used.insert(t.idx(bi, bj));
+        S.cells.push_back(cur);
+      }
+      // Cells a staircase left out of the walk: append at the nearer end (rare, 1-cell spurs).
+      G.segments.push_back(std::move(S));
+    }
+  // Attach ends to junctions / particles.
+  for (Segment& S : G.segments) {
+    for (int e = 0; e < 2; ++e) {
+      const auto& c = e == 0 ? S.cells.front() : S.cells.back();
+      if (S.loop) break;
+      int node = -1;
+      t.neighbours(c[0], c[1], [&](int a, int b, int) {
+        const int n = jnode[t.idx(a, b)];
+        if (n >= 0 && node < 0) node = n;
+      });
+      // A single-cell segment touching two junctions: its second end takes the other one.
+      if (e == 1 && S.cells.size() == 1) {
+        node = -1;
+        t.neighbours(c[0], c[1], [&](int a, int b, int) {
+          const int n = jnode[t.idx(a, b)];
+          if (n >= 0 && n != S.node[0] && node < 0) node = n;
+        });
+      }
+      S.node[static_cast<std::size_t>(e)] = node;
+      if (node >= 0 && G.junction_particle[static_cast<std::size_t>(node)] >= 0)
+        S.particle[static_cast<std::size_t>(e)] = G.junction_particle[static_cast<std::size_t>(node)];
+      else if (node < 0)
+        S.particle[static_cast<std::size_t>(e)] = near_particle[t.idx(c[0], c[1])];
+    }
+  }
+  return G;
+}
+
+/// Length of a cell path, A. Summing 1- and sqrt(2)-cell steps overestimates digital lines (a
+/// staircase is longer than the line it draws, up to 8 %), so the positions are first smoothed
+/// with a centred 5-cell moving average (shrinking at the ends, which stay fixed).
+double path_length(const Topo& t, const std::vector<std::array<int, 2>>& cells) {
+  const std::size_t n = cells.size();
+  if (n < 2) return 0;
+  std::vector<std::array<double, 2>> p(n);
+  p[0] = {0, 0};
+  for (std::size_t k = 1; k < n; ++k) {
+    double dx, dy;
+    t.delta(cells[k - 1][0], cells[k - 1][1], cells[k][0], cells[k][1], dx, dy);
+    p[k] = {p[k - 1][0] + dx, p[k - 1][1] + dy};
+  }
+  double L = 0, px = p[0][0], py = p[0][1];
+  for (std::size_t k = 1; k < n; ++k) {
+    const std::size_t h = std::min<std::size_t>({2, k, n - 1 - k});
+    double qx = 0, qy = 0;
+    for (std::size_t m = k - h; m <= k + h; ++m) {
+      qx += p[m][0];
+      qy += p[m][1];
+    }
+    qx /= static_cast<double>(2 * h + 1);
+    qy /= static_cast<double>(2 * h + 1);
+    L += std::hypot(qx - px, qy - py);
+    px = qx;
+    py = qy;
+  }
+  return L;
+}
+
+/// Merge segments through junctions that join exactly two of them (thinning staircases).
+void dissolve_two_way_junctions(const Topo& t, Graph& G) {
+  bool changed = true;
+  while (changed) {
+    changed = false;
+    std::vector<std::vector<std::pair<int, int>>> at(G.junctions.size());  // (segment, end)
+    for (std::size_t s = 0; s < G.segments.size(); ++s)
+      for (int e = 0; e < 2; ++e)
+        if (G.segments[s].node[static_cast<std::size_t>(e)] >= 0)
+          at[static_cast<std::size_t>(G.segments[s].node[static_cast<std::size_t>(e)])].push_back({static_cast<int>(s), e});
+    for (std::size_t n = 0; n < at.size(); ++n) {
+      if (at[n].size() != 2 || G.junction_particle[n] >= 0) continue;
+      auto [sa, ea] = at[n][0];
+      auto [sb, eb] = at[n][1];
+      if (sa == sb) {
+        // A loop through one junction: close it.
+        Segment& S = G.segments[static_cast<std::size_t>(sa)];
+        S.node = {-1, -1};
+        S.loop = true;
+        for (const auto& c : G.junctions[n]) S.cells.push_back(c);
+        G.junctions[n].clear();
+        changed = true;
+        break;
+      }
+      Segment A = G.segments[static_cast<std::size_t>(sa)], B = G.segments[static_cast<std::size_t>(sb)];
+      if (ea == 0) {
+        std::reverse(A.cells.begin(), A.cells.end());
+        std::swap(A.node[0], A.node[1]);
+        std::swap(A.particle[0], A.particle[1]);
+      }
+      if (eb == 1) {
+        std::reverse(B.cells.begin(), B.cells.end());
+        std::swap(B.node[0], B.node[1]);
+        std::swap(B.particle[0], B.particle[1]);
+      }
+      // Junction cells ordered from A's end towards B's start (nearest first).
+      std::vector<std::array<int, 2>> jc = G.junctions[n];
+      const auto a_end = A.cells.back();
+      std::sort(jc.begin(), jc.end(), [&](const auto& p, const auto& q) {
+        double x1, y1, x2, y2;
+        t.delta(a_end[0], a_end[1], p[0], p[1], x1, y1);
+        t.delta(a_end[0], a_end[1], q[0], q[1], x2, y2);
+        return x1 * x1 + y1 * y1 < x2 * x2 + y2 * y2;
+      });
+      Segment M;
+      M.cells = A.cells;
+      M.cells.insert(M.cells.end(), jc.begin(), jc.end());
+      M.cells.insert(M.cells.end(), B.cells.begin(), B.cells.end());
+      M.node = {A.node[0], B.node[1]};
+      M.particle = {A.particle[0], B.particle[1]};
+      G.junctions[n].clear();
+      const int lo = std::min(sa, sb), hi = std::max(sa, sb);
+      G.segments[static_cast<std::size_t>(lo)] = std::move(M);
+      G.segments.erase(G.segments.begin() + hi);
+      changed = true;
+      break;
+    }
+  }
+}
+
+/// Junction-terminated ends get the step to the junction's nearest cell (chains add up).
+double segment_length(const Topo& t, const Graph& G, const Segment& S) {
+  double L = path_length(t, S.cells);
+  if (S.loop && S.cells.size() > 2) {
+    double dx, dy;
+    t.delta(S.cells.back()[0], S.cells.back()[1], S.cells.front()[0], S.cells.front()[1], dx, dy);
+    L += std::hypot(dx, dy);
+  }
+  for (int e = 0; e < 2; ++e) {
+    const int n = S.node[static_cast<std::size_t>(e)];
+    if (n < 0 || G.junctions[static_cast<std::size_t>(n)].empty()) continue;
+    const auto& c = e == 0 ? S.cells.front() : S.cells.back();
+    double best = 1e300;
+    for (const auto& q : G.junctions[static_cast<std::size_t>(n)]) {
+      double dx, dy;
+      t.delta(c[0], c[1], q[0], q[1], dx, dy);
+      best = std::min(best, std::hypot(dx, dy));
+    }
+    L += best;
+  }
+  return L;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return kNaN;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/// Positions of the cells along a ridge, unwrapped to be continuous, A.
+std::vector<std::array<double, 2>> unwrapped_positions(const Topo& t, const std::vector<std::array<int, 2>>& cells) {
+  std::vector<std::array<double, 2>> p;
+  p.reserve(cells.size());
+  p.push_back({t.g.x(cells[0][0]), t.g.y(cells[0][1])});
+  for (std::size_t k = 1; k < cells.size(); ++k) {
+    double dx, dy;
+    t.delta(cells[k - 1][0], cells[k - 1][1], cells[k][0], cells[k][1], dx, dy);
+    p.push_back({p.back()[0] + dx, p.back()[1] + dy});
+  }
+  return p;
+}
+
+/// FWHM of cross-sections perpendicular to the ridge at its cells (median), A.
+double ridge_fwhm(const HeightField& f, const std::vector<std::array<double, 2>>& p, int& samples) {
+  const Grid& g = f.grid;
+  const double ds = 0.25 * std::min(g.dx, g.dy), reach = 150.0;  // A
+  std::vector<double> widths;
+  const std::size_t n = p.size();
+  const std::size_t skip = n > 6 ? 2 : 0;
+  for (std::size_t k = skip; k + skip < n; ++k) {
+    const std::size_t a = k >= 3 ? k - 3 : 0, b = std::min(n - 1, k + 3);
+    double tx = p[b][0] - p[a][0], ty = p[b][1] - p[a][1];
+    const double tl = std::hypot(tx, ty);
+    if (tl == 0) continue;
+    tx /= tl;
+    ty /= tl;
+    const double nx = -ty, ny = tx;
+    auto h_at = [&](double s) { return bilinear(g, f.h, p[k][0] + s * nx, p[k][1] + s * ny); };
+    double peak = -1e300, s_peak = 0;
+    for (double s = -1.5 * std::max(g.dx, g.dy); s <= 1.5 * std::max(g.dx, g.dy) + 1e-9; s += ds) {
+      auto v = h_at(s);
+      if (v && *v > peak) {
+        peak = *v;
+        s_peak = s;
+      }
+    }
+    if (!(peak > 0)) continue;
+    const double half = 0.5 * peak;
+    double edge[2];
+    bool ok = true;
+    for (int side = 0; side < 2 && ok; ++side) {
+      const double dir = side == 0 ? -1 : 1;
+      double prev_s = s_peak, prev_v = peak;
+      bool found = false;
+      for (double s = s_peak + dir * ds; std::abs(s - s_peak) <= reach; s += dir * ds) {
+        auto v = h_at(s);
+        if (!v) break;
+        if (*v < half) {
+          edge[side] = prev_s + (s - prev_s) * (prev_v - half) / (prev_v - *v);
+          found = true;
+          break;
+        }
+        prev_s = s;
+        prev_v = *v;
+      }
+      ok = found;
+    }
+    if (ok) widths.push_back(edge[1] - edge[0]);
+  }
+  samples = static_cast<int>(widths.size());
+  return median(widths);
+}
+
+/// Thinning stops short of the medial axis at a ridge's free end (it erodes the rounded end).
+/// The medial axis ends where the distance left to the mask boundary along the ridge equals the
+/// ridge's half-width: march from the end cell along the end tangent to where h falls below the
+/// threshold (exit distance e), measure the threshold half-width w of the cross-section there,
+/// and extend by max(0, e - w). p: unwrapped positions, end 0 = front, 1 = back. A.
+double free_end_extension(const HeightField& f, double threshold, const std::vector<std::array<double, 2>>& p, int end,
+                          std::array<double, 2>& tip, const std::vector<int>& footprint, int& reaches) {
+  const Grid& g = f.grid;
+  const std::size_t n = p.size();
+  const auto& e = end == 0 ? p.front() : p.back();
+  const auto& in = end == 0 ? p[std::min<std::size_t>(n - 1, 3)] : p[n >= 4 ? n - 4 : 0];
+  tip = e;
+  double tx = e[0] - in[0], ty = e[1] - in[1];
+  const double tl = std::hypot(tx, ty);
+  if (tl == 0) return 0;
+  tx /= tl;
+  ty /= tl;
+  const double ds = 0.1 * std::min(g.dx, g.dy), reach = 200.0;
+  auto above = [&](double x, double y) {
+    auto h = bilinear(g, f.h, x, y);
+    return h && *h > threshold;
+  };
+  // A free end that runs on, inside the delaminated region, into a particle footprint belongs
+  // to that particle (thinning leaves gaps where a ridge meets a particle's tent).
+  reaches = -1;
+  double exit = 0;
+  for (double s = 0; s < reach; s += ds) {
+    const double x = e[0] + s * tx, y = e[1] + s * ty;
+    if (!above(x, y)) break;
+    int ci = static_cast<int>(std::lround((x - g.x0) / g.dx)), cj = static_cast<int>(std::lround((y - g.y0) / g.dy));
+    if (g.wrap(ci, cj) && footprint[g.index(ci, cj)] >= 0) {
+      reaches = footprint[g.index(ci, cj)];
+      return 0;
+    }
+    exit = s;
+  }
+  double width = 0;
+  for (int side : {-1, 1}) {
+    double d = 0;
+    for (double s = 0; s < reach; s += ds) {
+      if (!above(e[0] - side * s * ty, e[1] + side * s * tx)) break;
+      d = s;
+    }
+    width += d;
+  }
+  const double ext = std::max(0.0, exit - 0.5 * width);
+  tip = {e[0] + ext * tx, e[1] + ext * ty};
+  return ext;
+}
+
+double principal_angle(const std::vector<std::array<double, 2>>& p) {
+  double mx = 0, my = 0;
+  for (const auto& q : p) {
+    mx += q[0];
+    my += q[1];
+  }
+  mx /= static_cast<double>(p.size());
+  my /= static_cast<double>(p.size());
+  double sxx = 0, syy = 0, sxy = 0;
+  for (const auto& q : p) {
+    sxx += (q[0] - mx) * (q[0] - mx);
+    syy += (q[1] - my) * (q[1] - my);
+    sxy += (q[0] - mx) * (q[1] - my);
+  }
+  double a = 0.5 * std::atan2(2 * sxy, sxx - syy) * 180.0 / M_PI;
+  if (a < 0) a += 180;
+  if (a >= 180) a -= 180;
+  return a;
+}
+
+struct UnionFind {
+  std::vector<int> p;
+  explicit UnionFind(std::size_t n) : p(n) { std::iota(p.begin(), p.end(), 0); }
+  int find(int a) { return p[static_cast<std::size_t>(a)] == a ? a : p[static_cast<std::size_t>(a)] = find(p[static_cast<std::size_t>(a)]); }
+  void unite(int a, int b) { p[static_cast<std::size_t>(find(a))] = find(b); }
+};
+
+}  // namespace
+
+WrinkleMetrics measure_wrinkles(const HeightField& f, const scenario::Scenario& s, const WrinkleOptions& o) {
+  const Grid& g = f.grid;
+  const Topo t{g};
+  WrinkleMetrics w;
+  w.threshold_A = o.threshold_A;
+  const std::size_t N = g.size();
+  const double cell = std::max(g.dx, g.dy);
+
+  // Particle caps: cells within R of a particle centre (in-plane).
+  w.caps.assign(N, 0);
+  for (const auto& part : s.particles) {
+    const double R = part.diameter_nm * 5.0, cx = part.center_nm.x * 10, cy = part.center_nm.y * 10;
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        double dx, dy;
+        g.delta(cx, cy, g.x(i), g.y(j), dx, dy);
+        if (dx * dx + dy * dy <= R * R) w.caps[g.index(i, j)] = 1;
+      }
+  }
+
+  std::vector<std::uint8_t> full(N, 0);
+  w.delaminated.assign(N, 0);
+  std::size_t sheet_cells = 0, delam_cells = 0;
+  w.max_height_A = kNaN;
+  for (std::size_t k = 0; k < N; ++k) {
+    const double h = f.h[k];
+    if (std::isnan(h)) continue;
+    if (std::isnan(w.max_height_A) || h > w.max_height_A) w.max_height_A = h;
+    full[k] = h > o.threshold_A ? 1 : 0;
+    if (w.caps[k]) continue;
+    ++sheet_cells;
+    if (full[k]) {
+      w.delaminated[k] = 1;
+      ++delam_cells;
+    }
+  }
+  w.delaminated_fraction = sheet_cells ? static_cast<double>(delam_cells) / static_cast<double>(sheet_cells) : 0;
+  w.delaminated_area_nm2 = static_cast<double>(delam_cells) * g.cell_area() / 100.0;
+
+  if (!s.particles.empty()) {
+    for (const auto& p : s.particles) {
+      w.center_x_A += p.center_nm.x * 10;
+      w.center_y_A += p.center_nm.y * 10;
+    }
+    w.center_x_A /= static_cast<double>(s.particles.size());
+    w.center_y_A /= static_cast<double>(s.particles.size());
+  }
+  double hc;
+  w.center_height_A = f.at(w.center_x_A, w.center_y_A, hc) ? hc : kNaN;
+
+  // Footprints for the skeleton: the particle's tent, i.e. the largest delaminated disc around
+  // its centre (distance to the mask edge there), at least the cap; branches are cut inside it
+  // and attached to the particle within 1.5 cells beyond.
+  const std::vector<double> edge_dist = distance_to_edge(g, full);
+  std::vector<int> cut(N, -1), attach(N, -1);
+  for (std::size_t p = 0; p < s.particles.size(); ++p) {
+    const double R = s.particles[p].diameter_nm * 5.0, cx = s.particles[p].center_nm.x * 10,
+                 cy = s.particles[p].center_nm.y * 10;
+    int ci = static_cast<int>(std::lround((cx - g.x0) / g.dx)), cj = static_cast<int>(std::lround((cy - g.y0) / g.dy));
+    const double tent = g.wrap(ci, cj) ? edge_dist[g.index(ci, cj)] : 0.0;
+    const double r_cut = std::max(R, tent) + cell, r_attach = r_cut + 3 * cell;
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        double dx, dy;
+        g.delta(cx, cy, g.x(i), g.y(j), dx, dy);
+        const double r = std::hypot(dx, dy);
+        const std::size_t k = g.index(i, j);
+        if (r <= r_cut && cut[k] < 0) cut[k] = static_cast<int>(p);
+        if (r <= r_attach && attach[k] < 0) attach[k] = static_cast<int>(p);
+      }
+  }
+
+  // Skeleton of the whole delaminated region (caps included, so that branches run into the
+  // particles), cut at the footprints; prune short spurs and fragments until stable.
+  std::vector<std::uint8_t> skel = skeletonize(g, full);
+  for (std::size_t k = 0; k < N; ++k)
+    if (cut[k] >= 0) skel[k] = 0;
+  const double min_len = o.min_ridge_length_nm * 10.0;
+  Graph G;
+  for (int pass = 0; pass < 50; ++pass) {
+    G = build_graph(t, skel, attach);
+    dissolve_two_way_junctions(t, G);
+    bool pruned = false;
+    for (const Segment& S : G.segments) {
+      const bool free0 = S.node[0] < 0 && S.particle[0] < 0, free1 = S.node[1] < 0 && S.particle[1] < 0;
+      // Short pieces that join nothing new: spurs, loops, and stubs from a particle back to itself.
+      const bool self = S.particle[0] >= 0 && S.particle[0] == S.particle[1];
+      const bool same_junction = S.node[0] >= 0 && S.node[0] == S.node[1];
+      if (!(S.loop || free0 || free1 || self || same_junction)) continue;
+      if (segment_length(t, G, S) >= min_len) continue;
+      for (const auto& c : S.cells) skel[t.idx(c[0], c[1])] = 0;
+      pruned = true;
+    }
+    // Junction cells of junctions left with no segment are debris.
+    std::vector<int> uses(G.junctions.size(), 0);
+    for (const Segment& S : G.segments)
+      for (int n : S.node)
+        if (n >= 0) ++uses[static_cast<std::size_t>(n)];
+    for (std::size_t n = 0; n < G.junctions.size(); ++n)
+      if (uses[n] == 0 && !G.junctions[n].empty()) {
+        for (const auto& c : G.junctions[n]) skel[t.idx(c[0], c[1])] = 0;
+        pruned = true;
+      }
+    if (!pruned) break;
+  }
+
+  w.skeleton.assign(N, 0);
+  for (const auto& J : G.junctions)
+    for (const auto& c : J) w.skeleton[t.idx(c[0], c[1])] = -1;
+  w.ridges_per_particle.assign(s.particles.size(), 0);
+  UnionFind uf(G.junctions.size());
+  std::set<std::array<int, 2>> pairs;
+  std::vector<std::set<int>> particle_nodes(s.particles.size());
+  for (Segment& S : G.segments) {
+    Ridge r;
+    r.cells = S.cells;
+    r.loop = S.loop;
+    r.junction = S.node;
+    r.particle = S.particle;
+    const auto pos = unwrapped_positions(t, S.cells);
+    double length = segment_length(t, G, S);
+    r.start_A = pos.front();
+    r.end_A = pos.back();
+    if (!S.loop) {
+      std::array<double, 2>* ends[2] = {&r.start_A, &r.end_A};
+      for (int e = 0; e < 2; ++e) {
+        if (S.node[static_cast<std::size_t>(e)] >= 0 || S.particle[static_cast<std::size_t>(e)] >= 0) continue;
+        int reaches = -1;
+        length += free_end_extension(f, o.threshold_A, pos, e, *ends[e], cut, reaches);
+        if (reaches >= 0) S.particle[static_cast<std::size_t>(e)] = reaches;
+      }
+      r.particle = S.particle;
+    }
+    r.length_nm = length / 10.0;
+    double hmax = -1e300, hsum = 0;
+    for (const auto& c : S.cells) {
+      const double h = f.h[t.idx(c[0], c[1])];
+      hmax = std::max(hmax, h);
+      hsum += h;
+    }
+    r.max_height_A = hmax;
+    r.mean_height_A = hsum / static_cast<double>(S.cells.size());
+    r.fwhm_nm = ridge_fwhm(f, pos, r.fwhm_samples) / 10.0;
+    r.angle_deg = principal_angle(pos);
+    for (int e = 0; e < 2; ++e) {
+      const int p = S.particle[static_cast<std::size_t>(e)];
+      if (p >= 0) ++w.ridges_per_particle[static_cast<std::size_t>(p)];
+    }
+    // Joins: junction components, with particles as terminals.
+    const int n0 = S.node[0], n1 = S.node[1], p0 = S.particle[0], p1 = S.particle[1];
+    if (n0 >= 0 && n1 >= 0) uf.unite(n0, n1);
+    if (p0 >= 0 && p1 >= 0 && p0 != p1 && n0 < 0 && n1 < 0) pairs.insert({std::min(p0, p1), std::max(p0, p1)});
+    const int idx = static_cast<int>(w.ridges.size()) + 1;
+    for (const auto& c : S.cells) w.skeleton[t.idx(c[0], c[1])] = idx;
+    w.ridges.push_back(std::move(r));
+  }
+  // A particle is connected to the junction components its ridges (or its junctions) reach.
+  for (const Segment& S : G.segments)
+    for (int e = 0; e < 2; ++e) {
+      const int p = S.particle[static_cast<std::size_t>(e)], other = S.node[static_cast<std::size_t>(1 - e)];
+      const int own = S.node[static_cast<std::size_t>(e)];
+      if (p < 0) continue;
+      if (own >= 0) particle_nodes[static_cast<std::size_t>(p)].insert(uf.find(own));
+      if (other >= 0) particle_nodes[static_cast<std::size_t>(p)].insert(uf.find(other));
+    }
+  for (std::size_t a = 0; a < s.particles.size(); ++a)
+    for (std::size_t b = a + 1; b < s.particles.size(); ++b)
+      for (int c : particle_nodes[a])
+        if (particle_nodes[b].count(c)) pairs.insert({static_cast<int>(a), static_cast<int>(b)});
+  w.joined_pairs.assign(pairs.begin(), pairs.end());
+
+  // ---- nuclei: the wrinkle each grows beyond its end ----
+  const std::size_t K = s.nuclei.size();
+  w.nuclei.resize(K);
+  w.nucleus_region.assign(N, 0);
+  if (K > 0) {
+    struct Frame {
+      double ox, oy, ux, uy, L, half_w;
+    };
+    std::vector<Frame> fr(K);
+    std::vector<int> excluded(N, 0);  // nucleus zone index + 1
+    for (std::size_t k = 0; k < K; ++k) {
+      const auto& n = s.nuclei[k];
+      Frame F{n.from_nm.x * 10, n.from_nm.y * 10, 0, 0, 0, n.width_nm * 5};
+      const double dx = n.to_nm.x * 10 - F.ox, dy = n.to_nm.y * 10 - F.oy;
+      F.L = std::hypot(dx, dy);
+      F.ux = dx / F.L;
+      F.uy = dy / F.L;
+      fr[k] = F;
+      NucleusResult& R = w.nuclei[k];
+      R.base_x_A = n.to_nm.x * 10;
+      R.base_y_A = n.to_nm.y * 10;
+      // Lateral halo: how far the delaminated region extends sideways at the nucleus middle.
+      double margin = o.nucleus_margin_nm * 10;
+      if (margin < 0) {
+        const double mx = F.ox + 0.5 * F.L * F.ux, my = F.oy + 0.5 * F.L * F.uy;
+        double ext = 0;
+        for (int side : {-1, 1}) {
+          double sdist = 0;
+          for (double d = 0; d < 2000; d += 0.5 * cell) {
+            auto h = bilinear(g, f.h, mx - side * d * F.uy, my + side * d * F.ux);
+            if (!h || *h <= o.threshold_A) break;
+            sdist = d;
+          }
+          ext = std::max(ext, sdist);
+        }
+        margin = std::max(0.0, ext - F.half_w) + cell;
+      }
+      R.margin_nm = margin / 10;
+      for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i < g.nx; ++i) {
+          double ddx, ddy;
+          g.delta(F.ox, F.oy, g.x(i), g.y(j), ddx, ddy);
+          const double along = ddx * F.ux + ddy * F.uy, across = -ddx * F.uy + ddy * F.ux;
+          if (along <= F.L && along >= -(F.half_w + margin) && std::abs(across) <= F.half_w + margin &&
+              !excluded[g.index(i, j)])
+            excluded[g.index(i, j)] = static_cast<int>(k) + 1;
+        }
+    }
+    // Domain: delaminated cells outside every nucleus zone. Seeds: domain cells next to the zone
+    // of nucleus k near its end.
+    std::vector<double> dist(N, std::numeric_limits<double>::infinity());
+    std::vector<int> owner(N, -1);
+    using Item = std::pair<double, std::size_t>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> pq;
+    for (std::size_t k = 0; k < K; ++k) {
+      const Frame& F = fr[k];
+      for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i < g.nx; ++i) {
+          const std::size_t q = g.index(i, j);
+          if (!full[q] || excluded[q]) continue;
+          double ddx, ddy;
+          g.delta(F.ox, F.oy, g.x(i), g.y(j), ddx, ddy);
+          const double along = ddx * F.ux + ddy * F.uy, across = -ddx * F.uy + ddy * F.ux;
+          if (along < F.L - 2 * cell || along > F.L + 2 * cell || std::abs(across) > F.half_w + 2 * cell +
+                                                                       w.nuclei[k].margin_nm * 10)
+            continue;
+          bool touches = false;
+          t.neighbours(i, j, [&](int a, int b, int) { touches = touches || excluded[g.index(a, b)]; });
+          if (!touches) continue;
+          double bx, by;
+          g.delta(w.nuclei[k].base_x_A, w.nuclei[k].base_y_A, g.x(i), g.y(j), bx, by);
+          const double d0 = std::hypot(bx, by);
+          if (d0 < dist[q]) {
+            dist[q] = d0;
+            owner[q] = static_cast<int>(k);
+            pq.push({d0, q});
+          }
+        }
+    }
+    while (!pq.empty()) {
+      auto [d, q] = pq.top();
+      pq.pop();
+      if (d > dist[q]) continue;
+      const int i = static_cast<int>(q % static_cast<std::size_t>(g.nx)), j = static_cast<int>(q / static_cast<std::size_t>(g.nx));
+      t.neighbours(i, j, [&](int a, int b, int dir) {
+        const std::size_t r = g.index(a, b);
+        if (!full[r] || excluded[r]) return;
+        const double nd = d + t.step(dir);
+        if (nd < dist[r]) {
+          dist[r] = nd;
+          owner[r] = owner[q];
+          pq.push({nd, r});
+        }
+      });
+    }
+    // Connected components of the domain decide joined vs avoiding.
+    std::vector<int> comp(N, -1);
+    int ncomp = 0;
+    for (std::size_t q = 0; q < N; ++q) {
+      if (!full[q] || excluded[q] || comp[q] >= 0) continue;
+      std::vector<std::size_t> stack{q};
+      comp[q] = ncomp;
+      while (!stack.empty()) {
+        const std::size_t c = stack.back();
+        stack.pop_back();
+        const int i = static_cast<int>(c % static_cast<std::size_t>(g.nx)), j = static_cast<int>(c / static_cast<std::size_t>(g.nx));
+        t.neighbours(i, j, [&](int a, int b, int) {
+          const std::size_t r = g.index(a, b);
+          if (full[r] && !excluded[r] && comp[r] < 0) {
+            comp[r] = ncomp;
+            stack.push_back(r);
+          }
+        });
+      }
+      ++ncomp;
+    }
+    std::vector<std::set<int>> comps_of(K);
+    std::vector<double> tip_dist(K, -1);
+    for (std::size_t q = 0; q < N; ++q) {
+      if (owner[q] < 0) continue;
+      const auto k = static_cast<std::size_t>(owner[q]);
+      comps_of[k].insert(comp[q]);
+      w.nucleus_region[q] = owner[q] + 1;
+      NucleusResult& R = w.nuclei[k];
+      ++R.cells;
+      // Tip: the cell of the wrinkle farthest (geodesically) from the base.
+      if (dist[q] > tip_dist[k]) {
+        R.grown = true;
+        tip_dist[k] = dist[q];
+        R.tip_x_A = g.x(static_cast<int>(q % static_cast<std::size_t>(g.nx)));
+        R.tip_y_A = g.y(static_cast<int>(q / static_cast<std::size_t>(g.nx)));
+      }
+    }
+    // Which nucleus zones (their delaminated cells) each domain component touches.
+    std::vector<std::set<int>> zones_touched(static_cast<std::size_t>(ncomp));
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        const std::size_t q = g.index(i, j);
+        if (comp[q] < 0) continue;
+        t.neighbours(i, j, [&](int a, int b, int) {
+          const std::size_t r = g.index(a, b);
+          if (excluded[r] && full[r]) zones_touched[static_cast<std::size_t>(comp[q])].insert(excluded[r] - 1);
+        });
+      }
+    for (std::size_t k = 0; k < K; ++k) {
+      NucleusResult& R = w.nuclei[k];
+      if (!R.grown) {
+        R.tip_x_A = R.base_x_A;
+        R.tip_y_A = R.base_y_A;
+        continue;
+      }
+      double dx, dy;
+      g.delta(R.base_x_A, R.base_y_A, R.tip_x_A, R.tip_y_A, dx, dy);
+      R.mu_nm = (dx * fr[k].ux + dy * fr[k].uy) / 10;
+      R.nu_signed_nm = (-dx * fr[k].uy + dy * fr[k].ux) / 10;
+      R.nu_nm = std::abs(R.nu_signed_nm);
+      R.xi_nm = std::hypot(R.mu_nm, R.nu_nm);
+    }
+    // Joined: the wrinkles of two nuclei lie in one connected delaminated region.
+    UnionFind nu(K);
+    for (std::size_t a = 0; a < K; ++a)
+      for (std::size_t b = a + 1; b < K; ++b) {
+        bool joined = false;
+        for (int c : comps_of[a])
+          joined = joined || comps_of[b].count(c) || zones_touched[static_cast<std::size_t>(c)].count(static_cast<int>(b));
+        for (int c : comps_of[b]) joined = joined || zones_touched[static_cast<std::size_t>(c)].count(static_cast<int>(a));
+        if (joined) {
+          w.nuclei_joined_pairs.push_back({static_cast<int>(a), static_cast<int>(b)});
+          nu.unite(static_cast<int>(a), static_cast<int>(b));
+        }
+      }
+    w.nuclei_joined = K >= 2;
+    for (std::size_t k = 1; k < K; ++k) w.nuclei_joined = w.nuclei_joined && nu.find(0) == nu.find(static_cast<int>(k));
+  }
+  return w;
+}
+
+}  // namespace delam::compare
