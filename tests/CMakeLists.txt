@@ -36,17 +36,25 @@ delam_set_target_options(delam_smoke_tests)
 gtest_discover_tests(delam_smoke_tests PROPERTIES LABELS smoke DISCOVERY_TIMEOUT 60)
 
 # ---- comparison layer (issue 4): readers, H5MD, height fields, wrinkle metrics, scores ----
+add_library(delam_compare_test_support STATIC compare_support/analytic.cpp)
+target_include_directories(delam_compare_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/compare_support)
+target_link_libraries(delam_compare_test_support PUBLIC delam::compare delam::io delam::scenario fmt::fmt)
+delam_set_target_options(delam_compare_test_support)
+
 add_executable(delam_compare_unit_tests
   compare_unit/dump_reader_test.cpp
-  compare_unit/h5md_test.cpp)
-target_link_libraries(delam_compare_unit_tests PRIVATE delam_test_support delam::io GTest::gtest_main)
+  compare_unit/h5md_test.cpp
+  compare_unit/height_field_test.cpp
+  compare_unit/wrinkles_test.cpp
+  compare_unit/scores_test.cpp)
+target_link_libraries(delam_compare_unit_tests PRIVATE delam_compare_test_support delam_test_support GTest::gtest_main)
 delam_set_target_options(delam_compare_unit_tests)
 gtest_discover_tests(delam_compare_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 add_executable(delam_compare_xval_tests
   compare_xval/readers_xval_test.cpp
   compare_xval/h5md_xval_test.cpp)
-target_link_libraries(delam_compare_xval_tests PRIVATE delam_test_support delam::io nlohmann_json::nlohmann_json
-                      GTest::gtest_main)
+target_link_libraries(delam_compare_xval_tests PRIVATE delam_compare_test_support delam_test_support
+                      nlohmann_json::nlohmann_json GTest::gtest_main)
 delam_set_target_options(delam_compare_xval_tests)
 gtest_discover_tests(delam_compare_xval_tests PROPERTIES LABELS xval DISCOVERY_TIMEOUT 60)

@@ -72,8 +72,25 @@ Tolerances read_tolerances(const std::filesystem::path& file) {
     for (const auto& [key, v] : defaults()) {
       if (key.rfind(std::string(table) + ".", 0) != 0) continue;
       const std::string name = key.substr(std::string(table).size() + 1);
-      const double value = sub->number(name, v);
-      if (std::isnan(value) || value < 0) sub->fail(name, "must be a non-negative number (inf disables the check)");
+      double value = v;
+      if (sub->has(name)) {
+        // TomlTable reads finite numbers only; `inf` (or "off") disables a check.
+        const std::string raw = sub->value_text(name);
+        if (raw == "inf" || raw == "+inf" || raw == "\"off\"" || raw == "\"inf\"") {
+          value = kInf;
+          try {
+            (void)sub->string(name);
+          } catch (const InputError&) {
+            try {
+              (void)sub->number(name);
+            } catch (const InputError&) {  // ticked off either way; the value is inf
+            }
+          }
+        } else {
+          value = sub->number(name);
+          if (value < 0) sub->fail(name, "must be a non-negative number (inf disables the check)");
+        }
+      }
       t.value[key] = value;
     }
     sub->finish();

@@ -92,9 +92,19 @@ Triangulation delaunay_triangulation(const SheetState& s, double max_edge) {
     std::memcpy(&ub, &b, 4);
     return (static_cast<std::uint64_t>(ua) << 32) | ub;
   };
-  std::vector<int> point_index;
+  // Graphene hexagons are co-circular sextets: their Delaunay triangulation is not unique, and
+  // ghost copies across a periodic seam could be split differently (gaps). A deterministic
+  // per-atom jitter of <= 0.01 A (the same for an atom and its images) makes it unique; the
+  // interpolation itself uses the true positions.
+  auto jitter = [](int a, int axis) {
+    std::uint64_t z = static_cast<std::uint64_t>(a) * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(axis + 1);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    return 0.02 * (static_cast<double>(z >> 11) / 9007199254740992.0 - 0.5);
+  };
   for (std::size_t k = 0; k < px.size(); ++k) {
-    const float fx = static_cast<float>(px[k] - xmin), fy = static_cast<float>(py[k] - ymin);
+    const float fx = static_cast<float>(px[k] + jitter(atom[k], 0) - xmin), fy = static_cast<float>(py[k] + jitter(atom[k], 1) - ymin);
     if (point_atom.emplace(key(fx, fy), static_cast<int>(k)).second) subdiv.insert(cv::Point2f(fx, fy));
   }
   std::vector<cv::Vec6f> list;

@@ -57,7 +57,7 @@ std::vector<std::uint8_t> skeletonize(const Grid& g, const std::vector<std::uint
   const int pad = g.periodic ? std::min({32, g.nx - 1, g.ny - 1}) : 2;
   cv::Mat padded, thin;
   cv::copyMakeBorder(m, padded, pad, pad, pad, pad, g.periodic ? cv::BORDER_WRAP : cv::BORDER_CONSTANT, cv::Scalar(0));
-  cv::ximgproc::thinning(padded, thin, cv::ximgproc::THINNING_ZHANGSUEN);
+  cv::ximgproc::thinning(padded, thin, cv::ximgproc::THINNING_GUOHALL);
   std::vector<std::uint8_t> out(g.size(), 0);
   for (int j = 0; j < g.ny; ++j)
     for (int i = 0; i < g.nx; ++i) out[g.index(i, j)] = thin.at<std::uint8_t>(j + pad, i + pad) ? 1 : 0;
@@ -358,11 +358,18 @@ std::vector<std::array<double, 2>> unwrapped_positions(const Topo& t, const std:
   return p;
 }
 
-/// FWHM of cross-sections perpendicular to the ridge at its cells (median), A.
-double ridge_fwhm(const HeightField& f, const std::vector<std::array<double, 2>>& p, int& samples) {
+/// Cross-sections perpendicular to a ridge at its cells, sampled exactly on the sheet's
+/// triangulation: the crest height (peak within 1.5 cells of the skeleton) and the FWHM (full
+/// width at half that peak, relative to h = 0), A.
+struct Sections {
+  std::vector<double> peaks, widths;
+};
+
+Sections cross_sections(const HeightField& f, const std::vector<std::array<double, 2>>& p) {
   const Grid& g = f.grid;
-  const double ds = 0.25 * std::min(g.dx, g.dy), reach = 150.0;  // A
-  std::vector<double> widths;
+  const double cell = std::max(g.dx, g.dy), fine = 0.1 * std::min(g.dx, g.dy), ds = 0.25 * std::min(g.dx, g.dy);
+  const double reach = 150.0;  // A
+  Sections out;
   const std::size_t n = p.size();
   const std::size_t skip = n > 6 ? 2 : 0;
   for (std::size_t k = skip; k + skip < n; ++k) {
@@ -373,47 +380,46 @@ double ridge_fwhm(const HeightField& f, const std::vector<std::array<double, 2>>
     tx /= tl;
     ty /= tl;
     const double nx = -ty, ny = tx;
-    auto h_at = [&](double s) { return bilinear(g, f.h, p[k][0] + s * nx, p[k][1] + s * ny); };
-    double peak = -1e300, s_peak = 0;
-    for (double s = -1.5 * std::max(g.dx, g.dy); s <= 1.5 * std::max(g.dx, g.dy) + 1e-9; s += ds) {
-      auto v = h_at(s);
-      if (v && *v > peak) {
-        peak = *v;
+    auto h_at = [&](double s, double& v) { return f.at(p[k][0] + s * nx, p[k][1] + s * ny, v); };
+    double peak = -1e300, s_peak = 0, v;
+    for (double s = -1.5 * cell; s <= 1.5 * cell + 1e-9; s += fine)
+      if (h_at(s, v) && v > peak) {
+        peak = v;
         s_peak = s;
       }
-    }
+    if (peak == -1e300) continue;
+    out.peaks.push_back(peak);
     if (!(peak > 0)) continue;
     const double half = 0.5 * peak;
-    double edge[2];
+    double edge[2] = {0, 0};
     bool ok = true;
     for (int side = 0; side < 2 && ok; ++side) {
       const double dir = side == 0 ? -1 : 1;
       double prev_s = s_peak, prev_v = peak;
       bool found = false;
       for (double s = s_peak + dir * ds; std::abs(s - s_peak) <= reach; s += dir * ds) {
-        auto v = h_at(s);
-        if (!v) break;
-        if (*v < half) {
-          edge[side] = prev_s + (s - prev_s) * (prev_v - half) / (prev_v - *v);
+        if (!h_at(s, v)) break;
+        if (v < half) {
+          edge[side] = prev_s + (s - prev_s) * (prev_v - half) / (prev_v - v);
           found = true;
           break;
         }
         prev_s = s;
-        prev_v = *v;
+        prev_v = v;
       }
       ok = found;
     }
-    if (ok) widths.push_back(edge[1] - edge[0]);
+    if (ok) out.widths.push_back(edge[1] - edge[0]);
   }
-  samples = static_cast<int>(widths.size());
-  return median(widths);
+  return out;
 }
 
-/// Thinning stops short of the medial axis at a ridge's free end (it erodes the rounded end).
-/// The medial axis ends where the distance left to the mask boundary along the ridge equals the
-/// ridge's half-width: march from the end cell along the end tangent to where h falls below the
-/// threshold (exit distance e), measure the threshold half-width w of the cross-section there,
-/// and extend by max(0, e - w). p: unwrapped positions, end 0 = front, 1 = back. A.
+/// Thinning does not end a free branch where the medial axis ends (Zhang-Suen erodes the rounded
+/// end, Guo-Hall may run on towards the boundary). The medial axis ends where the distance left
+/// to the mask boundary along the ridge equals the ridge's half-width: march from the end cell
+/// along the end tangent to where h falls below the threshold (exit distance e), measure the
+/// threshold half-width w of the cross-section there, and correct the length by e - w (either
+/// sign). p: unwrapped positions, end 0 = front, 1 = back. A.
 double free_end_extension(const HeightField& f, double threshold, const std::vector<std::array<double, 2>>& p, int end,
                           std::array<double, 2>& tip, const std::vector<int>& footprint, int& reaches) {
   const Grid& g = f.grid;
@@ -454,7 +460,8 @@ double free_end_extension(const HeightField& f, double threshold, const std::vec
     }
     width += d;
   }
-  const double ext = std::max(0.0, exit - 0.5 * width);
+  // Never trim more than the branch's own end segment.
+  const double ext = std::max(exit - 0.5 * width, -0.9 * tl);
   tip = {e[0] + ext * tx, e[1] + ext * ty};
   return ext;
 }
@@ -628,9 +635,18 @@ WrinkleMetrics measure_wrinkles(const HeightField& f, const scenario::Scenario& 
       hmax = std::max(hmax, h);
       hsum += h;
     }
+    const Sections sec = cross_sections(f, pos);
+    for (double pk : sec.peaks) hmax = std::max(hmax, pk);
     r.max_height_A = hmax;
-    r.mean_height_A = hsum / static_cast<double>(S.cells.size());
-    r.fwhm_nm = ridge_fwhm(f, pos, r.fwhm_samples) / 10.0;
+    if (sec.peaks.empty()) {
+      r.mean_height_A = hsum / static_cast<double>(S.cells.size());
+    } else {
+      double psum = 0;
+      for (double pk : sec.peaks) psum += pk;
+      r.mean_height_A = psum / static_cast<double>(sec.peaks.size());
+    }
+    r.fwhm_samples = static_cast<int>(sec.widths.size());
+    r.fwhm_nm = median(sec.widths) / 10.0;
     r.angle_deg = principal_angle(pos);
     for (int e = 0; e < 2; ++e) {
       const int p = S.particle[static_cast<std::size_t>(e)];

@@ -21,7 +21,8 @@ struct WrinkleOptions {
 };
 
 struct Ridge {
-  double length_nm = 0, max_height_A = 0, mean_height_A = 0;
+  double length_nm = 0;
+  double max_height_A = 0, mean_height_A = 0;  ///< of the crest (cross-section peaks, exact sampling)
   double fwhm_nm = 0;      ///< median FWHM of cross-sections; NaN when no cross-section resolves
   int fwhm_samples = 0;
   double angle_deg = 0;    ///< principal axis, degrees from +x in [0, 180)
