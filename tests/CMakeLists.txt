@@ -46,15 +46,27 @@ add_executable(delam_compare_unit_tests
   compare_unit/h5md_test.cpp
   compare_unit/height_field_test.cpp
   compare_unit/wrinkles_test.cpp
-  compare_unit/scores_test.cpp)
+  compare_unit/scores_test.cpp
+  compare_unit/load_test.cpp)
 target_link_libraries(delam_compare_unit_tests PRIVATE delam_compare_test_support delam_test_support GTest::gtest_main)
 delam_set_target_options(delam_compare_unit_tests)
 gtest_discover_tests(delam_compare_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 add_executable(delam_compare_xval_tests
   compare_xval/readers_xval_test.cpp
-  compare_xval/h5md_xval_test.cpp)
+  compare_xval/h5md_xval_test.cpp
+  compare_xval/analytic_dumps_xval_test.cpp)
 target_link_libraries(delam_compare_xval_tests PRIVATE delam_compare_test_support delam_test_support
                       nlohmann_json::nlohmann_json GTest::gtest_main)
 delam_set_target_options(delam_compare_xval_tests)
 gtest_discover_tests(delam_compare_xval_tests PROPERTIES LABELS xval DISCOVERY_TIMEOUT 60)
+
+add_executable(delam_compare_smoke_tests
+  compare_smoke/compare_cli_test.cpp)
+target_link_libraries(delam_compare_smoke_tests PRIVATE delam_test_support delam::io nlohmann_json::nlohmann_json
+                      GTest::gtest_main)
+add_dependencies(delam_compare_smoke_tests delam)
+delam_set_target_options(delam_compare_smoke_tests)
+# One ctest test: the suite's CG run and LAMMPS deck are made once (SetUpTestSuite), not per test.
+add_test(NAME delam_compare_smoke COMMAND delam_compare_smoke_tests)
+set_tests_properties(delam_compare_smoke PROPERTIES LABELS smoke TIMEOUT 600)

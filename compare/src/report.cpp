@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <iostream>
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -46,6 +47,14 @@ void measure_loaded(MeasuredRun& r, const MeasureOptions& o, const Grid& grid, s
   r.conformed = measure_z_conformed(sh, s, o.conformed);
   log_line(log, fmt::format("  {}: z_conformed = {:.3f} A ({:.0f} % of the atoms away from the particles at that level); {}",
                             sh.label, r.conformed.z_A, 100 * r.conformed.contact_fraction, r.triangulation));
+  if (sh.kind == SheetKind::coarse && !o.conformed.fixed_A && s.coarse.adhesion_force > 0) {
+    // The CG sheet rests where the adhesion force balances the harmonic wall.
+    const double expected = s.coarse.wall_cutoff - s.coarse.adhesion_force / (2 * s.coarse.wall_epsilon);
+    if (std::abs(r.conformed.z_A - expected) > 1.0)
+      r.run.sheet.notes.push_back(fmt::format("z_conformed = {:.2f} A, but the coarse sheet rests at {:.3f} A on the "
+                                              "substrate: it does not touch it (heights are relative to its own level)",
+                                              r.conformed.z_A, expected));
+  }
   if (r.conformed.contact_fraction < 0.25 && !o.conformed.fixed_A)
     r.run.sheet.notes.push_back(fmt::format("only {:.0f} % of the sheet away from the particles lies at z_conformed: the "
                                             "sheet may not touch the substrate (use --z-conformed to set the level)",
@@ -444,7 +453,8 @@ fs::path plots_script() {
 
 void run_measure(const fs::path& run, const fs::path& dir, const MeasureOptions& o, std::ostream& report) {
   StagedDirectory staged(dir, ExistingOutput::refuse);
-  std::ostream* log = o.quiet ? nullptr : &report;
+  // Progress to stderr, results to `report`.
+  std::ostream* log = o.quiet ? nullptr : &std::cerr;
   MeasuredRun r = measure_run(run, o, nullptr, log);
   const fs::path tmp = staged.path();
   {
@@ -477,9 +487,10 @@ CompareResult run_compare(const std::vector<fs::path>& paths, const fs::path& di
   Tolerances tol = o.tolerances.empty() ? default_tolerances() : read_tolerances(o.tolerances);
   for (const std::string& a : o.overrides) apply_tolerance_override(tol, a);
   StagedDirectory staged(dir, ExistingOutput::refuse);
-  std::ostream* log = o.measure.quiet ? nullptr : &report;
+  std::ostream* log = o.measure.quiet ? nullptr : &std::cerr;
 
   std::vector<MeasuredRun> runs;
+  runs.reserve(paths.size());  // ref_s below refers into runs[0]
   runs.push_back(measure_run(paths[0], o.measure, nullptr, log));
   const Grid grid = runs[0].m.field.grid;
   const scenario::Scenario& ref_s = runs[0].run.scenario;

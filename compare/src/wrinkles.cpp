@@ -64,23 +64,6 @@ std::vector<std::uint8_t> skeletonize(const Grid& g, const std::vector<std::uint
   return out;
 }
 
-/// Euclidean distance (A) from each mask cell to the nearest cell outside the mask (OpenCV
-/// distanceTransform, precise L2 mask; wrapped padding on periodic grids).
-std::vector<double> distance_to_edge(const Grid& g, const std::vector<std::uint8_t>& mask) {
-  cv::Mat m(g.ny, g.nx, CV_8U);
-  for (int j = 0; j < g.ny; ++j)
-    for (int i = 0; i < g.nx; ++i) m.at<std::uint8_t>(j, i) = mask[g.index(i, j)] ? 255 : 0;
-  const int pad = g.periodic ? std::min({64, g.nx - 1, g.ny - 1}) : 1;
-  cv::Mat padded, dist;
-  cv::copyMakeBorder(m, padded, pad, pad, pad, pad, g.periodic ? cv::BORDER_WRAP : cv::BORDER_CONSTANT, cv::Scalar(0));
-  cv::distanceTransform(padded, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-  std::vector<double> out(g.size(), 0);
-  const double scale = 0.5 * (g.dx + g.dy);
-  for (int j = 0; j < g.ny; ++j)
-    for (int i = 0; i < g.nx; ++i) out[g.index(i, j)] = dist.at<float>(j + pad, i + pad) * scale;
-  return out;
-}
-
 struct Segment {
   std::vector<std::array<int, 2>> cells;
   std::array<int, 2> node{-1, -1};      ///< junction node at each end
@@ -545,17 +528,13 @@ WrinkleMetrics measure_wrinkles(const HeightField& f, const scenario::Scenario& 
   double hc;
   w.center_height_A = f.at(w.center_x_A, w.center_y_A, hc) ? hc : kNaN;
 
-  // Footprints for the skeleton: the particle's tent, i.e. the largest delaminated disc around
-  // its centre (distance to the mask edge there), at least the cap; branches are cut inside it
-  // and attached to the particle within 1.5 cells beyond.
-  const std::vector<double> edge_dist = distance_to_edge(g, full);
+  // Footprints for the skeleton: the cap plus one cell; branches are cut inside and attached to
+  // the particle within 1.5 cells beyond (or when they run on into it, see free_end_extension).
   std::vector<int> cut(N, -1), attach(N, -1);
   for (std::size_t p = 0; p < s.particles.size(); ++p) {
     const double R = s.particles[p].diameter_nm * 5.0, cx = s.particles[p].center_nm.x * 10,
                  cy = s.particles[p].center_nm.y * 10;
-    int ci = static_cast<int>(std::lround((cx - g.x0) / g.dx)), cj = static_cast<int>(std::lround((cy - g.y0) / g.dy));
-    const double tent = g.wrap(ci, cj) ? edge_dist[g.index(ci, cj)] : 0.0;
-    const double r_cut = std::max(R, tent) + cell, r_attach = r_cut + 3 * cell;
+    const double r_cut = R + cell, r_attach = r_cut + 1.5 * cell;
     for (int j = 0; j < g.ny; ++j)
       for (int i = 0; i < g.nx; ++i) {
         double dx, dy;
@@ -673,6 +652,22 @@ WrinkleMetrics measure_wrinkles(const HeightField& f, const scenario::Scenario& 
     for (std::size_t b = a + 1; b < s.particles.size(); ++b)
       for (int c : particle_nodes[a])
         if (particle_nodes[b].count(c)) pairs.insert({static_cast<int>(a), static_cast<int>(b)});
+  // Footprints that touch through the delaminated region join their particles directly.
+  for (std::size_t a = 0; a < s.particles.size(); ++a)
+    for (std::size_t b = a + 1; b < s.particles.size(); ++b) {
+      const auto& A = s.particles[a];
+      const auto& B = s.particles[b];
+      double dx, dy;
+      g.delta(A.center_nm.x * 10, A.center_nm.y * 10, B.center_nm.x * 10, B.center_nm.y * 10, dx, dy);
+      const double d = std::hypot(dx, dy);
+      if (d > (A.diameter_nm + B.diameter_nm) * 5.0 + 2 * cell) continue;
+      bool inside = true;
+      for (double u = 0; u <= 1.0 && inside; u += 0.25 * cell / std::max(d, 1e-9)) {
+        double h;
+        inside = f.at(A.center_nm.x * 10 + u * dx, A.center_nm.y * 10 + u * dy, h) && h > o.threshold_A;
+      }
+      if (inside) pairs.insert({static_cast<int>(a), static_cast<int>(b)});
+    }
   w.joined_pairs.assign(pairs.begin(), pairs.end());
 
   // ---- nuclei: the wrinkle each grows beyond its end ----

@@ -83,7 +83,9 @@ TEST_P(Star, KRidgesLeaveTheParticle) {
   EXPECT_EQ(m.wrinkles.ridges.size(), static_cast<std::size_t>(k));
   for (const compare::Ridge& r : m.wrinkles.ridges) {
     EXPECT_TRUE(r.particle[0] == 0 || r.particle[1] == 0);
-    EXPECT_NEAR(r.max_height_A, 12, 0.2);
+    // From the footprint (cap + one cell) to the tip: 180 - 20 - 5 A, plus the rounded end.
+    EXPECT_NEAR(r.length_nm * 10, 180 - 25, 2 * kSpacing);
+    EXPECT_GT(r.max_height_A, 12) << "a ridge climbs the particle's tent";
     EXPECT_NEAR(r.fwhm_nm * 10, kFwhm * 9, kSpacing);
   }
   EXPECT_NEAR(m.wrinkles.center_height_A, 40, 0.5) << "the centre of a one-particle group is its top";
