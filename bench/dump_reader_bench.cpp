@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdlib>
 #include <string>
 #include <vector>
@@ -41,22 +42,30 @@ int main(int argc, char** argv) {
     }
   }
   try {
-    std::vector<double> times;
+    std::vector<double> times, cpu;
+    auto cpu_now = [] {
+      timespec ts{};
+      clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+      return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+    };
     std::size_t atoms = 0;
     double checksum = 0;
     for (int r = 0; r < repeat; ++r) {
+      const double c0 = cpu_now();
       const auto t0 = std::chrono::steady_clock::now();
       const delam::io::DumpFrame frame = delam::io::read_dump_frame(file, opt);
       const delam::io::DumpPositions pos = delam::io::dump_positions(frame);
       const auto t1 = std::chrono::steady_clock::now();
       times.push_back(std::chrono::duration<double>(t1 - t0).count());
+      cpu.push_back(cpu_now() - c0);
       atoms = pos.x.size();
       checksum = pos.x.front().x + pos.x.back().z;
     }
     std::sort(times.begin(), times.end());
+    std::sort(cpu.begin(), cpu.end());
     fmt::print("{{\"reader\": \"delam\", \"atoms\": {}, \"threads\": {}, \"repeat\": {}, \"min_s\": {:.6f}, "
-               "\"median_s\": {:.6f}, \"checksum\": {}}}\n",
-               atoms, opt.threads, repeat, times.front(), times[times.size() / 2], checksum);
+               "\"median_s\": {:.6f}, \"cpu_min_s\": {:.6f}, \"checksum\": {}}}\n",
+               atoms, opt.threads, repeat, times.front(), times[times.size() / 2], cpu.front(), checksum);
   } catch (const delam::Error& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 1;

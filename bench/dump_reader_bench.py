@@ -108,12 +108,9 @@ def main():
     for threads in (1, 2):
         cmd = [bench, dump, "--repeat", str(args.repeat), "--threads", str(threads)]
         commands.append(" ".join(cmd))
-        c0 = os.times()
         out = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
-        c1 = os.times()
         r = json.loads(out)
-        cpu = ((c1.children_user - c0.children_user) + (c1.children_system - c0.children_system)) / args.repeat
-        rows.append((f"delam ({threads} thread{'s' if threads > 1 else ''})", r["min_s"], cpu, r["atoms"]))
+        rows.append((f"delam ({threads} thread{'s' if threads > 1 else ''})", r["min_s"], r["cpu_min_s"], r["atoms"]))
 
     import MDAnalysis as mda
     import ase
@@ -149,7 +146,7 @@ def main():
         print(f"  {name:30s} {wall:12.3f} {cpu:8.3f} {wall / delam_wall:13.1f} {cpu / delam_cpu:12.1f}")
     ratio = mda_wall / delam_wall
     print(f"  MDAnalysis / delam (one frame, wall, 1 thread): {ratio:.1f}x  (target >= 10x: "
-          f"{'met' if ratio >= 10 else 'NOT met'})")
+          f"{'met' if ratio >= 10 else 'NOT met'}); CPU time: {mda_cpu / delam_cpu:.1f}x")
     print(f"  ase / delam (wall, 1 thread): {ase_wall / delam_wall:.1f}x")
     return 0
 
