@@ -7,8 +7,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cstdlib>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -25,8 +25,10 @@ int main(int argc, char** argv) {
   delam::io::DumpReadOptions opt;
   for (int i = 2; i < argc; ++i) {
     std::string a = argv[i];
-    if (a == "--repeat" && i + 1 < argc) repeat = std::atoi(argv[++i]);
-    else if (a == "--threads" && i + 1 < argc) opt.threads = std::atoi(argv[++i]);
+    if (a == "--repeat" && i + 1 < argc)
+      repeat = std::atoi(argv[++i]);
+    else if (a == "--threads" && i + 1 < argc)
+      opt.threads = std::atoi(argv[++i]);
     else if (a == "--columns" && i + 1 < argc) {
       std::string list = argv[++i];
       std::size_t s = 0;
@@ -63,9 +65,11 @@ int main(int argc, char** argv) {
     }
     std::sort(times.begin(), times.end());
     std::sort(cpu.begin(), cpu.end());
-    fmt::print("{{\"reader\": \"delam\", \"atoms\": {}, \"threads\": {}, \"repeat\": {}, \"min_s\": {:.6f}, "
-               "\"median_s\": {:.6f}, \"cpu_min_s\": {:.6f}, \"checksum\": {}}}\n",
-               atoms, opt.threads, repeat, times.front(), times[times.size() / 2], cpu.front(), checksum);
+    fmt::print(
+        "{{\"reader\": \"delam\", \"atoms\": {}, \"threads\": {}, \"repeat\": {}, \"min_s\": "
+        "{:.6f}, "
+        "\"median_s\": {:.6f}, \"cpu_min_s\": {:.6f}, \"checksum\": {}}}\n",
+        atoms, opt.threads, repeat, times.front(), times[times.size() / 2], cpu.front(), checksum);
   } catch (const delam::Error& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 1;

@@ -1,4 +1,5 @@
-// `delam measure` and `delam compare` (issue 4): argument parsing only; the work is in delam::compare.
+// `delam measure` and `delam compare` (issue 4): argument parsing only; the work is in
+// delam::compare.
 #include <fmt/format.h>
 
 #include <iostream>
@@ -21,19 +22,30 @@ struct MeasureArgs {
 };
 
 void add_measure_options(CLI::App* cmd, MeasureArgs& a) {
-  cmd->add_option("-o,--output", a.out, "output directory (must not exist or be empty)")->required();
-  cmd->add_option("--scenario", a.scenario, "scenario TOML (required for raw dump/data files; overrides a run directory's)");
+  cmd->add_option("-o,--output", a.out, "output directory (must not exist or be empty)")
+      ->required();
+  cmd->add_option("--scenario", a.scenario,
+                  "scenario TOML (required for raw dump/data files; overrides a run directory's)");
   cmd->add_option("--frame", a.frame, "dump / H5MD frame: 0 = first, -1 = last (default)");
-  cmd->add_option("--model", a.model, "model of a raw file: coarse, coarse-lammps, atomistic-A, atomistic-B (default: guessed)");
+  cmd->add_option(
+      "--model", a.model,
+      "model of a raw file: coarse, coarse-lammps, atomistic-A, atomistic-B (default: guessed)");
   cmd->add_option("--label", a.label, "name of the run in reports");
-  cmd->add_option("--sheet-types", a.sheet_types, "atom types forming the sheet, e.g. 1 or 1,2 (default: carbon / type 1)");
-  cmd->add_option("--grid-spacing", a.spacing, "height-field grid spacing, A")->check(CLI::PositiveNumber);
-  cmd->add_option("--threshold", a.threshold, "delamination threshold h_thr, A")->check(CLI::PositiveNumber);
-  cmd->add_option("--min-ridge-length", a.min_ridge, "drop skeleton spurs shorter than this, nm")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--z-conformed", a.z_conformed, "use this conformed level (A) instead of measuring it");
-  cmd->add_option("--pair", a.pair, "particle pair i,j of the parallel/perpendicular profiles (default 0,1)");
+  cmd->add_option("--sheet-types", a.sheet_types,
+                  "atom types forming the sheet, e.g. 1 or 1,2 (default: carbon / type 1)");
+  cmd->add_option("--grid-spacing", a.spacing, "height-field grid spacing, A")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--threshold", a.threshold, "delamination threshold h_thr, A")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--min-ridge-length", a.min_ridge, "drop skeleton spurs shorter than this, nm")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--z-conformed", a.z_conformed,
+                  "use this conformed level (A) instead of measuring it");
+  cmd->add_option("--pair", a.pair,
+                  "particle pair i,j of the parallel/perpendicular profiles (default 0,1)");
   cmd->add_option("--line", a.lines, "extra profile x0,y0,x1,y1 (nm); repeatable");
-  cmd->add_option("--profile-step", a.profile_step, "profile sampling step, A (default: half the grid spacing)");
+  cmd->add_option("--profile-step", a.profile_step,
+                  "profile sampling step, A (default: half the grid spacing)");
   cmd->add_option("--threads", a.threads, "threads for parsing dumps")->check(CLI::PositiveNumber);
   cmd->add_flag("--no-plots", a.no_plots, "do not make PNG figures");
   cmd->add_flag("-q,--quiet", a.quiet, "only the summary");
@@ -53,11 +65,13 @@ std::vector<double> numbers(const std::string& what, const std::string& text, st
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used == 0 || used != item.size()) throw Error(fmt::format("{} = {}: \"{}\" is not a number", what, text, item));
+    if (used == 0 || used != item.size())
+      throw Error(fmt::format("{} = {}: \"{}\" is not a number", what, text, item));
     v.push_back(x);
     start = comma + 1;
   }
-  if (v.size() != n) throw Error(fmt::format("{} = {}: expected {} comma-separated numbers", what, text, n));
+  if (v.size() != n)
+    throw Error(fmt::format("{} = {}: expected {} comma-separated numbers", what, text, n));
   return v;
 }
 
@@ -75,7 +89,8 @@ compare::MeasureOptions measure_options(const MeasureArgs& a) {
       if (comma == std::string::npos) comma = a.sheet_types.size();
       const std::string item = a.sheet_types.substr(start, comma - start);
       if (item.empty() || item.find_first_not_of("0123456789") != std::string::npos)
-        throw Error(fmt::format("--sheet-types = {}: \"{}\" is not an atom type", a.sheet_types, item));
+        throw Error(
+            fmt::format("--sheet-types = {}: \"{}\" is not an atom type", a.sheet_types, item));
       o.load.sheet_types.push_back(std::stoi(item));
       start = comma + 1;
     }
@@ -91,7 +106,8 @@ compare::MeasureOptions measure_options(const MeasureArgs& a) {
   int k = 1;
   for (const std::string& l : a.lines) {
     const auto v = numbers("--line", l, 4);
-    o.extra_lines.push_back(compare::line_from_points_nm(fmt::format("line{}", k++), v[0], v[1], v[2], v[3]));
+    o.extra_lines.push_back(
+        compare::line_from_points_nm(fmt::format("line{}", k++), v[0], v[1], v[2], v[3]));
   }
   o.profile_step_A = a.profile_step;
   o.plots = !a.no_plots;
@@ -103,16 +119,23 @@ compare::MeasureOptions measure_options(const MeasureArgs& a) {
 
 void add_compare_commands(CLI::App& app) {
   {
-    auto* cmd = app.add_subcommand("measure", "Height field, profiles, wrinkle metrics and stress of one run");
+    auto* cmd = app.add_subcommand("measure",
+                                   "Height field, profiles, wrinkle metrics and stress of one run");
     auto args = std::make_shared<MeasureArgs>();
     auto run = std::make_shared<std::string>();
-    cmd->add_option("RUN", *run, "a delam run directory (run.json), or a LAMMPS dump / data file / delam H5MD file")->required();
+    cmd->add_option(
+           "RUN", *run,
+           "a delam run directory (run.json), or a LAMMPS dump / data file / delam H5MD file")
+        ->required();
     add_measure_options(cmd, *args);
-    cmd->callback([args, run] { compare::run_measure(*run, args->out, measure_options(*args), std::cout); });
+    cmd->callback(
+        [args, run] { compare::run_measure(*run, args->out, measure_options(*args), std::cout); });
   }
   {
-    auto* cmd = app.add_subcommand("compare", "Aligned comparison of runs of one scenario: differences, scores, pass/fail "
-                                              "(exit status 2 when a tolerance fails)");
+    auto* cmd = app.add_subcommand(
+        "compare",
+        "Aligned comparison of runs of one scenario: differences, scores, pass/fail "
+        "(exit status 2 when a tolerance fails)");
     auto args = std::make_shared<MeasureArgs>();
     auto runs = std::make_shared<std::vector<std::string>>();
     auto tolerances = std::make_shared<std::string>();
@@ -120,13 +143,20 @@ void add_compare_commands(CLI::App& app) {
     auto reg = std::make_shared<compare::RegistrationOptions>();
     auto do_register = std::make_shared<bool>(false);
     auto shift_nm = std::make_shared<double>(5.0);
-    cmd->add_option("RUNS", *runs, "two or more runs (the first is the reference)")->required()->expected(2, -1);
+    cmd->add_option("RUNS", *runs, "two or more runs (the first is the reference)")
+        ->required()
+        ->expected(2, -1);
     add_measure_options(cmd, *args);
-    cmd->add_option("--tolerances", *tolerances, "tolerance file (TOML, format delam-tolerances v1)");
-    cmd->add_option("--tol", *overrides, "override one tolerance, table.key=value (e.g. height.rmse_A=1.5); repeatable");
-    cmd->add_flag("--register", *do_register, "register every run onto the first (translation + small rotation)");
-    cmd->add_option("--max-shift", *shift_nm, "registration search range, nm")->check(CLI::NonNegativeNumber);
-    cmd->add_option("--max-rotation", reg->max_rotation_deg, "registration search range, degrees")->check(CLI::NonNegativeNumber);
+    cmd->add_option("--tolerances", *tolerances,
+                    "tolerance file (TOML, format delam-tolerances v1)");
+    cmd->add_option("--tol", *overrides,
+                    "override one tolerance, table.key=value (e.g. height.rmse_A=1.5); repeatable");
+    cmd->add_flag("--register", *do_register,
+                  "register every run onto the first (translation + small rotation)");
+    cmd->add_option("--max-shift", *shift_nm, "registration search range, nm")
+        ->check(CLI::NonNegativeNumber);
+    cmd->add_option("--max-rotation", reg->max_rotation_deg, "registration search range, degrees")
+        ->check(CLI::NonNegativeNumber);
     cmd->callback([=] {
       compare::CompareOptions o;
       o.measure = measure_options(*args);

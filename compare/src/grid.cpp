@@ -19,7 +19,8 @@ Grid scenario_grid(const scenario::Scenario& s, const SheetState& sheet, double 
     g.y0 = sheet.box_lo_y;
   } else {
     const double hx = s.sheet.size_nm.x * 5.0, hy = s.sheet.size_nm.y * 5.0;  // half sizes, A
-    const int kx = static_cast<int>(std::floor(hx / spacing + 1e-9)), ky = static_cast<int>(std::floor(hy / spacing + 1e-9));
+    const int kx = static_cast<int>(std::floor(hx / spacing + 1e-9)),
+              ky = static_cast<int>(std::floor(hy / spacing + 1e-9));
     g.dx = g.dy = spacing;
     g.nx = 2 * kx + 1;
     g.ny = 2 * ky + 1;
@@ -27,7 +28,8 @@ Grid scenario_grid(const scenario::Scenario& s, const SheetState& sheet, double 
     g.y0 = -ky * spacing;
   }
   if (g.size() > 200'000'000u)
-    throw Error(fmt::format("grid of {} x {} nodes is too large: use a coarser --grid-spacing", g.nx, g.ny));
+    throw Error(fmt::format("grid of {} x {} nodes is too large: use a coarser --grid-spacing",
+                            g.nx, g.ny));
   return g;
 }
 
@@ -38,11 +40,16 @@ std::optional<double> bilinear(const Grid& g, const Field& f, double x, double y
   int i1 = i + 1, j1 = j + 1;
   if (!g.periodic) {
     // Points exactly on the last row/column use the cell below.
-    if (i == g.nx - 1 && tx < 1e-9) { i1 = i; }
-    if (j == g.ny - 1 && ty < 1e-9) { j1 = j; }
+    if (i == g.nx - 1 && tx < 1e-9) {
+      i1 = i;
+    }
+    if (j == g.ny - 1 && ty < 1e-9) {
+      j1 = j;
+    }
   }
   if (!g.wrap(i, j) || !g.wrap(i1, j1)) return std::nullopt;
-  const double a = f[g.index(i, j)], b = f[g.index(i1, j)], c = f[g.index(i, j1)], d = f[g.index(i1, j1)];
+  const double a = f[g.index(i, j)], b = f[g.index(i1, j)], c = f[g.index(i, j1)],
+               d = f[g.index(i1, j1)];
   if (std::isnan(a) || std::isnan(b) || std::isnan(c) || std::isnan(d)) return std::nullopt;
   return (1 - ty) * ((1 - tx) * a + tx * b) + ty * ((1 - tx) * c + tx * d);
 }

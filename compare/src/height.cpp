@@ -23,13 +23,15 @@ double median(std::vector<double> v) {
 }
 
 double percentile(std::vector<double> v, double p) {
-  const auto k = static_cast<std::size_t>(std::clamp(p / 100.0, 0.0, 1.0) * static_cast<double>(v.size() - 1));
+  const auto k =
+      static_cast<std::size_t>(std::clamp(p / 100.0, 0.0, 1.0) * static_cast<double>(v.size() - 1));
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
   return v[k];
 }
 }  // namespace
 
-ConformedLevel measure_z_conformed(const SheetState& sh, const scenario::Scenario& s, const ConformedOptions& o) {
+ConformedLevel measure_z_conformed(const SheetState& sh, const scenario::Scenario& s,
+                                   const ConformedOptions& o) {
   ConformedLevel c;
   if (o.fixed_A) {
     c.z_A = *o.fixed_A;
@@ -69,9 +71,10 @@ ConformedLevel measure_z_conformed(const SheetState& sh, const scenario::Scenari
   c.atoms_used = level.size();
   c.contact_fraction = static_cast<double>(level.size()) / static_cast<double>(far.size());
   if (c.method.empty())
-    c.method = fmt::format("median z of the {} atoms within {} A of the {}th percentile of the {} atoms away from "
-                           "the particles",
-                           level.size(), o.band_A, o.percentile, far.size());
+    c.method = fmt::format(
+        "median z of the {} atoms within {} A of the {}th percentile of the {} atoms away from "
+        "the particles",
+        level.size(), o.band_A, o.percentile, far.size());
   return c;
 }
 
@@ -86,7 +89,8 @@ double edge_position(const std::vector<Vec3>& x, int axis, int side, double lo, 
   for (const Vec3& p : x) {
     const double along = axis == 0 ? p.y : p.x, coord = axis == 0 ? p.x : p.y;
     if (along < a || along >= b) continue;
-    const auto k = static_cast<std::size_t>(std::min(nb - 1, static_cast<int>((along - a) / (b - a) * nb)));
+    const auto k =
+        static_cast<std::size_t>(std::min(nb - 1, static_cast<int>((along - a) / (b - a) * nb)));
     if (std::isnan(best[k]) || (side < 0 ? coord < best[k] : coord > best[k])) best[k] = coord;
   }
   std::vector<double> v;
@@ -106,9 +110,10 @@ void extents(const std::vector<Vec3>& x, double& xmin, double& xmax, double& ymi
   }
 }
 
-std::array<double, 4> edges_of(const std::vector<Vec3>& x, double xmin, double xmax, double ymin, double ymax) {
-  return {edge_position(x, 0, -1, ymin, ymax), edge_position(x, 0, +1, ymin, ymax), edge_position(x, 1, -1, xmin, xmax),
-          edge_position(x, 1, +1, xmin, xmax)};
+std::array<double, 4> edges_of(const std::vector<Vec3>& x, double xmin, double xmax, double ymin,
+                               double ymax) {
+  return {edge_position(x, 0, -1, ymin, ymax), edge_position(x, 0, +1, ymin, ymax),
+          edge_position(x, 1, -1, xmin, xmax), edge_position(x, 1, +1, xmin, xmax)};
 }
 
 }  // namespace
@@ -139,7 +144,8 @@ EdgeReport measure_edges(const SheetState& sh, const scenario::Scenario& s) {
   }
   e.measured_A = edges_of(sh.x, xmin, xmax, ymin, ymax);
   const double sign[4] = {1, -1, 1, -1};
-  for (std::size_t k = 0; k < 4; ++k) e.contraction_nm[k] = sign[k] * (e.measured_A[k] - e.nominal_A[k]) / 10.0;
+  for (std::size_t k = 0; k < 4; ++k)
+    e.contraction_nm[k] = sign[k] * (e.measured_A[k] - e.nominal_A[k]) / 10.0;
   double mx = 0, my = 0;
   for (const Vec3& p : sh.x) {
     mx += p.x;
@@ -162,10 +168,12 @@ bool HeightField::at(double x, double y, double& h_out, double* trace, double* s
 }
 
 std::size_t HeightField::valid_cells() const {
-  return static_cast<std::size_t>(std::count_if(h.begin(), h.end(), [](double v) { return !std::isnan(v); }));
+  return static_cast<std::size_t>(
+      std::count_if(h.begin(), h.end(), [](double v) { return !std::isnan(v); }));
 }
 
-HeightField build_height_field(const SheetState& sh, const Triangulation& tri, const Grid& g, double zc) {
+HeightField build_height_field(const SheetState& sh, const Triangulation& tri, const Grid& g,
+                               double zc) {
   HeightField f;
   f.grid = g;
   f.z_conformed_A = zc;
@@ -174,7 +182,8 @@ HeightField build_height_field(const SheetState& sh, const Triangulation& tri, c
   fields[0].reserve(sh.x.size());
   for (const Vec3& p : sh.x) fields[0].push_back(p.z);
   if (f.has_stress) {
-    if (!(sh.atom_volume_A3 > 0)) throw Error("per-atom volume must be positive to convert stress/atom");
+    if (!(sh.atom_volume_A3 > 0))
+      throw Error("per-atom volume must be positive to convert stress/atom");
     const double to_GPa = 1e-4 / sh.atom_volume_A3;
     fields.emplace_back();
     fields.emplace_back();

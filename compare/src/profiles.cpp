@@ -14,7 +14,8 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 }
 
-ProfileLine line_from_points_nm(const std::string& name, double x0, double y0, double x1, double y1) {
+ProfileLine line_from_points_nm(const std::string& name, double x0, double y0, double x1,
+                                double y1) {
   const double dx = (x1 - x0) * 10, dy = (y1 - y0) * 10, L = std::hypot(dx, dy);
   if (!(L > 0)) throw Error(fmt::format("profile line {}: the two points coincide", name));
   return {name, (x0 + x1) * 5, (y0 + y1) * 5, dx / L, dy / L, L / 2};
@@ -23,7 +24,8 @@ ProfileLine line_from_points_nm(const std::string& name, double x0, double y0, d
 ProfileLine span_grid(ProfileLine l, const Grid& g) {
   if (g.periodic) {
     // One period along the line's dominant axis.
-    l.half = 0.5 * (std::abs(l.ux) >= std::abs(l.uy) ? g.period_x() / std::abs(l.ux) : g.period_y() / std::abs(l.uy));
+    l.half = 0.5 * (std::abs(l.ux) >= std::abs(l.uy) ? g.period_x() / std::abs(l.ux)
+                                                     : g.period_y() / std::abs(l.uy));
     return l;
   }
   const double xmin = g.x0, xmax = g.x(g.nx - 1), ymin = g.y0, ymax = g.y(g.ny - 1);
@@ -45,9 +47,10 @@ std::vector<ProfileLine> default_profile_lines(const scenario::Scenario& s, cons
   const auto& P = s.particles;
   if (pair) {
     const auto [i, j] = *pair;
-    if (i < 0 || j < 0 || i >= static_cast<int>(P.size()) || j >= static_cast<int>(P.size()) || i == j)
-      throw Error(fmt::format("--pair {},{}: the scenario has {} particle(s) (indices 0..{})", i, j, P.size(),
-                              static_cast<int>(P.size()) - 1));
+    if (i < 0 || j < 0 || i >= static_cast<int>(P.size()) || j >= static_cast<int>(P.size()) ||
+        i == j)
+      throw Error(fmt::format("--pair {},{}: the scenario has {} particle(s) (indices 0..{})", i, j,
+                              P.size(), static_cast<int>(P.size()) - 1));
   }
   if (P.size() >= 2 || pair) {
     const auto [i, j] = pair.value_or(std::pair<int, int>{0, 1});
@@ -61,7 +64,8 @@ std::vector<ProfileLine> default_profile_lines(const scenario::Scenario& s, cons
     const double L = std::hypot(dx, dy);
     const double cx = a.center_nm.x * 10 + dx / 2, cy = a.center_nm.y * 10 + dy / 2;
     out.push_back(span_grid({fmt::format("parallel_{}_{}", i, j), cx, cy, dx / L, dy / L, 0}, g));
-    out.push_back(span_grid({fmt::format("perpendicular_{}_{}", i, j), cx, cy, -dy / L, dx / L, 0}, g));
+    out.push_back(
+        span_grid({fmt::format("perpendicular_{}_{}", i, j), cx, cy, -dy / L, dx / L, 0}, g));
   } else if (P.size() == 1) {
     const double cx = P[0].center_nm.x * 10, cy = P[0].center_nm.y * 10;
     out.push_back(span_grid({"x_through_particle_0", cx, cy, 1, 0, 0}, g));
@@ -139,8 +143,10 @@ StressSummary summarize_stress(const HeightField& f, const WrinkleMetrics& w, do
       tx = r.start_A[0];
       ty = r.start_A[1];
     }
-    st.along = sample_profile(f, span_grid({"stress_along_ridge", cx, cy, ux, uy, 0}, f.grid), step);
-    st.across = sample_profile(f, span_grid({"stress_across_ridge", tx, ty, -uy, ux, 0}, f.grid), step);
+    st.along =
+        sample_profile(f, span_grid({"stress_along_ridge", cx, cy, ux, uy, 0}, f.grid), step);
+    st.across =
+        sample_profile(f, span_grid({"stress_across_ridge", tx, ty, -uy, ux, 0}, f.grid), step);
   }
   return st;
 }

@@ -26,7 +26,8 @@ struct Objective {
     double sum = 0;
     std::size_t n = 0;
     for (std::size_t k : cells) {
-      const int i = static_cast<int>(k % static_cast<std::size_t>(g.nx)), j = static_cast<int>(k / static_cast<std::size_t>(g.nx));
+      const int i = static_cast<int>(k % static_cast<std::size_t>(g.nx)),
+                j = static_cast<int>(k / static_cast<std::size_t>(g.nx));
       // T^-1 p = R^T (p - t)
       const double px = g.x(i) - tx, py = g.y(j) - ty;
       const double qx = c * px + s * py, qy = -s * px + c * py;
@@ -44,7 +45,8 @@ struct Objective {
 
 }  // namespace
 
-RigidTransform register_fields(const HeightField& ref, const HeightField& mov, const RegistrationOptions& o) {
+RigidTransform register_fields(const HeightField& ref, const HeightField& mov,
+                               const RegistrationOptions& o) {
   Objective all{ref, mov, {}, 0};
   for (std::size_t k = 0; k < ref.h.size(); ++k)
     if (!std::isnan(ref.h[k])) all.cells.push_back(k);
@@ -75,7 +77,8 @@ RigidTransform register_fields(const HeightField& ref, const HeightField& mov, c
           ba = a * 0.5;
         }
       }
-  if (best >= 1e300) throw Error("registration: the fields do not overlap (less than 25 % common area)");
+  if (best >= 1e300)
+    throw Error("registration: the fields do not overlap (less than 25 % common area)");
 
   // Nelder-Mead on (tx, ty, theta) with every common cell.
   using P = std::array<double, 3>;
@@ -85,32 +88,44 @@ RigidTransform register_fields(const HeightField& ref, const HeightField& mov, c
       return 1e300;
     return all(p[0], p[1], p[2]);
   };
-  std::array<P, 4> simplex{P{bx, by, ba}, P{bx + 0.5 * step, by, ba}, P{bx, by + 0.5 * step, ba}, P{bx, by, ba + 0.25}};
+  std::array<P, 4> simplex{P{bx, by, ba}, P{bx + 0.5 * step, by, ba}, P{bx, by + 0.5 * step, ba},
+                           P{bx, by, ba + 0.25}};
   std::array<double, 4> val;
-  for (int k = 0; k < 4; ++k) val[static_cast<std::size_t>(k)] = f(simplex[static_cast<std::size_t>(k)]);
+  for (int k = 0; k < 4; ++k)
+    val[static_cast<std::size_t>(k)] = f(simplex[static_cast<std::size_t>(k)]);
   for (int it = 0; it < 400; ++it) {
     std::array<int, 4> order{0, 1, 2, 3};
-    std::sort(order.begin(), order.end(), [&](int a, int b) { return val[static_cast<std::size_t>(a)] < val[static_cast<std::size_t>(b)]; });
+    std::sort(order.begin(), order.end(), [&](int a, int b) {
+      return val[static_cast<std::size_t>(a)] < val[static_cast<std::size_t>(b)];
+    });
     std::array<P, 4> s2;
     std::array<double, 4> v2;
     for (int k = 0; k < 4; ++k) {
-      s2[static_cast<std::size_t>(k)] = simplex[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])];
-      v2[static_cast<std::size_t>(k)] = val[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])];
+      s2[static_cast<std::size_t>(k)] =
+          simplex[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])];
+      v2[static_cast<std::size_t>(k)] =
+          val[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])];
     }
     simplex = s2;
     val = v2;
     double size = 0;
     for (int k = 1; k < 4; ++k)
       for (int d = 0; d < 3; ++d)
-        size = std::max(size, std::abs(simplex[static_cast<std::size_t>(k)][static_cast<std::size_t>(d)] - simplex[0][static_cast<std::size_t>(d)]));
+        size = std::max(size,
+                        std::abs(simplex[static_cast<std::size_t>(k)][static_cast<std::size_t>(d)] -
+                                 simplex[0][static_cast<std::size_t>(d)]));
     if (size < 1e-4) break;
     P c{0, 0, 0};
     for (int k = 0; k < 3; ++k)
-      for (int d = 0; d < 3; ++d) c[static_cast<std::size_t>(d)] += simplex[static_cast<std::size_t>(k)][static_cast<std::size_t>(d)] / 3;
+      for (int d = 0; d < 3; ++d)
+        c[static_cast<std::size_t>(d)] +=
+            simplex[static_cast<std::size_t>(k)][static_cast<std::size_t>(d)] / 3;
     auto along = [&](double a) {
       P p;
       for (int d = 0; d < 3; ++d)
-        p[static_cast<std::size_t>(d)] = c[static_cast<std::size_t>(d)] + a * (simplex[3][static_cast<std::size_t>(d)] - c[static_cast<std::size_t>(d)]);
+        p[static_cast<std::size_t>(d)] =
+            c[static_cast<std::size_t>(d)] +
+            a * (simplex[3][static_cast<std::size_t>(d)] - c[static_cast<std::size_t>(d)]);
       return p;
     };
     const P r = along(-1);
@@ -138,7 +153,9 @@ RigidTransform register_fields(const HeightField& ref, const HeightField& mov, c
         for (int m = 1; m < 4; ++m) {
           for (int d = 0; d < 3; ++d)
             simplex[static_cast<std::size_t>(m)][static_cast<std::size_t>(d)] =
-                simplex[0][static_cast<std::size_t>(d)] + 0.5 * (simplex[static_cast<std::size_t>(m)][static_cast<std::size_t>(d)] - simplex[0][static_cast<std::size_t>(d)]);
+                simplex[0][static_cast<std::size_t>(d)] +
+                0.5 * (simplex[static_cast<std::size_t>(m)][static_cast<std::size_t>(d)] -
+                       simplex[0][static_cast<std::size_t>(d)]);
           val[static_cast<std::size_t>(m)] = f(simplex[static_cast<std::size_t>(m)]);
         }
       }
@@ -164,7 +181,8 @@ void apply_transform(SheetState& sh, const RigidTransform& t) {
   // the scenario frame itself.
   if (sh.kind != SheetKind::coarse)
     for (Vec3& p : sh.reference) move(p);
-  sh.notes.push_back(fmt::format("registered: x' = R({:.4f} deg) x + ({:.3f}, {:.3f}) A", t.theta_deg, t.tx_A, t.ty_A));
+  sh.notes.push_back(fmt::format("registered: x' = R({:.4f} deg) x + ({:.3f}, {:.3f}) A",
+                                 t.theta_deg, t.tx_A, t.ty_A));
 }
 
 }  // namespace delam::compare

@@ -45,20 +45,25 @@ void measure_loaded(MeasuredRun& r, const MeasureOptions& o, const Grid& grid, s
   const Triangulation tri = sheet_triangulation(sh, s);
   r.triangulation = fmt::format("{} ({} triangles)", tri.method, tri.triangles.size());
   r.conformed = measure_z_conformed(sh, s, o.conformed);
-  log_line(log, fmt::format("  {}: z_conformed = {:.3f} A ({:.0f} % of the atoms away from the particles at that level); {}",
-                            sh.label, r.conformed.z_A, 100 * r.conformed.contact_fraction, r.triangulation));
+  log_line(log, fmt::format("  {}: z_conformed = {:.3f} A ({:.0f} % of the atoms away from the "
+                            "particles at that level); {}",
+                            sh.label, r.conformed.z_A, 100 * r.conformed.contact_fraction,
+                            r.triangulation));
   if (sh.kind == SheetKind::coarse && !o.conformed.fixed_A && s.coarse.adhesion_force > 0) {
     // The CG sheet rests where the adhesion force balances the harmonic wall.
-    const double expected = s.coarse.wall_cutoff - s.coarse.adhesion_force / (2 * s.coarse.wall_epsilon);
+    const double expected =
+        s.coarse.wall_cutoff - s.coarse.adhesion_force / (2 * s.coarse.wall_epsilon);
     if (std::abs(r.conformed.z_A - expected) > 1.0)
-      r.run.sheet.notes.push_back(fmt::format("z_conformed = {:.2f} A, but the coarse sheet rests at {:.3f} A on the "
-                                              "substrate: it does not touch it (heights are relative to its own level)",
-                                              r.conformed.z_A, expected));
+      r.run.sheet.notes.push_back(
+          fmt::format("z_conformed = {:.2f} A, but the coarse sheet rests at {:.3f} A on the "
+                      "substrate: it does not touch it (heights are relative to its own level)",
+                      r.conformed.z_A, expected));
   }
   if (r.conformed.contact_fraction < 0.25 && !o.conformed.fixed_A)
-    r.run.sheet.notes.push_back(fmt::format("only {:.0f} % of the sheet away from the particles lies at z_conformed: the "
-                                            "sheet may not touch the substrate (use --z-conformed to set the level)",
-                                            100 * r.conformed.contact_fraction));
+    r.run.sheet.notes.push_back(
+        fmt::format("only {:.0f} % of the sheet away from the particles lies at z_conformed: the "
+                    "sheet may not touch the substrate (use --z-conformed to set the level)",
+                    100 * r.conformed.contact_fraction));
   RunMeasurement& m = r.m;
   m.label = sh.label;
   m.field = build_height_field(sh, tri, grid, r.conformed.z_A);
@@ -66,18 +71,20 @@ void measure_loaded(MeasuredRun& r, const MeasureOptions& o, const Grid& grid, s
   m.edges = measure_edges(sh, s);
   const double step = o.profile_step_A > 0 ? o.profile_step_A : 0.5 * std::min(grid.dx, grid.dy);
   m.profiles.clear();
-  for (const ProfileLine& l : default_profile_lines(s, grid, o.pair)) m.profiles.push_back(sample_profile(m.field, l, step));
+  for (const ProfileLine& l : default_profile_lines(s, grid, o.pair))
+    m.profiles.push_back(sample_profile(m.field, l, step));
   for (const ProfileLine& l : o.extra_lines) m.profiles.push_back(sample_profile(m.field, l, step));
   m.stress = summarize_stress(m.field, m.wrinkles, step);
 }
 
-MeasuredRun measure_run(const fs::path& run, const MeasureOptions& o, const Grid* grid, std::ostream* log) {
+MeasuredRun measure_run(const fs::path& run, const MeasureOptions& o, const Grid* grid,
+                        std::ostream* log) {
   MeasuredRun r;
   log_line(log, fmt::format("reading {}", run.string()));
   r.run = load_run(run, o.load);
   const SheetState& sh = r.run.sheet;
-  log_line(log, fmt::format("  {}: {} {} atoms from {} (step {}, {})", sh.label, sh.ids.size(), sh.model, sh.source, sh.step,
-                            sh.coordinates));
+  log_line(log, fmt::format("  {}: {} {} atoms from {} (step {}, {})", sh.label, sh.ids.size(),
+                            sh.model, sh.source, sh.step, sh.coordinates));
   const Grid g = grid ? *grid : scenario_grid(r.run.scenario, sh, o.grid_spacing_A);
   measure_loaded(r, o, g, log);
   return r;
@@ -95,10 +102,14 @@ json metrics_object(const MeasuredRun& r) {
   const scenario::Scenario& s = r.run.scenario;
   json ridges = json::array();
   for (const Ridge& q : w.ridges)
-    ridges.push_back({{"length_nm", num(q.length_nm)}, {"max_height_A", num(q.max_height_A)},
-                      {"mean_height_A", num(q.mean_height_A)}, {"fwhm_nm", num(q.fwhm_nm)}, {"angle_deg", num(q.angle_deg)}});
+    ridges.push_back({{"length_nm", num(q.length_nm)},
+                      {"max_height_A", num(q.max_height_A)},
+                      {"mean_height_A", num(q.mean_height_A)},
+                      {"fwhm_nm", num(q.fwhm_nm)},
+                      {"angle_deg", num(q.angle_deg)}});
   json nuclei = json::array();
-  for (const NucleusResult& n : w.nuclei) nuclei.push_back({{"mu_nm", num(n.mu_nm)}, {"nu_nm", num(n.nu_nm)}, {"xi_nm", num(n.xi_nm)}});
+  for (const NucleusResult& n : w.nuclei)
+    nuclei.push_back({{"mu_nm", num(n.mu_nm)}, {"nu_nm", num(n.nu_nm)}, {"xi_nm", num(n.xi_nm)}});
   json pairs = json::array();
   for (const auto& p : w.joined_pairs) pairs.push_back({p[0], p[1]});
   json edges = nullptr, drift = nullptr;
@@ -124,21 +135,41 @@ json metrics_object(const MeasuredRun& r) {
               {"atom_volume", sh.atom_volume_note}};
   json reg = nullptr;
   if (r.registration)
-    reg = {{"tx_A", r.registration->tx_A}, {"ty_A", r.registration->ty_A}, {"theta_deg", r.registration->theta_deg},
-           {"rms_before_A", num(r.registration->rms_before_A)}, {"rms_after_A", num(r.registration->rms_after_A)}};
+    reg = {{"tx_A", r.registration->tx_A},
+           {"ty_A", r.registration->ty_A},
+           {"theta_deg", r.registration->theta_deg},
+           {"rms_before_A", num(r.registration->rms_before_A)},
+           {"rms_after_A", num(r.registration->rms_after_A)}};
   const Grid& g = m.field.grid;
   return {
       {"format", "delam-metrics"},
       {"version", kMeasureFormatVersion},
       {"delam_version", std::string(version())},
-      {"run", {{"label", sh.label}, {"model", sh.model}, {"source", sh.source}, {"step", sh.step},
-               {"coordinates", sh.coordinates}, {"atoms", sh.ids.size()}, {"triangulation", r.triangulation},
-               {"notes", sh.notes}}},
-      {"scenario", {{"name", s.name}, {"file", s.source.string()}, {"fnv1a64", fmt::format("{:016x}", s.source_hash)}}},
-      {"grid", {{"x0_A", g.x0}, {"y0_A", g.y0}, {"dx_A", g.dx}, {"dy_A", g.dy}, {"nx", g.nx}, {"ny", g.ny}, {"periodic", g.periodic}}},
+      {"run",
+       {{"label", sh.label},
+        {"model", sh.model},
+        {"source", sh.source},
+        {"step", sh.step},
+        {"coordinates", sh.coordinates},
+        {"atoms", sh.ids.size()},
+        {"triangulation", r.triangulation},
+        {"notes", sh.notes}}},
+      {"scenario",
+       {{"name", s.name},
+        {"file", s.source.string()},
+        {"fnv1a64", fmt::format("{:016x}", s.source_hash)}}},
+      {"grid",
+       {{"x0_A", g.x0},
+        {"y0_A", g.y0},
+        {"dx_A", g.dx},
+        {"dy_A", g.dy},
+        {"nx", g.nx},
+        {"ny", g.ny},
+        {"periodic", g.periodic}}},
       {"threshold_A", w.threshold_A},
       {"z_conformed_A", num(m.field.z_conformed_A)},
-      {"z_conformed", {{"method", r.conformed.method}, {"contact_fraction", num(r.conformed.contact_fraction)}}},
+      {"z_conformed",
+       {{"method", r.conformed.method}, {"contact_fraction", num(r.conformed.contact_fraction)}}},
       {"delaminated_fraction", num(w.delaminated_fraction)},
       {"max_height_A", num(w.max_height_A)},
       {"center_height_A", num(w.center_height_A)},
@@ -207,7 +238,8 @@ void write_run(io::h5::Node& parent, const std::string& name, const MeasuredRun&
   const SheetState& sh = r.run.sheet;
   const scenario::Scenario& s = r.run.scenario;
   const Grid& g = m.field.grid;
-  const std::vector<std::uint64_t> shape{static_cast<std::uint64_t>(g.ny), static_cast<std::uint64_t>(g.nx)};
+  const std::vector<std::uint64_t> shape{static_cast<std::uint64_t>(g.ny),
+                                         static_cast<std::uint64_t>(g.nx)};
   io::h5::Node run = parent.create_group(name);
   run.attr("label", sh.label);
   run.attr("model", sh.model);
@@ -220,13 +252,16 @@ void write_run(io::h5::Node& parent, const std::string& name, const MeasuredRun&
   run.attr("threshold_A", w.threshold_A);
   run.write("height_A", std::span<const double>(m.field.h), shape);
   run.attr("unit", std::string_view("angstrom"), "height_A");
-  run.attr("description", std::string_view("h = z - z_conformed; NaN outside the sheet"), "height_A");
+  run.attr("description", std::string_view("h = z - z_conformed; NaN outside the sheet"),
+           "height_A");
   const auto valid = valid_mask(m.field.h);
   run.write("valid", std::span<const std::uint8_t>(valid), shape);
   run.write("delaminated", std::span<const std::uint8_t>(w.delaminated), shape);
   run.write("caps", std::span<const std::uint8_t>(w.caps), shape);
   run.write("skeleton", std::span<const std::int32_t>(w.skeleton), shape);
-  run.attr("description", std::string_view("ridge index + 1 on skeleton cells, -1 on junctions, 0 elsewhere"), "skeleton");
+  run.attr("description",
+           std::string_view("ridge index + 1 on skeleton cells, -1 on junctions, 0 elsewhere"),
+           "skeleton");
   run.write("nucleus_region", std::span<const std::int32_t>(w.nucleus_region), shape);
   if (m.field.has_stress) {
     run.write("stress_trace_GPa", std::span<const double>(m.field.trace_GPa), shape);
@@ -274,7 +309,8 @@ void write_run(io::h5::Node& parent, const std::string& name, const MeasuredRun&
       centers.insert(centers.end(), {p.center_nm.x, p.center_nm.y});
       diameters.push_back(p.diameter_nm);
     }
-    std::vector<std::int32_t> rpp(w.ridges_per_particle.begin(), w.ridges_per_particle.end()), pairs;
+    std::vector<std::int32_t> rpp(w.ridges_per_particle.begin(), w.ridges_per_particle.end()),
+        pairs;
     for (const auto& q : w.joined_pairs) pairs.insert(pairs.end(), {q[0], q[1]});
     pg.write("center_nm", std::span<const double>(centers), {P, 2});
     pg.write("diameter_nm", std::span<const double>(diameters), {P});
@@ -322,14 +358,18 @@ void write_run(io::h5::Node& parent, const std::string& name, const MeasuredRun&
 std::string csv_num(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : ""; }
 
 std::string ridges_csv(const std::vector<const MeasuredRun*>& runs) {
-  std::string s = "run,ridge,length_nm,max_height_A,mean_height_A,fwhm_nm,angle_deg,start_x_nm,start_y_nm,end_x_nm,end_y_nm,"
-                  "particle_start,particle_end\n";
+  std::string s =
+      "run,ridge,length_nm,max_height_A,mean_height_A,fwhm_nm,angle_deg,start_x_nm,start_y_nm,end_"
+      "x_nm,end_y_nm,"
+      "particle_start,particle_end\n";
   for (const MeasuredRun* r : runs)
     for (std::size_t k = 0; k < r->m.wrinkles.ridges.size(); ++k) {
       const Ridge& q = r->m.wrinkles.ridges[k];
-      s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r->m.label, k, csv_num(q.length_nm), csv_num(q.max_height_A),
-                       csv_num(q.mean_height_A), csv_num(q.fwhm_nm), csv_num(q.angle_deg), csv_num(q.start_A[0] / 10),
-                       csv_num(q.start_A[1] / 10), csv_num(q.end_A[0] / 10), csv_num(q.end_A[1] / 10), q.particle[0], q.particle[1]);
+      s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r->m.label, k,
+                       csv_num(q.length_nm), csv_num(q.max_height_A), csv_num(q.mean_height_A),
+                       csv_num(q.fwhm_nm), csv_num(q.angle_deg), csv_num(q.start_A[0] / 10),
+                       csv_num(q.start_A[1] / 10), csv_num(q.end_A[0] / 10),
+                       csv_num(q.end_A[1] / 10), q.particle[0], q.particle[1]);
     }
   return s;
 }
@@ -344,22 +384,26 @@ std::string particles_csv(const std::vector<const MeasuredRun*>& runs) {
         if (q[0] == static_cast<int>(k)) with.push_back(q[1]);
         if (q[1] == static_cast<int>(k)) with.push_back(q[0]);
       }
-      s += fmt::format("{},{},{},{},{},{},{}\n", r->m.label, k, P[k].center_nm.x, P[k].center_nm.y, P[k].diameter_nm,
-                       r->m.wrinkles.ridges_per_particle[k], fmt::join(with, " "));
+      s +=
+          fmt::format("{},{},{},{},{},{},{}\n", r->m.label, k, P[k].center_nm.x, P[k].center_nm.y,
+                      P[k].diameter_nm, r->m.wrinkles.ridges_per_particle[k], fmt::join(with, " "));
     }
   }
   return s;
 }
 
 std::string nuclei_csv(const std::vector<const MeasuredRun*>& runs) {
-  std::string s = "run,nucleus,grown,mu_nm,nu_nm,nu_signed_nm,xi_nm,mu_over_nu,base_x_nm,base_y_nm,tip_x_nm,tip_y_nm,joined\n";
+  std::string s =
+      "run,nucleus,grown,mu_nm,nu_nm,nu_signed_nm,xi_nm,mu_over_nu,base_x_nm,base_y_nm,tip_x_nm,"
+      "tip_y_nm,joined\n";
   for (const MeasuredRun* r : runs)
     for (std::size_t k = 0; k < r->m.wrinkles.nuclei.size(); ++k) {
       const NucleusResult& n = r->m.wrinkles.nuclei[k];
-      s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r->m.label, k, n.grown ? 1 : 0, csv_num(n.mu_nm), csv_num(n.nu_nm),
-                       csv_num(n.nu_signed_nm), csv_num(n.xi_nm), csv_num(n.nu_nm > 0 ? n.mu_nm / n.nu_nm : kNaN),
-                       csv_num(n.base_x_A / 10), csv_num(n.base_y_A / 10), csv_num(n.tip_x_A / 10), csv_num(n.tip_y_A / 10),
-                       r->m.wrinkles.nuclei_joined ? 1 : 0);
+      s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r->m.label, k, n.grown ? 1 : 0,
+                       csv_num(n.mu_nm), csv_num(n.nu_nm), csv_num(n.nu_signed_nm),
+                       csv_num(n.xi_nm), csv_num(n.nu_nm > 0 ? n.mu_nm / n.nu_nm : kNaN),
+                       csv_num(n.base_x_A / 10), csv_num(n.base_y_A / 10), csv_num(n.tip_x_A / 10),
+                       csv_num(n.tip_y_A / 10), r->m.wrinkles.nuclei_joined ? 1 : 0);
     }
   return s;
 }
@@ -372,7 +416,8 @@ std::string profiles_csv(const std::vector<const MeasuredRun*>& runs) {
   const auto& ref = runs.front()->m.profiles;
   for (std::size_t p = 0; p < ref.size(); ++p)
     for (std::size_t k = 0; k < ref[p].s_nm.size(); ++k) {
-      s += fmt::format("{},{},{},{}", ref[p].line.name, csv_num(ref[p].s_nm[k]), csv_num(ref[p].x_nm[k]), csv_num(ref[p].y_nm[k]));
+      s += fmt::format("{},{},{},{}", ref[p].line.name, csv_num(ref[p].s_nm[k]),
+                       csv_num(ref[p].x_nm[k]), csv_num(ref[p].y_nm[k]));
       for (const MeasuredRun* r : runs) {
         const auto& q = r->m.profiles[p];
         s += fmt::format(",{},{}", csv_num(q.h_A[k]), csv_num(q.trace_GPa[k]));
@@ -388,8 +433,9 @@ std::string stress_csv(const std::vector<const MeasuredRun*>& runs) {
     if (!r->m.stress.available || r->m.stress.ridge < 0) continue;
     for (const Profile* p : {&r->m.stress.along, &r->m.stress.across})
       for (std::size_t k = 0; k < p->s_nm.size(); ++k)
-        s += fmt::format("{},{},{},{},{},{},{}\n", r->m.label, p->line.name, csv_num(p->s_nm[k]), csv_num(p->x_nm[k]),
-                         csv_num(p->y_nm[k]), csv_num(p->h_A[k]), csv_num(p->trace_GPa[k]));
+        s += fmt::format("{},{},{},{},{},{},{}\n", r->m.label, p->line.name, csv_num(p->s_nm[k]),
+                         csv_num(p->x_nm[k]), csv_num(p->y_nm[k]), csv_num(p->h_A[k]),
+                         csv_num(p->trace_GPa[k]));
   }
   return s;
 }
@@ -397,10 +443,12 @@ std::string stress_csv(const std::vector<const MeasuredRun*>& runs) {
 // ---------------------------------------------------------------------------------------------
 // plots
 
-void make_plots(const std::string& mode, const fs::path& h5, const fs::path& dir, std::ostream* log) {
+void make_plots(const std::string& mode, const fs::path& h5, const fs::path& dir,
+                std::ostream* log) {
   const fs::path script = plots_script();
   const char* py = std::getenv("DELAM_PYTHON");
-  std::vector<std::string> argv{py && *py ? py : "/usr/bin/python3", script.string(), mode, h5.string(), dir.string()};
+  std::vector<std::string> argv{py && *py ? py : "/usr/bin/python3", script.string(), mode,
+                                h5.string(), dir.string()};
   std::string output;
   const ProcessResult res = run_process(argv, {}, [&](std::string_view line) {
     output.append(line);
@@ -408,31 +456,40 @@ void make_plots(const std::string& mode, const fs::path& h5, const fs::path& dir
   });
   if (!res.ok()) {
     std::string tail = output.size() > 600 ? output.substr(output.size() - 600) : output;
-    throw Error(fmt::format("plotting failed ({} {} {} ...: {}): {} (use --no-plots to skip figures)", argv[0], script.string(),
-                            mode, res.describe(), one_line(tail)));
+    throw Error(
+        fmt::format("plotting failed ({} {} {} ...: {}): {} (use --no-plots to skip figures)",
+                    argv[0], script.string(), mode, res.describe(), one_line(tail)));
   }
   log_line(log, one_line(output));
 }
 
 void print_summary(std::ostream& out, const MeasuredRun& r) {
   const auto& w = r.m.wrinkles;
-  fmt::print(out, "{} ({}): z_conformed {:.3f} A, delaminated {:.2f} % (h > {} A), max height {:.2f} A, centre height {:.2f} A\n",
-             r.m.label, r.run.sheet.model, r.m.field.z_conformed_A, 100 * w.delaminated_fraction, w.threshold_A, w.max_height_A,
-             w.center_height_A);
-  fmt::print(out, "  {} ridge(s); ridges per particle [{}]; joined pairs:", w.ridges.size(), fmt::join(w.ridges_per_particle, ", "));
+  fmt::print(out,
+             "{} ({}): z_conformed {:.3f} A, delaminated {:.2f} % (h > {} A), max height {:.2f} A, "
+             "centre height {:.2f} A\n",
+             r.m.label, r.run.sheet.model, r.m.field.z_conformed_A, 100 * w.delaminated_fraction,
+             w.threshold_A, w.max_height_A, w.center_height_A);
+  fmt::print(out, "  {} ridge(s); ridges per particle [{}]; joined pairs:", w.ridges.size(),
+             fmt::join(w.ridges_per_particle, ", "));
   for (const auto& p : w.joined_pairs) fmt::print(out, " ({},{})", p[0], p[1]);
   fmt::print(out, "\n");
   for (std::size_t k = 0; k < w.nuclei.size(); ++k)
-    fmt::print(out, "  nucleus {}: mu {:.2f} nm, nu {:.2f} nm, xi {:.2f} nm{}\n", k, w.nuclei[k].mu_nm, w.nuclei[k].nu_nm,
-               w.nuclei[k].xi_nm, w.nuclei[k].grown ? "" : " (no wrinkle beyond its end)");
+    fmt::print(out, "  nucleus {}: mu {:.2f} nm, nu {:.2f} nm, xi {:.2f} nm{}\n", k,
+               w.nuclei[k].mu_nm, w.nuclei[k].nu_nm, w.nuclei[k].xi_nm,
+               w.nuclei[k].grown ? "" : " (no wrinkle beyond its end)");
   if (!w.nuclei.empty()) fmt::print(out, "  nuclei {}\n", w.nuclei_joined ? "joined" : "avoiding");
   if (r.m.edges.applicable)
-    fmt::print(out, "  edge contraction (x-, x+, y-, y+) [{:.3f}, {:.3f}, {:.3f}, {:.3f}] nm, centroid drift ({:.3f}, {:.3f}) nm\n",
-               r.m.edges.contraction_nm[0], r.m.edges.contraction_nm[1], r.m.edges.contraction_nm[2],
-               r.m.edges.contraction_nm[3], r.m.edges.centroid_drift_x_nm, r.m.edges.centroid_drift_y_nm);
+    fmt::print(out,
+               "  edge contraction (x-, x+, y-, y+) [{:.3f}, {:.3f}, {:.3f}, {:.3f}] nm, centroid "
+               "drift ({:.3f}, {:.3f}) nm\n",
+               r.m.edges.contraction_nm[0], r.m.edges.contraction_nm[1],
+               r.m.edges.contraction_nm[2], r.m.edges.contraction_nm[3],
+               r.m.edges.centroid_drift_x_nm, r.m.edges.centroid_drift_y_nm);
   if (r.m.stress.available)
-    fmt::print(out, "  stress trace [{:.3g}, {:.3g}] GPa; sigma_zz/Tr {:.3g} (RMS), {:.3g} (max)\n", r.m.stress.trace_min_GPa,
-               r.m.stress.trace_max_GPa, r.m.stress.sigma_zz_over_trace_rms, r.m.stress.sigma_zz_over_trace_max);
+    fmt::print(out, "  stress trace [{:.3g}, {:.3g}] GPa; sigma_zz/Tr {:.3g} (RMS), {:.3g} (max)\n",
+               r.m.stress.trace_min_GPa, r.m.stress.trace_max_GPa,
+               r.m.stress.sigma_zz_over_trace_rms, r.m.stress.sigma_zz_over_trace_max);
   for (const std::string& n : r.run.sheet.notes) fmt::print(out, "  note: {}\n", n);
 }
 
@@ -448,10 +505,13 @@ fs::path plots_script() {
   }
   const fs::path source = fs::path(DELAM_COMPARE_PYTHON_DIR) / "plots.py";
   if (!std::string(DELAM_COMPARE_PYTHON_DIR).empty() && fs::exists(source)) return source;
-  throw Error("plots.py not found (looked in $DELAM_PLOTS_SCRIPT, <delam>/../share/delam/, the source tree); use --no-plots");
+  throw Error(
+      "plots.py not found (looked in $DELAM_PLOTS_SCRIPT, <delam>/../share/delam/, the source "
+      "tree); use --no-plots");
 }
 
-void run_measure(const fs::path& run, const fs::path& dir, const MeasureOptions& o, std::ostream& report) {
+void run_measure(const fs::path& run, const fs::path& dir, const MeasureOptions& o,
+                 std::ostream& report) {
   StagedDirectory staged(dir, ExistingOutput::refuse);
   // Progress to stderr, results to `report`.
   std::ostream* log = o.quiet ? nullptr : &std::cerr;
@@ -481,8 +541,8 @@ void run_measure(const fs::path& run, const fs::path& dir, const MeasureOptions&
   fmt::print(report, "results written to {}\n", fs::absolute(dir).string());
 }
 
-CompareResult run_compare(const std::vector<fs::path>& paths, const fs::path& dir, const CompareOptions& o,
-                          std::ostream& report) {
+CompareResult run_compare(const std::vector<fs::path>& paths, const fs::path& dir,
+                          const CompareOptions& o, std::ostream& report) {
   if (paths.size() < 2) throw Error("compare needs at least two runs");
   Tolerances tol = o.tolerances.empty() ? default_tolerances() : read_tolerances(o.tolerances);
   for (const std::string& a : o.overrides) apply_tolerance_override(tol, a);
@@ -502,28 +562,34 @@ CompareResult run_compare(const std::vector<fs::path>& paths, const fs::path& di
     r.run = load_run(paths[k], mo.load);
     const scenario::Scenario& s = r.run.scenario;
     // One scenario: the same name, sheet, particles and nuclei (model parameters may differ).
-    bool same = s.name == ref_s.name && s.sheet.size_nm.x == ref_s.sheet.size_nm.x &&
-                s.sheet.size_nm.y == ref_s.sheet.size_nm.y && s.sheet.boundary == ref_s.sheet.boundary &&
-                s.particles.size() == ref_s.particles.size() && s.nuclei.size() == ref_s.nuclei.size();
+    bool same =
+        s.name == ref_s.name && s.sheet.size_nm.x == ref_s.sheet.size_nm.x &&
+        s.sheet.size_nm.y == ref_s.sheet.size_nm.y && s.sheet.boundary == ref_s.sheet.boundary &&
+        s.particles.size() == ref_s.particles.size() && s.nuclei.size() == ref_s.nuclei.size();
     for (std::size_t p = 0; same && p < s.particles.size(); ++p)
       same = s.particles[p].center_nm.x == ref_s.particles[p].center_nm.x &&
              s.particles[p].center_nm.y == ref_s.particles[p].center_nm.y &&
              s.particles[p].diameter_nm == ref_s.particles[p].diameter_nm;
     if (!same)
-      throw InputError(s.source.string(), 0,
-                       fmt::format("scenario \"{}\" of {} is not scenario \"{}\" of {} (compare runs of one scenario)", s.name,
-                                   paths[k].string(), ref_s.name, paths[0].string()));
+      throw InputError(
+          s.source.string(), 0,
+          fmt::format(
+              "scenario \"{}\" of {} is not scenario \"{}\" of {} (compare runs of one scenario)",
+              s.name, paths[k].string(), ref_s.name, paths[0].string()));
     std::string label = r.run.sheet.label;
     for (int n = 2; labels.count(label); ++n) label = fmt::format("{}_{}", r.run.sheet.label, n);
     labels.insert(label);
     r.run.sheet.label = label;
-    log_line(log, fmt::format("  {}: {} {} atoms from {} (step {}, {})", label, r.run.sheet.ids.size(), r.run.sheet.model,
-                              r.run.sheet.source, r.run.sheet.step, r.run.sheet.coordinates));
+    log_line(log, fmt::format("  {}: {} {} atoms from {} (step {}, {})", label,
+                              r.run.sheet.ids.size(), r.run.sheet.model, r.run.sheet.source,
+                              r.run.sheet.step, r.run.sheet.coordinates));
     measure_loaded(r, mo, grid, log);
     if (o.register_runs) {
       const RigidTransform t = register_fields(runs[0].m.field, r.m.field, o.registration);
-      log_line(log, fmt::format("  {}: registered onto {}: x' = R({:.4f} deg) x + ({:.3f}, {:.3f}) A; RMS dh {:.3f} -> {:.3f} A",
-                                label, runs[0].m.label, t.theta_deg, t.tx_A, t.ty_A, t.rms_before_A, t.rms_after_A));
+      log_line(log, fmt::format("  {}: registered onto {}: x' = R({:.4f} deg) x + ({:.3f}, {:.3f}) "
+                                "A; RMS dh {:.3f} -> {:.3f} A",
+                                label, runs[0].m.label, t.theta_deg, t.tx_A, t.ty_A, t.rms_before_A,
+                                t.rms_after_A));
       apply_transform(r.run.sheet, t);
       measure_loaded(r, mo, grid, log);
       r.registration = t;
@@ -540,8 +606,12 @@ CompareResult run_compare(const std::vector<fs::path>& paths, const fs::path& di
   }
 
   const fs::path tmp = staged.path();
-  json scores = {{"format", "delam-scores"}, {"version", 1}, {"delam_version", std::string(version())},
-                 {"tolerances_source", tol.source}, {"pass", result.pass}, {"failures", result.failures}};
+  json scores = {{"format", "delam-scores"},
+                 {"version", 1},
+                 {"delam_version", std::string(version())},
+                 {"tolerances_source", tol.source},
+                 {"pass", result.pass},
+                 {"failures", result.failures}};
   json tj = json::object();
   for (const auto& [k, v] : tol.value) tj[k] = std::isinf(v) ? json("inf") : json(v);
   scores["tolerances"] = tj;
@@ -550,11 +620,17 @@ CompareResult run_compare(const std::vector<fs::path>& paths, const fs::path& di
   for (const PairScores& p : result.pairs) {
     json checks = json::array();
     for (const Check& c : p.checks) {
-      checks.push_back({{"name", c.name}, {"a", num(c.a)}, {"b", num(c.b)}, {"value", num(c.value)}, {"kind", c.kind},
-                        {"tolerance", std::isinf(c.tolerance) ? json("inf") : json(c.tolerance)}, {"pass", c.pass},
+      checks.push_back({{"name", c.name},
+                        {"a", num(c.a)},
+                        {"b", num(c.b)},
+                        {"value", num(c.value)},
+                        {"kind", c.kind},
+                        {"tolerance", std::isinf(c.tolerance) ? json("inf") : json(c.tolerance)},
+                        {"pass", c.pass},
                         {"note", c.note}});
-      scores_csv += fmt::format("{},{},{},{},{},{},{},{},{},\"{}\"\n", p.reference, p.other, c.name, csv_num(c.a), csv_num(c.b),
-                                csv_num(c.value), c.kind, std::isinf(c.tolerance) ? "inf" : csv_num(c.tolerance),
+      scores_csv += fmt::format("{},{},{},{},{},{},{},{},{},\"{}\"\n", p.reference, p.other, c.name,
+                                csv_num(c.a), csv_num(c.b), csv_num(c.value), c.kind,
+                                std::isinf(c.tolerance) ? "inf" : csv_num(c.tolerance),
                                 c.pass ? "pass" : "FAIL", c.note);
     }
     json profiles = json::array();
@@ -563,9 +639,13 @@ CompareResult run_compare(const std::vector<fs::path>& paths, const fs::path& di
     pairs.push_back({{"reference", p.reference},
                      {"other", p.other},
                      {"pass", p.pass},
-                     {"field", {{"common_cells", p.field.common_cells}, {"common_fraction", num(p.field.common_fraction)},
-                                {"rmse_A", num(p.field.rmse_A)}, {"max_abs_dh_A", num(p.field.max_abs_dh_A)},
-                                {"pearson_r", num(p.field.pearson_r)}, {"mean_dh_A", num(p.field.mean_dh_A)}}},
+                     {"field",
+                      {{"common_cells", p.field.common_cells},
+                       {"common_fraction", num(p.field.common_fraction)},
+                       {"rmse_A", num(p.field.rmse_A)},
+                       {"max_abs_dh_A", num(p.field.max_abs_dh_A)},
+                       {"pearson_r", num(p.field.pearson_r)},
+                       {"mean_dh_A", num(p.field.mean_dh_A)}}},
                      {"profiles", profiles},
                      {"checks", checks},
                      {"failures", p.failures}});
@@ -585,7 +665,8 @@ CompareResult run_compare(const std::vector<fs::path>& paths, const fs::path& di
     io::h5::Node rg = f.create_group("runs");
     for (const MeasuredRun& r : runs) write_run(rg, r.m.label, r);
     io::h5::Node dg = f.create_group("differences");
-    const std::vector<std::uint64_t> shape{static_cast<std::uint64_t>(grid.ny), static_cast<std::uint64_t>(grid.nx)};
+    const std::vector<std::uint64_t> shape{static_cast<std::uint64_t>(grid.ny),
+                                           static_cast<std::uint64_t>(grid.nx)};
     for (const PairScores& p : result.pairs) {
       const std::string name = p.other + "_minus_" + p.reference;
       dg.write(name, std::span<const double>(p.field.dh), shape);
@@ -595,7 +676,9 @@ CompareResult run_compare(const std::vector<fs::path>& paths, const fs::path& di
     }
     f.write_string("scores_json", scores.dump(2));
   }
-  json metrics = {{"format", "delam-compare-metrics"}, {"version", kMeasureFormatVersion}, {"runs", json::array()}};
+  json metrics = {{"format", "delam-compare-metrics"},
+                  {"version", kMeasureFormatVersion},
+                  {"runs", json::array()}};
   for (const MeasuredRun& r : runs) metrics["runs"].push_back(json::parse(metrics_json_text(r)));
   write_file_atomically(tmp / "metrics.json", metrics.dump(2) + "\n");
   write_file_atomically(tmp / "scores.json", scores.dump(2) + "\n");
@@ -612,11 +695,14 @@ CompareResult run_compare(const std::vector<fs::path>& paths, const fs::path& di
 
   for (const MeasuredRun& r : runs) print_summary(report, r);
   for (const PairScores& p : result.pairs)
-    fmt::print(report, "{} vs {}: RMSE {:.3f} A, max |dh| {:.3f} A, Pearson r {:.4f} over {:.1f} % common area: {}\n", p.other,
-               p.reference, p.field.rmse_A, p.field.max_abs_dh_A, p.field.pearson_r, 100 * p.field.common_fraction,
-               p.pass ? "PASS" : "FAIL");
+    fmt::print(report,
+               "{} vs {}: RMSE {:.3f} A, max |dh| {:.3f} A, Pearson r {:.4f} over {:.1f} % common "
+               "area: {}\n",
+               p.other, p.reference, p.field.rmse_A, p.field.max_abs_dh_A, p.field.pearson_r,
+               100 * p.field.common_fraction, p.pass ? "PASS" : "FAIL");
   for (const std::string& f : result.failures) fmt::print(report, "  failed: {}\n", f);
-  fmt::print(report, "verdict: {}\nresults written to {}\n", result.pass ? "PASS" : "FAIL", fs::absolute(dir).string());
+  fmt::print(report, "verdict: {}\nresults written to {}\n", result.pass ? "PASS" : "FAIL",
+             fs::absolute(dir).string());
   return result;
 }
 

@@ -63,7 +63,8 @@ Tolerances read_tolerances(const std::filesystem::path& file) {
   if (format != "delam-tolerances") root.fail("format", "expected \"delam-tolerances\"");
   const std::int64_t version = root.integer("version");
   if (version != kTolerancesVersion)
-    root.fail("version", fmt::format("unsupported tolerance file version (this delam reads {})", kTolerancesVersion));
+    root.fail("version", fmt::format("unsupported tolerance file version (this delam reads {})",
+                                     kTolerancesVersion));
   Tolerances t = default_tolerances();
   t.source = file.string();
   for (const char* table : {"height", "metrics", "stress"}) {
@@ -106,7 +107,8 @@ void apply_tolerance_override(Tolerances& t, const std::string& a) {
   if (!t.value.count(key)) {
     std::vector<std::string> keys;
     for (const auto& [k, v] : defaults()) keys.push_back(k);
-    throw Error(fmt::format("--tol {}: unknown tolerance \"{}\" (known: {})", a, key, fmt::join(keys, ", ")));
+    throw Error(fmt::format("--tol {}: unknown tolerance \"{}\" (known: {})", a, key,
+                            fmt::join(keys, ", ")));
   }
   double v = 0;
   if (val == "inf") {
@@ -128,7 +130,9 @@ void apply_tolerance_override(Tolerances& t, const std::string& a) {
 FieldScores score_fields(const HeightField& a, const HeightField& b) {
   if (a.grid.nx != b.grid.nx || a.grid.ny != b.grid.ny || std::abs(a.grid.x0 - b.grid.x0) > 1e-6 ||
       std::abs(a.grid.y0 - b.grid.y0) > 1e-6 || std::abs(a.grid.dx - b.grid.dx) > 1e-9)
-    throw Error("compare: the runs' height fields are on different grids (different scenarios or periodic boxes?)");
+    throw Error(
+        "compare: the runs' height fields are on different grids (different scenarios or periodic "
+        "boxes?)");
   FieldScores s;
   s.dh.assign(a.h.size(), kNaN);
   std::size_t either = 0;
@@ -160,7 +164,8 @@ FieldScores score_fields(const HeightField& a, const HeightField& b) {
   const double va = saa / n - (sa / n) * (sa / n), vb = sbb / n - (sb / n) * (sb / n);
   const double cov = sab / n - (sa / n) * (sb / n);
   // Two flat fields correlate perfectly by convention when they also agree.
-  s.pearson_r = (va > 1e-24 && vb > 1e-24) ? cov / std::sqrt(va * vb) : (s.rmse_A < 1e-9 ? 1.0 : 0.0);
+  s.pearson_r =
+      (va > 1e-24 && vb > 1e-24) ? cov / std::sqrt(va * vb) : (s.rmse_A < 1e-9 ? 1.0 : 0.0);
   return s;
 }
 
@@ -170,7 +175,8 @@ PairScores score_pair(const RunMeasurement& A, const RunMeasurement& B, const To
   p.other = B.label;
   p.field = score_fields(A.field, B.field);
   auto tol = [&](const std::string& k) { return t.value.at(k); };
-  auto add = [&](const std::string& key, double a, double b, double value, const std::string& kind, std::string note = {}) {
+  auto add = [&](const std::string& key, double a, double b, double value, const std::string& kind,
+                 std::string note = {}) {
     Check c;
     c.name = key;
     c.a = a;
@@ -220,17 +226,21 @@ PairScores score_pair(const RunMeasurement& A, const RunMeasurement& B, const To
     }
     p.profiles.push_back(ps);
   }
-  add("height.profile_rmse_A", kNaN, kNaN, p.profiles.empty() || profile_missing ? kNaN : worst_profile, "max",
+  add("height.profile_rmse_A", kNaN, kNaN,
+      p.profiles.empty() || profile_missing ? kNaN : worst_profile, "max",
       p.profiles.empty() ? "no profiles" : "worst profile: " + worst_name);
 
   const WrinkleMetrics& wa = A.wrinkles;
   const WrinkleMetrics& wb = B.wrinkles;
-  auto diff = [&](const std::string& key, double a, double b) { add(key, a, b, std::abs(b - a), "max"); };
+  auto diff = [&](const std::string& key, double a, double b) {
+    add(key, a, b, std::abs(b - a), "max");
+  };
   diff("metrics.z_conformed_A", A.field.z_conformed_A, B.field.z_conformed_A);
   diff("metrics.delaminated_fraction", wa.delaminated_fraction, wb.delaminated_fraction);
   diff("metrics.max_height_A", wa.max_height_A, wb.max_height_A);
   diff("metrics.center_height_A", wa.center_height_A, wb.center_height_A);
-  diff("metrics.ridge_count", static_cast<double>(wa.ridges.size()), static_cast<double>(wb.ridges.size()));
+  diff("metrics.ridge_count", static_cast<double>(wa.ridges.size()),
+       static_cast<double>(wb.ridges.size()));
   auto total_length = [](const WrinkleMetrics& w) {
     double s = 0;
     for (const Ridge& r : w.ridges) s += r.length_nm;
@@ -250,18 +260,24 @@ PairScores score_pair(const RunMeasurement& A, const RunMeasurement& B, const To
   diff("metrics.mean_ridge_fwhm_nm", mean_fwhm(wa), mean_fwhm(wb));
   {
     double worst = 0;
-    for (std::size_t k = 0; k < std::min(wa.ridges_per_particle.size(), wb.ridges_per_particle.size()); ++k)
-      worst = std::max(worst, std::abs(static_cast<double>(wa.ridges_per_particle[k] - wb.ridges_per_particle[k])));
-    add("metrics.ridges_per_particle", kNaN, kNaN, worst, "max", "largest difference over the particles");
+    for (std::size_t k = 0;
+         k < std::min(wa.ridges_per_particle.size(), wb.ridges_per_particle.size()); ++k)
+      worst = std::max(worst, std::abs(static_cast<double>(wa.ridges_per_particle[k] -
+                                                           wb.ridges_per_particle[k])));
+    add("metrics.ridges_per_particle", kNaN, kNaN, worst, "max",
+        "largest difference over the particles");
   }
   {
-    std::set<std::array<int, 2>> sa(wa.joined_pairs.begin(), wa.joined_pairs.end()), sb(wb.joined_pairs.begin(), wb.joined_pairs.end());
+    std::set<std::array<int, 2>> sa(wa.joined_pairs.begin(), wa.joined_pairs.end()),
+        sb(wb.joined_pairs.begin(), wb.joined_pairs.end());
     std::vector<std::array<int, 2>> only;
-    std::set_symmetric_difference(sa.begin(), sa.end(), sb.begin(), sb.end(), std::back_inserter(only));
+    std::set_symmetric_difference(sa.begin(), sa.end(), sb.begin(), sb.end(),
+                                  std::back_inserter(only));
     std::string note;
     for (const auto& q : only) note += fmt::format("({},{}) ", q[0], q[1]);
-    add("metrics.joined_particle_pairs", static_cast<double>(sa.size()), static_cast<double>(sb.size()),
-        static_cast<double>(only.size()), "max", note.empty() ? "" : "joined in only one run: " + note);
+    add("metrics.joined_particle_pairs", static_cast<double>(sa.size()),
+        static_cast<double>(sb.size()), static_cast<double>(only.size()), "max",
+        note.empty() ? "" : "joined in only one run: " + note);
   }
   {
     double mu = 0, nu = 0, xi = 0;
@@ -274,13 +290,16 @@ PairScores score_pair(const RunMeasurement& A, const RunMeasurement& B, const To
       add("metrics.nuclei_mu_nm", kNaN, kNaN, mu, "max", "largest difference over the nuclei");
       add("metrics.nuclei_nu_nm", kNaN, kNaN, nu, "max", "largest difference over the nuclei");
       add("metrics.nuclei_xi_nm", kNaN, kNaN, xi, "max", "largest difference over the nuclei");
-      add("metrics.nuclei_joined", wa.nuclei_joined, wb.nuclei_joined, wa.nuclei_joined == wb.nuclei_joined ? 0 : 1, "max");
+      add("metrics.nuclei_joined", wa.nuclei_joined, wb.nuclei_joined,
+          wa.nuclei_joined == wb.nuclei_joined ? 0 : 1, "max");
     }
   }
   if (A.edges.applicable && B.edges.applicable) {
     double worst = 0;
-    for (std::size_t k = 0; k < 4; ++k) worst = std::max(worst, std::abs(A.edges.contraction_nm[k] - B.edges.contraction_nm[k]));
-    add("metrics.edge_contraction_nm", kNaN, kNaN, worst, "max", "largest difference over the four edges");
+    for (std::size_t k = 0; k < 4; ++k)
+      worst = std::max(worst, std::abs(A.edges.contraction_nm[k] - B.edges.contraction_nm[k]));
+    add("metrics.edge_contraction_nm", kNaN, kNaN, worst, "max",
+        "largest difference over the four edges");
     add("metrics.centroid_drift_nm", kNaN, kNaN,
         std::hypot(A.edges.centroid_drift_x_nm - B.edges.centroid_drift_x_nm,
                    A.edges.centroid_drift_y_nm - B.edges.centroid_drift_y_nm),
@@ -295,13 +314,15 @@ PairScores score_pair(const RunMeasurement& A, const RunMeasurement& B, const To
       sum += (x - y) * (x - y);
       ++n;
     }
-    add("stress.trace_rmse_GPa", kNaN, kNaN, n ? std::sqrt(sum / static_cast<double>(n)) : kNaN, "max");
+    add("stress.trace_rmse_GPa", kNaN, kNaN, n ? std::sqrt(sum / static_cast<double>(n)) : kNaN,
+        "max");
   }
   for (const Check& c : p.checks)
     if (!c.pass) {
       p.pass = false;
-      p.failures.push_back(fmt::format("{} vs {}: {} = {:.6g} {} {:.6g}{}", B.label, A.label, c.name, c.value,
-                                       c.kind == "min" ? "<" : ">", c.tolerance, c.note.empty() ? "" : " (" + c.note + ")"));
+      p.failures.push_back(fmt::format("{} vs {}: {} = {:.6g} {} {:.6g}{}", B.label, A.label,
+                                       c.name, c.value, c.kind == "min" ? "<" : ">", c.tolerance,
+                                       c.note.empty() ? "" : " (" + c.note + ")"));
     }
   return p;
 }

@@ -93,7 +93,8 @@ Raw read_dump_raw(const fs::path& file, const LoadOptions& opt) {
   r.coordinates = io::to_string(p.style);
   r.count_line = f.first_atom_line - 6;
   r.lines.resize(p.rows.size());
-  for (std::size_t k = 0; k < p.rows.size(); ++k) r.lines[k] = f.first_atom_line + static_cast<int>(p.rows[k]);
+  for (std::size_t k = 0; k < p.rows.size(); ++k)
+    r.lines[k] = f.first_atom_line + static_cast<int>(p.rows[k]);
   const auto types = io::dump_column_sorted(f, p, "type");
   for (double t : types) r.types.push_back(static_cast<int>(std::lround(t)));
   if (auto cols = stress_columns(f)) {
@@ -105,7 +106,8 @@ Raw read_dump_raw(const fs::path& file, const LoadOptions& opt) {
   }
   if (f.box.periodic(0) && f.box.periodic(1)) {
     if (f.box.triclinic && f.box.xy != 0)
-      throw InputError(file.string(), f.first_atom_line - 5, "tilted (xy != 0) periodic boxes are not supported");
+      throw InputError(file.string(), f.first_atom_line - 5,
+                       "tilted (xy != 0) periodic boxes are not supported");
     r.have_box = true;
     r.lo_x = f.box.lo.x;
     r.lo_y = f.box.lo.y;
@@ -120,7 +122,8 @@ Raw read_data_raw(const fs::path& file) {
   Raw r;
   std::vector<std::size_t> order(d.atoms.size());
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return d.atoms[a].id < d.atoms[b].id; });
+  std::sort(order.begin(), order.end(),
+            [&](auto a, auto b) { return d.atoms[a].id < d.atoms[b].id; });
   for (std::size_t k : order) {
     const io::DataAtom& a = d.atoms[k];
     r.ids.push_back(a.id);
@@ -164,7 +167,8 @@ Raw read_h5md_raw(const fs::path& file, const LoadOptions& opt) {
   r.scenario_text = h.scenario_toml;
   r.model = h.model;
   for (std::size_t i = 1; i < r.ids.size(); ++i)
-    if (r.ids[i] == r.ids[i - 1]) throw InputError(file.string(), 0, fmt::format("duplicate particle id {}", r.ids[i]));
+    if (r.ids[i] == r.ids[i - 1])
+      throw InputError(file.string(), 0, fmt::format("duplicate particle id {}", r.ids[i]));
   return r;
 }
 
@@ -172,7 +176,8 @@ Raw read_h5md_raw(const fs::path& file, const LoadOptions& opt) {
 /// several types are present.
 void select_sheet(Raw& r, const LoadOptions& opt, SheetState& s, const std::string& file) {
   if (r.types.empty()) {
-    if (!opt.sheet_types.empty()) s.notes.push_back("the file has no atom types; --sheet-types ignored");
+    if (!opt.sheet_types.empty())
+      s.notes.push_back("the file has no atom types; --sheet-types ignored");
     return;
   }
   std::set<int> present(r.types.begin(), r.types.end());
@@ -198,8 +203,9 @@ void select_sheet(Raw& r, const LoadOptions& opt, SheetState& s, const std::stri
     if (!r.stress.empty()) out.stress.push_back(r.stress[i]);
   }
   if (out.ids.empty())
-    throw InputError(file, 0, fmt::format("no atoms of the sheet type(s) {} (types present: {})", fmt::join(keep, ","),
-                                          fmt::join(present, ",")));
+    throw InputError(file, 0,
+                     fmt::format("no atoms of the sheet type(s) {} (types present: {})",
+                                 fmt::join(keep, ","), fmt::join(present, ",")));
   r.ids.swap(out.ids);
   r.x.swap(out.x);
   r.lines.swap(out.lines);
@@ -214,18 +220,22 @@ SheetKind kind_of(const std::string& model, std::size_t atoms, const scenario::S
 }
 
 /// Coarse runs: the lattice of the scenario, ids 1..N, each particle near its site.
-void check_coarse_layout(const SheetState& s, const scenario::Scenario& sc, const scenario::SheetLattice& lat,
-                         int count_line) {
+void check_coarse_layout(const SheetState& s, const scenario::Scenario& sc,
+                         const scenario::SheetLattice& lat, int count_line) {
   const std::size_t n = s.ids.size();
   if (n != static_cast<std::size_t>(lat.count()))
-    throw InputError(s.source, count_line,
-                     fmt::format("{} particles, but scenario \"{}\" has a {} x {} coarse lattice of {} particles", n,
-                                 sc.name, lat.nx, lat.ny, lat.count()));
+    throw InputError(
+        s.source, count_line,
+        fmt::format(
+            "{} particles, but scenario \"{}\" has a {} x {} coarse lattice of {} particles", n,
+            sc.name, lat.nx, lat.ny, lat.count()));
   const double limit = 0.2 * std::min(lat.size_x(), lat.size_y());
   for (std::size_t k = 0; k < n; ++k) {
     if (s.ids[k] != static_cast<std::int64_t>(k + 1))
-      throw InputError(s.source, s.lines[k],
-                       fmt::format("particle ids must be 1..{} (the coarse lattice order); found id {}", n, s.ids[k]));
+      throw InputError(
+          s.source, s.lines[k],
+          fmt::format("particle ids must be 1..{} (the coarse lattice order); found id {}", n,
+                      s.ids[k]));
     const int i = static_cast<int>(k) % lat.nx, j = static_cast<int>(k) / lat.nx;
     const Vec3 site = lat.position(i, j, 0);
     double dx = s.x[k].x - site.x, dy = s.x[k].y - site.y;
@@ -234,10 +244,12 @@ void check_coarse_layout(const SheetState& s, const scenario::Scenario& sc, cons
       dy -= s.box_ly * std::round(dy / s.box_ly);
     }
     if (std::hypot(dx, dy) > limit)
-      throw InputError(s.source, s.lines[k],
-                       fmt::format("particle {} at ({:.1f}, {:.1f}) A is {:.1f} A from its lattice site ({:.1f}, {:.1f}) "
-                                   "A: the file does not match scenario \"{}\"'s lattice",
-                                   s.ids[k], s.x[k].x, s.x[k].y, std::hypot(dx, dy), site.x, site.y, sc.name));
+      throw InputError(
+          s.source, s.lines[k],
+          fmt::format("particle {} at ({:.1f}, {:.1f}) A is {:.1f} A from its lattice site "
+                      "({:.1f}, {:.1f}) "
+                      "A: the file does not match scenario \"{}\"'s lattice",
+                      s.ids[k], s.x[k].x, s.x[k].y, std::hypot(dx, dy), site.x, site.y, sc.name));
   }
 }
 
@@ -247,11 +259,13 @@ void check_atomistic_count(const SheetState& s, const scenario::Scenario& sc, in
   const double expected = area / kGrapheneAreaPerAtom_A2;
   const double n = static_cast<double>(s.ids.size());
   if (std::abs(n / expected - 1.0) > 0.15)
-    throw InputError(s.source, count_line,
-                     fmt::format("{} sheet atoms, but scenario \"{}\" ({} x {} nm, {} layer(s)) holds about {:.0f} "
-                                 "graphene atoms: the file does not match the scenario",
-                                 s.ids.size(), sc.name, sc.sheet.size_nm.x, sc.sheet.size_nm.y, sc.sheet.layers,
-                                 expected));
+    throw InputError(
+        s.source, count_line,
+        fmt::format(
+            "{} sheet atoms, but scenario \"{}\" ({} x {} nm, {} layer(s)) holds about {:.0f} "
+            "graphene atoms: the file does not match the scenario",
+            s.ids.size(), sc.name, sc.sheet.size_nm.x, sc.sheet.size_nm.y, sc.sheet.layers,
+            expected));
 }
 
 /// No sheet atom deep inside a scenario nanoparticle (a sphere resting on z = 0): otherwise the
@@ -269,12 +283,14 @@ void check_particles(const SheetState& s, const scenario::Scenario& sc) {
       }
       const double r = std::sqrt(dx * dx + dy * dy + (s.x[k].z - R) * (s.x[k].z - R));
       if (R - r > depth_limit)
-        throw InputError(s.source, s.lines[k],
-                         fmt::format("atom {} at ({:.1f}, {:.1f}, {:.1f}) A is {:.1f} A inside particles[{}] of scenario "
-                                     "\"{}\" (centre ({}, {}) nm, diameter {} nm): the run does not match the "
-                                     "scenario's particle layout",
-                                     s.ids[k], s.x[k].x, s.x[k].y, s.x[k].z, R - r, p, sc.name, part.center_nm.x,
-                                     part.center_nm.y, part.diameter_nm));
+        throw InputError(
+            s.source, s.lines[k],
+            fmt::format("atom {} at ({:.1f}, {:.1f}, {:.1f}) A is {:.1f} A inside particles[{}] of "
+                        "scenario "
+                        "\"{}\" (centre ({}, {}) nm, diameter {} nm): the run does not match the "
+                        "scenario's particle layout",
+                        s.ids[k], s.x[k].x, s.x[k].y, s.x[k].z, R - r, p, sc.name, part.center_nm.x,
+                        part.center_nm.y, part.diameter_nm));
     }
   }
 }
@@ -310,12 +326,13 @@ LoadedRun load_run(const fs::path& run, const LoadOptions& opt) {
       std::vector<std::string> listed;
       for (const char* key : {"final_dump", "final_h5md", "h5md", "trajectory_h5md", "final_data"})
         if (m.outputs.count(key)) listed.push_back(fmt::format("{} = {}", key, m.outputs.at(key)));
-      throw InputError(manifest.string(), 0,
-                       fmt::format("no final state to measure: {} (status \"{}\"{})",
-                                   listed.empty() ? std::string("outputs names none of final_dump, final_h5md, "
-                                                                "h5md, trajectory_h5md, final_data")
-                                                  : fmt::format("{} not found", fmt::join(listed, ", ")),
-                                   m.status, m.message.empty() ? "" : "; " + m.message));
+      throw InputError(
+          manifest.string(), 0,
+          fmt::format("no final state to measure: {} (status \"{}\"{})",
+                      listed.empty() ? std::string("outputs names none of final_dump, final_h5md, "
+                                                   "h5md, trajectory_h5md, final_data")
+                                     : fmt::format("{} not found", fmt::join(listed, ", ")),
+                      m.status, m.message.empty() ? "" : "; " + m.message));
     }
     if (m.status == "failed")
       throw InputError(manifest.string(), 0, "status", "failed",
@@ -332,9 +349,11 @@ LoadedRun load_run(const fs::path& run, const LoadOptions& opt) {
     if (!opt.scenario.empty()) {
       sc = scenario::read_scenario(opt.scenario);
     } else if (!raw.scenario_text.empty()) {
-      sc = scenario::parse_scenario(raw.scenario_text, file.string() + ":/parameters/delam/scenario");
+      sc = scenario::parse_scenario(raw.scenario_text,
+                                    file.string() + ":/parameters/delam/scenario");
     } else {
-      throw InputError(file.string(), 0, "a raw dump or data file needs --scenario (the scenario it was run with)");
+      throw InputError(file.string(), 0,
+                       "a raw dump or data file needs --scenario (the scenario it was run with)");
     }
   }
   if (model.empty()) model = raw.model;
@@ -344,7 +363,8 @@ LoadedRun load_run(const fs::path& run, const LoadOptions& opt) {
 
   SheetState& st = out.sheet;
   st.source = file.string();
-  st.label = opt.label.empty() ? stem_label(out.run_dir.empty() ? file.stem() : out.run_dir) : opt.label;
+  st.label =
+      opt.label.empty() ? stem_label(out.run_dir.empty() ? file.stem() : out.run_dir) : opt.label;
   st.step = raw.step;
   st.coordinates = raw.coordinates;
   select_sheet(raw, opt, st, file.string());
@@ -364,20 +384,23 @@ LoadedRun load_run(const fs::path& run, const LoadOptions& opt) {
       st.box_lx = raw.lx;
       st.box_ly = raw.ly;
     } else {
-      throw InputError(file.string(), 0,
-                       fmt::format("scenario \"{}\" is periodic but the file's box is not periodic in x and y", s.name));
+      throw InputError(
+          file.string(), 0,
+          fmt::format("scenario \"{}\" is periodic but the file's box is not periodic in x and y",
+                      s.name));
     }
   }
   if (st.kind == SheetKind::coarse) {
     check_coarse_layout(st, s, lat, raw.count_line);
     st.atom_volume_A3 = coarse_atom_volume(s);
-    st.atom_volume_note = fmt::format("coarse: stress_area {} A^2 x layer_thickness {} A x {} layer(s)",
-                                      s.coarse.stress_area, s.coarse.layer_thickness, s.sheet.layers);
+    st.atom_volume_note =
+        fmt::format("coarse: stress_area {} A^2 x layer_thickness {} A x {} layer(s)",
+                    s.coarse.stress_area, s.coarse.layer_thickness, s.sheet.layers);
   } else {
     check_atomistic_count(st, s, raw.count_line);
     st.atom_volume_A3 = kGrapheneAreaPerAtom_A2 * kGrapheneThickness_A;
-    st.atom_volume_note = fmt::format("atomistic graphene: {} A^2 per atom x {} A thickness", kGrapheneAreaPerAtom_A2,
-                                      kGrapheneThickness_A);
+    st.atom_volume_note = fmt::format("atomistic graphene: {} A^2 per atom x {} A thickness",
+                                      kGrapheneAreaPerAtom_A2, kGrapheneThickness_A);
   }
   check_particles(st, s);
 
@@ -385,7 +408,8 @@ LoadedRun load_run(const fs::path& run, const LoadOptions& opt) {
   if (st.kind == SheetKind::coarse) {
     st.reference.resize(static_cast<std::size_t>(lat.count()));
     for (int j = 0; j < lat.ny; ++j)
-      for (int i = 0; i < lat.nx; ++i) st.reference[static_cast<std::size_t>(lat.index(i, j))] = lat.position(i, j, 0);
+      for (int i = 0; i < lat.nx; ++i)
+        st.reference[static_cast<std::size_t>(lat.index(i, j))] = lat.position(i, j, 0);
     st.reference_source = "the scenario's coarse lattice";
   } else if (!out.run_dir.empty()) {
     const RunManifest m = read_run_manifest(out.run_dir);

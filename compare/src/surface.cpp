@@ -72,7 +72,8 @@ Triangulation delaunay_triangulation(const SheetState& s, double max_edge) {
         for (int sy = -1; sy <= 1; ++sy) {
           if (sx == 0 && sy == 0) continue;
           const double x = px[k] + sx * s.box_lx, y = py[k] + sy * s.box_ly;
-          if (x < lo_x - margin || x > lo_x + s.box_lx + margin || y < lo_y - margin || y > lo_y + s.box_ly + margin)
+          if (x < lo_x - margin || x > lo_x + s.box_lx + margin || y < lo_y - margin ||
+              y > lo_y + s.box_ly + margin)
             continue;
           px.push_back(x);
           py.push_back(y);
@@ -80,9 +81,12 @@ Triangulation delaunay_triangulation(const SheetState& s, double max_edge) {
         }
     }
   }
-  const double xmin = *std::min_element(px.begin(), px.end()), xmax = *std::max_element(px.begin(), px.end());
-  const double ymin = *std::min_element(py.begin(), py.end()), ymax = *std::max_element(py.begin(), py.end());
-  cv::Subdiv2D subdiv(cv::Rect(-2, -2, static_cast<int>(std::ceil(xmax - xmin)) + 5, static_cast<int>(std::ceil(ymax - ymin)) + 5));
+  const double xmin = *std::min_element(px.begin(), px.end()),
+               xmax = *std::max_element(px.begin(), px.end());
+  const double ymin = *std::min_element(py.begin(), py.end()),
+               ymax = *std::max_element(py.begin(), py.end());
+  cv::Subdiv2D subdiv(cv::Rect(-2, -2, static_cast<int>(std::ceil(xmax - xmin)) + 5,
+                               static_cast<int>(std::ceil(ymax - ymin)) + 5));
   // Subdiv2D works in float: insert coordinates relative to the bounding box corner.
   std::unordered_map<std::uint64_t, int> point_atom;
   point_atom.reserve(px.size());
@@ -97,15 +101,18 @@ Triangulation delaunay_triangulation(const SheetState& s, double max_edge) {
   // per-atom jitter of <= 0.01 A (the same for an atom and its images) makes it unique; the
   // interpolation itself uses the true positions.
   auto jitter = [](int a, int axis) {
-    std::uint64_t z = static_cast<std::uint64_t>(a) * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(axis + 1);
+    std::uint64_t z = static_cast<std::uint64_t>(a) * 0x9E3779B97F4A7C15ull +
+                      static_cast<std::uint64_t>(axis + 1);
     z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
     z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
     z ^= z >> 31;
     return 0.02 * (static_cast<double>(z >> 11) / 9007199254740992.0 - 0.5);
   };
   for (std::size_t k = 0; k < px.size(); ++k) {
-    const float fx = static_cast<float>(px[k] + jitter(atom[k], 0) - xmin), fy = static_cast<float>(py[k] + jitter(atom[k], 1) - ymin);
-    if (point_atom.emplace(key(fx, fy), static_cast<int>(k)).second) subdiv.insert(cv::Point2f(fx, fy));
+    const float fx = static_cast<float>(px[k] + jitter(atom[k], 0) - xmin),
+                fy = static_cast<float>(py[k] + jitter(atom[k], 1) - ymin);
+    if (point_atom.emplace(key(fx, fy), static_cast<int>(k)).second)
+      subdiv.insert(cv::Point2f(fx, fy));
   }
   std::vector<cv::Vec6f> list;
   subdiv.getTriangleList(list);
@@ -132,21 +139,25 @@ Triangulation delaunay_triangulation(const SheetState& s, double max_edge) {
     if (!ok) continue;
     c.longest = 0;
     for (int k = 0; k < 3; ++k) {
-      const int a = c.p[static_cast<std::size_t>(k)], b = c.p[static_cast<std::size_t>((k + 1) % 3)];
-      c.longest = std::max(c.longest, std::hypot(px[static_cast<std::size_t>(a)] - px[static_cast<std::size_t>(b)],
-                                                 py[static_cast<std::size_t>(a)] - py[static_cast<std::size_t>(b)]));
+      const int a = c.p[static_cast<std::size_t>(k)],
+                b = c.p[static_cast<std::size_t>((k + 1) % 3)];
+      c.longest = std::max(
+          c.longest, std::hypot(px[static_cast<std::size_t>(a)] - px[static_cast<std::size_t>(b)],
+                                py[static_cast<std::size_t>(a)] - py[static_cast<std::size_t>(b)]));
     }
     edges.push_back(c.longest);
     cands.push_back(c);
   }
-  if (cands.empty()) throw Error(fmt::format("{}: the sheet's atoms could not be triangulated", s.source));
+  if (cands.empty())
+    throw Error(fmt::format("{}: the sheet's atoms could not be triangulated", s.source));
   if (!(max_edge > 0)) {
-    std::nth_element(edges.begin(), edges.begin() + static_cast<std::ptrdiff_t>(edges.size() / 2), edges.end());
+    std::nth_element(edges.begin(), edges.begin() + static_cast<std::ptrdiff_t>(edges.size() / 2),
+                     edges.end());
     max_edge = 2.0 * edges[edges.size() / 2];
   }
   Triangulation t;
-  t.method = fmt::format("Delaunay of in-plane positions (OpenCV Subdiv2D), edges <= {:.2f} A{}", max_edge,
-                         s.periodic ? ", periodic images" : "");
+  t.method = fmt::format("Delaunay of in-plane positions (OpenCV Subdiv2D), edges <= {:.2f} A{}",
+                         max_edge, s.periodic ? ", periodic images" : "");
   for (const Cand& c : cands) {
     if (c.longest > max_edge) continue;
     if (s.periodic) {
@@ -158,7 +169,8 @@ Triangulation delaunay_triangulation(const SheetState& s, double max_edge) {
       }
       if (cx < lo_x || cx >= lo_x + s.box_lx || cy < lo_y || cy >= lo_y + s.box_ly) continue;
     }
-    t.triangles.push_back({atom[static_cast<std::size_t>(c.p[0])], atom[static_cast<std::size_t>(c.p[1])],
+    t.triangles.push_back({atom[static_cast<std::size_t>(c.p[0])],
+                           atom[static_cast<std::size_t>(c.p[1])],
                            atom[static_cast<std::size_t>(c.p[2])]});
   }
   return t;
@@ -169,7 +181,8 @@ Triangulation sheet_triangulation(const SheetState& sheet, const scenario::Scena
   return delaunay_triangulation(sheet);
 }
 
-SurfaceSampler::SurfaceSampler(const SheetState& s, const Triangulation& tri, std::vector<std::vector<double>> fields)
+SurfaceSampler::SurfaceSampler(const SheetState& s, const Triangulation& tri,
+                               std::vector<std::vector<double>> fields)
     : fields_(std::move(fields)) {
   for (const auto& f : fields_)
     if (f.size() != s.x.size()) throw Error("SurfaceSampler: every field needs one value per atom");
@@ -201,8 +214,10 @@ SurfaceSampler::SurfaceSampler(const SheetState& s, const Triangulation& tri, st
       t.x[0] = wx;
       t.y[0] = wy;
     }
-    const double det = (t.x[1] - t.x[0]) * (t.y[2] - t.y[0]) - (t.x[2] - t.x[0]) * (t.y[1] - t.y[0]);
-    if (std::abs(det) < 1e-10) continue;  // seen edge-on (a vertical wall): no area to interpolate on
+    const double det =
+        (t.x[1] - t.x[0]) * (t.y[2] - t.y[0]) - (t.x[2] - t.x[0]) * (t.y[1] - t.y[0]);
+    if (std::abs(det) < 1e-10)
+      continue;  // seen edge-on (a vertical wall): no area to interpolate on
     t.inv_det = 1.0 / det;
     t.xmin = std::min({t.x[0], t.x[1], t.x[2]});
     t.xmax = std::max({t.x[0], t.x[1], t.x[2]});
@@ -238,8 +253,10 @@ SurfaceSampler::SurfaceSampler(const SheetState& s, const Triangulation& tri, st
     nby_ = std::max(1, static_cast<int>(std::floor((ymax - ymin) / bin)) + 1);
   }
   auto for_bins = [&](const Tri& t, auto&& f) {
-    const int i0 = static_cast<int>(std::floor((t.xmin - bx0_) / binx_)), i1 = static_cast<int>(std::floor((t.xmax - bx0_) / binx_));
-    const int j0 = static_cast<int>(std::floor((t.ymin - by0_) / biny_)), j1 = static_cast<int>(std::floor((t.ymax - by0_) / biny_));
+    const int i0 = static_cast<int>(std::floor((t.xmin - bx0_) / binx_)),
+              i1 = static_cast<int>(std::floor((t.xmax - bx0_) / binx_));
+    const int j0 = static_cast<int>(std::floor((t.ymin - by0_) / biny_)),
+              j1 = static_cast<int>(std::floor((t.ymax - by0_) / biny_));
     for (int j = j0; j <= j1; ++j)
       for (int i = i0; i <= i1; ++i) {
         int ii = i, jj = j;
@@ -249,7 +266,8 @@ SurfaceSampler::SurfaceSampler(const SheetState& s, const Triangulation& tri, st
         } else if (ii < 0 || jj < 0 || ii >= nbx_ || jj >= nby_) {
           continue;
         }
-        f(static_cast<std::size_t>(jj) * static_cast<std::size_t>(nbx_) + static_cast<std::size_t>(ii));
+        f(static_cast<std::size_t>(jj) * static_cast<std::size_t>(nbx_) +
+          static_cast<std::size_t>(ii));
       }
   };
   const std::size_t nbins = static_cast<std::size_t>(nbx_) * static_cast<std::size_t>(nby_);
@@ -259,7 +277,8 @@ SurfaceSampler::SurfaceSampler(const SheetState& s, const Triangulation& tri, st
   bin_start_ = count;
   bin_items_.resize(count.back());
   std::vector<std::uint32_t> fill(count.begin(), count.end() - 1);
-  for (std::uint32_t k = 0; k < tris_.size(); ++k) for_bins(tris_[k], [&](std::size_t b) { bin_items_[fill[b]++] = k; });
+  for (std::uint32_t k = 0; k < tris_.size(); ++k)
+    for_bins(tris_[k], [&](std::size_t b) { bin_items_[fill[b]++] = k; });
 }
 
 bool SurfaceSampler::inside(const Tri& t, double px, double py, double l[3]) const {
@@ -275,14 +294,16 @@ bool SurfaceSampler::sample(double x, double y, double* out) const {
     x = lo_x_ + std::fmod(std::fmod(x - lo_x_, lx_) + lx_, lx_);
     y = lo_y_ + std::fmod(std::fmod(y - lo_y_, ly_) + ly_, ly_);
   }
-  int i = static_cast<int>(std::floor((x - bx0_) / binx_)), j = static_cast<int>(std::floor((y - by0_) / biny_));
+  int i = static_cast<int>(std::floor((x - bx0_) / binx_)),
+      j = static_cast<int>(std::floor((y - by0_) / biny_));
   if (periodic_) {
     i = std::min(std::max(i, 0), nbx_ - 1);
     j = std::min(std::max(j, 0), nby_ - 1);
   } else if (i < 0 || j < 0 || i >= nbx_ || j >= nby_) {
     return false;
   }
-  const std::size_t b = static_cast<std::size_t>(j) * static_cast<std::size_t>(nbx_) + static_cast<std::size_t>(i);
+  const std::size_t b =
+      static_cast<std::size_t>(j) * static_cast<std::size_t>(nbx_) + static_cast<std::size_t>(i);
   bool found = false;
   double best = -1e300;
   double lbest[3] = {0, 0, 0};
@@ -301,7 +322,8 @@ bool SurfaceSampler::sample(double x, double y, double* out) const {
         double l[3];
         if (!inside(t, qx, qy, l)) continue;
         const auto& z = fields_[0];
-        const double v = l[0] * z[static_cast<std::size_t>(t.v[0])] + l[1] * z[static_cast<std::size_t>(t.v[1])] +
+        const double v = l[0] * z[static_cast<std::size_t>(t.v[0])] +
+                         l[1] * z[static_cast<std::size_t>(t.v[1])] +
                          l[2] * z[static_cast<std::size_t>(t.v[2])];
         if (!found || v > best) {
           found = true;
@@ -315,7 +337,8 @@ bool SurfaceSampler::sample(double x, double y, double* out) const {
   if (!found) return false;
   for (std::size_t f = 0; f < fields_.size(); ++f) {
     const auto& v = fields_[f];
-    out[f] = lbest[0] * v[static_cast<std::size_t>(tbest->v[0])] + lbest[1] * v[static_cast<std::size_t>(tbest->v[1])] +
+    out[f] = lbest[0] * v[static_cast<std::size_t>(tbest->v[0])] +
+             lbest[1] * v[static_cast<std::size_t>(tbest->v[1])] +
              lbest[2] * v[static_cast<std::size_t>(tbest->v[2])];
   }
   return true;

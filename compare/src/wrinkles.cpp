@@ -33,9 +33,7 @@ struct Topo {
   }
   std::size_t idx(int i, int j) const { return g.index(i, j); }
   /// Physical step between neighbouring cells along direction k, A.
-  double step(int k) const {
-    return std::hypot(kDi[k] * g.dx, kDj[k] * g.dy);
-  }
+  double step(int k) const { return std::hypot(kDi[k] * g.dx, kDj[k] * g.dy); }
   /// Displacement from cell a to cell b (minimum image), A.
   void delta(int ai, int aj, int bi, int bj, double& dx, double& dy) const {
     int di = bi - ai, dj = bj - aj;
@@ -56,11 +54,13 @@ std::vector<std::uint8_t> skeletonize(const Grid& g, const std::vector<std::uint
     for (int i = 0; i < g.nx; ++i) m.at<std::uint8_t>(j, i) = mask[g.index(i, j)] ? 255 : 0;
   const int pad = g.periodic ? std::min({32, g.nx - 1, g.ny - 1}) : 2;
   cv::Mat padded, thin;
-  cv::copyMakeBorder(m, padded, pad, pad, pad, pad, g.periodic ? cv::BORDER_WRAP : cv::BORDER_CONSTANT, cv::Scalar(0));
+  cv::copyMakeBorder(m, padded, pad, pad, pad, pad,
+                     g.periodic ? cv::BORDER_WRAP : cv::BORDER_CONSTANT, cv::Scalar(0));
   cv::ximgproc::thinning(padded, thin, cv::ximgproc::THINNING_GUOHALL);
   std::vector<std::uint8_t> out(g.size(), 0);
   for (int j = 0; j < g.ny; ++j)
-    for (int i = 0; i < g.nx; ++i) out[g.index(i, j)] = thin.at<std::uint8_t>(j + pad, i + pad) ? 1 : 0;
+    for (int i = 0; i < g.nx; ++i)
+      out[g.index(i, j)] = thin.at<std::uint8_t>(j + pad, i + pad) ? 1 : 0;
   return out;
 }
 
@@ -75,13 +75,14 @@ struct Segment {
 struct Graph {
   std::vector<Segment> segments;
   std::vector<std::vector<std::array<int, 2>>> junctions;  ///< cells of each junction node
-  std::vector<int> junction_particle;                        ///< particle a junction node touches, -1
+  std::vector<int> junction_particle;                      ///< particle a junction node touches, -1
 };
 
 /// Split the skeleton into segments between junctions (cells with >= 3 skeleton neighbours,
 /// clustered), particle footprints and free ends; junctions with exactly two segments are
 /// dissolved into one segment.
-Graph build_graph(const Topo& t, const std::vector<std::uint8_t>& skel, const std::vector<int>& near_particle) {
+Graph build_graph(const Topo& t, const std::vector<std::uint8_t>& skel,
+                  const std::vector<int>& near_particle) {
   const Grid& g = t.g;
   Graph G;
   std::vector<int> degree(g.size(), 0);
@@ -107,7 +108,8 @@ Graph build_graph(const Topo& t, const std::vector<std::uint8_t>& skel, const st
         auto [a, b] = stack.back();
         stack.pop_back();
         G.junctions[static_cast<std::size_t>(id)].push_back({a, b});
-        if (near_particle[t.idx(a, b)] >= 0) G.junction_particle[static_cast<std::size_t>(id)] = near_particle[t.idx(a, b)];
+        if (near_particle[t.idx(a, b)] >= 0)
+          G.junction_particle[static_cast<std::size_t>(id)] = near_particle[t.idx(a, b)];
         t.neighbours(a, b, [&](int c, int d, int) {
           const std::size_t q = t.idx(c, d);
           if (skel[q] && degree[q] >= 3 && jnode[q] < 0) {
@@ -200,7 +202,8 @@ Graph build_graph(const Topo& t, const std::vector<std::uint8_t>& skel, const st
       }
       S.node[static_cast<std::size_t>(e)] = node;
       if (node >= 0 && G.junction_particle[static_cast<std::size_t>(node)] >= 0)
-        S.particle[static_cast<std::size_t>(e)] = G.junction_particle[static_cast<std::size_t>(node)];
+        S.particle[static_cast<std::size_t>(e)] =
+            G.junction_particle[static_cast<std::size_t>(node)];
       else if (node < 0)
         S.particle[static_cast<std::size_t>(e)] = near_particle[t.idx(c[0], c[1])];
     }
@@ -247,7 +250,8 @@ void dissolve_two_way_junctions(const Topo& t, Graph& G) {
     for (std::size_t s = 0; s < G.segments.size(); ++s)
       for (int e = 0; e < 2; ++e)
         if (G.segments[s].node[static_cast<std::size_t>(e)] >= 0)
-          at[static_cast<std::size_t>(G.segments[s].node[static_cast<std::size_t>(e)])].push_back({static_cast<int>(s), e});
+          at[static_cast<std::size_t>(G.segments[s].node[static_cast<std::size_t>(e)])].push_back(
+              {static_cast<int>(s), e});
     for (std::size_t n = 0; n < at.size(); ++n) {
       if (at[n].size() != 2 || G.junction_particle[n] >= 0) continue;
       auto [sa, ea] = at[n][0];
@@ -262,7 +266,8 @@ void dissolve_two_way_junctions(const Topo& t, Graph& G) {
         changed = true;
         break;
       }
-      Segment A = G.segments[static_cast<std::size_t>(sa)], B = G.segments[static_cast<std::size_t>(sb)];
+      Segment A = G.segments[static_cast<std::size_t>(sa)],
+              B = G.segments[static_cast<std::size_t>(sb)];
       if (ea == 0) {
         std::reverse(A.cells.begin(), A.cells.end());
         std::swap(A.node[0], A.node[1]);
@@ -329,7 +334,8 @@ double median(std::vector<double> v) {
 }
 
 /// Positions of the cells along a ridge, unwrapped to be continuous, A.
-std::vector<std::array<double, 2>> unwrapped_positions(const Topo& t, const std::vector<std::array<int, 2>>& cells) {
+std::vector<std::array<double, 2>> unwrapped_positions(
+    const Topo& t, const std::vector<std::array<int, 2>>& cells) {
   std::vector<std::array<double, 2>> p;
   p.reserve(cells.size());
   p.push_back({t.g.x(cells[0][0]), t.g.y(cells[0][1])});
@@ -350,7 +356,8 @@ struct Sections {
 
 Sections cross_sections(const HeightField& f, const std::vector<std::array<double, 2>>& p) {
   const Grid& g = f.grid;
-  const double cell = std::max(g.dx, g.dy), fine = 0.1 * std::min(g.dx, g.dy), ds = 0.25 * std::min(g.dx, g.dy);
+  const double cell = std::max(g.dx, g.dy), fine = 0.1 * std::min(g.dx, g.dy),
+               ds = 0.25 * std::min(g.dx, g.dy);
   const double reach = 150.0;  // A
   Sections out;
   const std::size_t n = p.size();
@@ -403,8 +410,10 @@ Sections cross_sections(const HeightField& f, const std::vector<std::array<doubl
 /// along the end tangent to where h falls below the threshold (exit distance e), measure the
 /// threshold half-width w of the cross-section there, and correct the length by e - w (either
 /// sign). p: unwrapped positions, end 0 = front, 1 = back. A.
-double free_end_extension(const HeightField& f, double threshold, const std::vector<std::array<double, 2>>& p, int end,
-                          std::array<double, 2>& tip, const std::vector<int>& footprint, int& reaches) {
+double free_end_extension(const HeightField& f, double threshold,
+                          const std::vector<std::array<double, 2>>& p, int end,
+                          std::array<double, 2>& tip, const std::vector<int>& footprint,
+                          int& reaches) {
   const Grid& g = f.grid;
   const std::size_t n = p.size();
   const auto& e = end == 0 ? p.front() : p.back();
@@ -427,7 +436,8 @@ double free_end_extension(const HeightField& f, double threshold, const std::vec
   for (double s = 0; s < reach; s += ds) {
     const double x = e[0] + s * tx, y = e[1] + s * ty;
     if (!above(x, y)) break;
-    int ci = static_cast<int>(std::lround((x - g.x0) / g.dx)), cj = static_cast<int>(std::lround((y - g.y0) / g.dy));
+    int ci = static_cast<int>(std::lround((x - g.x0) / g.dx)),
+        cj = static_cast<int>(std::lround((y - g.y0) / g.dy));
     if (g.wrap(ci, cj) && footprint[g.index(ci, cj)] >= 0) {
       reaches = footprint[g.index(ci, cj)];
       return 0;
@@ -472,13 +482,18 @@ double principal_angle(const std::vector<std::array<double, 2>>& p) {
 struct UnionFind {
   std::vector<int> p;
   explicit UnionFind(std::size_t n) : p(n) { std::iota(p.begin(), p.end(), 0); }
-  int find(int a) { return p[static_cast<std::size_t>(a)] == a ? a : p[static_cast<std::size_t>(a)] = find(p[static_cast<std::size_t>(a)]); }
+  int find(int a) {
+    return p[static_cast<std::size_t>(a)] == a
+               ? a
+               : p[static_cast<std::size_t>(a)] = find(p[static_cast<std::size_t>(a)]);
+  }
   void unite(int a, int b) { p[static_cast<std::size_t>(find(a))] = find(b); }
 };
 
 }  // namespace
 
-WrinkleMetrics measure_wrinkles(const HeightField& f, const scenario::Scenario& s, const WrinkleOptions& o) {
+WrinkleMetrics measure_wrinkles(const HeightField& f, const scenario::Scenario& s,
+                                const WrinkleOptions& o) {
   const Grid& g = f.grid;
   const Topo t{g};
   WrinkleMetrics w;
@@ -514,7 +529,8 @@ WrinkleMetrics measure_wrinkles(const HeightField& f, const scenario::Scenario& 
       ++delam_cells;
     }
   }
-  w.delaminated_fraction = sheet_cells ? static_cast<double>(delam_cells) / static_cast<double>(sheet_cells) : 0;
+  w.delaminated_fraction =
+      sheet_cells ? static_cast<double>(delam_cells) / static_cast<double>(sheet_cells) : 0;
   w.delaminated_area_nm2 = static_cast<double>(delam_cells) * g.cell_area() / 100.0;
 
   if (!s.particles.empty()) {
@@ -558,7 +574,8 @@ WrinkleMetrics measure_wrinkles(const HeightField& f, const scenario::Scenario& 
     dissolve_two_way_junctions(t, G);
     bool pruned = false;
     for (const Segment& S : G.segments) {
-      const bool free0 = S.node[0] < 0 && S.particle[0] < 0, free1 = S.node[1] < 0 && S.particle[1] < 0;
+      const bool free0 = S.node[0] < 0 && S.particle[0] < 0,
+                 free1 = S.node[1] < 0 && S.particle[1] < 0;
       // Short pieces that join nothing new: spurs, loops, and stubs from a particle back to itself.
       const bool self = S.particle[0] >= 0 && S.particle[0] == S.particle[1];
       const bool same_junction = S.node[0] >= 0 && S.node[0] == S.node[1];
@@ -600,7 +617,9 @@ WrinkleMetrics measure_wrinkles(const HeightField& f, const scenario::Scenario& 
     if (!S.loop) {
       std::array<double, 2>* ends[2] = {&r.start_A, &r.end_A};
       for (int e = 0; e < 2; ++e) {
-        if (S.node[static_cast<std::size_t>(e)] >= 0 || S.particle[static_cast<std::size_t>(e)] >= 0) continue;
+        if (S.node[static_cast<std::size_t>(e)] >= 0 ||
+            S.particle[static_cast<std::size_t>(e)] >= 0)
+          continue;
         int reaches = -1;
         length += free_end_extension(f, o.threshold_A, pos, e, *ends[e], cut, reaches);
         if (reaches >= 0) S.particle[static_cast<std::size_t>(e)] = reaches;
@@ -634,7 +653,8 @@ WrinkleMetrics measure_wrinkles(const HeightField& f, const scenario::Scenario& 
     // Joins: junction components, with particles as terminals.
     const int n0 = S.node[0], n1 = S.node[1], p0 = S.particle[0], p1 = S.particle[1];
     if (n0 >= 0 && n1 >= 0) uf.unite(n0, n1);
-    if (p0 >= 0 && p1 >= 0 && p0 != p1 && n0 < 0 && n1 < 0) pairs.insert({std::min(p0, p1), std::max(p0, p1)});
+    if (p0 >= 0 && p1 >= 0 && p0 != p1 && n0 < 0 && n1 < 0)
+      pairs.insert({std::min(p0, p1), std::max(p0, p1)});
     const int idx = static_cast<int>(w.ridges.size()) + 1;
     for (const auto& c : S.cells) w.skeleton[t.idx(c[0], c[1])] = idx;
     w.ridges.push_back(std::move(r));
@@ -642,7 +662,8 @@ WrinkleMetrics measure_wrinkles(const HeightField& f, const scenario::Scenario& 
   // A particle is connected to the junction components its ridges (or its junctions) reach.
   for (const Segment& S : G.segments)
     for (int e = 0; e < 2; ++e) {
-      const int p = S.particle[static_cast<std::size_t>(e)], other = S.node[static_cast<std::size_t>(1 - e)];
+      const int p = S.particle[static_cast<std::size_t>(e)],
+                other = S.node[static_cast<std::size_t>(1 - e)];
       const int own = S.node[static_cast<std::size_t>(e)];
       if (p < 0) continue;
       if (own >= 0) particle_nodes[static_cast<std::size_t>(p)].insert(uf.find(own));
@@ -658,13 +679,15 @@ WrinkleMetrics measure_wrinkles(const HeightField& f, const scenario::Scenario& 
       const auto& A = s.particles[a];
       const auto& B = s.particles[b];
       double dx, dy;
-      g.delta(A.center_nm.x * 10, A.center_nm.y * 10, B.center_nm.x * 10, B.center_nm.y * 10, dx, dy);
+      g.delta(A.center_nm.x * 10, A.center_nm.y * 10, B.center_nm.x * 10, B.center_nm.y * 10, dx,
+              dy);
       const double d = std::hypot(dx, dy);
       if (d > (A.diameter_nm + B.diameter_nm) * 5.0 + 2 * cell) continue;
       bool inside = true;
       for (double u = 0; u <= 1.0 && inside; u += 0.25 * cell / std::max(d, 1e-9)) {
         double h;
-        inside = f.at(A.center_nm.x * 10 + u * dx, A.center_nm.y * 10 + u * dy, h) && h > o.threshold_A;
+        inside =
+            f.at(A.center_nm.x * 10 + u * dx, A.center_nm.y * 10 + u * dy, h) && h > o.threshold_A;
       }
       if (inside) pairs.insert({static_cast<int>(a), static_cast<int>(b)});
     }
@@ -713,8 +736,8 @@ WrinkleMetrics measure_wrinkles(const HeightField& f, const scenario::Scenario& 
           double ddx, ddy;
           g.delta(F.ox, F.oy, g.x(i), g.y(j), ddx, ddy);
           const double along = ddx * F.ux + ddy * F.uy, across = -ddx * F.uy + ddy * F.ux;
-          if (along <= F.L && along >= -(F.half_w + margin) && std::abs(across) <= F.half_w + margin &&
-              !excluded[g.index(i, j)])
+          if (along <= F.L && along >= -(F.half_w + margin) &&
+              std::abs(across) <= F.half_w + margin && !excluded[g.index(i, j)])
             excluded[g.index(i, j)] = static_cast<int>(k) + 1;
         }
     }
@@ -733,11 +756,12 @@ WrinkleMetrics measure_wrinkles(const HeightField& f, const scenario::Scenario& 
           double ddx, ddy;
           g.delta(F.ox, F.oy, g.x(i), g.y(j), ddx, ddy);
           const double along = ddx * F.ux + ddy * F.uy, across = -ddx * F.uy + ddy * F.ux;
-          if (along < F.L - 2 * cell || along > F.L + 2 * cell || std::abs(across) > F.half_w + 2 * cell +
-                                                                       w.nuclei[k].margin_nm * 10)
+          if (along < F.L - 2 * cell || along > F.L + 2 * cell ||
+              std::abs(across) > F.half_w + 2 * cell + w.nuclei[k].margin_nm * 10)
             continue;
           bool touches = false;
-          t.neighbours(i, j, [&](int a, int b, int) { touches = touches || excluded[g.index(a, b)]; });
+          t.neighbours(i, j,
+                       [&](int a, int b, int) { touches = touches || excluded[g.index(a, b)]; });
           if (!touches) continue;
           double bx, by;
           g.delta(w.nuclei[k].base_x_A, w.nuclei[k].base_y_A, g.x(i), g.y(j), bx, by);
@@ -753,7 +777,8 @@ WrinkleMetrics measure_wrinkles(const HeightField& f, const scenario::Scenario& 
       auto [d, q] = pq.top();
       pq.pop();
       if (d > dist[q]) continue;
-      const int i = static_cast<int>(q % static_cast<std::size_t>(g.nx)), j = static_cast<int>(q / static_cast<std::size_t>(g.nx));
+      const int i = static_cast<int>(q % static_cast<std::size_t>(g.nx)),
+                j = static_cast<int>(q / static_cast<std::size_t>(g.nx));
       t.neighbours(i, j, [&](int a, int b, int dir) {
         const std::size_t r = g.index(a, b);
         if (!full[r] || excluded[r]) return;
@@ -775,7 +800,8 @@ WrinkleMetrics measure_wrinkles(const HeightField& f, const scenario::Scenario& 
       while (!stack.empty()) {
         const std::size_t c = stack.back();
         stack.pop_back();
-        const int i = static_cast<int>(c % static_cast<std::size_t>(g.nx)), j = static_cast<int>(c / static_cast<std::size_t>(g.nx));
+        const int i = static_cast<int>(c % static_cast<std::size_t>(g.nx)),
+                  j = static_cast<int>(c / static_cast<std::size_t>(g.nx));
         t.neighbours(i, j, [&](int a, int b, int) {
           const std::size_t r = g.index(a, b);
           if (full[r] && !excluded[r] && comp[r] < 0) {
@@ -811,7 +837,8 @@ WrinkleMetrics measure_wrinkles(const HeightField& f, const scenario::Scenario& 
         if (comp[q] < 0) continue;
         t.neighbours(i, j, [&](int a, int b, int) {
           const std::size_t r = g.index(a, b);
-          if (excluded[r] && full[r]) zones_touched[static_cast<std::size_t>(comp[q])].insert(excluded[r] - 1);
+          if (excluded[r] && full[r])
+            zones_touched[static_cast<std::size_t>(comp[q])].insert(excluded[r] - 1);
         });
       }
     for (std::size_t k = 0; k < K; ++k) {
@@ -834,15 +861,18 @@ WrinkleMetrics measure_wrinkles(const HeightField& f, const scenario::Scenario& 
       for (std::size_t b = a + 1; b < K; ++b) {
         bool joined = false;
         for (int c : comps_of[a])
-          joined = joined || comps_of[b].count(c) || zones_touched[static_cast<std::size_t>(c)].count(static_cast<int>(b));
-        for (int c : comps_of[b]) joined = joined || zones_touched[static_cast<std::size_t>(c)].count(static_cast<int>(a));
+          joined = joined || comps_of[b].count(c) ||
+                   zones_touched[static_cast<std::size_t>(c)].count(static_cast<int>(b));
+        for (int c : comps_of[b])
+          joined = joined || zones_touched[static_cast<std::size_t>(c)].count(static_cast<int>(a));
         if (joined) {
           w.nuclei_joined_pairs.push_back({static_cast<int>(a), static_cast<int>(b)});
           nu.unite(static_cast<int>(a), static_cast<int>(b));
         }
       }
     w.nuclei_joined = K >= 2;
-    for (std::size_t k = 1; k < K; ++k) w.nuclei_joined = w.nuclei_joined && nu.find(0) == nu.find(static_cast<int>(k));
+    for (std::size_t k = 1; k < K; ++k)
+      w.nuclei_joined = w.nuclei_joined && nu.find(0) == nu.find(static_cast<int>(k));
   }
   return w;
 }

@@ -34,7 +34,8 @@ struct Series {
   }
 };
 
-hid_t extendible(hid_t loc, const char* name, hid_t type, const std::vector<hsize_t>& inner, hsize_t chunk_frames) {
+hid_t extendible(hid_t loc, const char* name, hid_t type, const std::vector<hsize_t>& inner,
+                 hsize_t chunk_frames) {
   std::vector<hsize_t> dims{0}, maxd{H5S_UNLIMITED}, chunk{chunk_frames};
   for (hsize_t d : inner) {
     dims.push_back(d);
@@ -64,7 +65,8 @@ void set_string_attr(hid_t obj, const char* name, std::string_view value) {
   H5Tclose(type);
 }
 
-void append_rows(hid_t d, hid_t memtype, const std::vector<hsize_t>& inner, hsize_t index, const void* data) {
+void append_rows(hid_t d, hid_t memtype, const std::vector<hsize_t>& inner, hsize_t index,
+                 const void* data) {
   std::vector<hsize_t> dims{index + 1}, start{index}, count{1};
   for (hsize_t k : inner) {
     dims.push_back(k);
@@ -89,8 +91,9 @@ struct H5mdWriter::Impl {
   H5mdBox box_info;
   std::map<std::string, Series, std::less<>> series;  ///< by path relative to the file root
 
-  Series& element(const std::string& key, hid_t parent, const std::string& name, const std::vector<hsize_t>& inner,
-                  const char* unit, std::string_view time_unit = "ps") {
+  Series& element(const std::string& key, hid_t parent, const std::string& name,
+                  const std::vector<hsize_t>& inner, const char* unit,
+                  std::string_view time_unit = "ps") {
     auto it = series.find(key);
     if (it != series.end()) return it->second;
     Series s;
@@ -99,19 +102,23 @@ struct H5mdWriter::Impl {
     if (s.group < 0) throw Error(fmt::format("H5MD: cannot create element {}", key));
     hsize_t per_frame = 1;
     for (hsize_t d : inner) per_frame *= d;
-    const hsize_t chunk = std::max<hsize_t>(1, std::min<hsize_t>(1024, (1u << 20) / 8 / std::max<hsize_t>(per_frame, 1)));
+    const hsize_t chunk = std::max<hsize_t>(
+        1, std::min<hsize_t>(1024, (1u << 20) / 8 / std::max<hsize_t>(per_frame, 1)));
     s.step = extendible(s.group, "step", H5T_STD_I64LE, {}, 1024);
     s.time = extendible(s.group, "time", H5T_IEEE_F64LE, {}, 1024);
     s.value = extendible(s.group, "value", H5T_IEEE_F64LE, inner, chunk);
-    if (s.step < 0 || s.time < 0 || s.value < 0) throw Error(fmt::format("H5MD: cannot create datasets of {}", key));
+    if (s.step < 0 || s.time < 0 || s.value < 0)
+      throw Error(fmt::format("H5MD: cannot create datasets of {}", key));
     set_string_attr(s.time, "unit", time_unit);
     if (unit && *unit) set_string_attr(s.value, "unit", unit);
     return series.emplace(key, s).first->second;
   }
 
-  void append(Series& s, std::int64_t step, double time, const double* values, const std::string& key) {
+  void append(Series& s, std::int64_t step, double time, const double* values,
+              const std::string& key) {
     if (s.started && step < s.last_step)
-      throw Error(fmt::format("H5MD: {} frames must have non-decreasing steps ({} after {})", key, step, s.last_step));
+      throw Error(fmt::format("H5MD: {} frames must have non-decreasing steps ({} after {})", key,
+                              step, s.last_step));
     append_rows(s.step, H5T_NATIVE_INT64, {}, s.frames, &step);
     append_rows(s.time, H5T_NATIVE_DOUBLE, {}, s.frames, &time);
     append_rows(s.value, H5T_NATIVE_DOUBLE, s.inner, s.frames, values);
@@ -135,8 +142,10 @@ struct H5mdWriter::Impl {
   }
 };
 
-H5mdWriter::H5mdWriter(fs::path path, const H5mdHeader& h) : impl_(std::make_unique<Impl>()), path_(std::move(path)) {
-  if (h.ids.empty()) throw Error(fmt::format("{}: H5MD file needs at least one particle", path_.string()));
+H5mdWriter::H5mdWriter(fs::path path, const H5mdHeader& h)
+    : impl_(std::make_unique<Impl>()), path_(std::move(path)) {
+  if (h.ids.empty())
+    throw Error(fmt::format("{}: H5MD file needs at least one particle", path_.string()));
   temp_ = path_;
   temp_ += fmt::format(".tmp-{}", ::getpid());
   h5::quiet_hdf5_errors();
@@ -180,7 +189,8 @@ void H5mdWriter::write_header(const H5mdHeader& h) {
     box.attr("dimension", static_cast<std::int64_t>(3));
     if (h.box.periodic_xy) {
       if (!(h.box.lx > 0 && h.box.ly > 0 && h.box.lz_vacuum > 0))
-        throw Error(fmt::format("{}: periodic H5MD box needs positive lx, ly, lz_vacuum", path_.string()));
+        throw Error(
+            fmt::format("{}: periodic H5MD box needs positive lx, ly, lz_vacuum", path_.string()));
       box.attr("boundary", std::vector<std::string>{"periodic", "periodic", "periodic"});
       box.attr("delam_boundary", std::vector<std::string>{"periodic", "periodic", "none"});
     } else {
@@ -239,8 +249,8 @@ void H5mdWriter::append_force(std::int64_t step, double time_ps, const Vec3* f) 
   m.append(s, step, time_ps, converted.data(), "force");
 }
 
-void H5mdWriter::append_observable(std::string_view name, std::int64_t step, double time_ps, double value,
-                                   std::string_view unit) {
+void H5mdWriter::append_observable(std::string_view name, std::int64_t step, double time_ps,
+                                   double value, std::string_view unit) {
   Impl& m = *impl_;
   if (name.empty() || name.find('/') != std::string_view::npos)
     throw Error(fmt::format("H5MD: bad observable name \"{}\"", name));
@@ -284,7 +294,8 @@ namespace {
 std::vector<double> read_frame_rows(const h5::Node& g, const std::string& name, hsize_t index,
                                     std::vector<hsize_t>* shape) {
   hid_t d = H5Dopen2(g.id(), name.c_str(), H5P_DEFAULT);
-  if (d < 0) throw InputError(g.file(), 0, fmt::format("HDF5 dataset {} is missing", g.child_path(name)));
+  if (d < 0)
+    throw InputError(g.file(), 0, fmt::format("HDF5 dataset {} is missing", g.child_path(name)));
   hid_t fspace = H5Dget_space(d);
   const int rank = H5Sget_simple_extent_ndims(fspace);
   std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(rank, 0)));
@@ -306,7 +317,9 @@ std::vector<double> read_frame_rows(const h5::Node& g, const std::string& name, 
   H5Sclose(mspace);
   H5Sclose(fspace);
   H5Dclose(d);
-  if (st < 0) throw InputError(g.file(), 0, fmt::format("cannot read frame {} of {}", index, g.child_path(name)));
+  if (st < 0)
+    throw InputError(g.file(), 0,
+                     fmt::format("cannot read frame {} of {}", index, g.child_path(name)));
   if (shape) shape->assign(dims.begin(), dims.end());
   return out;
 }
@@ -328,14 +341,17 @@ H5mdFrame read_h5md_frame(const fs::path& path, std::int64_t frame) {
     throw InputError(file, 0, "not a delam H5MD file (no /parameters/delam)");
   h5::Node params = root.group("parameters/delam");
   const std::string format = params.attr_string("format");
-  if (format != "delam-h5md") throw InputError(file, 0, "format", format, "expected \"delam-h5md\"");
+  if (format != "delam-h5md")
+    throw InputError(file, 0, "format", format, "expected \"delam-h5md\"");
   const auto fv = params.attr_ints("format_version");
   if (fv.size() != 1 || fv[0] != kH5mdFormatVersion)
-    throw InputError(file, 0, "format_version", fv.empty() ? "?" : std::to_string(fv[0]),
-                     fmt::format("unsupported delam H5MD version (this delam reads {})", kH5mdFormatVersion));
+    throw InputError(
+        file, 0, "format_version", fv.empty() ? "?" : std::to_string(fv[0]),
+        fmt::format("unsupported delam H5MD version (this delam reads {})", kH5mdFormatVersion));
   out.model = params.attr_string("model");
   out.scenario_toml = params.attr_string("scenario");
-  if (root.has_attr("version", "h5md/creator")) out.creator_version = root.attr_string("version", "h5md/creator");
+  if (root.has_attr("version", "h5md/creator"))
+    out.creator_version = root.attr_string("version", "h5md/creator");
 
   h5::Node sheet = root.group("particles/sheet");
   out.ids = sheet.read_ints("id");
@@ -349,14 +365,17 @@ H5mdFrame read_h5md_frame(const fs::path& path, std::int64_t frame) {
   const std::int64_t index = frame < 0 ? out.frames + frame : frame;
   if (index < 0 || index >= out.frames)
     throw InputError(file, 0, "frame", std::to_string(frame),
-                     fmt::format("the file has {} position frame(s) (0..{}, or -1 = last)", out.frames, out.frames - 1));
+                     fmt::format("the file has {} position frame(s) (0..{}, or -1 = last)",
+                                 out.frames, out.frames - 1));
   out.frame = index;
   out.step = steps[static_cast<std::size_t>(index)];
   out.time_ps = times.size() == steps.size() ? times[static_cast<std::size_t>(index)] : 0.0;
   std::vector<hsize_t> shape;
   const auto xv = read_frame_rows(pos, "value", static_cast<hsize_t>(index), &shape);
   if (shape.size() != 3 || shape[1] != n || shape[2] != 3)
-    throw InputError(file, 0, fmt::format("/particles/sheet/position/value has shape incompatible with {} ids", n));
+    throw InputError(
+        file, 0,
+        fmt::format("/particles/sheet/position/value has shape incompatible with {} ids", n));
   out.x.resize(n);
   for (std::size_t i = 0; i < n; ++i) out.x[i] = {xv[3 * i], xv[3 * i + 1], xv[3 * i + 2]};
   for (const Vec3& p : out.x)
@@ -364,7 +383,8 @@ H5mdFrame read_h5md_frame(const fs::path& path, std::int64_t frame) {
       throw InputError(file, 0, fmt::format("non-finite position in frame {}", index));
 
   const auto boundary = sheet.attr_strings("delam_boundary", "box");
-  out.box.periodic_xy = boundary.size() == 3 && boundary[0] == "periodic" && boundary[1] == "periodic";
+  out.box.periodic_xy =
+      boundary.size() == 3 && boundary[0] == "periodic" && boundary[1] == "periodic";
   if (out.box.periodic_xy) {
     h5::Node edges = sheet.group("box/edges");
     const auto ev = read_frame_rows(edges, "value", 0, nullptr);
@@ -374,7 +394,8 @@ H5mdFrame read_h5md_frame(const fs::path& path, std::int64_t frame) {
       out.box.lz_vacuum = ev[2];
     } else if (ev.size() == 9) {
       if (ev[1] != 0 || ev[2] != 0 || ev[3] != 0 || ev[5] != 0 || ev[6] != 0 || ev[7] != 0)
-        throw InputError(file, 0, "/particles/sheet/box/edges: only rectangular boxes are supported");
+        throw InputError(file, 0,
+                         "/particles/sheet/box/edges: only rectangular boxes are supported");
       out.box.lx = ev[0];
       out.box.ly = ev[4];
       out.box.lz_vacuum = ev[8];

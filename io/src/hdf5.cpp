@@ -61,36 +61,39 @@ hid_t vlen_string_type() {
   return t;
 }
 
-void write_attr_raw(const Node& n, std::string_view name, std::string_view on, hid_t type, hid_t space,
-                    const void* data) {
+void write_attr_raw(const Node& n, std::string_view name, std::string_view on, hid_t type,
+                    hid_t space, const void* data) {
   Target t = target(n, on, true);
   const std::string nm(name);
   if (H5Aexists(t.id, nm.c_str()) > 0) H5Adelete(t.id, nm.c_str());
   hid_t a = H5Acreate2(t.id, nm.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT);
   if (a < 0 || H5Awrite(a, type, data) < 0) {
     if (a >= 0) H5Aclose(a);
-    write_fail(n.file(), fmt::format("attribute {} on {}", nm, on.empty() ? n.path() : n.child_path(on)));
+    write_fail(n.file(),
+               fmt::format("attribute {} on {}", nm, on.empty() ? n.path() : n.child_path(on)));
   }
   H5Aclose(a);
 }
 
 template <class T>
-void write_dataset(Node& n, std::string_view name, hid_t memtype, hid_t filetype, std::span<const T> data,
-                   const std::vector<std::uint64_t>& dims) {
+void write_dataset(Node& n, std::string_view name, hid_t memtype, hid_t filetype,
+                   std::span<const T> data, const std::vector<std::uint64_t>& dims) {
   std::uint64_t count = 1;
   for (auto d : dims) count *= d;
   if (count != data.size())
-    throw Error(fmt::format("{}: dataset {}: {} values for shape of {} elements", n.file(), n.child_path(name),
-                            data.size(), count));
+    throw Error(fmt::format("{}: dataset {}: {} values for shape of {} elements", n.file(),
+                            n.child_path(name), data.size(), count));
   std::vector<hsize_t> hd(dims.begin(), dims.end());
-  hid_t space = dims.empty() ? H5Screate(H5S_SCALAR) : H5Screate_simple(static_cast<int>(hd.size()), hd.data(), nullptr);
+  hid_t space = dims.empty() ? H5Screate(H5S_SCALAR)
+                             : H5Screate_simple(static_cast<int>(hd.size()), hd.data(), nullptr);
   hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
   if (!dims.empty() && count >= 4096) {
     // Compress large fields; chunk along the first dimension.
     std::vector<hsize_t> chunk = hd;
     std::uint64_t inner = 1;
     for (std::size_t k = 1; k < chunk.size(); ++k) inner *= chunk[k];
-    chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(hd[0], (1u << 16) / std::max<std::uint64_t>(inner, 1)));
+    chunk[0] = std::max<hsize_t>(
+        1, std::min<hsize_t>(hd[0], (1u << 16) / std::max<std::uint64_t>(inner, 1)));
     H5Pset_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data());
     H5Pset_deflate(dcpl, 4);
   }
@@ -105,9 +108,11 @@ void write_dataset(Node& n, std::string_view name, hid_t memtype, hid_t filetype
 }
 
 template <class T>
-std::vector<T> read_dataset(const Node& n, std::string_view name, hid_t memtype, std::vector<std::uint64_t>* dims) {
+std::vector<T> read_dataset(const Node& n, std::string_view name, hid_t memtype,
+                            std::vector<std::uint64_t>* dims) {
   const std::string nm(name);
-  if (!n.exists(name)) read_fail(n.file(), fmt::format("HDF5 dataset {} is missing", n.child_path(name)));
+  if (!n.exists(name))
+    read_fail(n.file(), fmt::format("HDF5 dataset {} is missing", n.child_path(name)));
   hid_t d = H5Dopen2(n.id(), nm.c_str(), H5P_DEFAULT);
   if (d < 0) read_fail(n.file(), fmt::format("{} is not a dataset", n.child_path(name)));
   hid_t space = H5Dget_space(d);
@@ -129,7 +134,10 @@ std::vector<T> read_dataset(const Node& n, std::string_view name, hid_t memtype,
 
 }  // namespace
 
-Object::Object(Object&& o) noexcept : id_(o.id_), file_(std::move(o.file_)), path_(std::move(o.path_)) { o.id_ = -1; }
+Object::Object(Object&& o) noexcept
+    : id_(o.id_), file_(std::move(o.file_)), path_(std::move(o.path_)) {
+  o.id_ = -1;
+}
 
 Object& Object::operator=(Object&& o) noexcept {
   if (this != &o) {
@@ -147,10 +155,18 @@ Object::~Object() { close(); }
 void Object::close() {
   if (id_ < 0) return;
   switch (H5Iget_type(id_)) {
-    case H5I_FILE: H5Fclose(id_); break;
-    case H5I_GROUP: H5Gclose(id_); break;
-    case H5I_DATASET: H5Dclose(id_); break;
-    default: H5Oclose(id_); break;
+    case H5I_FILE:
+      H5Fclose(id_);
+      break;
+    case H5I_GROUP:
+      H5Gclose(id_);
+      break;
+    case H5I_DATASET:
+      H5Dclose(id_);
+      break;
+    default:
+      H5Oclose(id_);
+      break;
   }
   id_ = -1;
 }
@@ -202,16 +218,20 @@ std::vector<std::string> Node::children() const {
   return out;
 }
 
-void Node::write(std::string_view name, std::span<const double> data, const std::vector<std::uint64_t>& dims) {
+void Node::write(std::string_view name, std::span<const double> data,
+                 const std::vector<std::uint64_t>& dims) {
   write_dataset(*this, name, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, data, dims);
 }
-void Node::write(std::string_view name, std::span<const std::int64_t> data, const std::vector<std::uint64_t>& dims) {
+void Node::write(std::string_view name, std::span<const std::int64_t> data,
+                 const std::vector<std::uint64_t>& dims) {
   write_dataset(*this, name, H5T_NATIVE_INT64, H5T_STD_I64LE, data, dims);
 }
-void Node::write(std::string_view name, std::span<const std::int32_t> data, const std::vector<std::uint64_t>& dims) {
+void Node::write(std::string_view name, std::span<const std::int32_t> data,
+                 const std::vector<std::uint64_t>& dims) {
   write_dataset(*this, name, H5T_NATIVE_INT32, H5T_STD_I32LE, data, dims);
 }
-void Node::write(std::string_view name, std::span<const std::uint8_t> data, const std::vector<std::uint64_t>& dims) {
+void Node::write(std::string_view name, std::span<const std::uint8_t> data,
+                 const std::vector<std::uint64_t>& dims) {
   write_dataset(*this, name, H5T_NATIVE_UINT8, H5T_STD_U8LE, data, dims);
 }
 
@@ -228,10 +248,12 @@ void Node::write_string(std::string_view name, std::string_view text) {
   if (st < 0) write_fail(file(), fmt::format("cannot write string dataset {}", child_path(name)));
 }
 
-std::vector<double> Node::read_doubles(std::string_view name, std::vector<std::uint64_t>* dims) const {
+std::vector<double> Node::read_doubles(std::string_view name,
+                                       std::vector<std::uint64_t>* dims) const {
   return read_dataset<double>(*this, name, H5T_NATIVE_DOUBLE, dims);
 }
-std::vector<std::int64_t> Node::read_ints(std::string_view name, std::vector<std::uint64_t>* dims) const {
+std::vector<std::int64_t> Node::read_ints(std::string_view name,
+                                          std::vector<std::uint64_t>* dims) const {
   return read_dataset<std::int64_t>(*this, name, H5T_NATIVE_INT64, dims);
 }
 
@@ -281,7 +303,8 @@ void Node::attr(std::string_view name, std::int64_t value, std::string_view on) 
   H5Sclose(space);
 }
 
-void Node::attr(std::string_view name, const std::vector<std::string>& values, std::string_view on) {
+void Node::attr(std::string_view name, const std::vector<std::string>& values,
+                std::string_view on) {
   hid_t type = vlen_string_type();
   hsize_t n = values.size();
   hid_t space = H5Screate_simple(1, &n, nullptr);
@@ -292,7 +315,8 @@ void Node::attr(std::string_view name, const std::vector<std::string>& values, s
   H5Tclose(type);
 }
 
-void Node::attr(std::string_view name, const std::vector<std::int64_t>& values, std::string_view on) {
+void Node::attr(std::string_view name, const std::vector<std::int64_t>& values,
+                std::string_view on) {
   hsize_t n = values.size();
   hid_t space = H5Screate_simple(1, &n, nullptr);
   write_attr_raw(*this, name, on, H5T_NATIVE_INT64, space, values.data());
@@ -307,9 +331,12 @@ bool Node::has_attr(std::string_view name, std::string_view on) const {
 
 namespace {
 hid_t open_attr(const Node& n, const Target& t, std::string_view name, std::string_view on) {
-  hid_t a = H5Aexists(t.id, std::string(name).c_str()) > 0 ? H5Aopen(t.id, std::string(name).c_str(), H5P_DEFAULT) : -1;
+  hid_t a = H5Aexists(t.id, std::string(name).c_str()) > 0
+                ? H5Aopen(t.id, std::string(name).c_str(), H5P_DEFAULT)
+                : -1;
   if (a < 0)
-    read_fail(n.file(), fmt::format("attribute {} of {} is missing", name, on.empty() ? n.path() : n.child_path(on)));
+    read_fail(n.file(), fmt::format("attribute {} of {} is missing", name,
+                                    on.empty() ? n.path() : n.child_path(on)));
   return a;
 }
 }  // namespace
@@ -343,14 +370,17 @@ std::vector<std::string> Node::attr_strings(std::string_view name, std::string_v
   H5Sclose(space);
   H5Tclose(ftype);
   H5Aclose(a);
-  if (!ok) read_fail(file(), fmt::format("attribute {} of {} is not a string", name, on.empty() ? path() : child_path(on)));
+  if (!ok)
+    read_fail(file(), fmt::format("attribute {} of {} is not a string", name,
+                                  on.empty() ? path() : child_path(on)));
   return out;
 }
 
 std::string Node::attr_string(std::string_view name, std::string_view on) const {
   auto v = attr_strings(name, on);
   if (v.size() != 1)
-    read_fail(file(), fmt::format("attribute {} of {} is not a single string", name, on.empty() ? path() : child_path(on)));
+    read_fail(file(), fmt::format("attribute {} of {} is not a single string", name,
+                                  on.empty() ? path() : child_path(on)));
   return v[0];
 }
 
@@ -366,7 +396,9 @@ std::vector<std::int64_t> Node::attr_ints(std::string_view name, std::string_vie
   H5Tclose(ftype);
   H5Sclose(space);
   H5Aclose(a);
-  if (!ok) read_fail(file(), fmt::format("attribute {} of {} is not an integer", name, on.empty() ? path() : child_path(on)));
+  if (!ok)
+    read_fail(file(), fmt::format("attribute {} of {} is not an integer", name,
+                                  on.empty() ? path() : child_path(on)));
   return out;
 }
 
@@ -379,7 +411,9 @@ double Node::attr_double(std::string_view name, std::string_view on) const {
   bool ok = (cls == H5T_FLOAT || cls == H5T_INTEGER) && H5Aread(a, H5T_NATIVE_DOUBLE, &v) >= 0;
   H5Tclose(ftype);
   H5Aclose(a);
-  if (!ok) read_fail(file(), fmt::format("attribute {} of {} is not a number", name, on.empty() ? path() : child_path(on)));
+  if (!ok)
+    read_fail(file(), fmt::format("attribute {} of {} is not a number", name,
+                                  on.empty() ? path() : child_path(on)));
   return v;
 }
 

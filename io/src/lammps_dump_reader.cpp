@@ -25,12 +25,18 @@ int column_index(const DumpFrame& frame, std::string_view name) {
 
 const char* to_string(CoordinateStyle style) {
   switch (style) {
-    case CoordinateStyle::unwrapped: return "xu yu zu";
-    case CoordinateStyle::wrapped_images: return "x y z + ix iy iz";
-    case CoordinateStyle::wrapped: return "x y z";
-    case CoordinateStyle::scaled_unwrapped: return "xsu ysu zsu";
-    case CoordinateStyle::scaled_images: return "xs ys zs + ix iy iz";
-    case CoordinateStyle::scaled: return "xs ys zs";
+    case CoordinateStyle::unwrapped:
+      return "xu yu zu";
+    case CoordinateStyle::wrapped_images:
+      return "x y z + ix iy iz";
+    case CoordinateStyle::wrapped:
+      return "x y z";
+    case CoordinateStyle::scaled_unwrapped:
+      return "xsu ysu zsu";
+    case CoordinateStyle::scaled_images:
+      return "xs ys zs + ix iy iz";
+    case CoordinateStyle::scaled:
+      return "xs ys zs";
   }
   return "?";
 }
@@ -63,7 +69,8 @@ struct Cursor {
     if (pos >= text.size()) return false;
     const char* begin = text.data() + pos;
     const void* nl = std::memchr(begin, '\n', text.size() - pos);
-    const std::size_t end = nl ? static_cast<std::size_t>(static_cast<const char*>(nl) - text.data()) : text.size();
+    const std::size_t end =
+        nl ? static_cast<std::size_t>(static_cast<const char*>(nl) - text.data()) : text.size();
     out = text.substr(pos, end - pos);
     if (!out.empty() && out.back() == '\r') out.remove_suffix(1);
     pos = end + 1;
@@ -89,8 +96,9 @@ struct Cursor {
 /// LAMMPS "%g" value) take Clinger's exact fast path: one correctly rounded multiplication or
 /// division of exactly representable doubles. Anything else goes to std::from_chars.
 inline const char* parse_number(const char* p, const char* end, double& out) {
-  static constexpr double pow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
-                                     1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  static constexpr double pow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                     1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                     1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
   const char* const start = p;
   bool negative = false;
   if (p < end && (*p == '-' || *p == '+')) {
@@ -101,8 +109,10 @@ inline const char* parse_number(const char* p, const char* end, double& out) {
   int digits = 0, exponent = 0;
   const char* d0 = p;
   while (p < end && static_cast<unsigned>(*p - '0') < 10) {
-    if (digits < 19) mantissa = mantissa * 10 + static_cast<unsigned>(*p - '0');
-    else ++exponent;
+    if (digits < 19)
+      mantissa = mantissa * 10 + static_cast<unsigned>(*p - '0');
+    else
+      ++exponent;
     if (mantissa) ++digits;
     ++p;
   }
@@ -138,7 +148,8 @@ inline const char* parse_number(const char* p, const char* end, double& out) {
     p = e;
   }
   const bool delimited = p == end || is_blank(*p) || *p == '\n';
-  if (any && delimited && digits <= 19 && mantissa <= (std::uint64_t{1} << 53) && exponent >= -22 && exponent <= 22) {
+  if (any && delimited && digits <= 19 && mantissa <= (std::uint64_t{1} << 53) && exponent >= -22 &&
+      exponent <= 22) {
     double v = static_cast<double>(mantissa);
     v = exponent < 0 ? v / pow10[-exponent] : v * pow10[exponent];
     out = negative ? -v : v;
@@ -186,7 +197,8 @@ bool parse_header(const std::string& file, Cursor& cur, Header& h) {
   h.info.offset = start;
   h.info.line = start_line + 1;
   auto need = [&](std::string_view what) {
-    if (!cur.next(line)) fail(file, cur.line, fmt::format("file ends before {} (truncated frame)", what));
+    if (!cur.next(line))
+      fail(file, cur.line, fmt::format("file ends before {} (truncated frame)", what));
     return trim(line);
   };
   std::string_view item = trim(line);
@@ -199,24 +211,29 @@ bool parse_header(const std::string& file, Cursor& cur, Header& h) {
     item = need("ITEM: TIMESTEP");
   }
   if (item != "ITEM: TIMESTEP")
-    fail(file, cur.line, fmt::format("expected \"ITEM: TIMESTEP\", found \"{}\"", item.substr(0, 60)));
+    fail(file, cur.line,
+         fmt::format("expected \"ITEM: TIMESTEP\", found \"{}\"", item.substr(0, 60)));
   std::string_view v = need("the timestep");
   if (!parse_int(v, h.info.timestep)) fail(file, cur.line, fmt::format("bad timestep \"{}\"", v));
   if (need("ITEM: NUMBER OF ATOMS") != "ITEM: NUMBER OF ATOMS")
-    fail(file, cur.line, fmt::format("expected \"ITEM: NUMBER OF ATOMS\", found \"{}\"", trim(line).substr(0, 60)));
+    fail(file, cur.line,
+         fmt::format("expected \"ITEM: NUMBER OF ATOMS\", found \"{}\"", trim(line).substr(0, 60)));
   v = need("the atom count");
-  if (!parse_int(v, h.info.atoms) || h.info.atoms < 0) fail(file, cur.line, fmt::format("bad atom count \"{}\"", v));
+  if (!parse_int(v, h.info.atoms) || h.info.atoms < 0)
+    fail(file, cur.line, fmt::format("bad atom count \"{}\"", v));
   if (h.info.atoms == 0) fail(file, cur.line, "frame has zero atoms");
 
   std::vector<std::string_view> f;
   need("ITEM: BOX BOUNDS");
   split_fields(line, f);
   if (f.size() < 3 || f[0] != "ITEM:" || f[1] != "BOX" || f[2] != "BOUNDS")
-    fail(file, cur.line, fmt::format("expected \"ITEM: BOX BOUNDS\", found \"{}\"", trim(line).substr(0, 60)));
+    fail(file, cur.line,
+         fmt::format("expected \"ITEM: BOX BOUNDS\", found \"{}\"", trim(line).substr(0, 60)));
   std::size_t flag0 = 3;
   h.box.triclinic = f.size() > 3 && f[3] == "xy";
   if (h.box.triclinic) {
-    if (f.size() < 6 || f[4] != "xz" || f[5] != "yz") fail(file, cur.line, "triclinic box header must read \"xy xz yz\"");
+    if (f.size() < 6 || f[4] != "xz" || f[5] != "yz")
+      fail(file, cur.line, "triclinic box header must read \"xy xz yz\"");
     flag0 = 6;
   }
   for (std::size_t d = 0; d < 3; ++d)
@@ -227,9 +244,10 @@ bool parse_header(const std::string& file, Cursor& cur, Header& h) {
     split_fields(line, f);
     const std::size_t want = h.box.triclinic ? 3 : 2;
     if (f.size() != want || !parse_double(f[0], lo[d]) || !parse_double(f[1], hi[d]) ||
-        (h.box.triclinic && !parse_double(f[2], tilt[d])) || !std::isfinite(lo[d]) || !std::isfinite(hi[d]) ||
-        !std::isfinite(tilt[d]))
-      fail(file, cur.line, fmt::format("bad box bounds \"{}\" (expected {} finite numbers)", trim(line), want));
+        (h.box.triclinic && !parse_double(f[2], tilt[d])) || !std::isfinite(lo[d]) ||
+        !std::isfinite(hi[d]) || !std::isfinite(tilt[d]))
+      fail(file, cur.line,
+           fmt::format("bad box bounds \"{}\" (expected {} finite numbers)", trim(line), want));
   }
   if (h.box.triclinic) {
     // LAMMPS prints the bounding box; recover the parallelepiped (Howto_triclinic).
@@ -243,17 +261,20 @@ bool parse_header(const std::string& file, Cursor& cur, Header& h) {
     hi[1] -= std::max(0.0, yz);
   }
   for (int d = 0; d < 3; ++d)
-    if (!(hi[d] >= lo[d])) fail(file, cur.line, fmt::format("box dimension {} has hi < lo", "xyz"[d]));
+    if (!(hi[d] >= lo[d]))
+      fail(file, cur.line, fmt::format("box dimension {} has hi < lo", "xyz"[d]));
   h.box.lo = {lo[0], lo[1], lo[2]};
   h.box.hi = {hi[0], hi[1], hi[2]};
 
   need("ITEM: ATOMS");
   split_fields(line, f);
   if (f.size() < 3 || f[0] != "ITEM:" || f[1] != "ATOMS")
-    fail(file, cur.line, fmt::format("expected \"ITEM: ATOMS <columns>\", found \"{}\"", trim(line).substr(0, 60)));
+    fail(file, cur.line,
+         fmt::format("expected \"ITEM: ATOMS <columns>\", found \"{}\"", trim(line).substr(0, 60)));
   std::unordered_set<std::string_view> seen;
   for (std::size_t k = 2; k < f.size(); ++k) {
-    if (!seen.insert(f[k]).second) fail(file, cur.line, fmt::format("column \"{}\" appears twice", f[k]));
+    if (!seen.insert(f[k]).second)
+      fail(file, cur.line, fmt::format("column \"{}\" appears twice", f[k]));
     if (f[k] == "id") h.id_column = static_cast<int>(k - 2);
     h.names.emplace_back(f[k]);
   }
@@ -324,11 +345,13 @@ bool parse_rows(std::string_view text, std::size_t begin, std::int64_t row0, std
         double v;
         const char* q = parse_number(tok, end, v);
         if (!q) {
-          err = {r, fmt::format("bad number \"{}\" in column {}", token(tok, end), (*plan.names)[c])};
+          err = {r,
+                 fmt::format("bad number \"{}\" in column {}", token(tok, end), (*plan.names)[c])};
           return false;
         }
         if (!std::isfinite(v)) {
-          err = {r, fmt::format("non-finite value \"{}\" in column {}", token(tok, end), (*plan.names)[c])};
+          err = {r, fmt::format("non-finite value \"{}\" in column {}", token(tok, end),
+                                (*plan.names)[c])};
           return false;
         }
         out[t] = v;
@@ -393,24 +416,28 @@ DumpFrame parse_frame(const std::string& file, std::string_view text, const Head
     chunk_begin[0] = h.atoms_offset;
     chunk_row[0] = 0;
     for (int t = 1; t < nt; ++t) {
-      std::size_t pos = h.atoms_offset + span * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
+      std::size_t pos =
+          h.atoms_offset + span * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
       const void* nl = std::memchr(text.data() + pos, '\n', block_end - pos);
-      pos = nl ? static_cast<std::size_t>(static_cast<const char*>(nl) - text.data()) + 1 : block_end;
-      chunk_begin[static_cast<std::size_t>(t)] = std::max(pos, chunk_begin[static_cast<std::size_t>(t) - 1]);
+      pos =
+          nl ? static_cast<std::size_t>(static_cast<const char*>(nl) - text.data()) + 1 : block_end;
+      chunk_begin[static_cast<std::size_t>(t)] =
+          std::max(pos, chunk_begin[static_cast<std::size_t>(t) - 1]);
     }
     chunk_begin[static_cast<std::size_t>(nt)] = block_end;
     for (int t = 1; t < nt; ++t) {
-      const std::size_t a = chunk_begin[static_cast<std::size_t>(t) - 1], b = chunk_begin[static_cast<std::size_t>(t)];
-      chunk_row[static_cast<std::size_t>(t)] =
-          chunk_row[static_cast<std::size_t>(t) - 1] + std::count(text.data() + a, text.data() + b, '\n');
+      const std::size_t a = chunk_begin[static_cast<std::size_t>(t) - 1],
+                        b = chunk_begin[static_cast<std::size_t>(t)];
+      chunk_row[static_cast<std::size_t>(t)] = chunk_row[static_cast<std::size_t>(t) - 1] +
+                                               std::count(text.data() + a, text.data() + b, '\n');
     }
     chunk_row[static_cast<std::size_t>(nt)] = h.info.atoms;
   }
   std::vector<RowError> errors(static_cast<std::size_t>(nt));
   auto work = [&](int t) {
     const auto ti = static_cast<std::size_t>(t);
-    parse_rows(text, chunk_begin[ti], chunk_row[ti], chunk_row[ti + 1] - chunk_row[ti], plan, fr.ids.data(),
-               fr.values.data(), errors[ti]);
+    parse_rows(text, chunk_begin[ti], chunk_row[ti], chunk_row[ti + 1] - chunk_row[ti], plan,
+               fr.ids.data(), fr.values.data(), errors[ti]);
   };
   if (nt == 1) {
     work(0);
@@ -455,7 +482,8 @@ DumpFrame read_dump_frame(const std::string& file, const DumpReadOptions& option
   if (index < 0 || index >= nf)
     throw InputError(file, 0, "frame", std::to_string(options.frame),
                      fmt::format("the dump has {} frame(s) (0..{}, or -1 = last)", nf, nf - 1));
-  return parse_frame(file, map.text(), headers[static_cast<std::size_t>(index)], options.columns, options.threads);
+  return parse_frame(file, map.text(), headers[static_cast<std::size_t>(index)], options.columns,
+                     options.threads);
 }
 
 std::vector<DumpFrame> read_dump(const std::string& file) {
@@ -500,25 +528,29 @@ DumpPositions dump_positions(const DumpFrame& fr) {
     }
   }
   if (!chosen)
-    throw InputError(fr.file, fr.first_atom_line - 1,
-                     "dump has no complete coordinate columns (need x y z, xs ys zs, xu yu zu or xsu ysu zsu)");
+    throw InputError(
+        fr.file, fr.first_atom_line - 1,
+        "dump has no complete coordinate columns (need x y z, xs ys zs, xu yu zu or xsu ysu zsu)");
   const std::size_t n = fr.ids.size(), nc = fr.columns.size();
   DumpPositions out;
   out.style = chosen->style;
   resize_large(out.rows, n);
   std::iota(out.rows.begin(), out.rows.end(), std::size_t{0});
   if (!std::is_sorted(fr.ids.begin(), fr.ids.end()))
-    std::sort(out.rows.begin(), out.rows.end(), [&](std::size_t a, std::size_t b) { return fr.ids[a] < fr.ids[b]; });
+    std::sort(out.rows.begin(), out.rows.end(),
+              [&](std::size_t a, std::size_t b) { return fr.ids[a] < fr.ids[b]; });
   resize_large(out.ids, n);
   resize_large(out.x, n);
-  const bool scaled = chosen->style == CoordinateStyle::scaled || chosen->style == CoordinateStyle::scaled_images ||
+  const bool scaled = chosen->style == CoordinateStyle::scaled ||
+                      chosen->style == CoordinateStyle::scaled_images ||
                       chosen->style == CoordinateStyle::scaled_unwrapped;
   const Vec3 A = fr.box.a(), B = fr.box.b(), C = fr.box.c();
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t r = out.rows[k];
     out.ids[k] = fr.ids[r];
     if (k > 0 && out.ids[k] == out.ids[k - 1])
-      throw InputError(fr.file, fr.first_atom_line + static_cast<int>(r), fmt::format("duplicate atom id {}", out.ids[k]));
+      throw InputError(fr.file, fr.first_atom_line + static_cast<int>(r),
+                       fmt::format("duplicate atom id {}", out.ids[k]));
     const double* v = &fr.values[r * nc];
     Vec3 p{v[c[0]], v[c[1]], v[c[2]]};
     if (scaled) p = fr.box.lo + p.x * A + p.y * B + p.z * C;
@@ -528,12 +560,14 @@ DumpPositions dump_positions(const DumpFrame& fr) {
   return out;
 }
 
-std::vector<double> dump_column_sorted(const DumpFrame& fr, const DumpPositions& pos, std::string_view name) {
+std::vector<double> dump_column_sorted(const DumpFrame& fr, const DumpPositions& pos,
+                                       std::string_view name) {
   const int c = column_index(fr, name);
   if (c < 0) return {};
   const std::size_t nc = fr.columns.size();
   std::vector<double> out(pos.rows.size());
-  for (std::size_t k = 0; k < pos.rows.size(); ++k) out[k] = fr.values[pos.rows[k] * nc + static_cast<std::size_t>(c)];
+  for (std::size_t k = 0; k < pos.rows.size(); ++k)
+    out[k] = fr.values[pos.rows[k] * nc + static_cast<std::size_t>(c)];
   return out;
 }
 

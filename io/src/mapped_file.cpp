@@ -15,7 +15,8 @@ namespace delam::io {
 
 MappedFile::MappedFile(const std::filesystem::path& path) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) throw InputError(path.string(), 0, fmt::format("cannot open: {}", std::strerror(errno)));
+  if (fd < 0)
+    throw InputError(path.string(), 0, fmt::format("cannot open: {}", std::strerror(errno)));
   struct stat st {};
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
     ::close(fd);

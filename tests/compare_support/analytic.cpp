@@ -10,10 +10,11 @@
 
 namespace delam::test {
 
-std::string scenario_text(const std::string& name, double lx, double ly, bool periodic, const std::string& extra,
-                          double lattice) {
+std::string scenario_text(const std::string& name, double lx, double ly, bool periodic,
+                          const std::string& extra, double lattice) {
   return fmt::format(
-      "schema = 1\nname = \"{}\"\n[sheet]\nsize_nm = [{}, {}]\nboundary = \"{}\"\n{}\n[coarse]\nedge_band_nm = 1.0\n"
+      "schema = 1\nname = \"{}\"\n[sheet]\nsize_nm = [{}, {}]\nboundary = "
+      "\"{}\"\n{}\n[coarse]\nedge_band_nm = 1.0\n"
       "lattice = {}\n",
       name, lx, ly, periodic ? "periodic" : "open", extra, lattice);
 }
@@ -23,7 +24,8 @@ std::string particle_table(double x, double y, double d) {
 }
 
 std::string nucleus_table(double x0, double y0, double x1, double y1, double w) {
-  return fmt::format("[[nuclei]]\nfrom_nm = [{}, {}]\nto_nm = [{}, {}]\nwidth_nm = {}\n", x0, y0, x1, y1, w);
+  return fmt::format("[[nuclei]]\nfrom_nm = [{}, {}]\nto_nm = [{}, {}]\nwidth_nm = {}\n", x0, y0,
+                     x1, y1, w);
 }
 
 compare::SheetState coarse_sheet(const scenario::Scenario& s, const HeightFn& f, double z0) {
@@ -59,7 +61,8 @@ compare::SheetState graphene_sheet(const scenario::Scenario& s, const HeightFn& 
   const double a = 1.42, cx = 3 * a, cy = std::sqrt(3.0) * a;
   const double Lx = s.sheet.size_nm.x * 10, Ly = s.sheet.size_nm.y * 10;
   const bool periodic = s.sheet.boundary == scenario::Boundary::periodic;
-  const int nx = static_cast<int>(std::lround(Lx / cx)), ny = static_cast<int>(std::lround(Ly / cy));
+  const int nx = static_cast<int>(std::lround(Lx / cx)),
+            ny = static_cast<int>(std::lround(Ly / cy));
   compare::SheetState st;
   st.label = "analytic-graphene";
   st.source = "<analytic>";
@@ -119,7 +122,8 @@ io::LammpsData sheet_data(const compare::SheetState& st, const scenario::Scenari
     a.type = 1;
     a.x = st.x[k];
     if (st.periodic) {
-      const double ix = std::floor((a.x.x - d.box.lo.x) / st.box_lx), iy = std::floor((a.x.y - d.box.lo.y) / st.box_ly);
+      const double ix = std::floor((a.x.x - d.box.lo.x) / st.box_lx),
+                   iy = std::floor((a.x.y - d.box.lo.y) / st.box_ly);
       a.x.x -= ix * st.box_lx;
       a.x.y -= iy * st.box_ly;
       a.image = {static_cast<int>(ix), static_cast<int>(iy), 0};
@@ -148,8 +152,8 @@ double tent(double x, double y, double cx, double cy, double R, double w) {
   return r < R ? R + std::sqrt(R * R - r * r) : 2 * R * std::exp(-(r - R) * (r - R) / (2 * w * w));
 }
 
-Measured measure(const compare::SheetState& sheet, const scenario::Scenario& s, const compare::WrinkleOptions& o,
-                 double spacing) {
+Measured measure(const compare::SheetState& sheet, const scenario::Scenario& s,
+                 const compare::WrinkleOptions& o, double spacing) {
   Measured m;
   const compare::Triangulation tri = compare::sheet_triangulation(sheet, s);
   const compare::Grid g = compare::scenario_grid(s, sheet, spacing);

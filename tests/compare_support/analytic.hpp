@@ -29,7 +29,8 @@ std::string nucleus_table(double x0, double y0, double x1, double y1, double wid
 compare::SheetState coarse_sheet(const scenario::Scenario& s, const HeightFn& f, double z0 = 1.0);
 
 /// Sample on a graphene honeycomb (armchair along x, a_cc = 1.42 A) covering the scenario's sheet.
-compare::SheetState graphene_sheet(const scenario::Scenario& s, const HeightFn& f, double z0 = 1.12);
+compare::SheetState graphene_sheet(const scenario::Scenario& s, const HeightFn& f,
+                                   double z0 = 1.12);
 
 /// The sheet as a LAMMPS data file (atom_style atomic; periodic sheets wrapped with image flags).
 io::LammpsData sheet_data(const compare::SheetState& sheet, const scenario::Scenario& s);
@@ -51,7 +52,7 @@ struct Measured {
   compare::HeightField field;
   compare::WrinkleMetrics wrinkles;
 };
-Measured measure(const compare::SheetState& sheet, const scenario::Scenario& s, const compare::WrinkleOptions& o = {},
-                 double spacing_A = 5.0);
+Measured measure(const compare::SheetState& sheet, const scenario::Scenario& s,
+                 const compare::WrinkleOptions& o = {}, double spacing_A = 5.0);
 
 }  // namespace delam::test

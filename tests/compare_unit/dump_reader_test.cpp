@@ -15,8 +15,9 @@
 namespace delam::test {
 namespace {
 
-const char* kHeader = "ITEM: TIMESTEP\n{}\nITEM: NUMBER OF ATOMS\n{}\nITEM: BOX BOUNDS pp pp mm\n"
-                      "-10 10\n-5 15\n-2 30\nITEM: ATOMS {}\n";
+const char* kHeader =
+    "ITEM: TIMESTEP\n{}\nITEM: NUMBER OF ATOMS\n{}\nITEM: BOX BOUNDS pp pp mm\n"
+    "-10 10\n-5 15\n-2 30\nITEM: ATOMS {}\n";
 
 std::string frame(int step, const std::string& columns, const std::vector<std::string>& rows) {
   std::string s = fmt::format(fmt::runtime(kHeader), step, rows.size(), columns);
@@ -33,7 +34,8 @@ void expect_error(F&& f, const std::vector<std::string>& parts) {
   } catch (const InputError& e) {
     const std::string msg = e.what();
     EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
-    for (const auto& p : parts) EXPECT_NE(msg.find(p), std::string::npos) << "'" << p << "' not in: " << msg;
+    for (const auto& p : parts)
+      EXPECT_NE(msg.find(p), std::string::npos) << "'" << p << "' not in: " << msg;
   }
 }
 
@@ -131,19 +133,21 @@ TEST(DumpReader, CoordinateStylesImagesAndTriclinicBox) {
   // Without xsu: scaled + images gives the same unwrapped positions.
   io::DumpReadOptions opt;
   opt.columns = {"xs", "ys", "zs", "ix", "iy", "iz"};
-  const io::DumpPositions q = io::dump_positions(io::read_dump_frame((dir / "t.dump").string(), opt));
+  const io::DumpPositions q =
+      io::dump_positions(io::read_dump_frame((dir / "t.dump").string(), opt));
   EXPECT_EQ(q.style, io::CoordinateStyle::scaled_images);
   EXPECT_NEAR(norm(q.x[0] - p.x[0]), 0, 1e-12);
   opt.columns = {"xs", "ys", "zs"};
-  const io::DumpPositions r = io::dump_positions(io::read_dump_frame((dir / "t.dump").string(), opt));
+  const io::DumpPositions r =
+      io::dump_positions(io::read_dump_frame((dir / "t.dump").string(), opt));
   EXPECT_EQ(r.style, io::CoordinateStyle::scaled);
   EXPECT_NEAR(norm(r.x[0] - expected(1, false)), 0, 1e-12);
 }
 
 TEST(DumpReader, UnitsAndTimeItemsAndCrLf) {
   TempDir dir("delam-dump");
-  std::string text = "ITEM: UNITS\nmetal\nITEM: TIME\n0.5\n" + frame(10, "id x y z", {"1 1 2 3"}) + "ITEM: TIME\n1.0\n" +
-                     frame(20, "id x y z", {"1 4 5 6"});
+  std::string text = "ITEM: UNITS\nmetal\nITEM: TIME\n0.5\n" + frame(10, "id x y z", {"1 1 2 3"}) +
+                     "ITEM: TIME\n1.0\n" + frame(20, "id x y z", {"1 4 5 6"});
   std::string crlf;
   for (char c : text) {
     if (c == '\n') crlf += '\r';
@@ -170,8 +174,9 @@ TEST(DumpReader, NumbersConvertExactlyLikeFromChars) {
     expect.push_back(ref);
     rows += fmt::format("{} {} 0 0\n", id++, t);
   }
-  for (const char* t : {"+1.5", "0", "-0.0", "1E5", "12345678901234567890", "0.000000000000000000001234",
-                        "4.9406564584124654e-324", "1.7976931348623157e308", "123.", ".5"}) {
+  for (const char* t :
+       {"+1.5", "0", "-0.0", "1E5", "12345678901234567890", "0.000000000000000000001234",
+        "4.9406564584124654e-324", "1.7976931348623157e308", "123.", ".5"}) {
     double ref;
     const char* s = *t == '+' ? t + 1 : t;
     std::from_chars(s, s + std::strlen(s), ref);
@@ -184,14 +189,16 @@ TEST(DumpReader, NumbersConvertExactlyLikeFromChars) {
   ASSERT_EQ(f.ids.size(), expect.size());
   for (std::size_t i = 0; i < expect.size(); ++i) {
     const double got = f.values[i * 3];
-    ASSERT_EQ(std::memcmp(&got, &expect[i], sizeof(double)), 0) << "row " << i << ": " << got << " vs " << expect[i];
+    ASSERT_EQ(std::memcmp(&got, &expect[i], sizeof(double)), 0)
+        << "row " << i << ": " << got << " vs " << expect[i];
   }
 }
 
 TEST(DumpReader, ThreadedParseMatchesSerial) {
   std::string rows;
   const int n = 50000;
-  for (int i = 0; i < n; ++i) rows += fmt::format("{} {} {} {}\n", n - i, i * 0.5, -i * 0.25, std::sin(i));
+  for (int i = 0; i < n; ++i)
+    rows += fmt::format("{} {} {} {}\n", n - i, i * 0.5, -i * 0.25, std::sin(i));
   TempDir dir("delam-dump");
   write_text(dir / "t.dump", fmt::format(fmt::runtime(kHeader), 0, n, "id x y z") + rows);
   io::DumpReadOptions o1, o2;
@@ -209,8 +216,8 @@ TEST(DumpReader, ThreadedParseMatchesSerial) {
 
 TEST(DumpReader, BadInputNamesFileAndLine) {
   TempDir dir("delam-dump");
-  auto check = [&](const std::string& name, const std::string& text, const std::vector<std::string>& parts,
-                   bool positions = false) {
+  auto check = [&](const std::string& name, const std::string& text,
+                   const std::vector<std::string>& parts, bool positions = false) {
     write_text(dir / name, text);
     const std::string path = (dir / name).string();
     std::vector<std::string> all = parts;
@@ -222,22 +229,31 @@ TEST(DumpReader, BadInputNamesFileAndLine) {
   };
   const std::string good = frame(0, "id x y z", {"1 0 0 0", "2 1 1 1", "3 2 2 2"});
   // Truncated frame: the file ends inside the atom lines.
-  check("trunc.dump", good.substr(0, good.size() - 8), {"trunc.dump:11", "2 of 3 atom lines", "truncated"});
+  check("trunc.dump", good.substr(0, good.size() - 8),
+        {"trunc.dump:11", "2 of 3 atom lines", "truncated"});
   // Truncated in the header.
   check("trunc2.dump", "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n", {"truncated"});
-  check("nocoord.dump", frame(0, "id type x y", {"1 1 0 0"}), {"nocoord.dump:9", "no complete coordinate columns"}, true);
-  check("nan.dump", frame(0, "id x y z", {"1 0 0 0", "2 nan 1 1"}), {"nan.dump:11", "non-finite", "column x"});
-  check("inf.dump", frame(0, "id x y z", {"1 0 0 -inf"}), {"inf.dump:10", "non-finite", "column z"});
+  check("nocoord.dump", frame(0, "id type x y", {"1 1 0 0"}),
+        {"nocoord.dump:9", "no complete coordinate columns"}, true);
+  check("nan.dump", frame(0, "id x y z", {"1 0 0 0", "2 nan 1 1"}),
+        {"nan.dump:11", "non-finite", "column x"});
+  check("inf.dump", frame(0, "id x y z", {"1 0 0 -inf"}),
+        {"inf.dump:10", "non-finite", "column z"});
   check("zero.dump", frame(0, "id x y z", {}), {"zero.dump:4", "zero atoms"});
-  check("cols.dump", frame(0, "id x y z", {"1 0 0 0", "2 1 1"}), {"cols.dump:11", "expected 4 columns, found 3"});
+  check("cols.dump", frame(0, "id x y z", {"1 0 0 0", "2 1 1"}),
+        {"cols.dump:11", "expected 4 columns, found 3"});
   check("more.dump", frame(0, "id x y z", {"1 0 0 0 9"}), {"more.dump:10", "found more"});
-  check("num.dump", frame(0, "id x y z", {"1 0 0x1 0"}), {"num.dump:10", "bad number \"0x1\"", "column y"});
+  check("num.dump", frame(0, "id x y z", {"1 0 0x1 0"}),
+        {"num.dump:10", "bad number \"0x1\"", "column y"});
   check("id.dump", frame(0, "id x y z", {"1.5 0 0 0"}), {"id.dump:10", "bad atom id"});
   check("noid.dump", frame(0, "x y z", {"0 0 0"}), {"noid.dump:9", "no id column"});
-  check("dup.dump", frame(0, "id x y z", {"1 0 0 0", "1 1 1 1"}), {"dup.dump:11", "duplicate atom id 1"}, true);
+  check("dup.dump", frame(0, "id x y z", {"1 0 0 0", "1 1 1 1"}),
+        {"dup.dump:11", "duplicate atom id 1"}, true);
   check("dupcol.dump", frame(0, "id x x z", {"1 0 0 0"}), {"dupcol.dump:9", "appears twice"});
-  check("item.dump", "ITEM: TIMESTEP\n0\nITEM: NUMBER ATOMS\n1\n", {"item.dump:3", "NUMBER OF ATOMS"});
-  check("box.dump", "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 z\n0 1\n",
+  check("item.dump", "ITEM: TIMESTEP\n0\nITEM: NUMBER ATOMS\n1\n",
+        {"item.dump:3", "NUMBER OF ATOMS"});
+  check("box.dump",
+        "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 z\n0 1\n",
         {"box.dump:7", "bad box bounds"});
   check("blank.dump", good + "\n" + good, {"blank.dump:13", "blank line"});
   check("empty.dump", "", {"no frames"});
@@ -245,8 +261,10 @@ TEST(DumpReader, BadInputNamesFileAndLine) {
   io::DumpReadOptions opt;
   opt.frame = 5;
   write_text(dir / "f.dump", good);
-  expect_error([&] { io::read_dump_frame((dir / "f.dump").string(), opt); }, {"frame = 5", "1 frame(s)"});
-  expect_error([&] { io::read_dump_frame((dir / "missing.dump").string()); }, {"missing.dump", "cannot open"});
+  expect_error([&] { io::read_dump_frame((dir / "f.dump").string(), opt); },
+               {"frame = 5", "1 frame(s)"});
+  expect_error([&] { io::read_dump_frame((dir / "missing.dump").string()); },
+               {"missing.dump", "cannot open"});
 }
 
 }  // namespace

@@ -1,11 +1,12 @@
 // delam's H5MD writer and reader: round trip, layout details (checked through the generic HDF5
 // layer), atomic output and refusal of unknown formats.
+#include "delam/io/h5md.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
 #include "delam/common/error.hpp"
-#include "delam/io/h5md.hpp"
 #include "delam/io/hdf5.hpp"
 #include "support.hpp"
 
@@ -105,7 +106,8 @@ TEST(H5md, RoundTripFramesStressObservablesAndLayout) {
   EXPECT_EQ(f.attr_string("unit", "particles/sheet/stress/value"), "bar angstrom3");
   EXPECT_EQ(f.attr_string("unit", "observables/energy_bond/value"), "eV");
   EXPECT_EQ(f.read_doubles("observables/energy_bond/value"), (std::vector<double>{0, 1.5, 3}));
-  EXPECT_EQ(f.read_ints("particles/sheet/position/step"), (std::vector<std::int64_t>{0, 10000, 20000}));
+  EXPECT_EQ(f.read_ints("particles/sheet/position/step"),
+            (std::vector<std::int64_t>{0, 10000, 20000}));
   EXPECT_EQ(f.attr_string("format", "parameters/delam"), "delam-h5md");
   EXPECT_EQ(f.attr_ints("format_version", "parameters/delam"), (std::vector<std::int64_t>{1}));
   EXPECT_EQ(f.attr_string("integrator", "parameters/delam"), "damped");
@@ -119,7 +121,8 @@ TEST(H5md, OpenSheetHasNoEdges) {
   w.append_position(5, 0.0025, x.data());
   w.close();
   io::h5::Node f = io::h5::open_file(path);
-  EXPECT_EQ(f.attr_strings("boundary", "particles/sheet/box"), (std::vector<std::string>{"none", "none", "none"}));
+  EXPECT_EQ(f.attr_strings("boundary", "particles/sheet/box"),
+            (std::vector<std::string>{"none", "none", "none"}));
   EXPECT_FALSE(f.exists("particles/sheet/box/edges"));
   EXPECT_FALSE(io::read_h5md_frame(path).box.periodic_xy);
 }
@@ -133,7 +136,8 @@ TEST(H5md, UnclosedWriterLeavesNothingAndBadUseIsAnError) {
     w.append_position(10, 0, x.data());
     EXPECT_THROW(w.append_position(5, 0, x.data()), Error) << "steps must not decrease";
   }
-  EXPECT_TRUE(fs::is_empty(dir.path())) << "a writer destroyed without close() must remove its temporary";
+  EXPECT_TRUE(fs::is_empty(dir.path()))
+      << "a writer destroyed without close() must remove its temporary";
   {
     io::H5mdWriter w(path, header(3, false));
     EXPECT_THROW(w.close(), Error) << "no position frame";
@@ -163,7 +167,8 @@ TEST(H5md, ReaderRefusesOtherFilesAndVersions) {
     w.close();
   }
   {
-    // Re-open read-write through the C++ layer is not offered; rewrite the attribute with a fresh file.
+    // Re-open read-write through the C++ layer is not offered; rewrite the attribute with a fresh
+    // file.
     io::h5::Node f = io::h5::create_file(dir / "v2b.h5md");
     io::h5::Node meta = f.create_group("h5md");
     meta.attr("version", std::vector<std::int64_t>{1, 1});

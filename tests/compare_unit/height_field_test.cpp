@@ -13,13 +13,16 @@
 namespace delam::test {
 namespace {
 
-scenario::Scenario parse(const std::string& text) { return scenario::parse_scenario(text, "test-scenario"); }
+scenario::Scenario parse(const std::string& text) {
+  return scenario::parse_scenario(text, "test-scenario");
+}
 
 TEST(HeightField, PlaneIsReproducedExactlyOnBothTriangulations) {
   const auto s = parse(scenario_text("plane", 30, 24, false));
   auto plane = [](double x, double y) { return 0.05 * x - 0.02 * y + 3.0; };
   for (bool graphene : {false, true}) {
-    const compare::SheetState sh = graphene ? graphene_sheet(s, plane, 0) : coarse_sheet(s, plane, 0);
+    const compare::SheetState sh =
+        graphene ? graphene_sheet(s, plane, 0) : coarse_sheet(s, plane, 0);
     const compare::Triangulation tri = compare::sheet_triangulation(sh, s);
     const compare::Grid g = compare::scenario_grid(s, sh, 5.0);
     const compare::HeightField f = compare::build_height_field(sh, tri, g, 0.0);
@@ -42,7 +45,8 @@ TEST(HeightField, PlaneIsReproducedExactlyOnBothTriangulations) {
 }
 
 TEST(HeightField, ZConformedIsMeasuredAwayFromParticlesForEachModel) {
-  const auto s = parse(scenario_text("zc", 40, 40, false, particle_table(-7.5, 0, 8) + particle_table(7.5, 0, 8)));
+  const auto s = parse(
+      scenario_text("zc", 40, 40, false, particle_table(-7.5, 0, 8) + particle_table(7.5, 0, 8)));
   auto f = [](double x, double y) {
     return std::max(tent(x, y, -75, 0, 40, 12), tent(x, y, 75, 0, 40, 12));
   };
@@ -63,7 +67,8 @@ TEST(HeightField, ZConformedIsMeasuredAwayFromParticlesForEachModel) {
 
 TEST(HeightField, CellsOutsideAContractedSheetAreMaskedNotZero) {
   const auto s = parse(scenario_text("shrink", 30, 30, false));
-  compare::SheetState sh = coarse_sheet(s, [](double, double) { return 0.0; }, 1.0);
+  compare::SheetState sh = coarse_sheet(
+      s, [](double, double) { return 0.0; }, 1.0);
   // Contract the sheet by 10 % about its centre: the outer ring of the grid is off the sheet.
   for (Vec3& p : sh.x) {
     p.x *= 0.9;
@@ -95,7 +100,8 @@ TEST(HeightField, CellsOutsideAContractedSheetAreMaskedNotZero) {
   double rx = 0;
   for (const Vec3& p : sh.reference) rx += p.x;
   rx /= static_cast<double>(sh.reference.size());
-  EXPECT_NEAR(e.centroid_drift_x_nm, -0.1 * rx / 10, 1e-9) << "the lattice's own centroid scaled by 0.9";
+  EXPECT_NEAR(e.centroid_drift_x_nm, -0.1 * rx / 10, 1e-9)
+      << "the lattice's own centroid scaled by 0.9";
   // A drift of the whole sheet shows as centroid drift and opposite edge changes.
   for (Vec3& p : sh.x) p.x += 12.0;
   const compare::EdgeReport d = compare::measure_edges(sh, s);
@@ -108,8 +114,9 @@ TEST(HeightField, PeriodicFieldIsContinuousAcrossTheSeam) {
   const auto s = parse(scenario_text("seam", 30, 26, true));
   for (bool graphene : {false, true}) {
     // A bump sitting on the x seam, periodic with the sheet's own period.
-    const compare::SheetState probe = graphene ? graphene_sheet(s, [](double, double) { return 0.0; })
-                                               : coarse_sheet(s, [](double, double) { return 0.0; });
+    const compare::SheetState probe = graphene
+                                          ? graphene_sheet(s, [](double, double) { return 0.0; })
+                                          : coarse_sheet(s, [](double, double) { return 0.0; });
     const double Lx = probe.box_lx;
     auto f = [Lx](double x, double y) {
       double v = 0;
@@ -125,10 +132,12 @@ TEST(HeightField, PeriodicFieldIsContinuousAcrossTheSeam) {
     EXPECT_TRUE(g.periodic);
     EXPECT_NEAR(g.period_x(), Lx, 1e-9);
     EXPECT_EQ(m.field.valid_cells(), g.size()) << "a periodic sheet covers every cell";
-    const double tol = graphene ? 0.05 : 0.5;  // linear interpolation of a 25 A Gaussian on 1.4 / 5 A triangles
+    const double tol =
+        graphene ? 0.05 : 0.5;  // linear interpolation of a 25 A Gaussian on 1.4 / 5 A triangles
     double worst = 0;
     for (int j = 0; j < g.ny; ++j)
-      for (int i : {0, 1, g.nx - 2, g.nx - 1}) worst = std::max(worst, std::abs(m.field.h[g.index(i, j)] - f(g.x(i), g.y(j))));
+      for (int i : {0, 1, g.nx - 2, g.nx - 1})
+        worst = std::max(worst, std::abs(m.field.h[g.index(i, j)] - f(g.x(i), g.y(j))));
     EXPECT_LT(worst, tol);
     // Off-grid samples on both sides of the seam agree with the analytic field.
     double h1, h2;
@@ -143,7 +152,8 @@ TEST(HeightField, PeriodicFieldIsContinuousAcrossTheSeam) {
 
 TEST(HeightField, StressTraceAndSigmaZzFromStressPerAtom) {
   const auto s = parse(scenario_text("stress", 20, 20, false));
-  compare::SheetState sh = coarse_sheet(s, [](double, double) { return 0.0; }, 1.0);
+  compare::SheetState sh = coarse_sheet(
+      s, [](double, double) { return 0.0; }, 1.0);
   // S = sigma V: a field linear in x, sigma_zz a hundredth of the trace.
   const double V = sh.atom_volume_A3;
   EXPECT_DOUBLE_EQ(V, 12.5 * 3.0);
@@ -170,7 +180,8 @@ TEST(HeightField, StressTraceAndSigmaZzFromStressPerAtom) {
 }
 
 TEST(Profiles, ParallelAndPerpendicularThroughAParticlePair) {
-  const auto s = parse(scenario_text("pair", 40, 40, false, particle_table(-5, 2, 4) + particle_table(7, -3, 4)));
+  const auto s = parse(
+      scenario_text("pair", 40, 40, false, particle_table(-5, 2, 4) + particle_table(7, -3, 4)));
   auto plane = [](double x, double y) { return 0.01 * x + 0.03 * y + 2; };
   const compare::SheetState sh = coarse_sheet(s, plane, 0);
   const auto m = measure(sh, s);

@@ -17,11 +17,13 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::string& toml() {
-  static const std::string t = scenario_text("load", 20, 20, false, particle_table(-4, 0, 2.4) + particle_table(4, 0, 2.4));
+  static const std::string t =
+      scenario_text("load", 20, 20, false, particle_table(-4, 0, 2.4) + particle_table(4, 0, 2.4));
   return t;
 }
 double field(double x, double y) {
-  return std::max({tent(x, y, -40, 0, 12, 8), tent(x, y, 40, 0, 12, 8), gaussian_ridge(-40, 0, 40, 0, 8, 8)(x, y)});
+  return std::max({tent(x, y, -40, 0, 12, 8), tent(x, y, 40, 0, 12, 8),
+                   gaussian_ridge(-40, 0, 40, 0, 8, 8)(x, y)});
 }
 
 TEST(LoadRun, H5mdCarriesItsScenarioAndStressAndMeasuresLikeTheSheet) {
@@ -59,7 +61,8 @@ TEST(LoadRun, H5mdCarriesItsScenarioAndStressAndMeasuresLikeTheSheet) {
   EXPECT_EQ(f0.run.sheet.step, 0);
   EXPECT_TRUE(f0.m.field.has_stress == false);
   ASSERT_FALSE(f0.run.sheet.notes.empty());
-  EXPECT_NE(f0.run.sheet.notes.back().find("does not touch it"), std::string::npos) << f0.run.sheet.notes.back();
+  EXPECT_NE(f0.run.sheet.notes.back().find("does not touch it"), std::string::npos)
+      << f0.run.sheet.notes.back();
 }
 
 TEST(LoadRun, RunDirectoryWithADataFileAndTheChecksAgainstTheScenario) {
@@ -88,7 +91,8 @@ TEST(LoadRun, RunDirectoryWithADataFileAndTheChecksAgainstTheScenario) {
     ADD_FAILURE();
   } catch (const InputError& e) {
     const std::string msg = e.what();
-    EXPECT_NE(msg.find("final.data:73:"), std::string::npos) << msg;  // 15 header lines, then atom 57
+    EXPECT_NE(msg.find("final.data:73:"), std::string::npos)
+        << msg;  // 15 header lines, then atom 57
     EXPECT_NE(msg.find("particle 58 at"), std::string::npos) << msg;
     EXPECT_NE(msg.find("lattice site"), std::string::npos) << msg;
   }

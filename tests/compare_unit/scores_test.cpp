@@ -1,17 +1,19 @@
 // Scores, tolerances and the verdict.
+#include "delam/compare/scores.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "analytic.hpp"
 #include "delam/common/error.hpp"
-#include "delam/compare/scores.hpp"
 #include "support.hpp"
 
 namespace delam::test {
 namespace {
 
-compare::RunMeasurement measured(const std::string& label, const scenario::Scenario& s, const HeightFn& f) {
+compare::RunMeasurement measured(const std::string& label, const scenario::Scenario& s,
+                                 const HeightFn& f) {
   const compare::SheetState sh = coarse_sheet(s, f);
   const auto m = measure(sh, s);
   compare::RunMeasurement r;
@@ -19,18 +21,21 @@ compare::RunMeasurement measured(const std::string& label, const scenario::Scena
   r.field = m.field;
   r.wrinkles = m.wrinkles;
   r.edges = compare::measure_edges(sh, s);
-  for (const auto& l : compare::default_profile_lines(s, m.field.grid)) r.profiles.push_back(compare::sample_profile(m.field, l, 2.5));
+  for (const auto& l : compare::default_profile_lines(s, m.field.grid))
+    r.profiles.push_back(compare::sample_profile(m.field, l, 2.5));
   return r;
 }
 
 const scenario::Scenario& pair_scenario() {
-  static const scenario::Scenario s =
-      scenario::parse_scenario(scenario_text("pair", 40, 40, false, particle_table(-7.5, 0, 4) + particle_table(7.5, 0, 4)), "t");
+  static const scenario::Scenario s = scenario::parse_scenario(
+      scenario_text("pair", 40, 40, false, particle_table(-7.5, 0, 4) + particle_table(7.5, 0, 4)),
+      "t");
   return s;
 }
 
 double pair_field(double x, double y) {
-  return std::max({tent(x, y, -75, 0, 20, 12), tent(x, y, 75, 0, 20, 12), gaussian_ridge(-75, 0, 75, 0, 9, 10)(x, y)});
+  return std::max({tent(x, y, -75, 0, 20, 12), tent(x, y, 75, 0, 20, 12),
+                   gaussian_ridge(-75, 0, 75, 0, 9, 10)(x, y)});
 }
 
 TEST(Scores, IdenticalRunsPassWithZeroDifference) {
@@ -51,9 +56,11 @@ TEST(Scores, IdenticalRunsPassWithZeroDifference) {
 TEST(Scores, AnOffsetAndAMissingRidgeFailWithTheirNames) {
   const auto& s = pair_scenario();
   const auto a = measured("cg", s, pair_field);
-  // The other run: 1.5 A higher everywhere except its flat part, and no ridge between the particles.
+  // The other run: 1.5 A higher everywhere except its flat part, and no ridge between the
+  // particles.
   auto other = [](double x, double y) {
-    return 1.5 * std::exp(-(x * x + y * y) / 20000.0) + std::max(tent(x, y, -75, 0, 20, 12), tent(x, y, 75, 0, 20, 12));
+    return 1.5 * std::exp(-(x * x + y * y) / 20000.0) +
+           std::max(tent(x, y, -75, 0, 20, 12), tent(x, y, 75, 0, 20, 12));
   };
   const auto b = measured("atomistic", s, other);
   const compare::PairScores p = compare::score_pair(a, b, compare::default_tolerances());
@@ -66,14 +73,16 @@ TEST(Scores, AnOffsetAndAMissingRidgeFailWithTheirNames) {
   EXPECT_FALSE(find("metrics.joined_particle_pairs").pass);
   EXPECT_EQ(find("metrics.joined_particle_pairs").value, 1);
   EXPECT_NE(find("metrics.joined_particle_pairs").note.find("(0,1)"), std::string::npos);
-  EXPECT_EQ(find("metrics.ridges_per_particle").value, 1) << "one ridge per particle in one run, none in the other";
+  EXPECT_EQ(find("metrics.ridges_per_particle").value, 1)
+      << "one ridge per particle in one run, none in the other";
   EXPECT_TRUE(find("metrics.ridges_per_particle").pass) << "within the default tolerance of 1";
   EXPECT_FALSE(find("metrics.center_height_A").pass);  // 9 A ridge top vs ~1.5 A
   EXPECT_TRUE(find("metrics.z_conformed_A").pass) << "not checked by default (inf)";
   // The difference field is b - a on the common area.
   EXPECT_GT(p.field.rmse_A, 0.5);
   bool listed = false;
-  for (const std::string& f : p.failures) listed = listed || f.find("metrics.joined_particle_pairs") != std::string::npos;
+  for (const std::string& f : p.failures)
+    listed = listed || f.find("metrics.joined_particle_pairs") != std::string::npos;
   EXPECT_TRUE(listed);
   // Loosen everything that failed: now it passes.
   compare::Tolerances t = compare::default_tolerances();
@@ -84,7 +93,9 @@ TEST(Scores, AnOffsetAndAMissingRidgeFailWithTheirNames) {
 
 TEST(Tolerances, FileAndOverridesAreStrict) {
   TempDir dir("delam-tol");
-  write_text(dir / "t.toml", "format = \"delam-tolerances\"\nversion = 1\n[height]\nrmse_A = 0.5\n[metrics]\nmax_height_A = inf\n");
+  write_text(dir / "t.toml",
+             "format = \"delam-tolerances\"\nversion = 1\n[height]\nrmse_A = "
+             "0.5\n[metrics]\nmax_height_A = inf\n");
   const compare::Tolerances t = compare::read_tolerances(dir / "t.toml");
   EXPECT_EQ(t.value.at("height.rmse_A"), 0.5);
   EXPECT_TRUE(std::isinf(t.value.at("metrics.max_height_A")));
@@ -98,12 +109,14 @@ TEST(Tolerances, FileAndOverridesAreStrict) {
     }
     return std::string("no error");
   };
-  const std::string unknown = error_of("format = \"delam-tolerances\"\nversion = 1\n[height]\nrmse = 0.5\n");
+  const std::string unknown =
+      error_of("format = \"delam-tolerances\"\nversion = 1\n[height]\nrmse = 0.5\n");
   EXPECT_NE(unknown.find("bad.toml:4"), std::string::npos) << unknown;
   EXPECT_NE(unknown.find("height.rmse"), std::string::npos) << unknown;
   const std::string version = error_of("format = \"delam-tolerances\"\nversion = 2\n");
   EXPECT_NE(version.find("version = 2"), std::string::npos) << version;
-  const std::string negative = error_of("format = \"delam-tolerances\"\nversion = 1\n[metrics]\nmax_height_A = -1\n");
+  const std::string negative =
+      error_of("format = \"delam-tolerances\"\nversion = 1\n[metrics]\nmax_height_A = -1\n");
   EXPECT_NE(negative.find("max_height_A"), std::string::npos) << negative;
   const std::string format = error_of("format = \"other\"\nversion = 1\n");
   EXPECT_NE(format.find("delam-tolerances"), std::string::npos) << format;

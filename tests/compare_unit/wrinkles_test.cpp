@@ -14,10 +14,12 @@
 namespace delam::test {
 namespace {
 
-constexpr double kSpacing = 5.0;  // A, the default grid = the CG lattice
+constexpr double kSpacing = 5.0;              // A, the default grid = the CG lattice
 constexpr double kFwhm = 2.3548200450309493;  // FWHM / sigma of a Gaussian
 
-scenario::Scenario parse(const std::string& text) { return scenario::parse_scenario(text, "test-scenario"); }
+scenario::Scenario parse(const std::string& text) {
+  return scenario::parse_scenario(text, "test-scenario");
+}
 
 struct RidgeCase {
   double angle_deg, length_A, offset_A;
@@ -29,8 +31,10 @@ TEST_P(GaussianRidge, GivesBackHeightWidthLengthAndAngle) {
   const RidgeCase c = GetParam();
   const auto s = parse(scenario_text("ridge", 50, 50, false));
   const double a = c.angle_deg * M_PI / 180, H = 18, sigma = 12;
-  const double ax = -c.length_A / 2 * std::cos(a) + c.offset_A, ay = -c.length_A / 2 * std::sin(a) + 2 * c.offset_A;
-  const double bx = c.length_A / 2 * std::cos(a) + c.offset_A, by = c.length_A / 2 * std::sin(a) + 2 * c.offset_A;
+  const double ax = -c.length_A / 2 * std::cos(a) + c.offset_A,
+               ay = -c.length_A / 2 * std::sin(a) + 2 * c.offset_A;
+  const double bx = c.length_A / 2 * std::cos(a) + c.offset_A,
+               by = c.length_A / 2 * std::sin(a) + 2 * c.offset_A;
   for (bool graphene : {false, true}) {
     SCOPED_TRACE(graphene ? "graphene honeycomb (Delaunay)" : "coarse lattice");
     const auto m = measure(graphene ? graphene_sheet(s, gaussian_ridge(ax, ay, bx, by, H, sigma))
@@ -56,8 +60,9 @@ TEST_P(GaussianRidge, GivesBackHeightWidthLengthAndAngle) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Orientations, GaussianRidge,
-                         ::testing::Values(RidgeCase{0, 150, 0}, RidgeCase{0, 300, 1.7}, RidgeCase{16.7, 209, 0},
-                                           RidgeCase{30, 80, 1.7}, RidgeCase{45, 300, 1.7}, RidgeCase{77, 150, 0},
+                         ::testing::Values(RidgeCase{0, 150, 0}, RidgeCase{0, 300, 1.7},
+                                           RidgeCase{16.7, 209, 0}, RidgeCase{30, 80, 1.7},
+                                           RidgeCase{45, 300, 1.7}, RidgeCase{77, 150, 0},
                                            RidgeCase{90, 300, 1.7}, RidgeCase{135, 150, 1.7}),
                          [](const ::testing::TestParamInfo<RidgeCase>& p) {
                            return fmt::format("a{}_L{}_{}", static_cast<int>(p.param.angle_deg),
@@ -73,7 +78,8 @@ TEST_P(Star, KRidgesLeaveTheParticle) {
     double v = tent(x, y, 3, -2, 20, 12);
     for (int m = 0; m < k; ++m) {
       const double a = 2 * M_PI * m / k + 0.3;
-      v = std::max(v, gaussian_ridge(3, -2, 3 + 180 * std::cos(a), -2 + 180 * std::sin(a), 12, 9)(x, y));
+      v = std::max(
+          v, gaussian_ridge(3, -2, 3 + 180 * std::cos(a), -2 + 180 * std::sin(a), 12, 9)(x, y));
     }
     return v;
   };
@@ -88,16 +94,19 @@ TEST_P(Star, KRidgesLeaveTheParticle) {
     EXPECT_GT(r.max_height_A, 12) << "a ridge climbs the particle's tent";
     EXPECT_NEAR(r.fwhm_nm * 10, kFwhm * 9, kSpacing);
   }
-  EXPECT_NEAR(m.wrinkles.center_height_A, 40, 0.5) << "the centre of a one-particle group is its top";
+  EXPECT_NEAR(m.wrinkles.center_height_A, 40, 0.5)
+      << "the centre of a one-particle group is its top";
 }
 
 INSTANTIATE_TEST_SUITE_P(Arms, Star, ::testing::Values(1, 2, 3, 4, 5, 6));
 
 TEST(ParticlePairs, ARidgeJoinsTwoParticlesAndLeavesTheThirdAlone) {
-  const auto s = parse(scenario_text("pairs", 50, 30, false, particle_table(-8, 0, 4) + particle_table(8, 0, 4) +
-                                                                   particle_table(0, 9, 3)));
+  const auto s = parse(
+      scenario_text("pairs", 50, 30, false,
+                    particle_table(-8, 0, 4) + particle_table(8, 0, 4) + particle_table(0, 9, 3)));
   auto f = [&](double x, double y) {
-    const double v = std::max({tent(x, y, -80, 0, 20, 10), tent(x, y, 80, 0, 20, 10), tent(x, y, 0, 90, 15, 10)});
+    const double v = std::max(
+        {tent(x, y, -80, 0, 20, 10), tent(x, y, 80, 0, 20, 10), tent(x, y, 0, 90, 15, 10)});
     return std::max(v, gaussian_ridge(-80, 0, 80, 0, 10, 9)(x, y));
   };
   for (bool graphene : {false, true}) {
@@ -107,7 +116,10 @@ TEST(ParticlePairs, ARidgeJoinsTwoParticlesAndLeavesTheThirdAlone) {
     EXPECT_NEAR(m.wrinkles.center_height_A, f(0, 30), 0.3);
   }
   // Without the ridge the particles are not joined.
-  auto g = [&](double x, double y) { return std::max({tent(x, y, -80, 0, 20, 10), tent(x, y, 80, 0, 20, 10), tent(x, y, 0, 90, 15, 10)}); };
+  auto g = [&](double x, double y) {
+    return std::max(
+        {tent(x, y, -80, 0, 20, 10), tent(x, y, 80, 0, 20, 10), tent(x, y, 0, 90, 15, 10)});
+  };
   const auto m = measure(coarse_sheet(s, g), s);
   EXPECT_TRUE(m.wrinkles.joined_pairs.empty());
   EXPECT_EQ(m.wrinkles.ridges_per_particle, (std::vector<int>{0, 0, 0}));
@@ -115,10 +127,12 @@ TEST(ParticlePairs, ARidgeJoinsTwoParticlesAndLeavesTheThirdAlone) {
 
 TEST(ParticlePairs, ChainThroughAJunctionJoinsEveryPairOnIt) {
   // A "Y" of ridges meeting at (0, 20) from three particles.
-  const auto s = parse(scenario_text("y", 50, 50, false, particle_table(-10, -5, 3) + particle_table(10, -5, 3) +
-                                                              particle_table(0, 15, 3)));
+  const auto s = parse(scenario_text(
+      "y", 50, 50, false,
+      particle_table(-10, -5, 3) + particle_table(10, -5, 3) + particle_table(0, 15, 3)));
   auto f = [&](double x, double y) {
-    double v = std::max({tent(x, y, -100, -50, 15, 8), tent(x, y, 100, -50, 15, 8), tent(x, y, 0, 150, 15, 8)});
+    double v = std::max(
+        {tent(x, y, -100, -50, 15, 8), tent(x, y, 100, -50, 15, 8), tent(x, y, 0, 150, 15, 8)});
     for (auto [px, py] : {std::pair{-100.0, -50.0}, std::pair{100.0, -50.0}, std::pair{0.0, 150.0}})
       v = std::max(v, gaussian_ridge(px, py, 0, 20, 10, 8)(x, y));
     return v;
@@ -133,18 +147,24 @@ TEST(ParticlePairs, ChainThroughAJunctionJoinsEveryPairOnIt) {
 /// (avoiding) or meet (joined). Nucleus k: from (-+30, -+4) to (-+10, -+4) nm.
 auto nucleus_pair_field(bool joined) {
   return [joined](double x, double y) {
-    const double n1 = gaussian_ridge(-300, -40, -100, -40, 15, 9)(x, y), n2 = gaussian_ridge(300, 40, 100, 40, 15, 9)(x, y);
-    const double w1 = joined ? gaussian_ridge(-100, -40, 0, 0, 10, 9)(x, y) : gaussian_ridge(-100, -40, 60, -25, 10, 9)(x, y);
-    const double w2 = joined ? gaussian_ridge(100, 40, 0, 0, 10, 9)(x, y) : gaussian_ridge(100, 40, -60, 25, 10, 9)(x, y);
+    const double n1 = gaussian_ridge(-300, -40, -100, -40, 15, 9)(x, y),
+                 n2 = gaussian_ridge(300, 40, 100, 40, 15, 9)(x, y);
+    const double w1 = joined ? gaussian_ridge(-100, -40, 0, 0, 10, 9)(x, y)
+                             : gaussian_ridge(-100, -40, 60, -25, 10, 9)(x, y);
+    const double w2 = joined ? gaussian_ridge(100, 40, 0, 0, 10, 9)(x, y)
+                             : gaussian_ridge(100, 40, -60, 25, 10, 9)(x, y);
     return std::max({n1, n2, w1, w2});
   };
 }
 
 TEST(Nuclei, OffsetWrinklesAreAnAvoidingPairWithMuNuXi) {
-  const auto s = parse(scenario_text("nuclei", 80, 40, false, nucleus_table(-30, -4, -10, -4, 1.5) +
-                                                                   nucleus_table(30, 4, 10, 4, 1.5)));
+  const auto s =
+      parse(scenario_text("nuclei", 80, 40, false,
+                          nucleus_table(-30, -4, -10, -4, 1.5) + nucleus_table(30, 4, 10, 4, 1.5)));
   for (bool graphene : {false, true}) {
-    const auto m = measure(graphene ? graphene_sheet(s, nucleus_pair_field(false)) : coarse_sheet(s, nucleus_pair_field(false)), s);
+    const auto m = measure(graphene ? graphene_sheet(s, nucleus_pair_field(false))
+                                    : coarse_sheet(s, nucleus_pair_field(false)),
+                           s);
     ASSERT_EQ(m.wrinkles.nuclei.size(), 2u);
     EXPECT_FALSE(m.wrinkles.nuclei_joined);
     EXPECT_TRUE(m.wrinkles.nuclei_joined_pairs.empty());
@@ -164,8 +184,9 @@ TEST(Nuclei, OffsetWrinklesAreAnAvoidingPairWithMuNuXi) {
 }
 
 TEST(Nuclei, MergedWrinklesAreJoined) {
-  const auto s = parse(scenario_text("nuclei", 80, 40, false, nucleus_table(-30, -4, -10, -4, 1.5) +
-                                                                   nucleus_table(30, 4, 10, 4, 1.5)));
+  const auto s =
+      parse(scenario_text("nuclei", 80, 40, false,
+                          nucleus_table(-30, -4, -10, -4, 1.5) + nucleus_table(30, 4, 10, 4, 1.5)));
   const auto m = measure(coarse_sheet(s, nucleus_pair_field(true)), s);
   EXPECT_TRUE(m.wrinkles.nuclei_joined);
   EXPECT_EQ(m.wrinkles.nuclei_joined_pairs, (std::vector<std::array<int, 2>>{{0, 1}}));
@@ -175,7 +196,8 @@ TEST(Nuclei, MergedWrinklesAreJoined) {
   }
   // A nucleus with nothing beyond its end has no wrinkle.
   auto only_nuclei = [](double x, double y) {
-    return std::max(gaussian_ridge(-300, -40, -100, -40, 15, 9)(x, y), gaussian_ridge(300, 40, 100, 40, 15, 9)(x, y));
+    return std::max(gaussian_ridge(-300, -40, -100, -40, 15, 9)(x, y),
+                    gaussian_ridge(300, 40, 100, 40, 15, 9)(x, y));
   };
   const auto none = measure(coarse_sheet(s, only_nuclei), s);
   for (const compare::NucleusResult& n : none.wrinkles.nuclei) {
@@ -189,13 +211,15 @@ TEST(Registration, AShiftedAndRotatedCopyIsRegisteredBack) {
   // An asymmetric landscape.
   auto f = [](double x, double y) {
     return 12 * std::exp(-((x - 40) * (x - 40) + (y + 25) * (y + 25)) / 800.0) +
-           gaussian_ridge(-120, -60, 30, 90, 8, 10)(x, y) + 5 * std::exp(-((x + 90) * (x + 90) + (y - 80) * (y - 80)) / 300.0);
+           gaussian_ridge(-120, -60, 30, 90, 8, 10)(x, y) +
+           5 * std::exp(-((x + 90) * (x + 90) + (y - 80) * (y - 80)) / 300.0);
   };
   const double tx = 7.3, ty = -4.6, theta = 1.7;  // A, A, degrees
   const double th = theta * M_PI / 180;
   // The moving run is the same surface seen in a frame rotated by -theta and shifted by -t.
   auto moved = [&](double x, double y) {
-    const double px = std::cos(th) * x - std::sin(th) * y + tx, py = std::sin(th) * x + std::cos(th) * y + ty;
+    const double px = std::cos(th) * x - std::sin(th) * y + tx,
+                 py = std::sin(th) * x + std::cos(th) * y + ty;
     return f(px, py);
   };
   for (bool graphene : {false, true}) {
@@ -215,7 +239,8 @@ TEST(Registration, AShiftedAndRotatedCopyIsRegisteredBack) {
     const auto c = measure(mov, s);
     double worst = 0;
     for (std::size_t k = 0; k < c.field.h.size(); ++k)
-      if (!std::isnan(c.field.h[k]) && !std::isnan(a.field.h[k])) worst = std::max(worst, std::abs(c.field.h[k] - a.field.h[k]));
+      if (!std::isnan(c.field.h[k]) && !std::isnan(a.field.h[k]))
+        worst = std::max(worst, std::abs(c.field.h[k] - a.field.h[k]));
     EXPECT_LT(worst, 1.0);
   }
 }
@@ -226,7 +251,9 @@ TEST(PeriodicRidge, ARidgeAcrossTheSeamIsOneRidgeOfTheRightLength) {
   const double Lx = lat.size_x();
   auto f = [&](double x, double y) {
     double v = 0;
-    for (int k = -1; k <= 1; ++k) v = std::max(v, gaussian_ridge(Lx / 2 - 100 + k * Lx, 10, Lx / 2 + 100 + k * Lx, 10, 12, 10)(x, y));
+    for (int k = -1; k <= 1; ++k)
+      v = std::max(
+          v, gaussian_ridge(Lx / 2 - 100 + k * Lx, 10, Lx / 2 + 100 + k * Lx, 10, 12, 10)(x, y));
     return v;
   };
   for (bool graphene : {false, true}) {

@@ -33,8 +33,8 @@ class AnalyticDumps : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = new TempDir("delam-xval-analytic");
     std::vector<Case> cases;
-    auto add = [&](const std::string& name, const std::string& toml, const HeightFn& f, bool graphene,
-                   const std::string& columns) {
+    auto add = [&](const std::string& name, const std::string& toml, const HeightFn& f,
+                   bool graphene, const std::string& columns) {
       Case c;
       c.name = name;
       c.scenario_toml = toml;
@@ -44,33 +44,40 @@ class AnalyticDumps : public ::testing::Test {
       if (s.sheet.boundary == scenario::Boundary::periodic) c.boundary = "p p f";
       c.data = sheet_data(c.sheet, s);
       std::mt19937_64 rng(std::hash<std::string>{}(name));
-      std::shuffle(c.data.atoms.begin(), c.data.atoms.end(), rng);  // LAMMPS writes them in this order
+      std::shuffle(c.data.atoms.begin(), c.data.atoms.end(),
+                   rng);  // LAMMPS writes them in this order
       cases.push_back(std::move(c));
     };
     // 1. a Gaussian ridge, 20.9 nm long at 16.7 degrees, on the coarse lattice (unwrapped columns).
-    add("ridge", scenario_text("ridge", 40, 40, false), gaussian_ridge(-100, -30, 100, 30, 20, 15), false,
-        "id type xu yu zu");
+    add("ridge", scenario_text("ridge", 40, 40, false), gaussian_ridge(-100, -30, 100, 30, 20, 15),
+        false, "id type xu yu zu");
     // 2. a star of 3 ridges from a particle, coarse lattice, another column order.
     auto star = [](int k) {
       return [k](double x, double y) {
         double v = tent(x, y, 3, -2, 20, 12);
         for (int m = 0; m < k; ++m) {
           const double a = 2 * M_PI * m / k + 0.3;
-          v = std::max(v, gaussian_ridge(3, -2, 3 + 180 * std::cos(a), -2 + 180 * std::sin(a), 12, 9)(x, y));
+          v = std::max(
+              v, gaussian_ridge(3, -2, 3 + 180 * std::cos(a), -2 + 180 * std::sin(a), 12, 9)(x, y));
         }
         return v;
       };
     };
-    add("star3", scenario_text("star3", 50, 50, false, particle_table(0.3, -0.2, 4.0)), star(3), false, "z y x id type");
+    add("star3", scenario_text("star3", 50, 50, false, particle_table(0.3, -0.2, 4.0)), star(3),
+        false, "z y x id type");
     // 3. a star of 4 on a graphene honeycomb (atomistic), scaled coordinates with image flags.
-    add("star4", scenario_text("star4", 50, 50, false, particle_table(0.3, -0.2, 4.0)), star(4), true,
-        "id type xs ys zs ix iy iz");
-    // 4./5. offset (avoiding) and merged (joined) wrinkles from two nuclei, LAMMPS' default %g format.
+    add("star4", scenario_text("star4", 50, 50, false, particle_table(0.3, -0.2, 4.0)), star(4),
+        true, "id type xs ys zs ix iy iz");
+    // 4./5. offset (avoiding) and merged (joined) wrinkles from two nuclei, LAMMPS' default %g
+    // format.
     auto nuclei = [](bool joined) {
       return [joined](double x, double y) {
-        const double n1 = gaussian_ridge(-300, -40, -100, -40, 15, 9)(x, y), n2 = gaussian_ridge(300, 40, 100, 40, 15, 9)(x, y);
-        const double w1 = joined ? gaussian_ridge(-100, -40, 0, 0, 10, 9)(x, y) : gaussian_ridge(-100, -40, 60, -25, 10, 9)(x, y);
-        const double w2 = joined ? gaussian_ridge(100, 40, 0, 0, 10, 9)(x, y) : gaussian_ridge(100, 40, -60, 25, 10, 9)(x, y);
+        const double n1 = gaussian_ridge(-300, -40, -100, -40, 15, 9)(x, y),
+                     n2 = gaussian_ridge(300, 40, 100, 40, 15, 9)(x, y);
+        const double w1 = joined ? gaussian_ridge(-100, -40, 0, 0, 10, 9)(x, y)
+                                 : gaussian_ridge(-100, -40, 60, -25, 10, 9)(x, y);
+        const double w2 = joined ? gaussian_ridge(100, 40, 0, 0, 10, 9)(x, y)
+                                 : gaussian_ridge(100, 40, -60, 25, 10, 9)(x, y);
         return std::max({n1, n2, w1, w2});
       };
     };
@@ -81,32 +88,42 @@ class AnalyticDumps : public ::testing::Test {
     {
       const std::string toml = scenario_text("seam", 40, 30, true);
       const double Lx = scenario::coarse_lattice(scenario::parse_scenario(toml, "seam")).size_x();
-      add("seam", toml,
+      add(
+          "seam", toml,
           [Lx](double x, double y) {
             double v = 0;
-            for (int k = -1; k <= 1; ++k) v = std::max(v, gaussian_ridge(Lx / 2 - 100 + k * Lx, 10, Lx / 2 + 100 + k * Lx, 10, 12, 10)(x, y));
+            for (int k = -1; k <= 1; ++k)
+              v = std::max(v, gaussian_ridge(Lx / 2 - 100 + k * Lx, 10, Lx / 2 + 100 + k * Lx, 10,
+                                             12, 10)(x, y));
             return v;
           },
           false, "id type x y z");
     }
     // 7./8. a landscape and its shifted, rotated copy (graphene), for registration.
     auto land = [](double x, double y) {
-      return 12 * std::exp(-((x - 40) * (x - 40) + (y + 25) * (y + 25)) / 800.0) + gaussian_ridge(-120, -60, 30, 90, 8, 10)(x, y) +
+      return 12 * std::exp(-((x - 40) * (x - 40) + (y + 25) * (y + 25)) / 800.0) +
+             gaussian_ridge(-120, -60, 30, 90, 8, 10)(x, y) +
              5 * std::exp(-((x + 90) * (x + 90) + (y - 80) * (y - 80)) / 300.0);
     };
     const double th = 1.7 * M_PI / 180;
     add("land", scenario_text("land", 40, 40, false), land, true, "id type xu yu zu");
-    add("land_moved", scenario_text("land", 40, 40, false),
-        [=](double x, double y) { return land(std::cos(th) * x - std::sin(th) * y + 7.3, std::sin(th) * x + std::cos(th) * y - 4.6); },
+    add(
+        "land_moved", scenario_text("land", 40, 40, false),
+        [=](double x, double y) {
+          return land(std::cos(th) * x - std::sin(th) * y + 7.3,
+                      std::sin(th) * x + std::cos(th) * y - 4.6);
+        },
         true, "id type xu yu zu");
 
     std::string deck;
     for (Case& c : cases) {
       write_text(dir_->path() / (c.name + ".toml"), c.scenario_toml);
       write_text(dir_->path() / (c.name + ".data"), io::format_lammps_data(c.data));
-      deck += fmt::format("clear\nunits metal\natom_style atomic\nboundary {}\nread_data {}.data\n"
-                          "write_dump all custom {}.dump {} modify format float {}\n",
-                          c.boundary, c.name, c.name, c.columns, c.name == "avoiding" || c.name == "joined" ? "%g" : "%.10g");
+      deck += fmt::format(
+          "clear\nunits metal\natom_style atomic\nboundary {}\nread_data {}.data\n"
+          "write_dump all custom {}.dump {} modify format float {}\n",
+          c.boundary, c.name, c.name, c.columns,
+          c.name == "avoiding" || c.name == "joined" ? "%g" : "%.10g");
     }
     write_text(dir_->path() / "in.analytic", deck);
     const CommandOutput out = run_lammps(dir_->path(), "in.analytic", {"-log", "none"});
@@ -126,7 +143,8 @@ class AnalyticDumps : public ::testing::Test {
     return compare::measure_run(dir_->path() / (name + ".dump"), o);
   }
   static const Case& get(const std::string& name) {
-    return *std::find_if(cases_->begin(), cases_->end(), [&](const Case& c) { return c.name == name; });
+    return *std::find_if(cases_->begin(), cases_->end(),
+                         [&](const Case& c) { return c.name == name; });
   }
 
   static inline TempDir* dir_ = nullptr;
@@ -211,7 +229,8 @@ TEST(AtomisticModelB, SheetTypeIsSelectedAndZConformedIsTheSiliconTopPlusContact
   TempDir dir("delam-xval-model-b");
   const std::string toml = scenario_text("modelb", 20, 20, false);
   const auto s = scenario::parse_scenario(toml, "modelb");
-  const compare::SheetState sheet = graphene_sheet(s, [](double x, double y) { return 6 * std::exp(-(x * x + y * y) / 500.0); }, 9.45);
+  const compare::SheetState sheet = graphene_sheet(
+      s, [](double x, double y) { return 6 * std::exp(-(x * x + y * y) / 500.0); }, 9.45);
   io::LammpsData d = sheet_data(sheet, s);
   d.atom_types = 2;
   d.masses = {12.011, 28.0855};
@@ -228,7 +247,9 @@ TEST(AtomisticModelB, SheetTypeIsSelectedAndZConformedIsTheSiliconTopPlusContact
   d.box.lo.z = 0;
   write_text(dir / "modelb.toml", toml);
   write_text(dir / "b.data", io::format_lammps_data(d));
-  write_text(dir / "in.b", "units metal\natom_style atomic\nboundary f f f\nread_data b.data\nwrite_dump all custom b.dump id type x y z\n");
+  write_text(dir / "in.b",
+             "units metal\natom_style atomic\nboundary f f f\nread_data b.data\nwrite_dump all "
+             "custom b.dump id type x y z\n");
   ASSERT_TRUE(run_lammps(dir.path(), "in.b", {"-log", "none"}).result.ok());
   compare::MeasureOptions o;
   o.load.scenario = dir / "modelb.toml";
@@ -238,7 +259,8 @@ TEST(AtomisticModelB, SheetTypeIsSelectedAndZConformedIsTheSiliconTopPlusContact
   EXPECT_NEAR(r.m.field.z_conformed_A, 9.45, 1e-4);  // %g in the dump
   EXPECT_NEAR(r.m.wrinkles.max_height_A, 6, 0.05);
   ASSERT_FALSE(r.run.sheet.notes.empty());
-  EXPECT_NE(r.run.sheet.notes[0].find("type(s) 1 of types 1,2"), std::string::npos) << r.run.sheet.notes[0];
+  EXPECT_NE(r.run.sheet.notes[0].find("type(s) 1 of types 1,2"), std::string::npos)
+      << r.run.sheet.notes[0];
   // The data file route picks carbon by its mass.
   const auto rd = compare::measure_run(dir / "b.data", o);
   EXPECT_EQ(rd.run.sheet.ids.size(), sheet.ids.size());

@@ -46,9 +46,10 @@ TEST(H5mdXval, H5pyAndMdanalysisOpenOpenAndPeriodicFiles) {
   write_file(dir / "open.h5md", false, false);
   write_file(dir / "periodic.h5md", true, false);
   write_file(dir / "forces.h5md", true, true);
-  const CommandOutput out = run_command({"/usr/bin/python3", DELAM_SOURCE_DIR "/tests/compare_xval/h5md_check.py",
-                                         (dir / "open.h5md").string(), (dir / "periodic.h5md").string(),
-                                         (dir / "forces.h5md").string()});
+  const CommandOutput out =
+      run_command({"/usr/bin/python3", DELAM_SOURCE_DIR "/tests/compare_xval/h5md_check.py",
+                   (dir / "open.h5md").string(), (dir / "periodic.h5md").string(),
+                   (dir / "forces.h5md").string()});
   ASSERT_TRUE(out.result.ok()) << out.output;
   const json r = json::parse(out.output.substr(out.output.find('[')));
   ASSERT_EQ(r.size(), 3u);
@@ -80,7 +81,8 @@ TEST(H5mdXval, H5pyAndMdanalysisOpenOpenAndPeriodicFiles) {
   EXPECT_EQ(r[0]["mda_default"], "ok");
   EXPECT_EQ(r[0]["mda_units"]["length"], "Angstrom");
   EXPECT_EQ(r[0]["mda_units"]["velocity"], "Angstrom/ps");
-  // In-plane periodic sheet: all-periodic for MDAnalysis with the vacuum period, true boundary kept.
+  // In-plane periodic sheet: all-periodic for MDAnalysis with the vacuum period, true boundary
+  // kept.
   EXPECT_EQ(r[1]["boundary"], json({"periodic", "periodic", "periodic"}));
   EXPECT_EQ(r[1]["delam_boundary"], json({"periodic", "periodic", "none"}));
   EXPECT_EQ(r[1]["mda_default"], "ok");

@@ -19,7 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-constexpr double kDt = 0.001;  // metal units default timestep, ps
+constexpr double kDt = 0.001;             // metal units default timestep, ps
 const Vec3 kVelocity{0.5, -0.25, 0.125};  // A/ps, every atom
 
 struct Truth {
@@ -62,7 +62,8 @@ Truth write_sheet_data(const fs::path& file, int n, bool triclinic, io::AtomStyl
     const double sa = 0.02 + 0.96 * u(rng), sb = 0.02 + 0.96 * u(rng);
     const double sc = 0.5 + 0.1 * std::sin(6.0 * sa) * std::cos(4.0 * sb);
     a.x = d.box.lo + sa * A + sb * B + sc * C;
-    a.image = {static_cast<int>(std::floor(3 * u(rng))) - 1, static_cast<int>(std::floor(3 * u(rng))) - 1,
+    a.image = {static_cast<int>(std::floor(3 * u(rng))) - 1,
+               static_cast<int>(std::floor(3 * u(rng))) - 1,
                triclinic ? static_cast<int>(std::floor(3 * u(rng))) - 1 : 0};
     t.unwrapped[static_cast<std::size_t>(id - 1)] = io::unwrapped_position(d.box, a);
     d.atoms.push_back(a);
@@ -73,9 +74,9 @@ Truth write_sheet_data(const fs::path& file, int n, bool triclinic, io::AtomStyl
 
 struct DumpCase {
   std::string file, columns;
-  bool wrapped;                 ///< positions come back wrapped (no image information)
-  std::string mda_convention;   ///< MDAnalysis lammps_coordinate_convention
-  bool mda_unwrap;              ///< MDAnalysis unwrap_images
+  bool wrapped;                ///< positions come back wrapped (no image information)
+  std::string mda_convention;  ///< MDAnalysis lammps_coordinate_convention
+  bool mda_unwrap;             ///< MDAnalysis unwrap_images
   bool scaled;
   bool images;
 };
@@ -93,12 +94,14 @@ std::vector<DumpCase> dump_cases(const std::string& tag) {
 
 std::string deck(const std::string& data, const std::string& tag, bool triclinic) {
   std::string s = fmt::format(
-      "units metal\natom_style atomic\nboundary p p {}\nread_data {}\npair_style zero 3.0\npair_coeff * *\n"
+      "units metal\natom_style atomic\nboundary p p {}\nread_data {}\npair_style zero "
+      "3.0\npair_coeff * *\n"
       "velocity all set {} {} {}\nfix move all nve\n",
       triclinic ? "p" : "f", data, kVelocity.x, kVelocity.y, kVelocity.z);
   int k = 0;
   for (const DumpCase& c : dump_cases(tag)) {
-    s += fmt::format("dump d{0} all custom 1 {1} {2}\ndump_modify d{0} format float %.15g\n", k, c.file, c.columns);
+    s += fmt::format("dump d{0} all custom 1 {1} {2}\ndump_modify d{0} format float %.15g\n", k,
+                     c.file, c.columns);
     ++k;
   }
   // LAMMPS' default number format (what users' dumps look like).
@@ -108,7 +111,8 @@ std::string deck(const std::string& data, const std::string& tag, bool triclinic
 }
 
 /// (theirs - ours) must be the same vector for every atom; returns it.
-Vec3 constant_offset(const std::vector<Vec3>& ours, const json& theirs, double tol, const std::string& what) {
+Vec3 constant_offset(const std::vector<Vec3>& ours, const json& theirs, double tol,
+                     const std::string& what) {
   const auto& pos = theirs.at("positions");
   EXPECT_EQ(pos.size(), ours.size()) << what;
   Vec3 first{pos[0][0].get<double>() - ours[0].x, pos[0][1].get<double>() - ours[0].y,
@@ -140,7 +144,8 @@ Vec3 wrap(const io::DataBox& b, Vec3 p, bool periodic_z) {
 }
 
 void check_box(const std::string& tag, bool triclinic, const fs::path& dir) {
-  const Truth truth = write_sheet_data(dir / (tag + ".data"), 180, triclinic, io::AtomStyle::atomic);
+  const Truth truth =
+      write_sheet_data(dir / (tag + ".data"), 180, triclinic, io::AtomStyle::atomic);
   write_text(dir / ("in." + tag), deck(tag + ".data", tag, triclinic));
   const CommandOutput out = run_lammps(dir, "in." + tag, {"-log", "none"});
   ASSERT_TRUE(out.result.ok());
@@ -151,14 +156,23 @@ void check_box(const std::string& tag, bool triclinic, const fs::path& dir) {
   auto mda_unwraps = [&](const DumpCase& c) { return c.images && !c.scaled && !triclinic; };
   json spec = json::array();
   for (const DumpCase& c : dump_cases(tag)) {
-    spec.push_back({{"file", (dir / c.file).string()}, {"reader", "mdanalysis"}, {"convention", c.mda_convention},
-                    {"unwrap", mda_unwraps(c)}, {"frame", -1}, {"case", c.file}, {"unwrapped", mda_unwraps(c)}});
-    spec.push_back({{"file", (dir / c.file).string()}, {"reader", "ase"}, {"frame", -1}, {"case", c.file},
+    spec.push_back({{"file", (dir / c.file).string()},
+                    {"reader", "mdanalysis"},
+                    {"convention", c.mda_convention},
+                    {"unwrap", mda_unwraps(c)},
+                    {"frame", -1},
+                    {"case", c.file},
+                    {"unwrapped", mda_unwraps(c)}});
+    spec.push_back({{"file", (dir / c.file).string()},
+                    {"reader", "ase"},
+                    {"frame", -1},
+                    {"case", c.file},
                     {"unwrapped", false}});
   }
   write_text(dir / (tag + "_spec.json"), spec.dump());
-  const CommandOutput py = run_command({"/usr/bin/python3", DELAM_SOURCE_DIR "/tests/compare_xval/reference_readers.py",
-                                        (dir / (tag + "_spec.json")).string(), (dir / (tag + "_ref.json")).string()});
+  const CommandOutput py =
+      run_command({"/usr/bin/python3", DELAM_SOURCE_DIR "/tests/compare_xval/reference_readers.py",
+                   (dir / (tag + "_spec.json")).string(), (dir / (tag + "_ref.json")).string()});
   ASSERT_TRUE(py.result.ok()) << py.output;
   const json ref = json::parse(read_text(dir / (tag + "_ref.json")));
   ASSERT_EQ(ref.size(), spec.size());
@@ -175,7 +189,8 @@ void check_box(const std::string& tag, bool triclinic, const fs::path& dir) {
       EXPECT_NEAR(f.box.lo.x, truth.box.lo.x, 1e-9) << c.file;
       EXPECT_NEAR(f.box.hi.y, truth.box.hi.y, 1e-9) << c.file;
       EXPECT_NEAR(f.box.xy, truth.box.xy, 1e-12) << c.file;
-      EXPECT_FALSE(std::is_sorted(f.ids.begin(), f.ids.end())) << c.file << ": LAMMPS should write them unsorted";
+      EXPECT_FALSE(std::is_sorted(f.ids.begin(), f.ids.end()))
+          << c.file << ": LAMMPS should write them unsorted";
       const io::DumpPositions p = io::dump_positions(f);
       ASSERT_EQ(p.ids.size(), truth.unwrapped.size());
       const double t = frame < 0 ? t_end : static_cast<double>(frame) * kDt;
@@ -190,35 +205,43 @@ void check_box(const std::string& tag, bool triclinic, const fs::path& dir) {
         }
         worst = std::max(worst, norm(got - expect));
       }
-      EXPECT_LT(worst, 1e-9) << c.file << " frame " << frame << " (" << io::to_string(p.style) << ")";
+      EXPECT_LT(worst, 1e-9) << c.file << " frame " << frame << " (" << io::to_string(p.style)
+                             << ")";
       if (frame == -1) {
         ours[c.file] = p.x;
-        const char* coords[4][3] = {{"x", "y", "z"}, {"xs", "ys", "zs"}, {"xu", "yu", "zu"}, {"xsu", "ysu", "zsu"}};
+        const char* coords[4][3] = {
+            {"x", "y", "z"}, {"xs", "ys", "zs"}, {"xu", "yu", "zu"}, {"xsu", "ysu", "zsu"}};
         for (auto& triple : coords)
           if (io::column_index(f, triple[0]) >= 0) opt.columns = {triple[0], triple[1], triple[2]};
-        ours_wrapped[c.file] = io::dump_positions(io::read_dump_frame((dir / c.file).string(), opt)).x;
+        ours_wrapped[c.file] =
+            io::dump_positions(io::read_dump_frame((dir / c.file).string(), opt)).x;
       }
     }
   }
   // LAMMPS' default "%g" format: 6 significant digits.
   {
-    const io::DumpPositions p = io::dump_positions(io::read_dump_frame((dir / (tag + "_default.dump")).string()));
+    const io::DumpPositions p =
+        io::dump_positions(io::read_dump_frame((dir / (tag + "_default.dump")).string()));
     EXPECT_EQ(p.style, io::CoordinateStyle::wrapped_images);
     double worst = 0;
-    for (std::size_t i = 0; i < p.x.size(); ++i) worst = std::max(worst, norm(p.x[i] - (truth.unwrapped[i] + t_end * kVelocity)));
+    for (std::size_t i = 0; i < p.x.size(); ++i)
+      worst = std::max(worst, norm(p.x[i] - (truth.unwrapped[i] + t_end * kVelocity)));
     EXPECT_LT(worst, 2e-3) << "positions at %g precision";
   }
 
   // The lower bound MDAnalysis subtracts (orthogonal: xlo; triclinic: the box xlo, not the bound).
   const Vec3 lo = truth.box.lo;
   // ase's cell displacement (construct_cell): bound - min(0, tilts).
-  const double xlo_bound = truth.box.lo.x + std::min({0.0, truth.box.xy, truth.box.xz, truth.box.xy + truth.box.xz});
+  const double xlo_bound =
+      truth.box.lo.x + std::min({0.0, truth.box.xy, truth.box.xz, truth.box.xy + truth.box.xz});
   const Vec3 ase_disp{xlo_bound - std::min(0.0, truth.box.xy) - std::min(0.0, truth.box.xz),
-                      truth.box.lo.y + std::min(0.0, truth.box.yz) - std::min(0.0, truth.box.yz), truth.box.lo.z};
+                      truth.box.lo.y + std::min(0.0, truth.box.yz) - std::min(0.0, truth.box.yz),
+                      truth.box.lo.z};
   for (std::size_t k = 0; k < spec.size(); ++k) {
     const std::string file = spec[k]["case"];
     const std::string reader = spec[k]["reader"];
-    const std::vector<Vec3>& mine = spec[k]["unwrapped"].get<bool>() ? ours[file] : ours_wrapped[file];
+    const std::vector<Vec3>& mine =
+        spec[k]["unwrapped"].get<bool>() ? ours[file] : ours_wrapped[file];
     bool scaled = false;
     for (const DumpCase& d : dump_cases(tag))
       if (d.file == file) scaled = d.scaled;
@@ -231,11 +254,12 @@ void check_box(const std::string& tag, bool triclinic, const fs::path& dir) {
       // s -> s L first and subtracts the lower bound again (documented in docs/compare.md).
       expect = scaled ? -2.0 * lo : -1.0 * lo;
     } else if (scaled) {
-      expect = -1.0 * ase_disp;  // ase builds scaled positions from the cell without its displacement
+      expect =
+          -1.0 * ase_disp;  // ase builds scaled positions from the cell without its displacement
     }
     EXPECT_LT(norm(off - expect), tol * 10)
-        << reader << " " << file << ": offset (" << off.x << ", " << off.y << ", " << off.z << "), expected ("
-        << expect.x << ", " << expect.y << ", " << expect.z << ")";
+        << reader << " " << file << ": offset (" << off.x << ", " << off.y << ", " << off.z
+        << "), expected (" << expect.x << ", " << expect.y << ", " << expect.z << ")";
   }
 }
 
@@ -254,12 +278,14 @@ TEST(ReadersXval, DataFilesWrittenByLammpsInEveryAtomStyle) {
   // Each style's data file is written by us, read and written back by LAMMPS, then read by delam.
   Truth truth;
   std::string deck;
-  for (io::AtomStyle style : {io::AtomStyle::atomic, io::AtomStyle::molecular, io::AtomStyle::full}) {
+  for (io::AtomStyle style :
+       {io::AtomStyle::atomic, io::AtomStyle::molecular, io::AtomStyle::full}) {
     const std::string name = io::to_string(style);
     truth = write_sheet_data(dir / ("in_" + name + ".data"), 120, true, style);
-    deck += fmt::format("clear\nunits metal\natom_style {0}\nboundary p p p\nread_data in_{0}.data\n"
-                        "write_data out_{0}.data\n",
-                        name);
+    deck += fmt::format(
+        "clear\nunits metal\natom_style {0}\nboundary p p p\nread_data in_{0}.data\n"
+        "write_data out_{0}.data\n",
+        name);
   }
   write_text(dir / "in.data_styles", deck);
   const CommandOutput out = run_lammps(dir.path(), "in.data_styles", {"-log", "none"});
@@ -272,7 +298,8 @@ TEST(ReadersXval, DataFilesWrittenByLammpsInEveryAtomStyle) {
     double worst = 0;
     for (const io::DataAtom& a : d.atoms) {
       EXPECT_GT(a.line, 10);
-      worst = std::max(worst, norm(io::unwrapped_position(d.box, a) - truth.unwrapped[static_cast<std::size_t>(a.id - 1)]));
+      worst = std::max(worst, norm(io::unwrapped_position(d.box, a) -
+                                   truth.unwrapped[static_cast<std::size_t>(a.id - 1)]));
     }
     EXPECT_LT(worst, 1e-9) << style;
   }

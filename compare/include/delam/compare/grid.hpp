@@ -20,7 +20,9 @@ struct Grid {
   double x(int i) const { return x0 + i * dx; }
   double y(int j) const { return y0 + j * dy; }
   std::size_t size() const { return static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny); }
-  std::size_t index(int i, int j) const { return static_cast<std::size_t>(j) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(i); }
+  std::size_t index(int i, int j) const {
+    return static_cast<std::size_t>(j) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(i);
+  }
   double period_x() const { return nx * dx; }
   double period_y() const { return ny * dy; }
   double cell_area() const { return dx * dy; }

@@ -13,10 +13,11 @@
 namespace delam::compare {
 
 struct ConformedOptions {
-  /// Atoms closer than R + margin (in-plane) to a particle centre are not used, A; < 0: max(2R, 20 A).
+  /// Atoms closer than R + margin (in-plane) to a particle centre are not used, A; < 0: max(2R, 20
+  /// A).
   double particle_margin_A = -1;
-  double percentile = 5;   ///< the low percentile of the far atoms' z that locates the contact level
-  double band_A = 1.0;     ///< atoms within this of that percentile form the conformed level
+  double percentile = 5;  ///< the low percentile of the far atoms' z that locates the contact level
+  double band_A = 1.0;    ///< atoms within this of that percentile form the conformed level
   std::optional<double> fixed_A;  ///< use this value instead of measuring
 };
 
@@ -31,7 +32,8 @@ struct ConformedLevel {
   double contact_fraction = 0;
   std::string method;
 };
-ConformedLevel measure_z_conformed(const SheetState& sheet, const scenario::Scenario& s, const ConformedOptions& o = {});
+ConformedLevel measure_z_conformed(const SheetState& sheet, const scenario::Scenario& s,
+                                   const ConformedOptions& o = {});
 
 /// Edge contraction of open sheets: for each edge (x-, x+, y-, y+) the outermost atom coordinate
 /// in 1 nm bins along the edge (middle 80 % of it), median over bins, for the run and for its
@@ -39,8 +41,8 @@ ConformedLevel measure_z_conformed(const SheetState& sheet, const scenario::Scen
 /// position minus the reference's, nm. Without reference positions the nominal edges are the
 /// scenario's +-size/2 and the centroid the origin (noted in `reference`).
 struct EdgeReport {
-  bool applicable = false;                  ///< open sheet
-  std::array<double, 4> contraction_nm{};   ///< x-, x+, y-, y+
+  bool applicable = false;                 ///< open sheet
+  std::array<double, 4> contraction_nm{};  ///< x-, x+, y-, y+
   std::array<double, 4> measured_A{}, nominal_A{};
   double centroid_drift_x_nm = 0, centroid_drift_y_nm = 0;
   std::string reference;
@@ -50,9 +52,9 @@ EdgeReport measure_edges(const SheetState& sheet, const scenario::Scenario& s);
 /// A height field and the sheet's stress on the grid.
 struct HeightField {
   Grid grid;
-  Field h;                  ///< A, NaN outside the sheet
-  Field trace_GPa;          ///< Tr(sigma) = (Sxx + Syy + Szz) / V, GPa; NaN outside or without stress
-  Field szz_GPa;            ///< sigma_zz, GPa
+  Field h;          ///< A, NaN outside the sheet
+  Field trace_GPa;  ///< Tr(sigma) = (Sxx + Syy + Szz) / V, GPa; NaN outside or without stress
+  Field szz_GPa;    ///< sigma_zz, GPa
   bool has_stress = false;
   double z_conformed_A = 0;
   std::shared_ptr<const SurfaceSampler> sampler;  ///< fields: z (A), trace (GPa), szz (GPa)
@@ -65,6 +67,7 @@ struct HeightField {
 /// Rasterize the sheet: every grid node covered by a triangle gets h (linear interpolation of
 /// z - z_conformed on the triangle; the top surface at folds), the stress trace and sigma_zz
 /// from per-atom stress/atom over atom_volume_A3 (bar A^3 / A^3 -> bar, x 1e-4 -> GPa).
-HeightField build_height_field(const SheetState& sheet, const Triangulation& tri, const Grid& grid, double z_conformed_A);
+HeightField build_height_field(const SheetState& sheet, const Triangulation& tri, const Grid& grid,
+                               double z_conformed_A);
 
 }  // namespace delam::compare

@@ -18,14 +18,16 @@ struct ProfileLine {
 };
 
 /// A line from (x0, y0) to (x1, y1) in nm, named `name`.
-ProfileLine line_from_points_nm(const std::string& name, double x0, double y0, double x1, double y1);
+ProfileLine line_from_points_nm(const std::string& name, double x0, double y0, double x1,
+                                double y1);
 
 /// The default profiles: for the particle pair (i, j) (default the first two particles) the
 /// line through both centres ("parallel", s = 0 at their midpoint, s > 0 towards j) and the
 /// perpendicular through the midpoint ("perpendicular"), each spanning the whole grid; with one
 /// particle the x and y lines through it; with none the x and y axes.
-std::vector<ProfileLine> default_profile_lines(const scenario::Scenario& s, const Grid& g,
-                                               std::optional<std::pair<int, int>> pair = std::nullopt);
+std::vector<ProfileLine> default_profile_lines(
+    const scenario::Scenario& s, const Grid& g,
+    std::optional<std::pair<int, int>> pair = std::nullopt);
 
 /// Lengthen a line (keeping its centre and direction) to span the grid's extent.
 ProfileLine span_grid(ProfileLine line, const Grid& g);

@@ -8,8 +8,8 @@
 namespace delam::compare {
 
 struct RegistrationOptions {
-  double max_shift_A = 50;       ///< search range of the translation, each axis
-  double max_rotation_deg = 5;   ///< search range of the rotation
+  double max_shift_A = 50;      ///< search range of the translation, each axis
+  double max_rotation_deg = 5;  ///< search range of the rotation
 };
 
 /// x' = R(theta) x + t maps the moving run onto the reference.
@@ -22,7 +22,8 @@ struct RigidTransform {
 /// Minimise mean (h_ref(p) - h_mov(T^-1 p))^2 over the reference cells where both are defined
 /// (bilinear on the moving grid): a grid search (one-cell shifts, 0.5 degree rotations, on a
 /// subsample of cells) refined by Nelder-Mead on every common cell. Requires >= 25 % overlap.
-RigidTransform register_fields(const HeightField& reference, const HeightField& moving, const RegistrationOptions& o = {});
+RigidTransform register_fields(const HeightField& reference, const HeightField& moving,
+                               const RegistrationOptions& o = {});
 
 /// Apply x' = R x + t to the sheet's in-plane positions (and its reference positions).
 void apply_transform(SheetState& sheet, const RigidTransform& t);

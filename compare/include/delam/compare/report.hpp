@@ -43,20 +43,21 @@ struct MeasuredRun {
 
 /// Measure one run on `grid` (or on its scenario's grid when null), after applying
 /// `transform` to its positions when given.
-MeasuredRun measure_run(const std::filesystem::path& run, const MeasureOptions& o, const Grid* grid = nullptr,
-                        std::ostream* log = nullptr);
+MeasuredRun measure_run(const std::filesystem::path& run, const MeasureOptions& o,
+                        const Grid* grid = nullptr, std::ostream* log = nullptr);
 
 /// Re-measure an already loaded run (used after registration moved its atoms).
-void measure_loaded(MeasuredRun& r, const MeasureOptions& o, const Grid& grid, std::ostream* log = nullptr);
+void measure_loaded(MeasuredRun& r, const MeasureOptions& o, const Grid& grid,
+                    std::ostream* log = nullptr);
 
 /// `delam measure RUN -o DIR`.
-void run_measure(const std::filesystem::path& run, const std::filesystem::path& dir, const MeasureOptions& o,
-                 std::ostream& report);
+void run_measure(const std::filesystem::path& run, const std::filesystem::path& dir,
+                 const MeasureOptions& o, std::ostream& report);
 
 struct CompareOptions {
   MeasureOptions measure;
-  std::filesystem::path tolerances;       ///< empty: defaults
-  std::vector<std::string> overrides;     ///< "table.key=value"
+  std::filesystem::path tolerances;    ///< empty: defaults
+  std::vector<std::string> overrides;  ///< "table.key=value"
   bool register_runs = false;
   RegistrationOptions registration;
 };
@@ -68,8 +69,9 @@ struct CompareResult {
 };
 
 /// `delam compare RUN_A RUN_B [...] -o DIR`: every run against the first.
-CompareResult run_compare(const std::vector<std::filesystem::path>& runs, const std::filesystem::path& dir,
-                          const CompareOptions& o, std::ostream& report);
+CompareResult run_compare(const std::vector<std::filesystem::path>& runs,
+                          const std::filesystem::path& dir, const CompareOptions& o,
+                          std::ostream& report);
 
 /// The metrics.json object of one run (keys as in docs/compare.md), serialized.
 std::string metrics_json_text(const MeasuredRun& r);

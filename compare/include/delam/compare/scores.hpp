@@ -52,7 +52,7 @@ struct FieldScores {
   std::size_t common_cells = 0;
   double common_fraction = 0;  ///< common cells / cells defined in either run
   double rmse_A = 0, max_abs_dh_A = 0, pearson_r = 0, mean_dh_A = 0;
-  Field dh;                    ///< b - a on the common area, NaN elsewhere
+  Field dh;  ///< b - a on the common area, NaN elsewhere
 };
 /// Height-field scores of b against a (same grid) over the cells where both are defined.
 FieldScores score_fields(const HeightField& a, const HeightField& b);
@@ -66,7 +66,7 @@ struct ProfileScore {
 /// One comparison: `value` is |b - a| (or r for pearson, the common fraction, ...), checked
 /// against `tolerance` (`kind` "max" = value <= tol, "min" = value >= tol).
 struct Check {
-  std::string name;    ///< tolerance key
+  std::string name;  ///< tolerance key
   double a = 0, b = 0, value = 0, tolerance = 0;
   std::string kind = "max";
   bool pass = true;

@@ -19,20 +19,20 @@ namespace delam::compare {
 enum class SheetKind { coarse, atomistic };
 
 struct SheetState {
-  std::string label;            ///< name used in reports (run directory or file stem)
-  std::string source;           ///< file the positions were read from
-  std::string model;            ///< "coarse", "coarse-lammps", "atomistic-A", "atomistic-B", or a user value
+  std::string label;   ///< name used in reports (run directory or file stem)
+  std::string source;  ///< file the positions were read from
+  std::string model;   ///< "coarse", "coarse-lammps", "atomistic-A", "atomistic-B", or a user value
   SheetKind kind = SheetKind::coarse;
   std::int64_t step = 0;
-  std::string coordinates;      ///< which columns positions came from (dumps), e.g. "xu yu zu"
-  std::vector<std::int64_t> ids;           ///< sorted ascending
-  std::vector<Vec3> x;                     ///< A, scenario frame
-  std::vector<int> lines;                  ///< source line of each atom (0 when unknown)
+  std::string coordinates;        ///< which columns positions came from (dumps), e.g. "xu yu zu"
+  std::vector<std::int64_t> ids;  ///< sorted ascending
+  std::vector<Vec3> x;            ///< A, scenario frame
+  std::vector<int> lines;         ///< source line of each atom (0 when unknown)
   /// LAMMPS stress/atom per atom, bar*A^3, order xx yy zz xy xz yz; empty when absent.
   std::vector<std::array<double, 6>> stress;
-  double atom_volume_A3 = 0;    ///< per-atom volume that turns stress/atom into a stress
-  std::string atom_volume_note; ///< how atom_volume_A3 was chosen
-  bool periodic = false;        ///< in-plane periodic (scenario boundary)
+  double atom_volume_A3 = 0;     ///< per-atom volume that turns stress/atom into a stress
+  std::string atom_volume_note;  ///< how atom_volume_A3 was chosen
+  bool periodic = false;         ///< in-plane periodic (scenario boundary)
   double box_lo_x = 0, box_lo_y = 0, box_lx = 0, box_ly = 0;  ///< periodic cell, A
   std::vector<std::string> notes;  ///< choices made while loading (type selection, ...)
   /// In-plane reference (start) positions for edge contraction and centroid drift: the coarse
@@ -48,18 +48,18 @@ inline constexpr double kGrapheneAreaPerAtom_A2 = 2.6193;
 inline constexpr double kGrapheneThickness_A = 3.35;
 
 struct LoadOptions {
-  std::filesystem::path scenario;     ///< overrides the run directory's scenario.toml
-  std::int64_t frame = -1;            ///< dump / H5MD frame (0 first, -1 last)
-  std::string model;                  ///< overrides run.json's model; required to be known for raw files
-  std::vector<int> sheet_types;       ///< atom types that form the sheet (empty: automatic)
-  std::string label;                  ///< overrides the report label
-  int threads = 1;                    ///< dump parsing threads
+  std::filesystem::path scenario;  ///< overrides the run directory's scenario.toml
+  std::int64_t frame = -1;         ///< dump / H5MD frame (0 first, -1 last)
+  std::string model;             ///< overrides run.json's model; required to be known for raw files
+  std::vector<int> sheet_types;  ///< atom types that form the sheet (empty: automatic)
+  std::string label;             ///< overrides the report label
+  int threads = 1;               ///< dump parsing threads
 };
 
 struct LoadedRun {
   scenario::Scenario scenario;
   SheetState sheet;
-  std::filesystem::path run_dir;      ///< empty for raw files
+  std::filesystem::path run_dir;  ///< empty for raw files
 };
 
 /// Load a run. A directory must carry run.json (format delam-run v1); its outputs are tried in

@@ -33,7 +33,8 @@ class SurfaceSampler {
  public:
   /// fields[f][atom]: per-atom values; fields[0] is used to pick the top surface at folds.
   /// Usually fields[0] = z (A).
-  SurfaceSampler(const SheetState& sheet, const Triangulation& tri, std::vector<std::vector<double>> fields);
+  SurfaceSampler(const SheetState& sheet, const Triangulation& tri,
+                 std::vector<std::vector<double>> fields);
 
   /// Every field at (x, y) (A), interpolated linearly in the triangle that contains the point;
   /// where several triangles cover it (a fold or overhang) the one with the largest fields[0].

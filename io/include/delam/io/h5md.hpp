@@ -48,8 +48,8 @@ struct H5mdHeader {
   std::string author = "delam";
   std::vector<std::int64_t> ids;  ///< one per particle (N = ids.size()), LAMMPS atom ids
   H5mdBox box;
-  std::string scenario_toml;    ///< the scenario's text
-  std::string model = "coarse"; ///< run.json model name
+  std::string scenario_toml;                 ///< the scenario's text
+  std::string model = "coarse";              ///< run.json model name
   std::map<std::string, std::string> extra;  ///< free string attributes of /parameters/delam
 };
 
@@ -72,7 +72,8 @@ class H5mdWriter {
   /// reads observables at the position frame index: append each exactly once per position frame.
   void append_observable(std::string_view name, std::int64_t step, double time_ps, double value,
                          std::string_view unit = {});
-  /// Per-particle stress (LAMMPS stress/atom, bar*A^3, order xx yy zz xy xz yz); one or more frames.
+  /// Per-particle stress (LAMMPS stress/atom, bar*A^3, order xx yy zz xy xz yz); one or more
+  /// frames.
   void write_stress(std::int64_t step, double time_ps, const std::array<double, 6>* s);
   /// Flush, close and rename into place. Throws delam::Error on failure.
   void close();
@@ -93,10 +94,10 @@ struct H5mdFrame {
   std::int64_t step = 0;
   double time_ps = 0;
   std::vector<std::int64_t> ids;
-  std::vector<Vec3> x;                 ///< A
-  H5mdBox box;                         ///< periodic_xy from delam_boundary
+  std::vector<Vec3> x;                        ///< A
+  H5mdBox box;                                ///< periodic_xy from delam_boundary
   std::vector<std::array<double, 6>> stress;  ///< bar*A^3 at this step, empty if not stored
-  std::int64_t stress_step = -1;       ///< step of the stress frame used
+  std::int64_t stress_step = -1;              ///< step of the stress frame used
   std::string scenario_toml, model, creator_version;
 };
 

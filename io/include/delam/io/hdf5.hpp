@@ -15,7 +15,8 @@ namespace delam::io::h5 {
 class Object {
  public:
   Object() = default;
-  Object(std::int64_t id, std::string file, std::string path) : id_(id), file_(std::move(file)), path_(std::move(path)) {}
+  Object(std::int64_t id, std::string file, std::string path)
+      : id_(id), file_(std::move(file)), path_(std::move(path)) {}
   Object(Object&& o) noexcept;
   Object& operator=(Object&& o) noexcept;
   Object(const Object&) = delete;
@@ -46,24 +47,32 @@ class Node : public Object {
   std::vector<std::string> children() const;
 
   /// Whole datasets; `dims` is the shape (row-major), product equal to the data size.
-  void write(std::string_view name, std::span<const double> data, const std::vector<std::uint64_t>& dims);
-  void write(std::string_view name, std::span<const std::int64_t> data, const std::vector<std::uint64_t>& dims);
-  void write(std::string_view name, std::span<const std::int32_t> data, const std::vector<std::uint64_t>& dims);
-  void write(std::string_view name, std::span<const std::uint8_t> data, const std::vector<std::uint64_t>& dims);
+  void write(std::string_view name, std::span<const double> data,
+             const std::vector<std::uint64_t>& dims);
+  void write(std::string_view name, std::span<const std::int64_t> data,
+             const std::vector<std::uint64_t>& dims);
+  void write(std::string_view name, std::span<const std::int32_t> data,
+             const std::vector<std::uint64_t>& dims);
+  void write(std::string_view name, std::span<const std::uint8_t> data,
+             const std::vector<std::uint64_t>& dims);
   /// A scalar variable-length UTF-8 string dataset.
   void write_string(std::string_view name, std::string_view text);
 
   /// Read a whole dataset converted to the requested type; `dims` receives its shape.
-  std::vector<double> read_doubles(std::string_view name, std::vector<std::uint64_t>* dims = nullptr) const;
-  std::vector<std::int64_t> read_ints(std::string_view name, std::vector<std::uint64_t>* dims = nullptr) const;
+  std::vector<double> read_doubles(std::string_view name,
+                                   std::vector<std::uint64_t>* dims = nullptr) const;
+  std::vector<std::int64_t> read_ints(std::string_view name,
+                                      std::vector<std::uint64_t>* dims = nullptr) const;
   std::string read_string(std::string_view name) const;
 
   /// Attributes on this node (or on the child object `on`, when given).
   void attr(std::string_view name, std::string_view value, std::string_view on = {});
   void attr(std::string_view name, double value, std::string_view on = {});
   void attr(std::string_view name, std::int64_t value, std::string_view on = {});
-  void attr(std::string_view name, const std::vector<std::string>& values, std::string_view on = {});
-  void attr(std::string_view name, const std::vector<std::int64_t>& values, std::string_view on = {});
+  void attr(std::string_view name, const std::vector<std::string>& values,
+            std::string_view on = {});
+  void attr(std::string_view name, const std::vector<std::int64_t>& values,
+            std::string_view on = {});
   bool has_attr(std::string_view name, std::string_view on = {}) const;
   std::string attr_string(std::string_view name, std::string_view on = {}) const;
   std::vector<std::string> attr_strings(std::string_view name, std::string_view on = {}) const;

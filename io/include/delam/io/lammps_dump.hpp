@@ -41,10 +41,10 @@ struct DumpFrame {
   std::int64_t timestep = 0;
   DumpBox box;
   std::vector<std::string> columns;
-  std::vector<std::int64_t> ids;   ///< the "id" column (written first by the writer)
-  std::vector<double> values;      ///< ids.size() * columns.size()
-  std::string file;                ///< source file (reader only), for messages
-  int first_atom_line = 0;         ///< file line of the first atom row (reader only)
+  std::vector<std::int64_t> ids;  ///< the "id" column (written first by the writer)
+  std::vector<double> values;     ///< ids.size() * columns.size()
+  std::string file;               ///< source file (reader only), for messages
+  int first_atom_line = 0;        ///< file line of the first atom row (reader only)
 };
 
 /// Append one frame in LAMMPS text dump format; "id" is written first, values with %.17g.
@@ -95,8 +95,9 @@ const char* to_string(CoordinateStyle style);
 /// Cartesian positions of a frame, sorted by atom id.
 struct DumpPositions {
   std::vector<std::int64_t> ids;
-  std::vector<Vec3> x;           ///< A; unwrapped unless style is wrapped/scaled
-  std::vector<std::size_t> rows; ///< row of each atom in the frame (file line = first_atom_line + row)
+  std::vector<Vec3> x;  ///< A; unwrapped unless style is wrapped/scaled
+  std::vector<std::size_t>
+      rows;  ///< row of each atom in the frame (file line = first_atom_line + row)
   CoordinateStyle style = CoordinateStyle::wrapped;
 };
 
