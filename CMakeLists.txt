@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(delam VERSION 0.1.0 LANGUAGES CXX
+project(delam VERSION 0.1.0 LANGUAGES C CXX
         DESCRIPTION "Coarse-grained vs atomistic (LAMMPS) graphene delamination harness")
 
 option(DELAM_BUILD_TESTS "Build the ctest suite (unit, xval, smoke)" ON)
@@ -28,6 +28,7 @@ add_subdirectory(common)
 add_subdirectory(scenario)
 add_subdirectory(io)
 add_subdirectory(coarse)
+add_subdirectory(compare)
 add_subdirectory(cli)
 
 if(DELAM_BUILD_TESTS)
