@@ -20,12 +20,10 @@ add_library(delam::coarse ALIAS delam_coarse)
 target_include_directories(delam_coarse PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(delam_coarse
   PUBLIC delam::scenario delam::io delam::common
-  PRIVATE fmt::fmt nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX Eigen3::Eigen)
+  PRIVATE fmt::fmt nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 delam_set_target_options(delam_coarse)
 # sqrt() must not set errno, or loops calling it cannot be vectorized (no other effect here).
 set_source_files_properties(src/lattice_kernel.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
-# Eigen's SparseLU, inlined with AVX-512 intrinsics, trips a false positive in GCC 12.
-set_source_files_properties(src/minimize.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
 if(DELAM_NATIVE_ARCH)
   # The SIMD force loops are written for the machine they run on (AVX2/AVX-512 where present).
   target_compile_options(delam_coarse PRIVATE -march=native)

@@ -141,12 +141,11 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
       {"parameters", parameters_json(s)},
       {"threads", options.threads},
       {"steps", res.steps}, {"simulated_time_ps", static_cast<double>(res.steps) * s.coarse.timestep},
-      {"fire_iterations", res.fire_iterations},
+      {res.integrator == Integrator::fast ? "fast_extrapolations" : "fire_iterations", res.fire_iterations},
       {"criterion", {{"met", paper_protocol && res.criterion_met}, {"snapshot_interval_steps", s.coarse.snapshot_interval},
                      {"tolerance_A", s.coarse.displacement_tolerance}, {"last_max_displacement_A", res.last_max_displacement},
                      {"chunks", res.chunks}}},
       {"fire", {{"converged", res.fire_converged}, {"force_tolerance_eV_per_A", settings.fire_tolerance}}},
-      {"fast_fell_back_to_damped", res.fast_fell_back},
       {"resumed", res.resumed},
       {"omega_max_dt", max_angular_frequency(s) * s.coarse.timestep},
       {"wall_seconds", res.wall_seconds}, {"max_force_eV_per_A", res.max_force},
@@ -167,7 +166,7 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
     fmt::print(report, "{}: {} steps{} in {:.1f} s; criterion {} (last max displacement {:.3g} A per {} steps); "
                        "max |F| {:.3g} eV/A\n",
                to_string(res.integrator), res.steps,
-               res.integrator == Integrator::fast ? fmt::format(" + {} Newton iterations", res.fire_iterations) : "",
+               res.integrator == Integrator::fast ? fmt::format(" ({} extrapolations)", res.fire_iterations) : "",
                res.wall_seconds, res.criterion_met ? "met" : "NOT met", res.last_max_displacement,
                s.coarse.snapshot_interval, res.max_force);
   else

@@ -7,6 +7,7 @@
 #include "delam/coarse/checkpoint.hpp"
 #include "delam/coarse/dynamics.hpp"
 #include "delam/common/error.hpp"
+#include "delam/common/progress.hpp"
 
 namespace delam::coarse {
 namespace fs = std::filesystem;
@@ -166,33 +167,61 @@ RunOutcome run_to_state(System& sys, std::uint64_t scenario_hash, const scenario
       break;
     case Integrator::fast: {
       // 1. The damped trajectory itself, until a chunk moves less than the hand-over distance.
-      bool done = false;
       if (start_phase.empty() || start_phase == "head") {
         const ProtocolResult head = damped_phase("head", settings.fast_handover);
-        done = head.criterion_met || !head.stopped_below;  // met already, or out of steps
-        if (!done) {
-          for (Vec3& v : sys.state.v) v = {};
-          saver.write(sys, "minimize", popt.chunks_done, head.last_max_displacement,
-                      {0, sys.model.timestep, 0.25, 0, 0}, &sys.state.x, &sys.state.v);
+        if (head.criterion_met || !head.stopped_below) break;  // met already, or out of steps
+      }
+      // 2. The creeping tail, accelerated: sample the damped trajectory three times S steps
+      //    apart, extrapolate along the slowest mode to where it is heading (the geometric
+      //    series of its decay), then run a genuine criterion chunk from there. The criterion
+      //    is only ever judged on such a chunk of the damped dynamics.
+      DampedDynamics md(sys, settings.threads);
+      const std::int64_t s_steps = std::max<std::int64_t>(100, params.snapshot_interval / 10);
+      Progress progress("coarse fast tail", 0, 2.0, settings.quiet, sys.step);
+      while (sys.step + 2 * s_steps + params.snapshot_interval <= popt.max_steps) {
+        const std::vector<Vec3> x0 = sys.state.x;
+        md.run(s_steps);
+        const std::vector<Vec3> x1 = sys.state.x;
+        md.run(s_steps);
+        double d11 = 0, d12 = 0, d22 = 0;
+        for (std::size_t i = 0; i < x0.size(); ++i) {
+          const Vec3 a1 = x1[i] - x0[i], a2 = sys.state.x[i] - x1[i];
+          d11 += dot(a1, a1), d12 += dot(a1, a2), d22 += dot(a2, a2);
         }
+        const double ratio = d11 > 0 ? d12 / d11 : 0, cosine = d11 > 0 && d22 > 0 ? d12 / std::sqrt(d11 * d22) : 0;
+        double jump_max = 0;
+        if (cosine > settings.fast_min_cosine && ratio > 0 && ratio < 0.999) {
+          double scale = ratio / (1 - ratio);
+          for (std::size_t i = 0; i < x0.size(); ++i) jump_max = std::max(jump_max, norm(sys.state.x[i] - x1[i]));
+          jump_max *= scale;
+          if (jump_max > settings.fast_max_jump) scale *= settings.fast_max_jump / jump_max, jump_max = settings.fast_max_jump;
+          for (std::size_t i = 0; i < x0.size(); ++i) {
+            sys.state.x[i] += scale * (sys.state.x[i] - x1[i]);
+            sys.state.v[i] = {};
+          }
+          ++out.fire_iterations;  // extrapolations
+        }
+        const std::vector<Vec3> snapshot = sys.state.x;
+        md.run(params.snapshot_interval);
+        ++popt.chunks_done;
+        const double d = max_displacement(sys.state.x, snapshot);
+        ChunkStatus status{sys.step, popt.chunks_done, d, 0, {}};
+        status.energy = md.energies(&status.max_force);
+        progress.message(fmt::format("step {}, extrapolated {:.3g} A (decay ratio {:.4f} per {} steps), then max "
+                                     "displacement {:.3e} A per {} steps, max |F| {:.3e} eV/A",
+                                     sys.step, jump_max, ratio, s_steps, d, params.snapshot_interval, status.max_force));
+        if (frames) frames(sys, status);
+        out.steps = sys.step;
+        out.chunks = popt.chunks_done;
+        out.last_max_displacement = d;
+        out.max_force = status.max_force;
+        out.energy = status.energy;
+        if (d < params.displacement_tolerance) {
+          out.criterion_met = true;
+          break;
+        }
+        if (saver.due(sys.step)) saver.write(sys, "tail", popt.chunks_done, d);
       }
-      if (done) break;
-      // 2. Newton on F = 0 (force-only) to the equilibrium the trajectory is creeping toward.
-      if (start_phase.empty() || start_phase == "head" || start_phase == "minimize") {
-        NewtonOptions lo;
-        lo.force_tolerance = settings.fire_tolerance;
-        lo.threads = settings.threads;
-        lo.quiet = settings.quiet;
-        const NewtonResult relaxed = relax_newton(sys, lo);
-        out.fire_iterations = relaxed.iterations;
-        out.fire_converged = relaxed.converged;
-        saver.write(sys, "verify", popt.chunks_done, out.last_max_displacement);
-      }
-      // 3. Damped chunks from there: the paper's criterion must hold (one chunk if it is the
-      //    damped run's end state); if it does not, the damped run simply goes on.
-      const std::int64_t chunks_before = popt.chunks_done;
-      damped_phase("verify", 0);
-      out.fast_fell_back = popt.chunks_done - chunks_before > 1 || !out.criterion_met;
       break;
     }
   }

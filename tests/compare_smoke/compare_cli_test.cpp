@@ -178,10 +178,10 @@ TEST_F(CompareSmoke, RegistrationRecoversAShiftedFrame) {
     ++n;
     if (atoms) {
       std::istringstream f(line);
-      std::int64_t id;
+      std::int64_t id, type;  // coarse dumps: id type x y z ...
       double x, y, rest;
-      f >> id >> x >> y;
-      out_text += fmt::format("{} {:.12g} {:.12g}", id, x, y - 1.5);
+      f >> id >> type >> x >> y;
+      out_text += fmt::format("{} {} {:.12g} {:.12g}", id, type, x, y - 1.5);
       while (f >> rest) out_text += fmt::format(" {:.12g}", rest);
       out_text += "\n";
       continue;
@@ -233,7 +233,7 @@ TEST_F(CompareSmoke, BadInputGivesOneLineErrorsAndNoHalfWrittenDirectory) {
   {
     std::string t = good;
     const auto p = t.find('\n', t.find("ITEM: ATOMS")) + 1;
-    const auto q = t.find(' ', p) + 1;
+    const auto q = t.find(' ', t.find(' ', p) + 1) + 1;  // the third field (id type x)
     t.replace(q, t.find(' ', q) - q, "nan");
     write_text(d / "nan.dump", t);
   }
@@ -241,7 +241,7 @@ TEST_F(CompareSmoke, BadInputGivesOneLineErrorsAndNoHalfWrittenDirectory) {
                {"nan.dump:10", "non-finite", "column x"});
   {
     std::string t = good;
-    t.replace(t.find("ITEM: ATOMS id x y z"), 20, "ITEM: ATOMS id x y q");
+    t.replace(t.find("ITEM: ATOMS id type x y z"), 25, "ITEM: ATOMS id type x y q");
     write_text(d / "noz.dump", t);
   }
   expect_error({"measure", "noz.dump", "--scenario", "pair.toml", "-o", "o4"}, "o4",

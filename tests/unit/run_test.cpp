@@ -55,7 +55,7 @@ TEST(Run, FastLandsWhereDampedLands) {
   const RunOutcome d = run(damped, s, Integrator::damped), f = run(fast, s, Integrator::fast);
   ASSERT_TRUE(d.criterion_met);
   ASSERT_TRUE(f.criterion_met);
-  EXPECT_FALSE(f.fast_fell_back);
+  EXPECT_GT(f.fire_iterations, 0);  // it extrapolated
   EXPECT_LT(f.steps, d.steps);
   double dz = 0, dxy = 0;
   for (std::size_t i = 0; i < damped.state.x.size(); ++i) {

@@ -13,8 +13,8 @@ namespace delam::coarse {
 
 enum class Integrator {
   damped,  ///< the paper's protocol: damped velocity Verlet, stop on its displacement criterion
-  fast,    ///< the damped trajectory until it only creeps, then Newton to the equilibrium it creeps
-           ///< toward, then damped chunks that must meet the criterion there (else it goes on)
+  fast,    ///< the damped trajectory until it only creeps; then cycles of extrapolation along its
+           ///< slowest decaying mode, each followed by a genuine damped criterion chunk
   fire,    ///< FIRE 2.0 from the flat start: the nearest low-energy equilibrium (another question)
 };
 const char* to_string(Integrator i);
@@ -24,8 +24,12 @@ struct RunSettings {
   std::optional<std::int64_t> steps;   ///< damped/fast: exact step budget; fire: iteration budget
   int threads = 1;
   bool quiet = false;
-  /// fast: hand the damped trajectory to FIRE once a criterion chunk moved less than this, A.
+  /// fast: start extrapolating once a criterion chunk moved less than this, A.
   double fast_handover = 0.5;
+  /// fast: extrapolate only when successive displacements point the same way (cosine above).
+  double fast_min_cosine = 0.95;
+  /// fast: largest particle move of one extrapolation, A.
+  double fast_max_jump = 2.0;
   double fire_tolerance = 1e-6;        ///< eV/A (see README: the damped criterion's residual)
   std::int64_t checkpoint_steps = 0;   ///< checkpoint at the first chunk end after this many steps
   double checkpoint_minutes = 5.0;     ///< ... or after this much wall time (0: off)
@@ -35,11 +39,10 @@ struct RunSettings {
 struct RunOutcome {
   Integrator integrator = Integrator::damped;
   std::int64_t steps = 0;              ///< damped timesteps (fast: head + verification)
-  std::int64_t fire_iterations = 0;    ///< fire: FIRE iterations; fast: Newton iterations
+  std::int64_t fire_iterations = 0;    ///< fire: FIRE iterations; fast: extrapolations
   std::int64_t chunks = 0;
   bool criterion_met = false;          ///< damped/fast: the paper's criterion held at the end
   bool fire_converged = false;
-  bool fast_fell_back = false;         ///< fast: the verification failed; damped went on
   double last_max_displacement = 0;    ///< A
   double max_force = 0;                ///< eV/A
   double wall_seconds = 0;             ///< including time before a resume
