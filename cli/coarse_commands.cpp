@@ -22,6 +22,7 @@ void add_coarse_commands(CLI::App& app) {
     std::int64_t checkpoint_steps = 0;
     double checkpoint_minutes = 5.0;
     double fire_tolerance = 0;
+    std::int64_t trajectory_every = 1;
   };
   auto args = std::make_shared<Args>();
 
@@ -51,6 +52,9 @@ void add_coarse_commands(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   run->add_option("--fire-tolerance", args->fire_tolerance, "FIRE stops when max |F| is below this, eV/A (default 1e-6)")
       ->check(CLI::PositiveNumber);
+  run->add_option("--trajectory-every", args->trajectory_every,
+                  "record every k-th criterion chunk in trajectory.h5 (default 1; 0: final state only)")
+      ->check(CLI::NonNegativeNumber);
   run->add_option("--threads", args->threads, "threads for the force kernel (default: all cores; results do not depend on it)")
       ->check(CLI::Range(1, 1024));
   run->callback([args] {
@@ -63,6 +67,7 @@ void add_coarse_commands(CLI::App& app) {
     opt.checkpoint_steps = args->checkpoint_steps;
     opt.checkpoint_minutes = args->checkpoint_minutes;
     opt.fire_tolerance = args->fire_tolerance;
+    opt.trajectory_every = args->trajectory_every;
     const auto s = load_scenario(args->scenario);
     coarse::run_scenario(s, args->out.empty() ? default_run_dir(s.name) : args->out, opt, std::cout);
   });

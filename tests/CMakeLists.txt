@@ -31,7 +31,8 @@ gtest_discover_tests(delam_xval_tests PROPERTIES LABELS xval DISCOVERY_TIMEOUT 6
 
 # smoke: the delam CLI end to end on reduced inputs, including every bad-input path
 add_executable(delam_smoke_tests
-  smoke/cli_test.cpp)
+  smoke/cli_test.cpp
+  smoke/run_outputs_test.cpp)
 target_link_libraries(delam_smoke_tests PRIVATE delam_test_support GTest::gtest_main)
 add_dependencies(delam_smoke_tests delam)
 delam_set_target_options(delam_smoke_tests)

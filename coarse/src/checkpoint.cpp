@@ -81,7 +81,7 @@ void write_checkpoint(const std::filesystem::path& file, const Checkpoint& c) {
   w.put_vector(c.scalars);
   w.put_vector(c.x);
   w.put_vector(c.v);
-  w.put_vector(c.trajectory_x);
+  w.put(c.trajectory_bytes);
   const std::uint64_t sum = scenario::fnv1a64(w.out);
   w.put(sum);
   write_file_atomically(file, w.out);
@@ -96,15 +96,15 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
   Reader r{data, 0, file.string()};
   if (data.size() < sizeof kMagic + 12 || std::memcmp(data.data(), kMagic, sizeof kMagic) != 0)
     r.fail("not a delam checkpoint (bad magic)");
+  std::uint64_t stored;
+  std::memcpy(&stored, data.data() + data.size() - sizeof stored, sizeof stored);
+  if (scenario::fnv1a64(std::string_view(data).substr(0, data.size() - sizeof stored)) != stored)
+    r.fail("checksum mismatch");
   r.pos = sizeof kMagic;
   const auto version = r.get<std::uint32_t>();
   if (version != Checkpoint::kVersion)
     throw InputError(file.string(), 0, fmt::format("checkpoint format version {} is not supported (this delam "
                                                    "reads {})", version, Checkpoint::kVersion));
-  std::uint64_t stored;
-  std::memcpy(&stored, data.data() + data.size() - sizeof stored, sizeof stored);
-  if (scenario::fnv1a64(std::string_view(data).substr(0, data.size() - sizeof stored)) != stored)
-    r.fail("checksum mismatch");
   Checkpoint c;
   c.scenario_hash = r.get<std::uint64_t>();
   c.integrator = r.get_string();
@@ -116,7 +116,7 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
   c.scalars = r.get_vector<double>();
   c.x = r.get_vector<Vec3>();
   c.v = r.get_vector<Vec3>();
-  c.trajectory_x = r.get_vector<Vec3>();
+  c.trajectory_bytes = r.get<std::int64_t>();
   if (c.x.size() != c.v.size()) r.fail("positions and velocities differ in length");
   return c;
 }

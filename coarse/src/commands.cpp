@@ -10,6 +10,8 @@
 #include "delam/coarse/lammps_files.hpp"
 #include "delam/coarse/protocol.hpp"
 #include "delam/coarse/run.hpp"
+#include "delam/coarse/checkpoint.hpp"
+#include "delam/coarse/trajectory.hpp"
 #include "delam/coarse/vtk.hpp"
 #include "delam/coarse/stability.hpp"
 #include "delam/common/atomic_output.hpp"
@@ -81,6 +83,8 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
       throw InputError(s.source.string(), 0,
                        fmt::format("differs from the scenario of the interrupted run in {}", tmp.string()));
   }
+  std::int64_t keep_bytes = 0;  // of the trajectory record, at the checkpoint
+  if (options.resume && fs::exists(tmp / "checkpoint.bin")) keep_bytes = read_checkpoint(tmp / "checkpoint.bin").trajectory_bytes;
   // From here a failure keeps DIR.partial (checkpoint, run.json "failed") for --resume; DIR
   // itself appears only when the run is complete.
   staged.keep_on_failure();
@@ -94,7 +98,16 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
   const auto lattice = scenario::coarse_lattice(s);
   fmt::print(report, "scenario {}: sheet {}\n", s.name, scenario::describe_lattice(s, lattice));
 
+  // Trajectory frames go to an append-only record (cut back to the checkpoint on --resume) and
+  // become trajectory.h5 (H5MD) when the run is complete.
+  TrajectoryRecorder recorder(tmp / "trajectory.record", sys.state.x.size(), keep_bytes);
+  std::int64_t chunks_seen = 0;
+  const FrameSink frames = [&](const System& now, const ChunkStatus& status) {
+    if (options.trajectory_every > 0 && chunks_seen++ % options.trajectory_every == 0) recorder.record(now, status);
+  };
+
   RunSettings settings;
+  settings.trajectory_sync = [&] { return recorder.sync(); };
   settings.integrator = options.integrator;
   settings.steps = options.steps;
   settings.threads = options.threads;
@@ -104,7 +117,7 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
   if (options.fire_tolerance > 0) settings.fire_tolerance = options.fire_tolerance;
   RunOutcome res;
   try {
-    res = run_to_state(sys, s.source_hash, s.coarse, settings, tmp / "checkpoint.bin", options.resume, {});
+    res = run_to_state(sys, s.source_hash, s.coarse, settings, tmp / "checkpoint.bin", options.resume, frames);
   } catch (const std::exception& e) {
     manifest.status = "failed";
     manifest.message = one_line(e.what());
@@ -123,6 +136,9 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
     trace[i] = stress_to_GPa(sys.model, state.stress[i][0] + state.stress[i][1] + state.stress[i][2]);
   write_vtk(tmp / "final.vtk", sys, sheet_triangles(lattice), trace,
             fmt::format("delam {} coarse final state, scenario {}", version(), s.name));
+  recorder.sync();
+  ChunkStatus final_status{sys.step, res.chunks, res.last_max_displacement, res.max_force, res.energy};
+  write_run_h5md(tmp / "trajectory.h5", recorder.file(), sys, s, state.force, state.stress, final_status);
 
   double zmin = sys.state.x.empty() ? 0 : sys.state.x[0].z, zmax = zmin;
   for (const Vec3& p : sys.state.x) {
@@ -154,13 +170,14 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
   };
   write_file_atomically(tmp / "summary.json", summary.dump(2) + "\n");
   manifest.outputs = {{"final_data", "final.data"}, {"final_dump", "final.dump"}, {"final_vtk", "final.vtk"},
-                      {"summary", "summary.json"}};
+                      {"trajectory_h5md", "trajectory.h5"}, {"summary", "summary.json"}};
   manifest.status = "complete";
   manifest.message = paper_protocol ? (res.criterion_met ? "criterion met" : "criterion NOT met")
                                     : (res.fire_converged ? "FIRE converged" : "FIRE did NOT converge");
   write_run_manifest(tmp, manifest);
   std::error_code ec;
   fs::remove(tmp / "checkpoint.bin", ec);
+  fs::remove(recorder.file(), ec);
   staged.commit();
   if (paper_protocol)
     fmt::print(report, "{}: {} steps{} in {:.1f} s; criterion {} (last max displacement {:.3g} A per {} steps); "

@@ -54,6 +54,7 @@ class Checkpointer {
     c.scalars = std::move(scalars);
     c.x = x ? *x : sys.state.x;
     c.v = v ? *v : sys.state.v;
+    if (settings_.trajectory_sync) c.trajectory_bytes = settings_.trajectory_sync();
     write_checkpoint(file_, c);
     last_ = clock_type::now();
     last_step_ = sys.step;
@@ -171,18 +172,33 @@ RunOutcome run_to_state(System& sys, std::uint64_t scenario_hash, const scenario
         const ProtocolResult head = damped_phase("head", settings.fast_handover);
         if (head.criterion_met || !head.stopped_below) break;  // met already, or out of steps
       }
-      // 2. The creeping tail, accelerated: sample the damped trajectory three times S steps
-      //    apart, extrapolate along the slowest mode to where it is heading (the geometric
-      //    series of its decay), then run a genuine criterion chunk from there. The criterion
-      //    is only ever judged on such a chunk of the damped dynamics.
+      // 2. The creeping tail, accelerated. Each criterion chunk is run as two halves (x0 -> x1
+      //    -> x2); the criterion is judged on the chunk (|x2 - x0|), and if it is not met, the
+      //    slowest decaying mode is extrapolated to where it is heading: the geometric series
+      //    x2 + r/(1-r) (x2 - x1), with r = (x2-x1).(x1-x0) / |x1-x0|^2, when successive halves
+      //    point the same way. The criterion is only ever judged on damped dynamics.
       DampedDynamics md(sys, settings.threads);
-      const std::int64_t s_steps = std::max<std::int64_t>(100, params.snapshot_interval / 10);
+      const std::int64_t half = std::max<std::int64_t>(1, params.snapshot_interval / 2);
       Progress progress("coarse fast tail", 0, 2.0, settings.quiet, sys.step);
-      while (sys.step + 2 * s_steps + params.snapshot_interval <= popt.max_steps) {
+      while (sys.step + 2 * half <= popt.max_steps) {
         const std::vector<Vec3> x0 = sys.state.x;
-        md.run(s_steps);
+        md.run(half);
         const std::vector<Vec3> x1 = sys.state.x;
-        md.run(s_steps);
+        md.run(params.snapshot_interval - half);
+        ++popt.chunks_done;
+        const double d = max_displacement(sys.state.x, x0);
+        ChunkStatus status{sys.step, popt.chunks_done, d, 0, {}};
+        status.energy = md.energies(&status.max_force);
+        if (frames) frames(sys, status);
+        out.steps = sys.step;
+        out.chunks = popt.chunks_done;
+        out.last_max_displacement = d;
+        out.max_force = status.max_force;
+        out.energy = status.energy;
+        if (d < params.displacement_tolerance) {
+          out.criterion_met = true;
+          break;
+        }
         double d11 = 0, d12 = 0, d22 = 0;
         for (std::size_t i = 0; i < x0.size(); ++i) {
           const Vec3 a1 = x1[i] - x0[i], a2 = sys.state.x[i] - x1[i];
@@ -201,25 +217,10 @@ RunOutcome run_to_state(System& sys, std::uint64_t scenario_hash, const scenario
           }
           ++out.fire_iterations;  // extrapolations
         }
-        const std::vector<Vec3> snapshot = sys.state.x;
-        md.run(params.snapshot_interval);
-        ++popt.chunks_done;
-        const double d = max_displacement(sys.state.x, snapshot);
-        ChunkStatus status{sys.step, popt.chunks_done, d, 0, {}};
-        status.energy = md.energies(&status.max_force);
-        progress.message(fmt::format("step {}, extrapolated {:.3g} A (decay ratio {:.4f} per {} steps), then max "
-                                     "displacement {:.3e} A per {} steps, max |F| {:.3e} eV/A",
-                                     sys.step, jump_max, ratio, s_steps, d, params.snapshot_interval, status.max_force));
-        if (frames) frames(sys, status);
-        out.steps = sys.step;
-        out.chunks = popt.chunks_done;
-        out.last_max_displacement = d;
-        out.max_force = status.max_force;
-        out.energy = status.energy;
-        if (d < params.displacement_tolerance) {
-          out.criterion_met = true;
-          break;
-        }
+        progress.message(fmt::format("step {}, max displacement {:.3e} A per {} steps, max |F| {:.3e} eV/A; "
+                                     "extrapolated {:.3g} A (decay ratio {:.4f} per {} steps, cosine {:.3f})",
+                                     sys.step, d, params.snapshot_interval, status.max_force, jump_max, ratio, half,
+                                     cosine));
         if (saver.due(sys.step)) saver.write(sys, "tail", popt.chunks_done, d);
       }
       break;

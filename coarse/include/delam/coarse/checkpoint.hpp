@@ -21,7 +21,7 @@ struct Checkpoint {
   double elapsed_seconds = 0;        ///< wall time spent before this checkpoint
   std::vector<double> scalars;       ///< integrator state (e.g. FIRE dt, alpha, counters)
   std::vector<Vec3> x, v;            ///< positions (A, unwrapped), velocities (A/ps)
-  std::vector<Vec3> trajectory_x;    ///< unused by v1 writers; kept empty
+  std::int64_t trajectory_bytes = 0; ///< length of the run's trajectory record at this point
 };
 
 /// Write atomically (temporary name, fsync, rename): a kill leaves the previous checkpoint whole.

@@ -25,12 +25,13 @@ struct RunOptions {
   std::int64_t checkpoint_steps = 0;  ///< checkpoint every this many steps (0: by time only)
   double checkpoint_minutes = 5.0;    ///< checkpoint every this many minutes (0: by steps only)
   double fire_tolerance = 0;          ///< eV/A; 0: the default (RunSettings)
+  std::int64_t trajectory_every = 1;  ///< record every k-th criterion chunk (0: final state only)
 };
 
 /// `delam coarse run`: from the flat start to a state (integrator: damped = the paper's protocol,
 /// fast = the same state sooner, fire = nearest equilibrium). Writes into `dir` (built as
 /// dir.partial with checkpoints, renamed when complete): final.data, final.dump, final.vtk,
-/// summary.json, scenario.toml, run.json.
+/// trajectory.h5 (H5MD), summary.json, scenario.toml, run.json.
 void run_scenario(const scenario::Scenario& s, const std::filesystem::path& dir,
                   const RunOptions& options, std::ostream& report);
 

@@ -31,6 +31,8 @@ struct RunSettings {
   /// fast: largest particle move of one extrapolation, A.
   double fast_max_jump = 2.0;
   double fire_tolerance = 1e-6;        ///< eV/A (see README: the damped criterion's residual)
+  /// Flushes the caller's trajectory record and returns its length (stored in checkpoints).
+  std::function<std::int64_t()> trajectory_sync;
   std::int64_t checkpoint_steps = 0;   ///< checkpoint at the first chunk end after this many steps
   double checkpoint_minutes = 5.0;     ///< ... or after this much wall time (0: off)
 };

@@ -1,0 +1,147 @@
+// delam coarse run end to end: H5MD that h5py and MDAnalysis read (open and in-plane periodic),
+// resume after kill -9 to the very same final state, and the --resume error paths.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "support.hpp"
+
+extern char** environ;
+
+namespace delam::test {
+namespace {
+namespace fs = std::filesystem;
+
+const std::string kSmoke = std::string(DELAM_SOURCE_DIR) + "/inputs/smoke-two-particles.toml";
+
+nlohmann::json h5md_report(const fs::path& file) {
+  const CommandOutput out = run_command(
+      {"/usr/bin/python3", std::string(DELAM_SOURCE_DIR) + "/tests/compare_xval/h5md_check.py", file.string()});
+  EXPECT_TRUE(out.result.ok()) << out.output;
+  const auto start = out.output.find("[{");
+  if (start == std::string::npos) {
+    ADD_FAILURE() << out.output;
+    return {};
+  }
+  return nlohmann::json::parse(out.output.substr(start))[0];
+}
+
+TEST(CoarseRunOutputs, H5mdOpensInH5pyAndMdanalysisForOpenAndPeriodicSheets) {
+  TempDir dir("delam-smoke-h5md");
+  std::string periodic = read_text(kSmoke);
+  periodic.replace(periodic.find("boundary = \"open\""), 17, "boundary = \"periodic\"");
+  periodic.replace(periodic.find("name = \"smoke-two-particles\""), 28, "name = \"smoke-periodic\"");
+  write_text(dir / "periodic.toml", periodic);
+  for (const auto& [scenario, label] : {std::pair{kSmoke, "open"}, {(dir / "periodic.toml").string(), "periodic"}}) {
+    const fs::path out = dir / label;
+    const CommandOutput r = run_delam({"coarse", "run", scenario, "-o", out.string(), "--steps", "30000", "-q"});
+    ASSERT_TRUE(r.result.ok()) << r.output;
+    const auto rep = h5md_report(out / "trajectory.h5");
+    EXPECT_EQ(rep["h5md_version"], nlohmann::json::array({1, 1}));
+    EXPECT_EQ(rep["shapes"]["position"], nlohmann::json::array({3, 672, 3})) << rep.dump();  // 3 chunks
+    EXPECT_EQ(rep["shapes"]["stress"], nlohmann::json::array({1, 672, 6}));
+    EXPECT_EQ(rep["units"]["position"], "angstrom");
+    EXPECT_EQ(rep["units"]["stress"], "bar angstrom3");
+    EXPECT_EQ(rep["time_unit"], "ps");
+    EXPECT_EQ(rep["mda_n_atoms"], 672);
+    EXPECT_EQ(rep["mda_n_frames"], 3);
+    EXPECT_EQ(rep["mda_step"], 30000);
+    EXPECT_LT(rep["mda_max_position_error"].get<double>(), 1e-4);  // MDAnalysis keeps float32
+    for (const char* o : {"energy_bond", "energy_improper", "energy_wall", "max_force", "max_displacement"})
+      EXPECT_TRUE(rep["observables"].contains(o)) << o;
+    if (std::string(label) == "periodic") {
+      EXPECT_EQ(rep["boundary"], nlohmann::json::array({"periodic", "periodic", "periodic"}));
+      EXPECT_EQ(rep["delam_boundary"], nlohmann::json::array({"periodic", "periodic", "none"}));
+      EXPECT_TRUE(rep["has_edges"]);
+    } else {
+      EXPECT_EQ(rep["boundary"], nlohmann::json::array({"none", "none", "none"}));
+      EXPECT_TRUE(rep["mda_dimensions"].is_null());
+    }
+    std::ifstream manifest(out / "run.json");
+    EXPECT_EQ(nlohmann::json::parse(manifest)["outputs"]["trajectory_h5md"], "trajectory.h5");
+  }
+}
+
+pid_t spawn(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  EXPECT_EQ(posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  return pid;
+}
+
+TEST(CoarseRunOutputs, ResumeAfterKill9EndsInTheSameFinalState) {
+  TempDir dir("delam-smoke-resume");
+  const std::vector<std::string> common{"coarse", "run", kSmoke, "--steps", "40000", "--checkpoint-steps", "10000", "-q"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> a{DELAM_BINARY};
+    a.insert(a.end(), common.begin(), common.end());
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  // Uninterrupted reference.
+  const auto whole = with({"-o", (dir / "whole").string()});
+  ASSERT_TRUE(run_command(whole).result.ok());
+  // Killed with SIGKILL once its first checkpoint exists, then resumed.
+  const fs::path out = dir / "killed", partial = dir / "killed.partial";
+  const pid_t pid = spawn(with({"-o", out.string()}));
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!fs::exists(partial / "checkpoint.bin") && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(fs::exists(partial / "checkpoint.bin"));
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before it could be killed";
+  EXPECT_FALSE(fs::exists(out));
+  const CommandOutput resumed = run_command(with({"-o", out.string(), "--resume"}));
+  ASSERT_TRUE(resumed.result.ok()) << resumed.output;
+  EXPECT_EQ(read_text(out / "final.data"), read_text(dir / "whole" / "final.data"));
+  EXPECT_EQ(read_text(out / "final.dump"), read_text(dir / "whole" / "final.dump"));
+  std::ifstream summary(out / "summary.json");
+  EXPECT_EQ(nlohmann::json::parse(summary)["resumed"], true);
+  EXPECT_FALSE(fs::exists(partial));
+}
+
+TEST(CoarseRunOutputs, ResumeRefusesNothingToResumeAndCorruptedCheckpoints) {
+  TempDir dir("delam-smoke-resume-bad");
+  CommandOutput r = run_delam({"coarse", "run", kSmoke, "-o", (dir / "none").string(), "--resume"});
+  EXPECT_EQ(r.result.exit_code, 1);
+  EXPECT_NE(r.output.find("nothing to resume"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "none.partial"));
+
+  fs::create_directories(dir / "bad.partial");
+  write_text(dir / "bad.partial" / "scenario.toml", read_text(kSmoke));
+  write_text(dir / "bad.partial" / "checkpoint.bin", "DELAMCKP garbage that is no checkpoint");
+  r = run_delam({"coarse", "run", kSmoke, "-o", (dir / "bad").string(), "--resume"});
+  EXPECT_EQ(r.result.exit_code, 1);
+  EXPECT_NE(r.output.find("checkpoint.bin: corrupted checkpoint: checksum mismatch"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find('\n'), r.output.size() - 1) << "one line: " << r.output;
+  EXPECT_FALSE(fs::exists(dir / "bad"));
+
+  write_text(dir / "other.toml", read_text(kSmoke) + "\n# edited\n");
+  fs::create_directories(dir / "diff.partial");
+  write_text(dir / "diff.partial" / "scenario.toml", read_text(kSmoke));
+  r = run_delam({"coarse", "run", (dir / "other.toml").string(), "-o", (dir / "diff").string(), "--resume"});
+  EXPECT_EQ(r.result.exit_code, 1);
+  EXPECT_NE(r.output.find("differs from the scenario of the interrupted run"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace delam::test
