@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cmath>
 
 #include "delam/coarse/checkpoint.hpp"
 #include "delam/coarse/dynamics.hpp"
@@ -206,8 +207,15 @@ RunOutcome run_to_state(System& sys, std::uint64_t scenario_hash, const scenario
         }
         const double ratio = d11 > 0 ? d12 / d11 : 0, cosine = d11 > 0 && d22 > 0 ? d12 / std::sqrt(d11 * d22) : 0;
         double jump_max = 0;
-        if (cosine > settings.fast_min_cosine && ratio > 0 && ratio < 0.999) {
-          double scale = ratio / (1 - ratio);
+        // Jump along the slowest mode, but only to where the damped run would be a chunk before it
+        // meets the criterion (its chunk displacement d R^k falls to the tolerance, R = r^2 per
+        // chunk): the genuine chunk that follows then ends where the damped run ends, not at the
+        // equilibrium it is still creeping toward.
+        double chunks_ahead = 0;
+        if (cosine > settings.fast_min_cosine && ratio > 0 && ratio < 0.999)
+          chunks_ahead = std::floor(std::log(params.displacement_tolerance / d) / std::log(ratio * ratio)) - 1;
+        if (chunks_ahead >= 1) {
+          double scale = ratio * (1 - std::pow(ratio, 2 * chunks_ahead)) / (1 - ratio);
           for (std::size_t i = 0; i < x0.size(); ++i) jump_max = std::max(jump_max, norm(sys.state.x[i] - x1[i]));
           jump_max *= scale;
           if (jump_max > settings.fast_max_jump) scale *= settings.fast_max_jump / jump_max, jump_max = settings.fast_max_jump;
@@ -218,9 +226,10 @@ RunOutcome run_to_state(System& sys, std::uint64_t scenario_hash, const scenario
           ++out.fire_iterations;  // extrapolations
         }
         progress.message(fmt::format("step {}, max displacement {:.3e} A per {} steps, max |F| {:.3e} eV/A; "
-                                     "extrapolated {:.3g} A (decay ratio {:.4f} per {} steps, cosine {:.3f})",
-                                     sys.step, d, params.snapshot_interval, status.max_force, jump_max, ratio, half,
-                                     cosine));
+                                     "extrapolated {:.3g} A, {:.0f} chunks ahead (decay ratio {:.4f} per {} steps, "
+                                     "cosine {:.3f})",
+                                     sys.step, d, params.snapshot_interval, status.max_force, jump_max,
+                                     std::max(0.0, chunks_ahead), ratio, half, cosine));
         if (saver.due(sys.step)) saver.write(sys, "tail", popt.chunks_done, d);
       }
       break;
