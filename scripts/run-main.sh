@@ -5,4 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
 ./scripts/build.sh
+# Default: the built-in two-particle scenario with the fast integrator (the damped protocol's
+# state, sooner); any arguments replace that (e.g. inputs/two-particles.toml --integrator damped).
+if [ $# -eq 0 ]; then set -- --integrator fast; fi
 ./build/bin/delam coarse run "$@"

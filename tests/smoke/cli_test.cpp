@@ -223,6 +223,15 @@ TEST(CoarseCli, RefusesANonEmptyOutputDirectory) {
   EXPECT_EQ(read_text(dir / "out" / "keep.txt"), "precious");
 }
 
+TEST(CoarseCli, RefusesAnUnwritableOutputDirectory) {
+  TempDir dir("delam-smoke-unwritable");
+  write_text(dir / "file", "a regular file, not a directory");
+  const CommandOutput r = run_delam({"coarse", "run", kSmoke, "-o", (dir / "file" / "out").string(), "--steps", "10"});
+  EXPECT_EQ(r.result.exit_code, 1);
+  EXPECT_NE(r.output.find("cannot create output directory"), std::string::npos) << r.output;
+  EXPECT_EQ(lines_of(r.output).size(), 1u) << r.output;
+}
+
 TEST(CoarseCli, UsageErrorsExitNonZero) {
   EXPECT_NE(run_delam({"coarse", "eval", kSmoke}).result.exit_code, 0);  // --data and -o missing
   EXPECT_NE(run_delam({"coarse", "frobnicate"}).result.exit_code, 0);
