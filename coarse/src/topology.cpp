@@ -10,19 +10,9 @@ Topology build_sheet_topology(const scenario::SheetLattice& lat) {
   Topology topo;
   topo.particles = lat.count();
 
-  // Lattice site (i, j) -> index, wrapping across seams when periodic; -1 if off an open sheet.
-  auto site = [&](int i, int j) -> int {
-    if (lat.periodic) {
-      i = (i % nx + nx) % nx;
-      j = (j % ny + ny) % ny;
-    } else if (i < 0 || i >= nx || j < 0 || j >= ny) {
-      return -1;
-    }
-    return lat.index(i, j);
-  };
-  // Upper neighbours of (i, j): odd rows are shifted right by a/2.
-  auto upper_left = [&](int i, int j) { return site(j % 2 ? i : i - 1, j + 1); };
-  auto upper_right = [&](int i, int j) { return site(j % 2 ? i + 1 : i, j + 1); };
+  auto site = [&](int i, int j) { return lat.site(i, j); };
+  auto upper_left = [&](int i, int j) { return lat.upper_left(i, j); };
+  auto upper_right = [&](int i, int j) { return lat.upper_right(i, j); };
 
   std::unordered_map<std::uint64_t, int> bond_of;
   auto key = [](int a, int b) {
@@ -49,18 +39,11 @@ Topology build_sheet_topology(const scenario::SheetLattice& lat) {
     auto& wing = wings[static_cast<std::size_t>(bond_of.at(key(a, b)))];
     wing[wing[0] < 0 ? 0 : 1] = opposite;
   };
-  auto add_triangle = [&](int a, int b, int c) {
-    if (a < 0 || b < 0 || c < 0) return;
-    add_wing(a, b, c);
-    add_wing(b, c, a);
-    add_wing(c, a, b);
-  };
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      int here = site(i, j);
-      add_triangle(here, site(i + 1, j), upper_right(i, j));  // pointing up
-      add_triangle(here, upper_right(i, j), upper_left(i, j));  // pointing down
-    }
+  for (const auto& t : scenario::lattice_triangles(lat, true)) {
+    add_wing(t[0], t[1], t[2]);
+    add_wing(t[1], t[2], t[0]);
+    add_wing(t[2], t[0], t[1]);
+  }
 
   for (std::size_t b = 0; b < topo.bonds.size(); ++b)
     if (wings[b][1] >= 0)

@@ -10,17 +10,7 @@
 namespace delam::coarse {
 
 std::vector<std::array<int, 3>> sheet_triangles(const scenario::SheetLattice& lat) {
-  std::vector<std::array<int, 3>> tris;
-  const int nx = lat.nx, ny = lat.ny;
-  auto site = [&](int i, int j) { return (i < 0 || i >= nx || j < 0 || j >= ny) ? -1 : lat.index(i, j); };
-  for (int j = 0; j + 1 < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      const int par = j & 1;
-      const int p = site(i, j), e = site(i + 1, j), ur = site(i + par, j + 1), ul = site(i + par - 1, j + 1);
-      if (p >= 0 && e >= 0 && ur >= 0) tris.push_back({p, e, ur});
-      if (p >= 0 && ur >= 0 && ul >= 0) tris.push_back({p, ur, ul});
-    }
-  return tris;
+  return scenario::lattice_triangles(lat, false);
 }
 
 namespace {

@@ -13,31 +13,9 @@
 namespace delam::compare {
 
 Triangulation lattice_triangulation(const scenario::SheetLattice& lat) {
-  const int nx = lat.nx, ny = lat.ny;
-  auto site = [&](int i, int j) -> int {
-    if (lat.periodic) {
-      i = (i % nx + nx) % nx;
-      j = (j % ny + ny) % ny;
-    } else if (i < 0 || i >= nx || j < 0 || j >= ny) {
-      return -1;
-    }
-    return lat.index(i, j);
-  };
-  // Odd rows are shifted right by a/2 (scenario::SheetLattice::position).
-  auto upper_left = [&](int i, int j) { return site(j % 2 ? i : i - 1, j + 1); };
-  auto upper_right = [&](int i, int j) { return site(j % 2 ? i + 1 : i, j + 1); };
   Triangulation t;
-  t.method = fmt::format("coarse lattice triangles ({} x {})", nx, ny);
-  t.triangles.reserve(static_cast<std::size_t>(2 * nx * ny));
-  auto add = [&](int a, int b, int c) {
-    if (a >= 0 && b >= 0 && c >= 0) t.triangles.push_back({a, b, c});
-  };
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      const int here = site(i, j);
-      add(here, site(i + 1, j), upper_right(i, j));
-      add(here, upper_right(i, j), upper_left(i, j));
-    }
+  t.method = fmt::format("coarse lattice triangles ({} x {})", lat.nx, lat.ny);
+  t.triangles = scenario::lattice_triangles(lat, true);
   return t;
 }
 

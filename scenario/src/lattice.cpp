@@ -21,6 +21,37 @@ double SheetLattice::xmax() const { return (nx - 1) / 2.0 * a + a / 4; }
 double SheetLattice::ymin() const { return -(ny - 1) / 2.0 * row_spacing(); }
 double SheetLattice::ymax() const { return (ny - 1) / 2.0 * row_spacing(); }
 
+int SheetLattice::site(int i, int j) const {
+  if (periodic) {
+    i = (i % nx + nx) % nx;
+    j = (j % ny + ny) % ny;
+  } else if (i < 0 || i >= nx || j < 0 || j >= ny) {
+    return -1;
+  }
+  return index(i, j);
+}
+
+std::vector<std::array<int, 3>> lattice_triangles(const SheetLattice& lat, bool across_seams) {
+  std::vector<std::array<int, 3>> tris;
+  tris.reserve(static_cast<std::size_t>(2) * lat.nx * lat.ny);
+  const bool wrap_all = lat.periodic && across_seams;
+  for (int j = 0; j < lat.ny; ++j)
+    for (int i = 0; i < lat.nx; ++i) {
+      const int here = lat.index(i, j), right = lat.site(i + 1, j);
+      const int ur = lat.upper_right(i, j), ul = lat.upper_left(i, j);
+      auto add = [&](int a, int b, int c, bool crosses) {
+        if (a < 0 || b < 0 || c < 0 || (crosses && !wrap_all)) return;
+        tris.push_back({a, b, c});
+      };
+      // A triangle crosses a seam when one of its corners' column or row wrapped.
+      const bool up_crosses = lat.periodic && (i + 1 >= lat.nx || j + 1 >= lat.ny);
+      const bool down_crosses = lat.periodic && (j + 1 >= lat.ny || (j % 2 ? i + 1 >= lat.nx : i == 0));
+      add(here, right, ur, up_crosses);
+      add(here, ur, ul, down_crosses);
+    }
+  return tris;
+}
+
 SheetLattice coarse_lattice(const Scenario& s) {
   SheetLattice lat;
   lat.a = s.coarse.lattice;

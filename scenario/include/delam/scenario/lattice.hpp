@@ -1,6 +1,8 @@
 #pragma once
 // The coarse-grained triangular lattice a scenario's [sheet] defines.
+#include <array>
 #include <string>
+#include <vector>
 
 #include "delam/common/vec3.hpp"
 #include "delam/scenario/scenario.hpp"
@@ -24,7 +26,19 @@ struct SheetLattice {
   Vec3 position(int i, int j, double z) const;
   /// Bounding box of the points (open sheets), A.
   double xmin() const, xmax() const, ymin() const, ymax() const;
+
+  /// Index of site (i, j), wrapped across the seams when periodic; -1 when off an open sheet.
+  int site(int i, int j) const;
+  /// The neighbours of (i, j) in the row above (odd rows are shifted right by a/2).
+  int upper_left(int i, int j) const { return site(j % 2 ? i : i - 1, j + 1); }
+  int upper_right(int i, int j) const { return site(j % 2 ? i + 1 : i, j + 1); }
 };
+
+/// Every triangle of the lattice as site indices (counter-clockwise in x-y): per site (i, j) the
+/// one pointing up, {(i, j), (i+1, j), upper right}, and the one pointing down, {(i, j), upper
+/// right, upper left}. Periodic lattices include the triangles across the seams only when
+/// `across_seams` is set.
+std::vector<std::array<int, 3>> lattice_triangles(const SheetLattice& lattice, bool across_seams);
 
 /// NX = round(Lx / a), NY = round(Ly / (a sqrt(3)/2)) (rounded up to even for periodic).
 SheetLattice coarse_lattice(const Scenario& s);
