@@ -65,10 +65,11 @@ const AsinSeries kAsin;
 /// acos(c) = pi - 2 asin(y), y = sqrt((1 + c)/2); for y > 1/2, asin(y) = pi/2 - 2 asin(sqrt((1 - y)/2)).
 [[gnu::always_inline]] inline double acos_vectorizable(double c) {
   const double y = std::sqrt(0.5 * (1 + c));
-  const double y2 = std::sqrt(0.5 * (1 - y));
-  const double small = asin_small(std::min(y, 0.5));
-  const double big = 0.5 * std::numbers::pi - 2 * asin_small(std::min(y2, 0.5));
-  return std::numbers::pi - 2 * (y > 0.5 ? big : small);
+  const bool big = y > 0.5;
+  // One series evaluation per lane: on y itself, or on sqrt((1 - y)/2) <= 1/2 for y > 1/2.
+  const double z = big ? std::sqrt(0.5 * (1 - y)) : y;
+  const double a = asin_small(std::min(z, 0.5));
+  return std::numbers::pi - 2 * (big ? 0.5 * std::numbers::pi - 2 * a : a);
 }
 
 struct Geometry {
