@@ -4,6 +4,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <numbers>
 #include <fstream>
 #include <sstream>
 
@@ -98,6 +99,86 @@ void read_coarse(TomlTable t, CoarseParams& c) {
   t.finish();
 }
 
+void read_atomistic(TomlTable t, AtomisticParams& a) {
+  a.model = static_cast<AtomisticModel>(t.choice("model", {"A", "B"}, 0));
+  auto pos = [](TomlTable& tab, std::string_view key, double& field) {
+    field = tab.number(key, field);
+    positive(tab, key, field);
+  };
+  auto nonneg = [](TomlTable& tab, std::string_view key, double& field) {
+    field = tab.number(key, field);
+    if (field < 0) tab.fail(key, "must not be negative");
+  };
+  auto steps = [](TomlTable& tab, std::string_view key, std::int64_t& field, std::int64_t min) {
+    field = tab.integer(key, field);
+    if (field < min) tab.fail(key, fmt::format("must be an integer of at least {}", min));
+  };
+  pos(t, "bond_length", a.bond_length);
+  if (a.bond_length < 1.0 || a.bond_length > 2.0)
+    t.fail("bond_length", "must be between 1 and 2 A (graphene C-C distance)");
+  a.particle_rotation_deg = t.number("particle_rotation_deg", a.particle_rotation_deg);
+
+  const char* model_name = to_string(a.model);
+  if (auto lj = t.table("lj")) {
+    if (a.model != AtomisticModel::lj_wall)
+      t.fail("lj", fmt::format("[atomistic.lj] applies to model \"A\" only (model = \"{}\")", model_name));
+    pos(*lj, "epsilon", a.lj.epsilon);
+    pos(*lj, "sigma", a.lj.sigma);
+    pos(*lj, "cutoff", a.lj.cutoff);
+    if (a.lj.cutoff <= std::pow(2.0, 1.0 / 6.0) * a.lj.sigma)
+      lj->fail("cutoff", "must exceed the LJ minimum 2^(1/6) sigma");
+    lj->finish();
+  }
+  if (auto si = t.table("silicon")) {
+    if (a.model != AtomisticModel::silicon)
+      t.fail("silicon", fmt::format("[atomistic.silicon] applies to model \"B\" only (model = \"{}\")", model_name));
+    pos(*si, "lattice", a.silicon.lattice);
+    pos(*si, "thickness_nm", a.silicon.thickness_nm);
+    if (a.silicon.thickness_nm * 10 < a.silicon.lattice)
+      si->fail("thickness_nm", "the slab must be at least one lattice constant thick");
+    nonneg(*si, "margin_nm", a.silicon.margin_nm);
+    pos(*si, "max_strain", a.silicon.max_strain);
+    si->finish();
+  }
+  auto& p = a.protocol;
+  p.contact_distance = a.model == AtomisticModel::lj_wall ? 2.0 * a.lj.sigma : 3.0;
+  if (auto pr = t.table("protocol")) {
+    nonneg(*pr, "minimize_energy_tolerance", p.minimize_energy_tolerance);
+    nonneg(*pr, "minimize_force_tolerance", p.minimize_force_tolerance);
+    steps(*pr, "minimize_max_iterations", p.minimize_max_iterations, 1);
+    nonneg(*pr, "start_gap", p.start_gap);
+    pos(*pr, "approach_velocity", p.approach_velocity);
+    pos(*pr, "temperature", p.temperature);
+    pos(*pr, "thermostat_tau", p.thermostat_tau);
+    pos(*pr, "timestep", p.timestep);
+    steps(*pr, "seed", p.seed, 1);
+    if (p.seed > 900000000) pr->fail("seed", "must be below 900000000 (LAMMPS velocity seed)");
+    nonneg(*pr, "press_force", p.press_force);
+    pos(*pr, "contact_distance", p.contact_distance);
+    pos(*pr, "contact_fraction", p.contact_fraction);
+    if (p.contact_fraction > 1) pr->fail("contact_fraction", "must be at most 1");
+    pos(*pr, "particle_clearance", p.particle_clearance);
+    if (p.particle_clearance < 1) pr->fail("particle_clearance", "must be at least 1 (in particle radii)");
+    steps(*pr, "check_interval", p.check_interval, 1);
+    steps(*pr, "contact_max_steps", p.contact_max_steps, 0);
+    nonneg(*pr, "damping", p.damping);
+    steps(*pr, "motion_interval", p.motion_interval, 1);
+    pos(*pr, "motion_tolerance", p.motion_tolerance);
+    steps(*pr, "relax_max_steps", p.relax_max_steps, 0);
+    steps(*pr, "dump_interval", p.dump_interval, 1);
+    if (p.damping == 0 && p.relax_max_steps > 0)
+      pr->fail("damping", "stage (iv) needs viscous damping (or set relax_max_steps = 0)");
+    pr->finish();
+  }
+  t.finish();
+}
+
+/// Particle centre rotated about the sheet centre by `deg` degrees, nm.
+Vec2 rotated(const Vec2& c, double deg) {
+  const double th = deg * std::numbers::pi / 180.0, cs = std::cos(th), sn = std::sin(th);
+  return {cs * c.x - sn * c.y, sn * c.x + cs * c.y};
+}
+
 /// In-plane distance between two points, minimum image across periodic seams.
 double distance(const Vec2& a, const Vec2& b, const SheetLattice& lat) {
   double dx = (a.x - b.x) * 10.0, dy = (a.y - b.y) * 10.0;
@@ -136,6 +217,10 @@ void check_nucleus(TomlTable& t, const Nucleus& n, const SheetLattice& lat) {
 
 }  // namespace
 
+const char* to_string(AtomisticModel model) {
+  return model == AtomisticModel::lj_wall ? "A" : "B";
+}
+
 Scenario parse_scenario(std::string_view text, const std::string& origin) {
   TomlDocument doc(text, origin);
   TomlTable root = doc.root();
@@ -160,6 +245,12 @@ Scenario parse_scenario(std::string_view text, const std::string& origin) {
     throw InputError(origin, 0, "sheet: required table [sheet] is missing");
   read_sheet(*sheet, s);
   if (auto coarse = root.table("coarse")) read_coarse(*coarse, s.coarse);
+  std::optional<TomlTable> atomistic = root.table("atomistic");
+  if (atomistic) {
+    read_atomistic(*atomistic, s.atomistic);
+  } else {
+    s.atomistic.protocol.contact_distance = 2.0 * s.atomistic.lj.sigma;
+  }
 
   SheetLattice lat = coarse_lattice(s);
   if (lat.nx < 4 || lat.ny < 4)
@@ -183,6 +274,14 @@ Scenario parse_scenario(std::string_view text, const std::string& origin) {
     positive(t, "diameter_nm", p.diameter_nm);
     t.finish();
     check_particle(t, p, lat);
+    if (atomistic && !lat.periodic && s.atomistic.particle_rotation_deg != 0) {
+      const Vec2 c = rotated(p.center_nm, s.atomistic.particle_rotation_deg);
+      const double r = p.diameter_nm / 2;
+      if (std::abs(c.x) + r > lat.size_x() / 20.0 || std::abs(c.y) + r > lat.size_y() / 20.0)
+        t.fail("center_nm", fmt::format("rotated by atomistic.particle_rotation_deg = {} the particle "
+                                        "(diameter {} nm) is off the sheet (at {:.3f}, {:.3f} nm)",
+                                        s.atomistic.particle_rotation_deg, p.diameter_nm, c.x, c.y));
+    }
     s.particles.push_back(p);
   }
   for (std::size_t i = 0; i < s.particles.size(); ++i)

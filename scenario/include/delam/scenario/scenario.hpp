@@ -75,6 +75,70 @@ struct CoarseParams {
   double layer_thickness = 3.0;     ///< per-layer thickness for the stress conversion, A
 };
 
+/// Atomistic models of the substrate (paper, Appendix C).
+enum class AtomisticModel {
+  lj_wall,  ///< "A": LJ 12-6 between each C atom and the substrate surfaces (plane + spheres)
+  silicon,  ///< "B": frozen diamond Si crystal, (001) surface, C-Si Tersoff
+};
+
+/// Model A: E(r) = 4 eps [(sigma/r)^12 - (sigma/r)^6] - E(cutoff) for r < cutoff, r = distance of
+/// a C atom from the substrate plane z = 0 or from a particle's spherical surface (paper: C-SiO2).
+struct LjWallParams {
+  double epsilon = 0.04;  ///< eV
+  double sigma = 1.0;     ///< A
+  double cutoff = 25.0;   ///< A
+};
+
+/// Model B: diamond-cubic Si with its (001) top atomic layer at z = 0; the particles are the atoms
+/// of the same crystal inside each sphere. Frozen (never integrated).
+struct SiliconParams {
+  double lattice = 5.431;        ///< cubic lattice constant, A
+  double thickness_nm = 3.0;     ///< slab depth below z = 0 (paper: ~3 million Si atoms at 140 nm)
+  double margin_nm = 2.0;        ///< open sheets: the slab extends this far beyond the sheet
+  double max_strain = 0.01;      ///< periodic sheets: largest allowed strain of the Si to fit the box
+};
+
+/// The four-stage protocol of Appendix C, run entirely inside the generated deck.
+struct AtomisticProtocol {
+  // (i) CG minimisation of the sheet alone
+  double minimize_energy_tolerance = 1e-10; ///< minimize etol (relative energy change)
+  double minimize_force_tolerance = 1e-6;  ///< eV/A, minimize ftol (norm of the global force vector)
+  std::int64_t minimize_max_iterations = 10000;
+  // (ii) placement and approach
+  double start_gap = 1.0;                  ///< A beyond the interaction range above the highest substrate point
+  double approach_velocity = 1.0;          ///< A/ps toward the substrate
+  // (iii) NVE + Berendsen until in contact
+  double temperature = 300.0;              ///< K
+  double thermostat_tau = 0.1;             ///< ps
+  double timestep = 0.001;                 ///< ps
+  std::int64_t seed = 4928459;             ///< velocity seed
+  double press_force = 1e-3;               ///< eV/A on sheet atoms not in contact while the sheet approaches slower than approach_velocity (0 = paper verbatim)
+  double contact_distance = 2.0;           ///< A above the substrate plane; default A: 2 sigma, B: 3 A
+  double contact_fraction = 0.9;           ///< of the sheet atoms away from the particles
+  double particle_clearance = 3.0;         ///< "away from the particles": in-plane distance > this x R from every particle centre
+  std::int64_t check_interval = 100;       ///< steps between contact / motion checks
+  std::int64_t contact_max_steps = 200000; ///< stage (iii) ends here at the latest
+  // (iv) damped relaxation
+  double damping = 0.01;                   ///< fix viscous gamma, eV ps/A^2
+  std::int64_t motion_interval = 1000;     ///< steps between the stop criterion's snapshots
+  double motion_tolerance = 0.01;          ///< stop: largest atom displacement per motion_interval, A
+  std::int64_t relax_max_steps = 500000;   ///< stage (iv) ends here at the latest
+  // outputs
+  std::int64_t dump_interval = 10000;      ///< steps between trajectory frames
+};
+
+/// Everything the atomistic setups read from [atomistic]. Defaults are the paper's values.
+struct AtomisticParams {
+  AtomisticModel model = AtomisticModel::lj_wall;
+  double bond_length = 1.39675;         ///< initial C-C distance d, A (AIREBO minimum, this LAMMPS)
+  double particle_rotation_deg = 10.0;  ///< particle layout rotated about the sheet centre (paper: 10)
+  LjWallParams lj;
+  SiliconParams silicon;
+  AtomisticProtocol protocol;
+};
+
+const char* to_string(AtomisticModel model);  ///< "A" / "B"
+
 struct Scenario {
   int schema = kSchemaVersion;
   std::string name;
@@ -84,6 +148,7 @@ struct Scenario {
   std::optional<ParticleField> particle_field;
   std::vector<Nucleus> nuclei;
   CoarseParams coarse;
+  AtomisticParams atomistic;
 
   std::filesystem::path source;  ///< the file it was read from ("<built-in>" for defaults)
   std::string text;              ///< the file's text (copied into run directories)
