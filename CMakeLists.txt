@@ -27,6 +27,7 @@ add_subdirectory(common)
 add_subdirectory(scenario)
 add_subdirectory(io)
 add_subdirectory(coarse)
+add_subdirectory(atomistic)
 add_subdirectory(cli)
 
 if(DELAM_BUILD_TESTS)

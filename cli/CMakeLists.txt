@@ -1,6 +1,7 @@
 add_executable(delam
   main.cpp
   coarse_commands.cpp
+  atomistic_commands.cpp
   scenario_commands.cpp)
-target_link_libraries(delam PRIVATE delam::coarse delam::scenario delam::common CLI11::CLI11 fmt::fmt)
+target_link_libraries(delam PRIVATE delam::atomistic delam::coarse delam::scenario delam::common CLI11::CLI11 fmt::fmt)
 delam_set_target_options(delam)
