@@ -34,3 +34,9 @@ target_link_libraries(delam_smoke_tests PRIVATE delam_test_support GTest::gtest_
 add_dependencies(delam_smoke_tests delam)
 delam_set_target_options(delam_smoke_tests)
 gtest_discover_tests(delam_smoke_tests PROPERTIES LABELS smoke DISCOVERY_TIMEOUT 60)
+
+# ---- atomistic setups (issue 3) ----
+add_executable(delam_atomistic_unit_tests atomistic/unit_test.cpp)
+target_link_libraries(delam_atomistic_unit_tests PRIVATE delam::atomistic delam_test_support GTest::gtest_main)
+delam_set_target_options(delam_atomistic_unit_tests)
+gtest_discover_tests(delam_atomistic_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
