@@ -214,11 +214,14 @@ RunResult run(const fs::path& dir, const RunOptions& opt, std::ostream& report) 
     remove_quietly(dir / partial_data);
     rd.fail(fmt::format("{} (log: {})", why, log.string()));
   };
-  if (monitor.error()) failed(fmt::format("LAMMPS failed at stage {}, step {}: {}", monitor.stage(), monitor.step(), *monitor.error()));
-  if (!result.ok()) failed(fmt::format("LAMMPS {} at stage {}, step {}", result.describe(), monitor.stage(), monitor.step()));
+  const std::string where = monitor.stage() == 0
+                                ? std::string("before stage 1 (reading the setup)")
+                                : fmt::format("at stage {}, step {}", monitor.stage(), monitor.step());
+  if (monitor.error()) failed(fmt::format("LAMMPS failed {}: {}", where, *monitor.error()));
+  if (!result.ok()) failed(fmt::format("LAMMPS {} {}", result.describe(), where));
   if (!monitor.finished() || !monitor.complete())
-    failed(fmt::format("LAMMPS output ends without {} (truncated run) at stage {}, step {}",
-                       monitor.finished() ? "\"delam-complete\"" : "\"Total wall time\"", monitor.stage(), monitor.step()));
+    failed(fmt::format("LAMMPS output ends without {} (truncated run) {}",
+                       monitor.finished() ? "\"delam-complete\"" : "\"Total wall time\"", where));
   // the final dump must be whole: one frame with every sheet atom
   std::int64_t sheet_atoms = 0;
   try {

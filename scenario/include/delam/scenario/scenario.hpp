@@ -115,7 +115,7 @@ struct AtomisticProtocol {
   double press_force = 1e-3;               ///< eV/A on sheet atoms not in contact while the sheet approaches slower than approach_velocity (0 = paper verbatim)
   double contact_distance = 2.0;           ///< A above the substrate plane; default A: 2 sigma, B: 3 A
   double contact_fraction = 0.9;           ///< of the sheet atoms away from the particles
-  double particle_clearance = 3.0;         ///< "away from the particles": in-plane distance > this x R from every particle centre
+  double particle_clearance = 5.0;         ///< "away from the particles": in-plane distance > this x R from every particle centre (tents reach ~4 R)
   std::int64_t check_interval = 100;       ///< steps between contact / motion checks
   std::int64_t contact_max_steps = 200000; ///< stage (iii) ends here at the latest
   // (iv) damped relaxation
