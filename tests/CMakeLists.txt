@@ -40,3 +40,20 @@ add_executable(delam_atomistic_unit_tests atomistic/unit_test.cpp)
 target_link_libraries(delam_atomistic_unit_tests PRIVATE delam::atomistic delam_test_support GTest::gtest_main)
 delam_set_target_options(delam_atomistic_unit_tests)
 gtest_discover_tests(delam_atomistic_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+add_executable(delam_atomistic_xval_tests atomistic/xval_test.cpp)
+target_link_libraries(delam_atomistic_xval_tests PRIVATE delam::atomistic delam_test_support GTest::gtest_main)
+delam_set_target_options(delam_atomistic_xval_tests)
+gtest_discover_tests(delam_atomistic_xval_tests PROPERTIES LABELS xval DISCOVERY_TIMEOUT 60)
+
+add_executable(delam_atomistic_smoke_tests atomistic/smoke_test.cpp)
+target_link_libraries(delam_atomistic_smoke_tests PRIVATE delam_test_support nlohmann_json::nlohmann_json GTest::gtest_main)
+add_dependencies(delam_atomistic_smoke_tests delam)
+delam_set_target_options(delam_atomistic_smoke_tests)
+gtest_discover_tests(delam_atomistic_smoke_tests PROPERTIES LABELS smoke DISCOVERY_TIMEOUT 60 TIMEOUT 900)
+
+# ase and MDAnalysis read every data and dump file delam atomistic writes (Debian's python3)
+add_test(NAME atomistic_python_readers
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/atomistic/check_files.py $<TARGET_FILE:delam>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/atomistic-python)
+set_tests_properties(atomistic_python_readers PROPERTIES LABELS "smoke;python" TIMEOUT 300)
