@@ -38,8 +38,9 @@ void add_atomistic_commands(CLI::App& app) {
   run->add_option("--np", args->run.np, "MPI ranks (> 1: mpirun -np N lmp ...)")->check(CLI::PositiveNumber);
   run->add_option("--lmp", args->run.lmp, "LAMMPS executable (default: lmp on PATH)");
   run->add_option("--mpirun", args->run.mpirun, "MPI launcher for --np > 1 (default: mpirun on PATH)");
-  run->add_option("--var", args->vars, "override a deck variable: --var NAME VALUE (repeatable)")->expected(2)->allow_extra_args(false);
+  run->add_option("--var", args->vars, "override a deck variable: --var NAME VALUE (repeatable)")->expected(2)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   run->add_flag("-q,--quiet", args->run.quiet, "no progress lines");
+  run->add_flag("--force", args->run.force, "run again although the directory is complete (replaces its results)");
   run->add_option("--emit", args->emit, "write a batch script instead of running: slurm")->check(CLI::IsMember({"slurm"}));
   run->add_option("--nodes", args->slurm.nodes, "--emit slurm: nodes")->check(CLI::PositiveNumber);
   run->add_option("--ntasks", args->slurm.ntasks, "--emit slurm: MPI tasks in all")->check(CLI::PositiveNumber);

@@ -159,6 +159,9 @@ RunResult run(const fs::path& dir, const RunOptions& opt, std::ostream& report) 
   RunDirectory rd = open_run_directory(dir);
   const bool b = rd.manifest.model == "atomistic-B";
   const fs::path log = dir / RunFiles::log;
+  if (rd.manifest.status == "complete" && !opt.force)
+    throw Error(fmt::format("{}: already complete (run.json); --force runs it again and replaces its results",
+                            dir.string()));
 
   // everything the deck reads must be there before anything starts
   std::vector<std::string> needed{RunFiles::input, RunFiles::system, RunFiles::substrate, RunFiles::start_data,
@@ -260,10 +263,14 @@ RunResult run(const fs::path& dir, const RunOptions& opt, std::ostream& report) 
       {"final", {{"contacted_fraction", r.contacted}, {"away_atoms", r.away_atoms},
                  {"substrate_energy_eV", monitor.e_substrate}, {"potential_energy_eV", monitor.potential_energy}}}};
   write_file_atomically(dir / RunFiles::summary, summary.dump(2) + "\n");
+  const std::string partial =
+      monitor.stage() < 4 ? fmt::format(" (stopped after stage {} by the deck variable last_stage: not the "
+                                        "protocol's final state)", monitor.stage())
+                          : std::string();
   const std::string message = fmt::format(
-      "complete at step {}: contact {} (step {}), relaxation {} (max displacement {:.3g} A per {} steps, "
+      "complete at step {}{}: contact {} (step {}), relaxation {} (max displacement {:.3g} A per {} steps, "
       "tolerance {}); contacted fraction {:.4f} of {} sheet atoms away from the particles (below z = {} A); {}",
-      r.final_step, r.contact_reached ? "reached" : "NOT reached", monitor.contact_step,
+      r.final_step, partial, r.contact_reached ? "reached" : "NOT reached", monitor.contact_step,
       r.relax_met ? "met" : "NOT met", r.max_displacement, p.motion_interval, p.motion_tolerance, r.contacted,
       r.away_atoms, p.contact_distance, frame_note(rd.scenario));
   rd.mark("complete", message);

@@ -240,6 +240,14 @@ TEST(AtomisticBadInput, LammpsErrorIsReportedWithTheLogAndTheDirectoryRecovers) 
   EXPECT_TRUE(out.result.ok()) << out.output;
   EXPECT_EQ(read_run_manifest(run).status, "complete");
   EXPECT_TRUE(fs::exists(run / "final.dump"));
+  // a complete directory is not overwritten by accident
+  const std::string dump = read_text(run / "final.dump");
+  out = run_delam({"atomistic", "run", run.string(), "-q"});
+  expect_one_line_failure(out, "already complete (run.json); --force runs it again");
+  EXPECT_EQ(read_text(run / "final.dump"), dump);
+  EXPECT_EQ(read_run_manifest(run).status, "complete");
+  out = run_delam({"atomistic", "run", run.string(), "-q", "--force"});
+  EXPECT_TRUE(out.result.ok()) << out.output;
 }
 
 TEST(AtomisticBadInput, KilledLammpsMarksTheRunFailed) {

@@ -39,6 +39,7 @@ struct RunOptions {
   std::string mpirun = "mpirun";    ///< MPI launcher for np > 1
   std::vector<std::pair<std::string, std::string>> vars;  ///< extra `-var NAME VALUE`
   bool quiet = false;
+  bool force = false;               ///< run again although run.json says "complete"
 };
 
 struct RunResult {
