@@ -202,7 +202,8 @@ TEST(Particles, NothingLeftForTheContactCriterionIsRejected) {
 }
 
 TEST(Silicon, DiamondSlabWithTopLayerAtZeroAndCarvedSpheres) {
-  const auto s = parse(scenario_text("open", "[atomistic]\nmodel = \"B\"\n[atomistic.silicon]\nthickness_nm = 1.0\nmargin_nm = 0.5\n",
+  const auto s = parse(scenario_text("open", "[atomistic]\nmodel = \"B\"\n[atomistic.silicon]\nthickness_nm = 1.0\nmargin_nm = 0.5\n"
+                                     "[atomistic.protocol]\nparticle_clearance = 2.0\n",
                                      3.0, "[[particles]]\ncenter_nm = [0.0, 0.0]\ndiameter_nm = 1.2\n"));
   const AtomisticSetup set = atomistic::build_setup(s);
   const double a = 5.431, bond = a * std::sqrt(3.0) / 4;
@@ -351,6 +352,55 @@ TEST(RunMonitor, ReadsStagesResultsAndFailures) {
   ASSERT_TRUE(bad.error().has_value());
   EXPECT_EQ(*bad.error(), "ERROR: Lost atoms: original 336 current 335 (src/thermo.cpp:481)");
   EXPECT_FALSE(bad.finished());
+}
+
+}  // namespace
+}  // namespace delam::test
+
+namespace delam::test {
+namespace {
+
+// inputs/atomistic-reference.toml documents every [atomistic] key with its default: keep it true.
+TEST(AtomisticScenario, ReferenceFileSpellsOutTheDefaults) {
+  const auto doc = scenario::read_scenario(std::string(DELAM_SOURCE_DIR) + "/inputs/atomistic-reference.toml");
+  const auto def = scenario::parse_scenario("schema = 1\nname = \"d\"\n[sheet]\nsize_nm = [10.0, 10.0]\n"
+                                            "[coarse]\nedge_band_nm = 2.0\n", "defaults");
+  const auto &a = doc.atomistic, &b = def.atomistic;
+  EXPECT_EQ(a.model, b.model);
+  EXPECT_EQ(a.bond_length, b.bond_length);
+  EXPECT_EQ(a.particle_rotation_deg, b.particle_rotation_deg);
+  EXPECT_EQ(a.lj.epsilon, b.lj.epsilon);
+  EXPECT_EQ(a.lj.sigma, b.lj.sigma);
+  EXPECT_EQ(a.lj.cutoff, b.lj.cutoff);
+  const auto &p = a.protocol, &q = b.protocol;
+  EXPECT_EQ(p.minimize_energy_tolerance, q.minimize_energy_tolerance);
+  EXPECT_EQ(p.minimize_force_tolerance, q.minimize_force_tolerance);
+  EXPECT_EQ(p.minimize_max_iterations, q.minimize_max_iterations);
+  EXPECT_EQ(p.start_gap, q.start_gap);
+  EXPECT_EQ(p.approach_velocity, q.approach_velocity);
+  EXPECT_EQ(p.temperature, q.temperature);
+  EXPECT_EQ(p.thermostat_tau, q.thermostat_tau);
+  EXPECT_EQ(p.timestep, q.timestep);
+  EXPECT_EQ(p.seed, q.seed);
+  EXPECT_EQ(p.press_force, q.press_force);
+  EXPECT_EQ(p.contact_distance, q.contact_distance);
+  EXPECT_EQ(p.contact_fraction, q.contact_fraction);
+  EXPECT_EQ(p.particle_clearance, q.particle_clearance);
+  EXPECT_EQ(p.check_interval, q.check_interval);
+  EXPECT_EQ(p.contact_max_steps, q.contact_max_steps);
+  EXPECT_EQ(p.damping, q.damping);
+  EXPECT_EQ(p.motion_interval, q.motion_interval);
+  EXPECT_EQ(p.motion_tolerance, q.motion_tolerance);
+  EXPECT_EQ(p.relax_max_steps, q.relax_max_steps);
+  EXPECT_EQ(p.dump_interval, q.dump_interval);
+  // the commented [atomistic.silicon] block: its values are the defaults too
+  const std::string text = read_text(std::string(DELAM_SOURCE_DIR) + "/inputs/atomistic-reference.toml");
+  for (const std::string line : {"# lattice = 5.431", "# thickness_nm = 3.0", "# margin_nm = 2.0", "# max_strain = 0.01"})
+    EXPECT_NE(text.find(line), std::string::npos) << line;
+  EXPECT_EQ(b.silicon.lattice, 5.431);
+  EXPECT_EQ(b.silicon.thickness_nm, 3.0);
+  EXPECT_EQ(b.silicon.margin_nm, 2.0);
+  EXPECT_EQ(b.silicon.max_strain, 0.01);
 }
 
 }  // namespace
