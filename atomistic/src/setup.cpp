@@ -115,15 +115,22 @@ AtomisticSetup build_setup(const scenario::Scenario& s) {
     x0 = -lx / 2 + d / 4;  // no atom on a box face
     y0 = -ly / 2 + ay / 4;
   } else {
-    x0 = -((lat.nx - 1) * ax + 2.5 * d) / 2;  // bounding box of the atoms centred on the origin
+    // bounding box of the atoms (x from basis 1 of the first column to basis 2 of the last) centred
+    x0 = -(d + (lat.nx - 1) * ax + 1.5 * d) / 2;
     y0 = -((lat.ny - 1) * ay + ay / 2) / 2;
   }
   set.sheet_atoms = lat.atoms();
   set.x.reserve(static_cast<std::size_t>(set.sheet_atoms));
   for (int j = 0; j < lat.ny; ++j)
     for (int i = 0; i < lat.nx; ++i)
-      for (const auto& b : basis) set.x.push_back({x0 + i * ax + b[0], y0 + j * ay + b[1], 0.0});
-  const double sheet_xlo = lat.periodic ? -lx / 2 : x0, sheet_xhi = lat.periodic ? lx / 2 : -x0;
+      for (std::size_t k = 0; k < basis.size(); ++k) {
+        if (!lat.periodic && ((i == 0 && k == 0) || (i == lat.nx - 1 && k == 3) ||
+                              (i == 0 && j == 0 && k == 1) || (i == lat.nx - 1 && j == lat.ny - 1 && k == 2)))
+          continue;  // one-bond atoms
+        set.x.push_back({x0 + i * ax + basis[k][0], y0 + j * ay + basis[k][1], 0.0});
+      }
+  if (static_cast<std::int64_t>(set.x.size()) != set.sheet_atoms) throw Error("graphene lattice: atom count mismatch");
+  const double sheet_xlo = lat.periodic ? -lx / 2 : x0 + d, sheet_xhi = lat.periodic ? lx / 2 : -(x0 + d);
   const double sheet_ylo = lat.periodic ? -ly / 2 : y0, sheet_yhi = lat.periodic ? ly / 2 : -y0;
 
   // ---- particles: rotated layout, periodic images that reach into the box ----

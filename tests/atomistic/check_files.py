@@ -70,9 +70,16 @@ def lattice_positions(setup):
     if setup["boundary"] == "periodic":
         x0, y0 = -nx * ax / 2 + d / 4, -ny * ay / 2 + ay / 4
     else:
-        x0, y0 = -((nx - 1) * ax + 2.5 * d) / 2, -((ny - 1) * ay + ay / 2) / 2
+        y0 = -((ny - 1) * ay + ay / 2) / 2
     z = setup["start_height_A"]
-    return np.array([[x0 + i * ax + bx, y0 + j * ay + by, z] for j in range(ny) for i in range(nx) for bx, by in basis])
+    if setup["boundary"] == "periodic":
+        return np.array([[x0 + i * ax + bx, y0 + j * ay + by, z] for j in range(ny) for i in range(nx) for bx, by in basis])
+    # open: the tiling's one-bond atoms are dropped (zigzag edges along y, two corners)
+    x0 = -(d + (nx - 1) * ax + 1.5 * d) / 2
+    dropped = lambda i, j, k: (i == 0 and k == 0) or (i == nx - 1 and k == 3) or (i == 0 and j == 0 and k == 1) or \
+        (i == nx - 1 and j == ny - 1 and k == 2)
+    return np.array([[x0 + i * ax + basis[k][0], y0 + j * ay + basis[k][1], z]
+                     for j in range(ny) for i in range(nx) for k in range(4) if not dropped(i, j, k)])
 
 
 def check_data_file(path, setup, expect_total, label):

@@ -291,7 +291,8 @@ TEST(AtomisticSlurm, EmittedScriptRunsTheDeckUnmodified) {
   const std::string log = read_text(run / "log.lammps");
   EXPECT_NE(log.find("delam-complete"), std::string::npos);
   EXPECT_NE(log.find("Total wall time"), std::string::npos);
-  EXPECT_EQ(io::read_dump((run / "final.dump").string()).front().ids.size(), 240u);
+  EXPECT_EQ(io::read_dump((run / "final.dump").string()).front().ids.size(),
+            read_json(run / "setup.json")["atoms"]["sheet"].get<std::size_t>());
 
   // mpirun flavour
   out = run_delam({"atomistic", "run", run.string(), "--emit", "slurm", "--ntasks", "4", "--launcher", "mpirun"});

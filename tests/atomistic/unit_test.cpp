@@ -159,7 +159,15 @@ TEST(GrapheneSheet, ArmchairAlongXAndOpenSheetCentred) {
       along_y += std::abs(r.x) < 1e-9;
     }
   EXPECT_EQ(along_y, 0);
-  EXPECT_EQ(along_x, set.sheet_atoms / 2);  // one x-bond per atom pair: a perfect matching of the sheet
+  const int nx = set.lattice.nx, ny = set.lattice.ny;
+  EXPECT_EQ(along_x, 2 * nx * ny - 2 * ny);  // two per cell, less those of the dropped edge atoms
+  EXPECT_EQ(set.sheet_atoms, 4 * nx * ny - 2 * ny - 2);
+  // no one-bond atoms: every atom has 2 (edges) or 3 neighbours at d
+  const auto nb = sheet_neighbour_distances(set, 1.2 * d);
+  for (const auto& n : nb) {
+    EXPECT_GE(n.size(), 2u);
+    EXPECT_LE(n.size(), 3u);
+  }
 }
 
 TEST(Particles, LayoutRotatedAboutTheCentre) {

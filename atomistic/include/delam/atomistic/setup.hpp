@@ -23,7 +23,11 @@ inline constexpr double kSiliconMass = 28.0855;  ///< g/mol
 inline constexpr double kCSiTersoffRange = 2.36 + 0.15;
 
 /// Rectangular 4-atom graphene cell: a_x = 3 d along x (armchair), a_y = sqrt(3) d along y
-/// (zigzag); basis (0, 0), (d, 0), (3d/2, a_y/2), (5d/2, a_y/2). nx x ny cells.
+/// (zigzag); basis (0, 0), (d, 0), (3d/2, a_y/2), (5d/2, a_y/2). nx x ny cells. Open sheets drop
+/// the one-bond atoms the tiling leaves on the two edges parallel to y (basis 0 of the first
+/// column, basis 3 of the last) and at two corners (basis 1 of cell (0, 0), basis 2 of cell
+/// (nx-1, ny-1)), so that those edges are plain zigzag edges: such "whiskers" flip back and forth
+/// for thousands of steps and hold up the relaxation (measured).
 struct GrapheneLattice {
   double d = 1.39675;  ///< C-C distance, A
   int nx = 0, ny = 0;  ///< cells along x, y
@@ -34,7 +38,7 @@ struct GrapheneLattice {
   /// Periodic box (= nx a_x by ny a_y), A.
   double size_x() const { return nx * cell_x(); }
   double size_y() const { return ny * cell_y(); }
-  std::int64_t atoms() const { return 4LL * nx * ny; }
+  std::int64_t atoms() const { return 4LL * nx * ny - (periodic ? 0 : 2LL * ny + 2); }
 };
 
 /// A substrate sphere of the frame (A). `particle` indexes Scenario::particles; images are the
