@@ -82,8 +82,8 @@ GenerateReport generate(const scenario::Scenario& s, const fs::path& dir, const 
                   fmt::format("delam {} atomistic-{} start: {}; {} C + {} Si; run: {}", version(),
                               to_string(set.model), scenario_origin(s), set.sheet_atoms,
                               set.slab_atoms + set.particle_atoms, run_command(dir_name)));
-  write_file_atomically(tmp / RunFiles::system, format_system_lmp(s, set));
-  write_file_atomically(tmp / RunFiles::substrate, format_substrate_lmp(s, set));
+  write_file_atomically(tmp / RunFiles::system, format_system_lmp(s, set, dir_name));
+  write_file_atomically(tmp / RunFiles::substrate, format_substrate_lmp(s, set, dir_name));
   write_file_atomically(tmp / RunFiles::input, format_protocol_lmp(s, set, dir_name));
   write_file_atomically(tmp / RunFiles::setup, format_setup_json(s, set));
   copy_into_place(airebo, tmp / RunFiles::airebo);

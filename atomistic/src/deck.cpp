@@ -143,13 +143,13 @@ std::string derived_tersoff_file(const fs::path& stock) {
   return fmt::to_string(b);
 }
 
-std::string format_system_lmp(const scenario::Scenario& s, const AtomisticSetup& set) {
+std::string format_system_lmp(const scenario::Scenario& s, const AtomisticSetup& set, const std::string& dir_name) {
   const bool a = model_a(set);
   fmt::memory_buffer b;
   header(b, s, fmt::format("delam atomistic system, model {} ({}); LAMMPS metal units (A, eV, ps)",
                            to_string(set.model),
                            a ? "graphene on an LJ 12-6 wall" : "graphene on frozen crystalline Si"));
-  append(b, "# Included by {}; reads the data file ${{data}}.\n", RunFiles::input);
+  append(b, "# Included by {}; reads the data file ${{data}}. run: {}\n", RunFiles::input, run_command(dir_name));
   frame_comment(b, s, set);
   append(b, "\nunits           metal\natom_style      atomic\n");
   append(b, "boundary        {}   # {}\n", set.periodic ? "p p m" : "m m m",
@@ -185,10 +185,11 @@ std::string format_system_lmp(const scenario::Scenario& s, const AtomisticSetup&
   return fmt::to_string(b);
 }
 
-std::string format_substrate_lmp(const scenario::Scenario& s, const AtomisticSetup& set) {
+std::string format_substrate_lmp(const scenario::Scenario& s, const AtomisticSetup& set, const std::string& dir_name) {
   fmt::memory_buffer b;
   if (!model_a(set)) {
     header(b, s, "delam atomistic substrate, model B: frozen Si (atoms in the data file)");
+    append(b, "# run: {}\n", run_command(dir_name));
     append(b, "# Included by {} after stage (i). The Si atoms are never integrated; their Si-Si Tersoff\n", RunFiles::input);
     append(b, "# energy is constant and is taken as the reference of e_substrate (C-Si interaction energy).\n");
     append(b, "# Si: diamond cubic a = {} A (strain x {:.6f}, y {:.6f}), {} slab + {} particle atoms,\n",
@@ -201,6 +202,7 @@ std::string format_substrate_lmp(const scenario::Scenario& s, const AtomisticSet
   }
   const auto& lj = s.atomistic.lj;
   header(b, s, "delam atomistic substrate, model A: LJ 12-6 wall (plane z = 0 plus spherical particles)");
+  append(b, "# Included by {} after stage (i). run: {}\n", RunFiles::input, run_command(dir_name));
   append(b, "# E(r) = 4 eps [(sigma/r)^12 - (sigma/r)^6] - E(rc) for r < rc, r = distance of a C atom from\n");
   append(b, "# each surface (plane and every sphere), summed: eps = {} eV, sigma = {} A, rc = {} A.\n",
          lj.epsilon, lj.sigma, lj.cutoff);

@@ -324,7 +324,10 @@ TEST(Deck, HeadersNameScenarioVersionAndCommand) {
   EXPECT_NE(deck.find("# written by delam "), std::string::npos);
   EXPECT_NE(deck.find("# run:  cd RUNDIR && lmp -in in.atomistic.lmp"), std::string::npos);
   EXPECT_NE(deck.find("substrate plane is z = 0"), std::string::npos);
-  const std::string sys = atomistic::format_system_lmp(s, set);
+  const std::string sys = atomistic::format_system_lmp(s, set, "RUNDIR");
+  EXPECT_NE(sys.find("run: cd RUNDIR && lmp -in in.atomistic.lmp"), std::string::npos);
+  EXPECT_NE(atomistic::format_substrate_lmp(s, set, "RUNDIR").find("run: cd RUNDIR && lmp -in in.atomistic.lmp"),
+            std::string::npos);
   EXPECT_NE(sys.find("boundary        m m m"), std::string::npos);
   EXPECT_NE(sys.find("pair_style      airebo 3.0 1 1"), std::string::npos);
   const std::string sub = atomistic::format_substrate_lmp(s, set);

@@ -41,8 +41,11 @@ void write_data_file(const std::filesystem::path& file, const AtomisticSetup& se
 std::string derived_tersoff_file(const std::filesystem::path& stock);
 
 /// system.lmp, substrate.lmp and in.atomistic.lmp for the setup (see the comments they carry).
-std::string format_system_lmp(const scenario::Scenario& s, const AtomisticSetup& setup);
-std::string format_substrate_lmp(const scenario::Scenario& s, const AtomisticSetup& setup);
+/// `dir_name`: the run directory as the user will see it (for the run command in the headers).
+std::string format_system_lmp(const scenario::Scenario& s, const AtomisticSetup& setup,
+                              const std::string& dir_name = "DIR");
+std::string format_substrate_lmp(const scenario::Scenario& s, const AtomisticSetup& setup,
+                                 const std::string& dir_name = "DIR");
 std::string format_protocol_lmp(const scenario::Scenario& s, const AtomisticSetup& setup, const std::string& dir_name);
 
 /// setup.json: format "delam-atomistic-setup" version 1 (frame, lattice, box, spheres, counts,
