@@ -115,9 +115,16 @@ std::string derived_tersoff_file(const fs::path& stock) {
   }
   if (tokens.size() % 17 != 0)
     throw InputError(stock.string(), 0, fmt::format("{} values do not make whole 17-value Tersoff entries", tokens.size()));
+  std::string old_a = "?", old_b = "?";
+  for (std::size_t e = 0; e + 17 <= tokens.size(); e += 17)
+    if (tokens[e] == "C" && tokens[e + 1] == "C" && tokens[e + 2] == "C") {
+      old_b = tokens[e + 12];
+      old_a = tokens[e + 16];
+    }
   fmt::memory_buffer b;
   append(b, "# Tersoff C-Si for delam model B, derived from {} (Tersoff, PRB 39, 5566 (1989)).\n", stock.string());
-  append(b, "# Written by delam {}. CHANGED: the C C C entry has A = B = 0 (was A = 1393.6, B = 346.7 eV).\n", version());
+  append(b, "# Written by delam {}. CHANGED: the C C C entry has A = B = 0 (was A = {}, B = {} eV).\n", version(),
+         old_a, old_b);
   append(b, "# Why: in 'pair_style hybrid/overlay airebo 3.0 1 1 tersoff' both sub-styles see the C atoms.\n");
   append(b, "#   AIREBO owns C-C; zeroing A and B removes the Tersoff C-C bond energy exactly, while C atoms\n");
   append(b, "#   still enter the bond order (zeta) of C-Si bonds as in the full Tersoff C/Si model. The stock\n");
