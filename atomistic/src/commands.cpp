@@ -3,7 +3,11 @@
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
+#include <signal.h>
+#include <unistd.h>
+
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
@@ -152,6 +156,42 @@ void remove_quietly(const fs::path& p) {
   fs::remove(p, ec);
 }
 
+/// Interrupted runs (SIGINT, SIGTERM, SIGHUP to delam) leave run.json "failed": the failed
+/// manifest is written beforehand into a side directory and the handler only renames it into place
+/// (rename is async-signal-safe), then dies of the same signal. A Ctrl-C also reaches LAMMPS
+/// (same foreground process group); a signal sent to delam alone does not stop it.
+class InterruptGuard {
+ public:
+  InterruptGuard(const fs::path& dir, RunManifest failed) {
+    side_ = dir / ".delam-interrupted";
+    std::error_code ec;
+    fs::create_directories(side_, ec);
+    failed.status = "failed";
+    failed.message = fmt::format("interrupted: delam was stopped by a signal while LAMMPS ran (log: {})",
+                                 (dir / RunFiles::log).string());
+    write_run_manifest(side_, failed);
+    std::snprintf(from_, sizeof from_, "%s", (side_ / "run.json").c_str());
+    std::snprintf(to_, sizeof to_, "%s", (dir / "run.json").c_str());
+    for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, &InterruptGuard::handle);
+  }
+  ~InterruptGuard() {
+    for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, SIG_DFL);
+    std::error_code ec;
+    fs::remove_all(side_, ec);
+  }
+  InterruptGuard(const InterruptGuard&) = delete;
+  InterruptGuard& operator=(const InterruptGuard&) = delete;
+
+ private:
+  static void handle(int sig) {
+    ::rename(from_, to_);
+    std::signal(sig, SIG_DFL);
+    ::raise(sig);
+  }
+  fs::path side_;
+  static inline char from_[4096], to_[4096];
+};
+
 }  // namespace
 
 RunResult run(const fs::path& dir, const RunOptions& opt, std::ostream& report) {
@@ -196,6 +236,7 @@ RunResult run(const fs::path& dir, const RunOptions& opt, std::ostream& report) 
   std::string command;
   for (const auto& a : argv) command += (command.empty() ? "" : " ") + a;
   rd.mark("running", fmt::format("running: {} (in {})", command, dir.string()));
+  const InterruptGuard guard(dir, rd.manifest);
   if (!opt.quiet) fmt::print(report, "running: {}\n  in {}\n", command, dir.string());
 
   RunMonitor monitor([&](const std::string& line) {
@@ -259,6 +300,7 @@ RunResult run(const fs::path& dir, const RunOptions& opt, std::ostream& report) 
                    {"target_fraction", p.contact_fraction}, {"contact_distance_A", p.contact_distance},
                    {"particle_clearance_radii", p.particle_clearance}}},
       {"relax", {{"met", r.relax_met}, {"step", monitor.relax_step}, {"max_displacement_A", r.max_displacement},
+                 {"sheet_drift_A_per_ps", monitor.drift}, {"displacement_relative_to", "sheet centre of mass"},
                  {"motion_interval_steps", p.motion_interval}, {"motion_tolerance_A", p.motion_tolerance}}},
       {"final", {{"contacted_fraction", r.contacted}, {"away_atoms", r.away_atoms},
                  {"substrate_energy_eV", monitor.e_substrate}, {"potential_energy_eV", monitor.potential_energy}}}};
@@ -269,9 +311,10 @@ RunResult run(const fs::path& dir, const RunOptions& opt, std::ostream& report) 
                           : std::string();
   const std::string message = fmt::format(
       "complete at step {}{}: contact {} (step {}), relaxation {} (max displacement {:.3g} A per {} steps, "
-      "tolerance {}); contacted fraction {:.4f} of {} sheet atoms away from the particles (below z = {} A); {}",
+      "tolerance {}; sheet sliding at {:.2g} A/ps); contacted fraction {:.4f} of {} sheet atoms away from the particles (below z = {} A); {}",
       r.final_step, partial, r.contact_reached ? "reached" : "NOT reached", monitor.contact_step,
-      r.relax_met ? "met" : "NOT met", r.max_displacement, p.motion_interval, p.motion_tolerance, r.contacted,
+      r.relax_met ? "met" : "NOT met", r.max_displacement, p.motion_interval, p.motion_tolerance, monitor.drift,
+      r.contacted,
       r.away_atoms, p.contact_distance, frame_note(rd.scenario));
   rd.mark("complete", message);
   fmt::print(report, "{}\nresults in {} ({:.1f} s)\n", message, dir.string(), r.seconds);

@@ -276,7 +276,9 @@ std::string format_protocol_lmp(const scenario::Scenario& s, const AtomisticSetu
   append(b, "#        sheet's centre of mass approaches slower than approach_velocity; measured here, without it a\n");
   append(b, "#        periodic 10 nm sheet dropped onto 2 nm spheres bounced off the short-ranged wall and floated.\n");
   append(b, "#  (iv)  no thermostat, no drive; fix viscous damping until the largest atom displacement over\n");
-  append(b, "#        motion_interval steps is below motion_tolerance A, at most relax_max_steps.\n");
+  append(b, "#        motion_interval steps (relative to the sheet's centre of mass, which may slide on a\n");
+  append(b, "#        frictionless wall; its speed is reported as 'drift') is below motion_tolerance A, at most\n");
+  append(b, "#        relax_max_steps.\n");
   append(b, "# Outputs: {} every dump_interval steps, {} (sheet atoms sorted by id: id type x y z\n",
          RunFiles::trajectory, RunFiles::final_dump);
   append(b, "#   c_stress[1..6] (bar*A^3: xx yy zz xy xz yz) c_pe_atom), {} (every atom), log.lammps.\n",
@@ -377,9 +379,14 @@ std::string format_protocol_lmp(const scenario::Scenario& s, const AtomisticSetu
   append(b, "print           \"delam-stage 4 relax\"\n");
   append(b, "fix             damping sheet viscous ${{damping}}\n");
   append(b, "compute         unwrapped sheet property/atom xu yu zu\n");
+  append(b, "# displacement since the last snapshot, relative to the sheet's centre of mass: on a frictionless\n");
+  append(b, "# substrate the sheet as a whole may keep sliding (a zero mode) after its shape has settled\n");
   append(b, "fix             snapshot sheet store/state 0 xu yu zu\n");
-  append(b, "variable        moved atom \"sqrt((c_unwrapped[1]-f_snapshot[1])^2+(c_unwrapped[2]-f_snapshot[2])^2+"
-            "(c_unwrapped[3]-f_snapshot[3])^2)\"\n");
+  append(b, "variable        cm0x equal $(xcm(sheet,x))\nvariable        cm0y equal $(xcm(sheet,y))\n");
+  append(b, "variable        cm0z equal $(xcm(sheet,z))\n");
+  append(b, "variable        moved atom \"sqrt((c_unwrapped[1]-f_snapshot[1]-xcm(sheet,x)+v_cm0x)^2+"
+            "(c_unwrapped[2]-f_snapshot[2]-xcm(sheet,y)+v_cm0y)^2+(c_unwrapped[3]-f_snapshot[3]-xcm(sheet,z)+v_cm0z)^2)\"\n");
+  append(b, "variable        drift equal sqrt(vcm(sheet,x)^2+vcm(sheet,y)^2)   # in-plane sliding speed, A/ps\n");
   append(b, "compute         max_moved sheet reduce max v_moved\n");
   append(b, "thermo_style    custom step temp pe ke v_e_substrate c_zmin c_zmax v_contacted c_max_moved\n");
   append(b, "variable        relax_end equal $(step+v_relax_max_steps)\n");
@@ -390,12 +397,14 @@ std::string format_protocol_lmp(const scenario::Scenario& s, const AtomisticSetu
   append(b, "  if            \"$(step) >= ${{relax_end}}\" then \"jump SELF relax_timeout\"\n");
   append(b, "  unfix         snapshot\n");
   append(b, "  fix           snapshot sheet store/state 0 xu yu zu\n");
+  append(b, "  variable      cm0x equal $(xcm(sheet,x))\n  variable      cm0y equal $(xcm(sheet,y))\n");
+  append(b, "  variable      cm0z equal $(xcm(sheet,z))\n");
   append(b, "  jump          SELF relax_loop\n");
   append(b, "label           relax_timeout\n");
-  append(b, "print           \"delam-relax not-met step $(step) max_displacement $(c_max_moved:%.6g)\"\n");
+  append(b, "print           \"delam-relax not-met step $(step) max_displacement $(c_max_moved:%.6g) drift $(v_drift:%.3g)\"\n");
   append(b, "jump            SELF finish\n");
   append(b, "label           relaxed\n");
-  append(b, "print           \"delam-relax met step $(step) max_displacement $(c_max_moved:%.6g)\"\n\n");
+  append(b, "print           \"delam-relax met step $(step) max_displacement $(c_max_moved:%.6g) drift $(v_drift:%.3g)\"\n\n");
 
   append(b, "# ---- outputs: the final state (sheet atoms sorted by id) and every atom as a data file ----\n");
   append(b, "label           finish\n");
@@ -453,7 +462,8 @@ std::string format_setup_json(const scenario::Scenario& s, const AtomisticSetup&
       {"contact_criterion",
        {{"contact_distance_A", p.contact_distance}, {"particle_clearance_radii", p.particle_clearance},
         {"contact_fraction", p.contact_fraction}, {"away_atoms_at_start", set.away_atoms}}},
-      {"stop_criterion", {{"motion_interval_steps", p.motion_interval}, {"motion_tolerance_A", p.motion_tolerance}}},
+      {"stop_criterion", {{"motion_interval_steps", p.motion_interval}, {"motion_tolerance_A", p.motion_tolerance},
+                          {"displacement_relative_to", "sheet centre of mass"}}},
       {"nuclei_ignored", !s.nuclei.empty()},
   };
   if (model_a(set)) {

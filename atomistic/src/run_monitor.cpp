@@ -111,6 +111,7 @@ void RunMonitor::line(std::string_view text) {
     relax_met = w[1] == "met";
     value_after(w, "step", relax_step);
     value_after(w, "max_displacement", max_displacement);
+    value_after(w, "drift", drift);
     return;
   }
   if (head == "delam-final") {

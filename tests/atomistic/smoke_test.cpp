@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -262,6 +263,24 @@ TEST(AtomisticBadInput, KilledLammpsMarksTheRunFailed) {
   const auto out = run_delam({"atomistic", "run", run.string(), "-q", "--lmp", wrapper.string()});
   expect_one_line_failure(out, "killed by signal 9");
   expect_marked_failed(run, "killed by signal 9");
+}
+
+TEST(AtomisticBadInput, InterruptedDelamMarksTheRunFailed) {
+  TempDir dir("delam-bad-interrupt");
+  const fs::path run = generate_tiny(dir);
+  // LAMMPS starts, then delam itself receives SIGTERM (as from a scheduler or `kill`)
+  const fs::path wrapper = dir / "lmp-interrupt";
+  write_text(wrapper, fmt::format("#!/bin/sh\n{} \"$@\" &\nchild=$!\nsleep 0.5\nkill -TERM $PPID\nsleep 0.2\n"
+                                  "kill -KILL $child\nwait $child\n",
+                                  lammps_executable()));
+  ::chmod(wrapper.c_str(), 0755);
+  const auto out = run_delam({"atomistic", "run", run.string(), "-q", "--lmp", wrapper.string()});
+  EXPECT_EQ(out.result.term_signal, SIGTERM) << out.output;
+  const RunManifest m = read_run_manifest(run);
+  EXPECT_EQ(m.status, "failed");
+  EXPECT_NE(m.message.find("interrupted: delam was stopped by a signal while LAMMPS ran"), std::string::npos) << m.message;
+  EXPECT_FALSE(fs::exists(run / ".delam-interrupted" / "run.json"));
+  EXPECT_FALSE(fs::exists(run / "final.dump"));
 }
 
 TEST(AtomisticSlurm, EmittedScriptRunsTheDeckUnmodified) {

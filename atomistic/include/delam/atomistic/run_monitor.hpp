@@ -27,7 +27,7 @@ class RunMonitor {
   // results, from the deck's delam-* lines
   bool contact_reached = false, relax_met = false;
   std::int64_t contact_step = -1, relax_step = -1, final_step = -1, away_atoms = 0;
-  double contacted = 0, max_displacement = 0, e_substrate = 0, potential_energy = 0;
+  double contacted = 0, max_displacement = 0, drift = 0, e_substrate = 0, potential_energy = 0;
   double minimized_energy_per_atom = 0, minimized_lx = 0, minimized_ly = 0;
 
   /// "stage 3/4 (contact): step 2400, 131 steps/s, contacted 0.620 -> 0.900, ETA ~40 s".
