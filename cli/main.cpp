@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   delam::cli::add_scenario_commands(app);
   delam::cli::add_coarse_commands(app);
   delam::cli::add_compare_commands(app);
+  delam::cli::add_atomistic_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
