@@ -71,8 +71,9 @@ target_link_libraries(delam_compare_smoke_tests PRIVATE delam_test_support delam
 add_dependencies(delam_compare_smoke_tests delam)
 delam_set_target_options(delam_compare_smoke_tests)
 # One ctest test: the suite's CG run and LAMMPS deck are made once (SetUpTestSuite), not per test.
-add_test(NAME delam_compare_smoke COMMAND delam_compare_smoke_tests)
+add_test(NAME delam_compare_smoke COMMAND delam_compare_smoke_tests --gtest_filter=-CoarseVsAtomistic.*)
 set_tests_properties(delam_compare_smoke PROPERTIES LABELS smoke TIMEOUT 600)
+
 # ---- atomistic setups (issue 3) ----
 add_executable(delam_atomistic_unit_tests atomistic/unit_test.cpp)
 target_link_libraries(delam_atomistic_unit_tests PRIVATE delam::atomistic delam_test_support GTest::gtest_main)
@@ -88,10 +89,27 @@ add_executable(delam_atomistic_smoke_tests atomistic/smoke_test.cpp)
 target_link_libraries(delam_atomistic_smoke_tests PRIVATE delam_test_support nlohmann_json::nlohmann_json GTest::gtest_main)
 add_dependencies(delam_atomistic_smoke_tests delam)
 delam_set_target_options(delam_atomistic_smoke_tests)
-gtest_discover_tests(delam_atomistic_smoke_tests PROPERTIES LABELS smoke DISCOVERY_TIMEOUT 60 TIMEOUT 900)
+# Each full-protocol run uses 2 MPI ranks (PROCESSORS keeps ctest -j from oversubscribing). The
+# model-A open run is kept as the fixture of the coarse-vs-atomistic comparison below.
+set(DELAM_ATOMISTIC_A_FIXTURE ${CMAKE_CURRENT_BINARY_DIR}/fixtures/atomistic-A-open-smoke)
+gtest_discover_tests(delam_atomistic_smoke_tests TEST_FILTER "-AtomisticSmoke.ModelAOpen*"
+                     PROPERTIES LABELS smoke PROCESSORS 2 DISCOVERY_TIMEOUT 60 TIMEOUT 900)
+add_test(NAME AtomisticSmoke.ModelAOpenSheetEndsInContactAwayFromTheParticles
+         COMMAND delam_atomistic_smoke_tests --gtest_filter=AtomisticSmoke.ModelAOpen*)
+set_tests_properties(AtomisticSmoke.ModelAOpenSheetEndsInContactAwayFromTheParticles PROPERTIES
+  LABELS smoke PROCESSORS 2 TIMEOUT 900 FIXTURES_SETUP atomistic_A_open_run
+  ENVIRONMENT DELAM_ATOMISTIC_KEEP_RUN=${DELAM_ATOMISTIC_A_FIXTURE})
 
 # ase and MDAnalysis read every data and dump file delam atomistic writes (Debian's python3)
 add_test(NAME atomistic_python_readers
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/atomistic/check_files.py $<TARGET_FILE:delam>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/atomistic-python)
 set_tests_properties(atomistic_python_readers PROPERTIES LABELS "smoke;python" TIMEOUT 300)
+
+# Coarse vs atomistic end to end: the CG model on the model-A smoke scenario, measured and
+# compared with the atomistic run kept by the model-A open smoke test.
+add_test(NAME CoarseVsAtomistic.TwoParticleScenarioMeasuredAndComparedEndToEnd
+         COMMAND delam_compare_smoke_tests --gtest_filter=CoarseVsAtomistic.*)
+set_tests_properties(CoarseVsAtomistic.TwoParticleScenarioMeasuredAndComparedEndToEnd PROPERTIES
+  LABELS smoke TIMEOUT 600 FIXTURES_REQUIRED atomistic_A_open_run
+  ENVIRONMENT DELAM_ATOMISTIC_A_RUN=${DELAM_ATOMISTIC_A_FIXTURE})

@@ -126,6 +126,13 @@ TEST(AtomisticSmoke, ModelAOpenSheetEndsInContactAwayFromTheParticles) {
   EXPECT_GE(c.fraction(), 0.95);
   EXPECT_NEAR(c.mean_height, std::pow(2.0, 1.0 / 6.0), 0.1);  // the LJ minimum, sigma = 1 A
   EXPECT_GT(c.max_height, 6.0);  // draped over the 0.6 nm particles
+  // ctest keeps this run as the fixture of the coarse-vs-atomistic comparison (tests/CMakeLists.txt).
+  if (const char* keep = std::getenv("DELAM_ATOMISTIC_KEEP_RUN"); keep && *keep && !HasFailure()) {
+    const fs::path target(keep);
+    fs::remove_all(target);
+    fs::create_directories(target.parent_path());
+    fs::copy(dir / "run", target, fs::copy_options::recursive);
+  }
 }
 
 TEST(AtomisticSmoke, ModelAPeriodicSheetEndsInContactAwayFromTheParticles) {
@@ -179,7 +186,7 @@ TEST(AtomisticBadInput, UnknownModelNamesTheKeyAndWritesNothing) {
   text.replace(text.find("model = \"A\""), 11, "model = \"C\"");
   write_text(dir / "bad.toml", text);
   const auto out = run_delam({"atomistic", "generate", (dir / "bad.toml").string(), "-o", (dir / "run").string()});
-  expect_one_line_failure(out, "bad.toml:19: atomistic.model = 'C': expected one of \"A\" | \"B\"");
+  expect_one_line_failure(out, "bad.toml:19: atomistic.model = \"C\": expected one of \"A\" | \"B\"");
   EXPECT_FALSE(fs::exists(dir / "run"));
   EXPECT_FALSE(fs::exists(dir / "run.partial"));
 }
