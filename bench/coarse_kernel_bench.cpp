@@ -51,14 +51,18 @@ int main(int argc, char** argv) {
     md.run(10);  // warm-up
     const auto start = std::chrono::steady_clock::now();
     md.run(steps);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     rss_run = std::max(rss_run, rss_bytes());
-    rates += fmt::format("{}\"{}\": {:.6g}", rates.empty() ? "" : ", ", t, n * static_cast<double>(steps) / seconds);
+    rates += fmt::format("{}\"{}\": {:.6g}", rates.empty() ? "" : ", ", t,
+                         n * static_cast<double>(steps) / seconds);
   }
   // Memory of one run: the system (AoS x, v, f and the model) plus the dynamics' SoA copies; the
   // benchmark holds two systems (the template and the copy), so count one of them.
   const double per_particle = (rss_run - rss_before - n * 72.0) / n;
-  std::printf("{\"particles\": %.0f, \"steps\": %ld, \"particle_steps_per_s\": {%s}, \"bytes_per_particle\": %.1f}\n", n,
-              steps, rates.c_str(), per_particle);
+  std::printf(
+      "{\"particles\": %.0f, \"steps\": %ld, \"particle_steps_per_s\": {%s}, "
+      "\"bytes_per_particle\": %.1f}\n",
+      n, steps, rates.c_str(), per_particle);
   return 0;
 }

@@ -8,7 +8,9 @@
 namespace delam::cli {
 
 scenario::Scenario load_scenario(const std::string& path) {
-  if (path.empty()) return scenario::parse_scenario(scenario::builtin_two_particles_toml(), "<built-in two-particles>");
+  if (path.empty())
+    return scenario::parse_scenario(scenario::builtin_two_particles_toml(),
+                                    "<built-in two-particles>");
   return scenario::read_scenario(path);
 }
 
@@ -24,15 +26,18 @@ std::string default_run_dir(const std::string& name) {
 void add_scenario_commands(CLI::App& app) {
   auto* cmd = app.add_subcommand("scenario", "Inspect scenario files");
   cmd->require_subcommand(1);
-  auto* check = cmd->add_subcommand("check", "Validate a scenario and print its lattice and particles");
+  auto* check =
+      cmd->add_subcommand("check", "Validate a scenario and print its lattice and particles");
   auto file = std::make_shared<std::string>();
   check->add_option("SCENARIO", *file, "scenario TOML file")->required();
   check->callback([file] {
     const auto s = load_scenario(*file);
     const auto lat = scenario::coarse_lattice(s);
-    fmt::print("{}: scenario \"{}\" (schema {})\n  sheet: {}, {} layer(s)\n  particles: {}\n  nuclei: {}\n",
-               s.source.string(), s.name, s.schema, scenario::describe_lattice(s, lat), s.sheet.layers,
-               s.particles.size(), s.nuclei.size());
+    fmt::print(
+        "{}: scenario \"{}\" (schema {})\n  sheet: {}, {} layer(s)\n  particles: {}\n  nuclei: "
+        "{}\n",
+        s.source.string(), s.name, s.schema, scenario::describe_lattice(s, lat), s.sheet.layers,
+        s.particles.size(), s.nuclei.size());
   });
   auto* show = cmd->add_subcommand("builtin", "Print the built-in default scenario (TOML)");
   show->callback([] { fmt::print("{}", scenario::builtin_two_particles_toml()); });

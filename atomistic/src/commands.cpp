@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 #include <fmt/ostream.h>
-
 #include <signal.h>
 #include <unistd.h>
 
@@ -30,31 +29,39 @@ using scenario::AtomisticModel;
 
 namespace {
 
-double seconds_since(clock::time_point t0) { return std::chrono::duration<double>(clock::now() - t0).count(); }
+double seconds_since(clock::time_point t0) {
+  return std::chrono::duration<double>(clock::now() - t0).count();
+}
 
 std::map<std::string, std::string> run_outputs(AtomisticModel model) {
-  std::map<std::string, std::string> out = {
-      {"input", RunFiles::input},           {"system", RunFiles::system},
-      {"substrate", RunFiles::substrate},   {"start_data", RunFiles::start_data},
-      {"geometry", RunFiles::setup},        {"airebo_potential", RunFiles::airebo},
-      {"final_dump", RunFiles::final_dump}, {"final_data", RunFiles::final_data},
-      {"trajectory_dump", RunFiles::trajectory}, {"log", RunFiles::log},
-      {"summary", RunFiles::summary}};
+  std::map<std::string, std::string> out = {{"input", RunFiles::input},
+                                            {"system", RunFiles::system},
+                                            {"substrate", RunFiles::substrate},
+                                            {"start_data", RunFiles::start_data},
+                                            {"geometry", RunFiles::setup},
+                                            {"airebo_potential", RunFiles::airebo},
+                                            {"final_dump", RunFiles::final_dump},
+                                            {"final_data", RunFiles::final_data},
+                                            {"trajectory_dump", RunFiles::trajectory},
+                                            {"log", RunFiles::log},
+                                            {"summary", RunFiles::summary}};
   if (model == AtomisticModel::silicon) out["tersoff_potential"] = RunFiles::tersoff;
   return out;
 }
 
 std::string frame_note(const scenario::Scenario& s) {
-  return fmt::format("frame: A, sheet centre x = y = 0, x = armchair, substrate plane z = 0 ({}), particle layout "
-                     "rotated {} deg (see setup.json)",
-                     s.atomistic.model == AtomisticModel::lj_wall ? "LJ wall" : "top Si layer",
-                     s.atomistic.particle_rotation_deg);
+  return fmt::format(
+      "frame: A, sheet centre x = y = 0, x = armchair, substrate plane z = 0 ({}), particle layout "
+      "rotated {} deg (see setup.json)",
+      s.atomistic.model == AtomisticModel::lj_wall ? "LJ wall" : "top Si layer",
+      s.atomistic.particle_rotation_deg);
 }
 
 void copy_into_place(const fs::path& from, const fs::path& to) {
   std::error_code ec;
   fs::copy_file(from, to, fs::copy_options::overwrite_existing, ec);
-  if (ec) throw Error(fmt::format("{}: cannot copy to {}: {}", from.string(), to.string(), ec.message()));
+  if (ec)
+    throw Error(fmt::format("{}: cannot copy to {}: {}", from.string(), to.string(), ec.message()));
 }
 
 }  // namespace
@@ -65,16 +72,18 @@ fs::path potential_directory(const fs::path& requested) {
   return "/usr/share/lammps/potentials";
 }
 
-GenerateReport generate(const scenario::Scenario& s, const fs::path& dir, const GenerateOptions& options,
-                        std::ostream& report) {
+GenerateReport generate(const scenario::Scenario& s, const fs::path& dir,
+                        const GenerateOptions& options, std::ostream& report) {
   const auto t0 = clock::now();
   const fs::path potentials = potential_directory(options.potentials);
   const fs::path airebo = potentials / "CH.airebo", stock_tersoff = potentials / "SiC.tersoff";
   const bool b = s.atomistic.model == AtomisticModel::silicon;
-  for (const fs::path& f : b ? std::vector<fs::path>{airebo, stock_tersoff} : std::vector<fs::path>{airebo}) {
+  for (const fs::path& f :
+       b ? std::vector<fs::path>{airebo, stock_tersoff} : std::vector<fs::path>{airebo}) {
     std::error_code ec;
     if (!fs::is_regular_file(f, ec))
-      throw Error(fmt::format("{}: potential file not found (set --potentials DIR or LAMMPS_POTENTIALS)", f.string()));
+      throw Error(fmt::format(
+          "{}: potential file not found (set --potentials DIR or LAMMPS_POTENTIALS)", f.string()));
   }
   const std::string tersoff = b ? derived_tersoff_file(stock_tersoff) : std::string();
   const AtomisticSetup set = build_setup(s);
@@ -97,8 +106,8 @@ GenerateReport generate(const scenario::Scenario& s, const fs::path& dir, const 
   manifest.model = fmt::format("atomistic-{}", to_string(set.model));
   manifest.outputs = run_outputs(set.model);
   manifest.status = "generated";
-  manifest.message = fmt::format("generated, not run: delam atomistic run {} (or: {}); {}", dir_name,
-                                 run_command(dir_name), frame_note(s));
+  manifest.message = fmt::format("generated, not run: delam atomistic run {} (or: {}); {}",
+                                 dir_name, run_command(dir_name), frame_note(s));
   write_run_manifest(tmp, manifest);
   staged.commit();
 
@@ -110,13 +119,16 @@ GenerateReport generate(const scenario::Scenario& s, const fs::path& dir, const 
   fmt::print(report, "atomistic-{} setup for scenario {}: sheet {}\n", to_string(set.model), s.name,
              describe_lattice(s, set.lattice));
   if (b)
-    fmt::print(report, "  frozen Si: {} slab + {} particle atoms (strain {:.2e} x {:.2e})\n", set.slab_atoms,
-               set.particle_atoms, set.silicon.strain_x, set.silicon.strain_y);
-  fmt::print(report, "  {} atoms, {} particles ({} periodic images); sheet starts at z = {:.3f} A\n", r.atoms,
-             set.primary_spheres(), set.spheres.size() - set.primary_spheres(), set.start_height);
-  if (!s.nuclei.empty()) fmt::print(report, "  note: [[nuclei]] apply to the coarse model only; ignored here\n");
-  fmt::print(report, "  written to {} in {:.2f} s\n  run: delam atomistic run {} [--np N]   or: {}\n", dir_name,
-             r.seconds, dir_name, run_command(dir_name));
+    fmt::print(report, "  frozen Si: {} slab + {} particle atoms (strain {:.2e} x {:.2e})\n",
+               set.slab_atoms, set.particle_atoms, set.silicon.strain_x, set.silicon.strain_y);
+  fmt::print(
+      report, "  {} atoms, {} particles ({} periodic images); sheet starts at z = {:.3f} A\n",
+      r.atoms, set.primary_spheres(), set.spheres.size() - set.primary_spheres(), set.start_height);
+  if (!s.nuclei.empty())
+    fmt::print(report, "  note: [[nuclei]] apply to the coarse model only; ignored here\n");
+  fmt::print(report,
+             "  written to {} in {:.2f} s\n  run: delam atomistic run {} [--np N]   or: {}\n",
+             dir_name, r.seconds, dir_name, run_command(dir_name));
   return r;
 }
 
@@ -167,8 +179,9 @@ class InterruptGuard {
     std::error_code ec;
     fs::create_directories(side_, ec);
     failed.status = "failed";
-    failed.message = fmt::format("interrupted: delam was stopped by a signal while LAMMPS ran (log: {})",
-                                 (dir / RunFiles::log).string());
+    failed.message =
+        fmt::format("interrupted: delam was stopped by a signal while LAMMPS ran (log: {})",
+                    (dir / RunFiles::log).string());
     write_run_manifest(side_, failed);
     std::snprintf(from_, sizeof from_, "%s", (side_ / "run.json").c_str());
     std::snprintf(to_, sizeof to_, "%s", (dir / "run.json").c_str());
@@ -200,35 +213,40 @@ RunResult run(const fs::path& dir, const RunOptions& opt, std::ostream& report) 
   const bool b = rd.manifest.model == "atomistic-B";
   const fs::path log = dir / RunFiles::log;
   if (rd.manifest.status == "complete" && !opt.force)
-    throw Error(fmt::format("{}: already complete (run.json); --force runs it again and replaces its results",
-                            dir.string()));
+    throw Error(fmt::format(
+        "{}: already complete (run.json); --force runs it again and replaces its results",
+        dir.string()));
 
   // everything the deck reads must be there before anything starts
-  std::vector<std::string> needed{RunFiles::input, RunFiles::system, RunFiles::substrate, RunFiles::start_data,
-                                  RunFiles::airebo};
+  std::vector<std::string> needed{RunFiles::input, RunFiles::system, RunFiles::substrate,
+                                  RunFiles::start_data, RunFiles::airebo};
   if (b) needed.emplace_back(RunFiles::tersoff);
   for (const auto& f : needed) {
     std::error_code ec;
     if (!fs::is_regular_file(dir / f, ec))
-      rd.fail(fmt::format("{}: missing{} (regenerate with delam atomistic generate)", (dir / f).string(),
-                          f == RunFiles::airebo || f == RunFiles::tersoff ? " potential file" : ""));
+      rd.fail(fmt::format(
+          "{}: missing{} (regenerate with delam atomistic generate)", (dir / f).string(),
+          f == RunFiles::airebo || f == RunFiles::tersoff ? " potential file" : ""));
   }
   const auto lmp = find_executable(opt.lmp);
-  if (!lmp) rd.fail(fmt::format("LAMMPS executable '{}' not found (install lammps or pass --lmp PATH)", opt.lmp));
+  if (!lmp)
+    rd.fail(fmt::format("LAMMPS executable '{}' not found (install lammps or pass --lmp PATH)",
+                        opt.lmp));
   std::vector<std::string> argv;
   if (opt.np > 1) {
     const auto mpirun = find_executable(opt.mpirun);
-    if (!mpirun) rd.fail(fmt::format("MPI launcher '{}' not found (needed for --np {})", opt.mpirun, opt.np));
+    if (!mpirun)
+      rd.fail(fmt::format("MPI launcher '{}' not found (needed for --np {})", opt.mpirun, opt.np));
     argv = {mpirun->string(), "-np", std::to_string(opt.np)};
   }
   const std::string partial_dump = std::string(RunFiles::final_dump) + ".partial";
   const std::string partial_data = std::string(RunFiles::final_data) + ".partial";
-  argv.insert(argv.end(), {lmp->string(), "-in", RunFiles::input, "-log", RunFiles::log, "-nocite", "-var",
-                           "final_dump", partial_dump, "-var", "final_data", partial_data});
+  argv.insert(argv.end(), {lmp->string(), "-in", RunFiles::input, "-log", RunFiles::log, "-nocite",
+                           "-var", "final_dump", partial_dump, "-var", "final_data", partial_data});
   for (const auto& [name, value] : opt.vars) argv.insert(argv.end(), {"-var", name, value});
 
-  for (const char* f : {RunFiles::log, RunFiles::trajectory, RunFiles::final_dump, RunFiles::final_data,
-                        RunFiles::summary})
+  for (const char* f : {RunFiles::log, RunFiles::trajectory, RunFiles::final_dump,
+                        RunFiles::final_data, RunFiles::summary})
     remove_quietly(dir / f);
   remove_quietly(dir / partial_dump);
   remove_quietly(dir / partial_data);
@@ -258,9 +276,9 @@ RunResult run(const fs::path& dir, const RunOptions& opt, std::ostream& report) 
     remove_quietly(dir / partial_data);
     rd.fail(fmt::format("{} (log: {})", why, log.string()));
   };
-  const std::string where = monitor.stage() == 0
-                                ? std::string("before stage 1 (reading the setup)")
-                                : fmt::format("at stage {}, step {}", monitor.stage(), monitor.step());
+  const std::string where =
+      monitor.stage() == 0 ? std::string("before stage 1 (reading the setup)")
+                           : fmt::format("at stage {}, step {}", monitor.stage(), monitor.step());
   if (monitor.error()) failed(fmt::format("LAMMPS failed {}: {}", where, *monitor.error()));
   if (!result.ok()) failed(fmt::format("LAMMPS {} {}", result.describe(), where));
   if (!monitor.finished() || !monitor.complete())
@@ -271,12 +289,14 @@ RunResult run(const fs::path& dir, const RunOptions& opt, std::ostream& report) 
   try {
     const auto frames = io::read_dump((dir / partial_dump).string());
     sheet_atoms = static_cast<std::int64_t>(frames.back().ids.size());
-    if (frames.size() != 1 || sheet_atoms == 0) failed(fmt::format("{}: expected one non-empty frame", partial_dump));
+    if (frames.size() != 1 || sheet_atoms == 0)
+      failed(fmt::format("{}: expected one non-empty frame", partial_dump));
   } catch (const InputError& e) {
     failed(fmt::format("final dump unreadable: {}", e.what()));
   }
   std::error_code ec;
-  if (!fs::is_regular_file(dir / partial_data, ec)) failed(fmt::format("{}: not written", partial_data));
+  if (!fs::is_regular_file(dir / partial_data, ec))
+    failed(fmt::format("{}: not written", partial_data));
   fs::rename(dir / partial_dump, dir / RunFiles::final_dump, ec);
   if (!ec) fs::rename(dir / partial_data, dir / RunFiles::final_data, ec);
   if (ec) failed(fmt::format("cannot move the final outputs into place: {}", ec.message()));
@@ -290,32 +310,53 @@ RunResult run(const fs::path& dir, const RunOptions& opt, std::ostream& report) 
   r.max_displacement = monitor.max_displacement;
   r.seconds = seconds_since(t0);
   const auto& p = rd.scenario.atomistic.protocol;
-  nlohmann::json summary = {
-      {"format", "delam-atomistic-summary"}, {"version", 1}, {"delam_version", std::string(version())},
-      {"model", rd.manifest.model}, {"command", argv}, {"ranks", opt.np}, {"wall_seconds", r.seconds},
-      {"final_step", r.final_step}, {"sheet_atoms_in_final_dump", sheet_atoms},
-      {"minimized", {{"sheet_energy_per_atom_eV", monitor.minimized_energy_per_atom},
-                     {"lx_A", monitor.minimized_lx}, {"ly_A", monitor.minimized_ly}}},
-      {"contact", {{"reached", r.contact_reached}, {"step", monitor.contact_step},
-                   {"target_fraction", p.contact_fraction}, {"contact_distance_A", p.contact_distance},
-                   {"particle_clearance_radii", p.particle_clearance}}},
-      {"relax", {{"met", r.relax_met}, {"step", monitor.relax_step}, {"max_displacement_A", r.max_displacement},
-                 {"sheet_drift_A_per_ps", monitor.drift}, {"displacement_relative_to", "sheet centre of mass"},
-                 {"motion_interval_steps", p.motion_interval}, {"motion_tolerance_A", p.motion_tolerance}}},
-      {"final", {{"contacted_fraction", r.contacted}, {"away_atoms", r.away_atoms},
-                 {"substrate_energy_eV", monitor.e_substrate}, {"potential_energy_eV", monitor.potential_energy}}}};
+  nlohmann::json summary = {{"format", "delam-atomistic-summary"},
+                            {"version", 1},
+                            {"delam_version", std::string(version())},
+                            {"model", rd.manifest.model},
+                            {"command", argv},
+                            {"ranks", opt.np},
+                            {"wall_seconds", r.seconds},
+                            {"final_step", r.final_step},
+                            {"sheet_atoms_in_final_dump", sheet_atoms},
+                            {"minimized",
+                             {{"sheet_energy_per_atom_eV", monitor.minimized_energy_per_atom},
+                              {"lx_A", monitor.minimized_lx},
+                              {"ly_A", monitor.minimized_ly}}},
+                            {"contact",
+                             {{"reached", r.contact_reached},
+                              {"step", monitor.contact_step},
+                              {"target_fraction", p.contact_fraction},
+                              {"contact_distance_A", p.contact_distance},
+                              {"particle_clearance_radii", p.particle_clearance}}},
+                            {"relax",
+                             {{"met", r.relax_met},
+                              {"step", monitor.relax_step},
+                              {"max_displacement_A", r.max_displacement},
+                              {"sheet_drift_A_per_ps", monitor.drift},
+                              {"displacement_relative_to", "sheet centre of mass"},
+                              {"motion_interval_steps", p.motion_interval},
+                              {"motion_tolerance_A", p.motion_tolerance}}},
+                            {"final",
+                             {{"contacted_fraction", r.contacted},
+                              {"away_atoms", r.away_atoms},
+                              {"substrate_energy_eV", monitor.e_substrate},
+                              {"potential_energy_eV", monitor.potential_energy}}}};
   write_file_atomically(dir / RunFiles::summary, summary.dump(2) + "\n");
   const std::string partial =
-      monitor.stage() < 4 ? fmt::format(" (stopped after stage {} by the deck variable last_stage: not the "
-                                        "protocol's final state)", monitor.stage())
+      monitor.stage() < 4 ? fmt::format(
+                                " (stopped after stage {} by the deck variable last_stage: not the "
+                                "protocol's final state)",
+                                monitor.stage())
                           : std::string();
   const std::string message = fmt::format(
-      "complete at step {}{}: contact {} (step {}), relaxation {} (max displacement {:.3g} A per {} steps, "
-      "tolerance {}; sheet sliding at {:.2g} A/ps); contacted fraction {:.4f} of {} sheet atoms away from the particles (below z = {} A); {}",
+      "complete at step {}{}: contact {} (step {}), relaxation {} (max displacement {:.3g} A per "
+      "{} steps, "
+      "tolerance {}; sheet sliding at {:.2g} A/ps); contacted fraction {:.4f} of {} sheet atoms "
+      "away from the particles (below z = {} A); {}",
       r.final_step, partial, r.contact_reached ? "reached" : "NOT reached", monitor.contact_step,
-      r.relax_met ? "met" : "NOT met", r.max_displacement, p.motion_interval, p.motion_tolerance, monitor.drift,
-      r.contacted,
-      r.away_atoms, p.contact_distance, frame_note(rd.scenario));
+      r.relax_met ? "met" : "NOT met", r.max_displacement, p.motion_interval, p.motion_tolerance,
+      monitor.drift, r.contacted, r.away_atoms, p.contact_distance, frame_note(rd.scenario));
   rd.mark("complete", message);
   fmt::print(report, "{}\nresults in {} ({:.1f} s)\n", message, dir.string(), r.seconds);
   return r;
@@ -326,10 +367,13 @@ void emit_slurm(const fs::path& dir, const SlurmOptions& o, std::ostream& report
   if (o.launcher != "srun" && o.launcher != "mpirun")
     throw InputError("--launcher", 0, "launcher", o.launcher, "expected srun or mpirun");
   if (o.nodes < 1 || o.ntasks < o.nodes)
-    throw InputError("--ntasks", 0, "ntasks", std::to_string(o.ntasks), "need at least one task per node");
+    throw InputError("--ntasks", 0, "ntasks", std::to_string(o.ntasks),
+                     "need at least one task per node");
   const fs::path abs = fs::absolute(dir);
   fmt::memory_buffer b;
-  auto put = [&]<class... A>(fmt::format_string<A...> f, A&&... a) { fmt::format_to(std::back_inserter(b), f, std::forward<A>(a)...); };
+  auto put = [&]<class... A>(fmt::format_string<A...> f, A&&... a) {
+    fmt::format_to(std::back_inserter(b), f, std::forward<A>(a)...);
+  };
   put("#!/bin/bash\n");
   put("#SBATCH --job-name=delam-{}-{}\n", rd.scenario.name, rd.manifest.model);
   put("#SBATCH --nodes={}\n#SBATCH --ntasks={}\n#SBATCH --time={}\n", o.nodes, o.ntasks, o.time);
@@ -338,20 +382,26 @@ void emit_slurm(const fs::path& dir, const SlurmOptions& o, std::ostream& report
   put("#SBATCH --output=slurm-%j.out\n");
   put("# delam {} {} deck for {}; submit with: cd {} && sbatch {}\n", version(), rd.manifest.model,
       scenario_origin(rd.scenario), abs.string(), RunFiles::slurm);
-  put("# Runs the deck unmodified; writes log.lammps, traj.dump, final.dump, final.data in this directory.\n");
+  put("# Runs the deck unmodified; writes log.lammps, traj.dump, final.dump, final.data in this "
+      "directory.\n");
   put("set -euo pipefail\n");
   for (const auto& m : o.modules) put("module load {}\n", m);
   put("cd \"${{SLURM_SUBMIT_DIR:-.}}\"\n");
-  put("[ -f {} ] || {{ echo \"job.slurm: submit from the run directory ({} not found in $PWD)\" >&2; exit 1; }}\n",
+  put("[ -f {} ] || {{ echo \"job.slurm: submit from the run directory ({} not found in $PWD)\" "
+      ">&2; exit 1; }}\n",
       RunFiles::input, RunFiles::input);
-  if (o.launcher == "srun") put("srun {} -in {} -log {} -nocite\n", o.lmp, RunFiles::input, RunFiles::log);
-  else put("mpirun -np \"${{SLURM_NTASKS:-{}}}\" {} -in {} -log {} -nocite\n", o.ntasks, o.lmp, RunFiles::input, RunFiles::log);
+  if (o.launcher == "srun")
+    put("srun {} -in {} -log {} -nocite\n", o.lmp, RunFiles::input, RunFiles::log);
+  else
+    put("mpirun -np \"${{SLURM_NTASKS:-{}}}\" {} -in {} -log {} -nocite\n", o.ntasks, o.lmp,
+        RunFiles::input, RunFiles::log);
   write_file_atomically(dir / RunFiles::slurm, fmt::to_string(b));
-  fs::permissions(dir / RunFiles::slurm, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add);
+  fs::permissions(dir / RunFiles::slurm, fs::perms::owner_exec | fs::perms::group_exec,
+                  fs::perm_options::add);
   rd.manifest.outputs["slurm_script"] = RunFiles::slurm;
   write_run_manifest(dir, rd.manifest);
-  fmt::print(report, "sbatch script written: {}\n  submit: cd {} && sbatch {}\n", (dir / RunFiles::slurm).string(),
-             abs.string(), RunFiles::slurm);
+  fmt::print(report, "sbatch script written: {}\n  submit: cd {} && sbatch {}\n",
+             (dir / RunFiles::slurm).string(), abs.string(), RunFiles::slurm);
 }
 
 }  // namespace delam::atomistic

@@ -25,8 +25,10 @@ bool value_after(const std::vector<std::string>& w, std::string_view key, T& out
   for (std::size_t i = 0; i + 1 < w.size(); ++i)
     if (w[i] == key) {
       try {
-        if constexpr (std::is_same_v<T, double>) out = std::stod(w[i + 1]);
-        else out = static_cast<T>(std::stoll(w[i + 1]));
+        if constexpr (std::is_same_v<T, double>)
+          out = std::stod(w[i + 1]);
+        else
+          out = static_cast<T>(std::stoll(w[i + 1]));
         return true;
       } catch (const std::exception&) {
         return false;
@@ -45,7 +47,10 @@ bool is_integer(const std::string& s) {
 }  // namespace
 
 RunMonitor::RunMonitor(std::function<void(const std::string&)> progress, double interval_s)
-    : progress_(std::move(progress)), interval_s_(interval_s), stage_start_(clock::now()), last_emit_(stage_start_) {}
+    : progress_(std::move(progress)),
+      interval_s_(interval_s),
+      stage_start_(clock::now()),
+      last_emit_(stage_start_) {}
 
 void RunMonitor::stage_changed(int stage, std::string name) {
   stage_ = stage;
@@ -61,11 +66,15 @@ void RunMonitor::line(std::string_view text) {
   if (w.empty()) return;
   const std::string& head = w[0];
   if (!error_) {
-    if (head.rfind("ERROR", 0) == 0) error_ = one_line(text);
-    else if (text.find("Lost atoms") != std::string_view::npos) error_ = one_line(text);
+    if (head.rfind("ERROR", 0) == 0)
+      error_ = one_line(text);
+    else if (text.find("Lost atoms") != std::string_view::npos)
+      error_ = one_line(text);
     else if (text.find("mpirun has detected an attempt to run as root") != std::string_view::npos)
-      error_ = "mpirun refuses to run as root: set OMPI_ALLOW_RUN_AS_ROOT=1 and OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
-               "(or run as a normal user)";
+      error_ =
+          "mpirun refuses to run as root: set OMPI_ALLOW_RUN_AS_ROOT=1 and "
+          "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
+          "(or run as a normal user)";
     else if (text.find("was not able to launch") != std::string_view::npos ||
              text.find("There are not enough slots available") != std::string_view::npos)
       error_ = fmt::format("mpirun could not start the ranks: {}", one_line(text));
@@ -136,12 +145,13 @@ void RunMonitor::line(std::string_view text) {
 std::string RunMonitor::describe() const {
   const double elapsed = std::chrono::duration<double>(clock::now() - stage_start_).count();
   const double rate = elapsed > 0 ? static_cast<double>(step_ - stage_first_step_) / elapsed : 0.0;
-  std::string text = fmt::format("atomistic run: stage {}/4 ({}): step {}", stage_, stage_name_, step_);
+  std::string text =
+      fmt::format("atomistic run: stage {}/4 ({}): step {}", stage_, stage_name_, step_);
   if (stage_ > 1 && step_ > stage_first_step_) text += fmt::format(", {:.0f} steps/s", rate);
   if (cur_step_ >= 0 && (stage_ == 3 || stage_ == 4)) {
     const bool relax = stage_ == 4;
-    text += fmt::format(", {} {:.4g} (target {} {:.4g})", relax ? "max displacement" : "contacted", cur_value_,
-                        relax ? "<" : ">=", target_);
+    text += fmt::format(", {} {:.4g} (target {} {:.4g})", relax ? "max displacement" : "contacted",
+                        cur_value_, relax ? "<" : ">=", target_);
     if (prev_step_ >= 0 && cur_step_ > prev_step_) {
       const double dt = std::chrono::duration<double>(cur_time_ - prev_time_).count();
       double remaining = -1;
@@ -152,7 +162,8 @@ std::string RunMonitor::describe() const {
       } else if (!relax && cur_value_ > prev_value_) {
         remaining = (target_ - cur_value_) / ((cur_value_ - prev_value_) / dt);
       }
-      if (remaining > 0 && std::isfinite(remaining)) text += fmt::format(", ETA ~{:.0f} s", remaining);
+      if (remaining > 0 && std::isfinite(remaining))
+        text += fmt::format(", ETA ~{:.0f} s", remaining);
     }
   }
   return text;

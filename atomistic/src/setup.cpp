@@ -28,8 +28,8 @@ constexpr std::array<std::array<double, 3>, 8> kDiamondBasis{{{0.0, 0.0, 0.0},
   throw InputError(s.source.string(), 0, key, value, reason);
 }
 
-/// Cells n within +-5 % of `wanted` (at least +-1 cell) whose length n * cell fits the Si lattice with
-/// the least strain; returns {n, silicon cells}.
+/// Cells n within +-5 % of `wanted` (at least +-1 cell) whose length n * cell fits the Si lattice
+/// with the least strain; returns {n, silicon cells}.
 std::pair<int, int> commensurate(double wanted, double cell, double a) {
   const int n0 = std::max(1, static_cast<int>(std::lround(wanted / cell)));
   const int span = std::max(1, static_cast<int>(std::floor(0.05 * n0)));
@@ -54,8 +54,8 @@ std::pair<int, int> commensurate(double wanted, double cell, double a) {
 double GrapheneLattice::cell_y() const { return std::sqrt(3.0) * d; }
 
 std::size_t AtomisticSetup::primary_spheres() const {
-  return static_cast<std::size_t>(std::count_if(spheres.begin(), spheres.end(),
-                                                [](const Sphere& sp) { return !sp.image; }));
+  return static_cast<std::size_t>(
+      std::count_if(spheres.begin(), spheres.end(), [](const Sphere& sp) { return !sp.image; }));
 }
 
 GrapheneLattice graphene_lattice(const scenario::Scenario& s) {
@@ -71,10 +71,11 @@ GrapheneLattice graphene_lattice(const scenario::Scenario& s) {
     lat.ny = ny;
     const double sx = lat.size_x() / mx / si.lattice - 1, sy = lat.size_y() / my / si.lattice - 1;
     if (std::max(std::abs(sx), std::abs(sy)) > si.max_strain)
-      fail(s, "atomistic.silicon.max_strain", fmt::format("{}", si.max_strain),
-           fmt::format("no periodic graphene box within 5 % of the requested {} x {} nm fits the Si "
-                       "lattice (best strain {:.4f} x {:.4f})",
-                       s.sheet.size_nm.x, s.sheet.size_nm.y, sx, sy));
+      fail(
+          s, "atomistic.silicon.max_strain", fmt::format("{}", si.max_strain),
+          fmt::format("no periodic graphene box within 5 % of the requested {} x {} nm fits the Si "
+                      "lattice (best strain {:.4f} x {:.4f})",
+                      s.sheet.size_nm.x, s.sheet.size_nm.y, sx, sy));
   } else {
     lat.nx = std::max(1, static_cast<int>(std::lround(lx / lat.cell_x())));
     lat.ny = std::max(1, static_cast<int>(std::lround(ly / lat.cell_y())));
@@ -109,7 +110,8 @@ AtomisticSetup build_setup(const scenario::Scenario& s) {
          "too small for an atomistic sheet (at least 2 x 2 nm)");
 
   // ---- graphene: sheet atoms first, ids 1..n ----
-  const std::array<std::array<double, 2>, 4> basis{{{0, 0}, {d, 0}, {1.5 * d, ay / 2}, {2.5 * d, ay / 2}}};
+  const std::array<std::array<double, 2>, 4> basis{
+      {{0, 0}, {d, 0}, {1.5 * d, ay / 2}, {2.5 * d, ay / 2}}};
   double x0, y0;
   if (lat.periodic) {
     x0 = -lx / 2 + d / 4;  // no atom on a box face
@@ -124,13 +126,16 @@ AtomisticSetup build_setup(const scenario::Scenario& s) {
   for (int j = 0; j < lat.ny; ++j)
     for (int i = 0; i < lat.nx; ++i)
       for (std::size_t k = 0; k < basis.size(); ++k) {
-        if (!lat.periodic && ((i == 0 && k == 0) || (i == lat.nx - 1 && k == 3) ||
-                              (i == 0 && j == 0 && k == 1) || (i == lat.nx - 1 && j == lat.ny - 1 && k == 2)))
+        if (!lat.periodic &&
+            ((i == 0 && k == 0) || (i == lat.nx - 1 && k == 3) || (i == 0 && j == 0 && k == 1) ||
+             (i == lat.nx - 1 && j == lat.ny - 1 && k == 2)))
           continue;  // one-bond atoms
         set.x.push_back({x0 + i * ax + basis[k][0], y0 + j * ay + basis[k][1], 0.0});
       }
-  if (static_cast<std::int64_t>(set.x.size()) != set.sheet_atoms) throw Error("graphene lattice: atom count mismatch");
-  const double sheet_xlo = lat.periodic ? -lx / 2 : x0 + d, sheet_xhi = lat.periodic ? lx / 2 : -(x0 + d);
+  if (static_cast<std::int64_t>(set.x.size()) != set.sheet_atoms)
+    throw Error("graphene lattice: atom count mismatch");
+  const double sheet_xlo = lat.periodic ? -lx / 2 : x0 + d,
+               sheet_xhi = lat.periodic ? lx / 2 : -(x0 + d);
   const double sheet_ylo = lat.periodic ? -ly / 2 : y0, sheet_yhi = lat.periodic ? ly / 2 : -y0;
 
   // ---- particles: rotated layout, periodic images that reach into the box ----
@@ -150,12 +155,14 @@ AtomisticSetup build_setup(const scenario::Scenario& s) {
              "the particle does not fit in the periodic box");
       cx -= lx * std::floor(cx / lx + 0.5);
       cy -= ly * std::floor(cy / ly + 0.5);
-    } else if (cx - r < sheet_xlo || cx + r > sheet_xhi || cy - r < sheet_ylo || cy + r > sheet_yhi) {
-      fail(s, key, value,
-           fmt::format("rotated by atomistic.particle_rotation_deg = {} to ({:.3f}, {:.3f}) nm, the "
-                       "particle (diameter {} nm) is off the {:.2f} x {:.2f} nm atomistic sheet",
-                       at.particle_rotation_deg, cx / 10, cy / 10, p.diameter_nm,
-                       (sheet_xhi - sheet_xlo) / 10, (sheet_yhi - sheet_ylo) / 10));
+    } else if (cx - r < sheet_xlo || cx + r > sheet_xhi || cy - r < sheet_ylo ||
+               cy + r > sheet_yhi) {
+      fail(
+          s, key, value,
+          fmt::format("rotated by atomistic.particle_rotation_deg = {} to ({:.3f}, {:.3f}) nm, the "
+                      "particle (diameter {} nm) is off the {:.2f} x {:.2f} nm atomistic sheet",
+                      at.particle_rotation_deg, cx / 10, cy / 10, p.diameter_nm,
+                      (sheet_xhi - sheet_xlo) / 10, (sheet_yhi - sheet_ylo) / 10));
     }
     set.spheres.push_back({{cx, cy, r}, r, static_cast<int>(k), false});
   }
@@ -169,7 +176,8 @@ AtomisticSetup build_setup(const scenario::Scenario& s) {
         for (int j = -1; j <= 1; ++j) {
           if (i == 0 && j == 0) continue;
           const double cx = sp.center.x + i * lx, cy = sp.center.y + j * ly;
-          const double dx = std::max(0.0, std::abs(cx) - lx / 2), dy = std::max(0.0, std::abs(cy) - ly / 2);
+          const double dx = std::max(0.0, std::abs(cx) - lx / 2),
+                       dy = std::max(0.0, std::abs(cy) - ly / 2);
           if (std::hypot(dx, dy) < reach)
             set.spheres.push_back({{cx, cy, sp.center.z}, sp.radius, sp.particle, true, i, j});
         }
@@ -222,15 +230,17 @@ AtomisticSetup build_setup(const scenario::Scenario& s) {
       ry = lattice_range(si.ylo, si.yhi, oy, si.ay);
     }
     const std::size_t before = set.x.size();
-    set.x.reserve(before + static_cast<std::size_t>(
-                               8.0 * (rx.second - rx.first + 1) * (ry.second - ry.first + 1) * (thickness / a + 1)));
+    set.x.reserve(before +
+                  static_cast<std::size_t>(8.0 * (rx.second - rx.first + 1) *
+                                           (ry.second - ry.first + 1) * (thickness / a + 1)));
     for (int kz = kz_lo; kz <= 0; ++kz)
       for (int j = ry.first; j <= ry.second; ++j)
         for (int i = rx.first; i <= rx.second; ++i)
           for (const auto& b : kDiamondBasis) {
             const Vec3 p{ox + (i + b[0]) * si.ax, oy + (j + b[1]) * si.ay, (kz + b[2]) * a};
             if (p.z > eps || p.z <= -thickness) continue;
-            if (!lat.periodic && (p.x < si.xlo || p.x >= si.xhi || p.y < si.ylo || p.y >= si.yhi)) continue;
+            if (!lat.periodic && (p.x < si.xlo || p.x >= si.xhi || p.y < si.ylo || p.y >= si.yhi))
+              continue;
             set.x.push_back(p);
           }
     set.slab_atoms = static_cast<std::int64_t>(set.x.size() - before);
@@ -268,12 +278,14 @@ AtomisticSetup build_setup(const scenario::Scenario& s) {
     substrate_bottom = si.bottom;
   } else {
     set.type.assign(set.x.size(), kCarbonType);
-    for (const Sphere& sp : set.spheres) set.substrate_top = std::max(set.substrate_top, 2 * sp.radius);
+    for (const Sphere& sp : set.spheres)
+      set.substrate_top = std::max(set.substrate_top, 2 * sp.radius);
   }
 
   // ---- stage (ii) height, contact criterion population, box ----
   set.start_height = set.substrate_top + set.interaction_range + at.protocol.start_gap;
-  for (std::int64_t n = 0; n < set.sheet_atoms; ++n) set.x[static_cast<std::size_t>(n)].z = set.start_height;
+  for (std::int64_t n = 0; n < set.sheet_atoms; ++n)
+    set.x[static_cast<std::size_t>(n)].z = set.start_height;
   for (std::int64_t n = 0; n < set.sheet_atoms; ++n) {
     const Vec3& p = set.x[static_cast<std::size_t>(n)];
     bool away = true;

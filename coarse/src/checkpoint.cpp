@@ -103,8 +103,10 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
   r.pos = sizeof kMagic;
   const auto version = r.get<std::uint32_t>();
   if (version != Checkpoint::kVersion)
-    throw InputError(file.string(), 0, fmt::format("checkpoint format version {} is not supported (this delam "
-                                                   "reads {})", version, Checkpoint::kVersion));
+    throw InputError(file.string(), 0,
+                     fmt::format("checkpoint format version {} is not supported (this delam "
+                                 "reads {})",
+                                 version, Checkpoint::kVersion));
   Checkpoint c;
   c.scenario_hash = r.get<std::uint64_t>();
   c.integrator = r.get_string();

@@ -7,13 +7,13 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "delam/coarse/checkpoint.hpp"
 #include "delam/coarse/lammps_files.hpp"
 #include "delam/coarse/protocol.hpp"
 #include "delam/coarse/run.hpp"
-#include "delam/coarse/checkpoint.hpp"
+#include "delam/coarse/stability.hpp"
 #include "delam/coarse/trajectory.hpp"
 #include "delam/coarse/vtk.hpp"
-#include "delam/coarse/stability.hpp"
 #include "delam/common/atomic_output.hpp"
 #include "delam/common/error.hpp"
 #include "delam/common/run_manifest.hpp"
@@ -27,31 +27,42 @@ using nlohmann::json;
 namespace {
 
 void print_energies(std::ostream& out, const Energies& e, double kinetic) {
-  fmt::print(out, "energy (eV): bond {:.10g}  improper {:.10g}  wall {:.10g}  indent {:.10g}  "
-                  "adhesion {:.10g}  edge_springs {:.10g}  nuclei {:.10g}  potential {:.10g}  kinetic {:.10g}\n",
-             e.bond, e.improper, e.wall, e.indent, e.adhesion, e.edge_springs, e.nuclei, e.potential(), kinetic);
+  fmt::print(out,
+             "energy (eV): bond {:.10g}  improper {:.10g}  wall {:.10g}  indent {:.10g}  "
+             "adhesion {:.10g}  edge_springs {:.10g}  nuclei {:.10g}  potential {:.10g}  kinetic "
+             "{:.10g}\n",
+             e.bond, e.improper, e.wall, e.indent, e.adhesion, e.edge_springs, e.nuclei,
+             e.potential(), kinetic);
 }
 
 json energies_json(const Energies& e) {
-  return {{"bond", e.bond}, {"improper", e.improper}, {"wall", e.wall}, {"indent", e.indent},
-          {"adhesion", e.adhesion}, {"edge_springs", e.edge_springs}, {"nuclei", e.nuclei},
-          {"potential", e.potential()}};
+  return {{"bond", e.bond},     {"improper", e.improper},    {"wall", e.wall},
+          {"indent", e.indent}, {"adhesion", e.adhesion},    {"edge_springs", e.edge_springs},
+          {"nuclei", e.nuclei}, {"potential", e.potential()}};
 }
 
 json parameters_json(const scenario::Scenario& s) {
   const auto& c = s.coarse;
-  return {{"layers", s.sheet.layers},
-          {"boundary", s.sheet.boundary == scenario::Boundary::open ? "open" : "periodic"},
-          {"lattice_A", c.lattice}, {"mass_g_per_mol", c.mass},
-          {"k_stretch_eV_per_A2", c.k_stretch * s.sheet.layers},
-          {"k_bend_eV_per_rad2", c.k_bend * s.sheet.layers * s.sheet.layers * s.sheet.layers},
-          {"bending_kernel", c.bending_kernel == scenario::BendingKernel::lammps ? "lammps" : "exact"},
-          {"adhesion_force_eV_per_A", c.adhesion_force}, {"wall_epsilon_eV_per_A2", c.wall_epsilon},
-          {"wall_cutoff_A", c.wall_cutoff}, {"indent_k_eV_per_A3", c.indent_k},
-          {"edge_spring_k_eV_per_A2", c.edge_spring_k}, {"edge_band_nm", c.edge_band_nm},
-          {"damping_eV_ps_per_A2", c.damping}, {"timestep_ps", c.timestep},
-          {"snapshot_interval_steps", c.snapshot_interval}, {"displacement_tolerance_A", c.displacement_tolerance},
-          {"max_steps", c.max_steps}, {"stress_volume_A3", c.stress_area * c.layer_thickness * s.sheet.layers}};
+  return {
+      {"layers", s.sheet.layers},
+      {"boundary", s.sheet.boundary == scenario::Boundary::open ? "open" : "periodic"},
+      {"lattice_A", c.lattice},
+      {"mass_g_per_mol", c.mass},
+      {"k_stretch_eV_per_A2", c.k_stretch * s.sheet.layers},
+      {"k_bend_eV_per_rad2", c.k_bend * s.sheet.layers * s.sheet.layers * s.sheet.layers},
+      {"bending_kernel", c.bending_kernel == scenario::BendingKernel::lammps ? "lammps" : "exact"},
+      {"adhesion_force_eV_per_A", c.adhesion_force},
+      {"wall_epsilon_eV_per_A2", c.wall_epsilon},
+      {"wall_cutoff_A", c.wall_cutoff},
+      {"indent_k_eV_per_A3", c.indent_k},
+      {"edge_spring_k_eV_per_A2", c.edge_spring_k},
+      {"edge_band_nm", c.edge_band_nm},
+      {"damping_eV_ps_per_A2", c.damping},
+      {"timestep_ps", c.timestep},
+      {"snapshot_interval_steps", c.snapshot_interval},
+      {"displacement_tolerance_A", c.displacement_tolerance},
+      {"max_steps", c.max_steps},
+      {"stress_volume_A3", c.stress_area * c.layer_thickness * s.sheet.layers}};
 }
 
 }  // namespace
@@ -75,16 +86,19 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
   const fs::path tmp = staged.path();
   if (options.resume) {
     if (!staged.resumed())
-      throw Error(fmt::format("{}: nothing to resume (no {} from an interrupted run)", dir.string(), tmp.string()));
+      throw Error(fmt::format("{}: nothing to resume (no {} from an interrupted run)", dir.string(),
+                              tmp.string()));
     std::ifstream in(tmp / "scenario.toml", std::ios::binary);
     std::ostringstream text;
     text << in.rdbuf();
     if (text.str() != s.text)
-      throw InputError(s.source.string(), 0,
-                       fmt::format("differs from the scenario of the interrupted run in {}", tmp.string()));
+      throw InputError(
+          s.source.string(), 0,
+          fmt::format("differs from the scenario of the interrupted run in {}", tmp.string()));
   }
   std::int64_t keep_bytes = 0;  // of the trajectory record, at the checkpoint
-  if (options.resume && fs::exists(tmp / "checkpoint.bin")) keep_bytes = read_checkpoint(tmp / "checkpoint.bin").trajectory_bytes;
+  if (options.resume && fs::exists(tmp / "checkpoint.bin"))
+    keep_bytes = read_checkpoint(tmp / "checkpoint.bin").trajectory_bytes;
   // From here a failure keeps DIR.partial (checkpoint, run.json "failed") for --resume; DIR
   // itself appears only when the run is complete.
   staged.keep_on_failure();
@@ -103,7 +117,8 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
   TrajectoryRecorder recorder(tmp / "trajectory.record", sys.state.x.size(), keep_bytes);
   std::int64_t chunks_seen = 0;
   const FrameSink frames = [&](const System& now, const ChunkStatus& status) {
-    if (options.trajectory_every > 0 && chunks_seen++ % options.trajectory_every == 0) recorder.record(now, status);
+    if (options.trajectory_every > 0 && chunks_seen++ % options.trajectory_every == 0)
+      recorder.record(now, status);
   };
 
   RunSettings settings;
@@ -117,7 +132,8 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
   if (options.fire_tolerance > 0) settings.fire_tolerance = options.fire_tolerance;
   RunOutcome res;
   try {
-    res = run_to_state(sys, s.source_hash, s.coarse, settings, tmp / "checkpoint.bin", options.resume, frames);
+    res = run_to_state(sys, s.source_hash, s.coarse, settings, tmp / "checkpoint.bin",
+                       options.resume, frames);
   } catch (const std::exception& e) {
     manifest.status = "failed";
     manifest.message = one_line(e.what());
@@ -133,12 +149,15 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
   write_file_atomically(tmp / "final.dump", format_state_dump(sys, state));
   std::vector<double> trace(sys.state.x.size());
   for (std::size_t i = 0; i < trace.size(); ++i)
-    trace[i] = stress_to_GPa(sys.model, state.stress[i][0] + state.stress[i][1] + state.stress[i][2]);
+    trace[i] =
+        stress_to_GPa(sys.model, state.stress[i][0] + state.stress[i][1] + state.stress[i][2]);
   write_vtk(tmp / "final.vtk", sys, sheet_triangles(lattice), trace,
             fmt::format("delam {} coarse final state, scenario {}", version(), s.name));
   recorder.sync();
-  ChunkStatus final_status{sys.step, res.chunks, res.last_max_displacement, res.max_force, res.energy};
-  write_run_h5md(tmp / "trajectory.h5", recorder.file(), sys, s, state.force, state.stress, final_status);
+  ChunkStatus final_status{sys.step, res.chunks, res.last_max_displacement, res.max_force,
+                           res.energy};
+  write_run_h5md(tmp / "trajectory.h5", recorder.file(), sys, s, state.force, state.stress,
+                 final_status);
 
   double zmin = sys.state.x.empty() ? 0 : sys.state.x[0].z, zmax = zmin;
   for (const Vec3& p : sys.state.x) {
@@ -147,49 +166,75 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
   }
   const bool paper_protocol = res.integrator != Integrator::fire;
   json summary = {
-      {"format", "delam-coarse-summary"}, {"version", 1}, {"delam_version", std::string(version())},
-      {"scenario", {{"name", s.name}, {"file", s.source.string()}, {"fnv1a64", fmt::format("{:016x}", s.source_hash)}}},
+      {"format", "delam-coarse-summary"},
+      {"version", 1},
+      {"delam_version", std::string(version())},
+      {"scenario",
+       {{"name", s.name},
+        {"file", s.source.string()},
+        {"fnv1a64", fmt::format("{:016x}", s.source_hash)}}},
       {"integrator", to_string(res.integrator)},
-      {"question", paper_protocol ? "the paper's damped protocol (its stop criterion)"
-                                  : "nearest low-energy equilibrium (FIRE 2.0), not the paper's protocol"},
-      {"lattice", {{"nx", lattice.nx}, {"ny", lattice.ny}, {"particles", lattice.count()},
-                   {"size_nm", {lattice.size_x() / 10, lattice.size_y() / 10}}}},
+      {"question", paper_protocol
+                       ? "the paper's damped protocol (its stop criterion)"
+                       : "nearest low-energy equilibrium (FIRE 2.0), not the paper's protocol"},
+      {"lattice",
+       {{"nx", lattice.nx},
+        {"ny", lattice.ny},
+        {"particles", lattice.count()},
+        {"size_nm", {lattice.size_x() / 10, lattice.size_y() / 10}}}},
       {"parameters", parameters_json(s)},
       {"threads", options.threads},
-      {"steps", res.steps}, {"simulated_time_ps", static_cast<double>(res.steps) * s.coarse.timestep},
-      {res.integrator == Integrator::fast ? "fast_extrapolations" : "fire_iterations", res.fire_iterations},
-      {"criterion", {{"met", paper_protocol && res.criterion_met}, {"snapshot_interval_steps", s.coarse.snapshot_interval},
-                     {"tolerance_A", s.coarse.displacement_tolerance}, {"last_max_displacement_A", res.last_max_displacement},
-                     {"chunks", res.chunks}}},
-      {"fire", {{"converged", res.fire_converged}, {"force_tolerance_eV_per_A", settings.fire_tolerance}}},
+      {"steps", res.steps},
+      {"simulated_time_ps", static_cast<double>(res.steps) * s.coarse.timestep},
+      {res.integrator == Integrator::fast ? "fast_extrapolations" : "fire_iterations",
+       res.fire_iterations},
+      {"criterion",
+       {{"met", paper_protocol && res.criterion_met},
+        {"snapshot_interval_steps", s.coarse.snapshot_interval},
+        {"tolerance_A", s.coarse.displacement_tolerance},
+        {"last_max_displacement_A", res.last_max_displacement},
+        {"chunks", res.chunks}}},
+      {"fire",
+       {{"converged", res.fire_converged}, {"force_tolerance_eV_per_A", settings.fire_tolerance}}},
       {"resumed", res.resumed},
       {"omega_max_dt", max_angular_frequency(s) * s.coarse.timestep},
-      {"wall_seconds", res.wall_seconds}, {"max_force_eV_per_A", res.max_force},
-      {"energy_eV", energies_json(res.energy)}, {"kinetic_eV", state.kinetic},
+      {"wall_seconds", res.wall_seconds},
+      {"max_force_eV_per_A", res.max_force},
+      {"energy_eV", energies_json(res.energy)},
+      {"kinetic_eV", state.kinetic},
       {"z_range_A", {zmin, zmax}},
   };
   write_file_atomically(tmp / "summary.json", summary.dump(2) + "\n");
-  manifest.outputs = {{"final_data", "final.data"}, {"final_dump", "final.dump"}, {"final_vtk", "final.vtk"},
-                      {"trajectory_h5md", "trajectory.h5"}, {"summary", "summary.json"}};
+  manifest.outputs = {{"final_data", "final.data"},
+                      {"final_dump", "final.dump"},
+                      {"final_vtk", "final.vtk"},
+                      {"trajectory_h5md", "trajectory.h5"},
+                      {"summary", "summary.json"}};
   manifest.status = "complete";
-  manifest.message = paper_protocol ? (res.criterion_met ? "criterion met" : "criterion NOT met")
-                                    : (res.fire_converged ? "FIRE converged" : "FIRE did NOT converge");
+  manifest.message = paper_protocol
+                         ? (res.criterion_met ? "criterion met" : "criterion NOT met")
+                         : (res.fire_converged ? "FIRE converged" : "FIRE did NOT converge");
   write_run_manifest(tmp, manifest);
   std::error_code ec;
   fs::remove(tmp / "checkpoint.bin", ec);
   fs::remove(recorder.file(), ec);
   staged.commit();
   if (paper_protocol)
-    fmt::print(report, "{}: {} steps{} in {:.1f} s; criterion {} (last max displacement {:.3g} A per {} steps); "
-                       "max |F| {:.3g} eV/A\n",
-               to_string(res.integrator), res.steps,
-               res.integrator == Integrator::fast ? fmt::format(" ({} extrapolations)", res.fire_iterations) : "",
-               res.wall_seconds, res.criterion_met ? "met" : "NOT met", res.last_max_displacement,
-               s.coarse.snapshot_interval, res.max_force);
+    fmt::print(
+        report,
+        "{}: {} steps{} in {:.1f} s; criterion {} (last max displacement {:.3g} A per {} steps); "
+        "max |F| {:.3g} eV/A\n",
+        to_string(res.integrator), res.steps,
+        res.integrator == Integrator::fast
+            ? fmt::format(" ({} extrapolations)", res.fire_iterations)
+            : "",
+        res.wall_seconds, res.criterion_met ? "met" : "NOT met", res.last_max_displacement,
+        s.coarse.snapshot_interval, res.max_force);
   else
-    fmt::print(report, "fire: {} iterations in {:.1f} s; {} (max |F| {:.3g} eV/A, tolerance {:.3g})\n",
-               res.fire_iterations, res.wall_seconds, res.fire_converged ? "converged" : "NOT converged",
-               res.max_force, settings.fire_tolerance);
+    fmt::print(
+        report, "fire: {} iterations in {:.1f} s; {} (max |F| {:.3g} eV/A, tolerance {:.3g})\n",
+        res.fire_iterations, res.wall_seconds, res.fire_converged ? "converged" : "NOT converged",
+        res.max_force, settings.fire_tolerance);
   print_energies(report, res.energy, state.kinetic);
   fmt::print(report, "results written to {}\n", fs::absolute(dir).string());
 }
@@ -202,15 +247,18 @@ void export_lammps(const scenario::Scenario& s, const fs::path& dir, std::ostrea
   write_file_atomically(staged.path() / "scenario.toml", s.text);
   RunManifest manifest;
   manifest.model = "coarse-lammps";
-  manifest.outputs = {{"input", DeckFiles::input}, {"model", DeckFiles::model}, {"start_data", DeckFiles::data},
-                      {"final_data", "final.data"}, {"final_dump", "final.dump"}, {"trajectory_dump", "traj.dump"},
-                      {"log", "log.lammps"}};
+  manifest.outputs = {
+      {"input", DeckFiles::input},  {"model", DeckFiles::model},  {"start_data", DeckFiles::data},
+      {"final_data", "final.data"}, {"final_dump", "final.dump"}, {"trajectory_dump", "traj.dump"},
+      {"log", "log.lammps"}};
   manifest.status = "generated";
   manifest.message = "run it with: lmp -in in.coarse.lmp (in this directory)";
   write_run_manifest(staged.path(), manifest);
   staged.commit();
-  fmt::print(report, "LAMMPS deck for scenario {} ({} particles) written to {}\n  run: cd {} && lmp -in {}\n",
-             s.name, sys.state.x.size(), dir.string(), dir.string(), DeckFiles::input);
+  fmt::print(
+      report,
+      "LAMMPS deck for scenario {} ({} particles) written to {}\n  run: cd {} && lmp -in {}\n",
+      s.name, sys.state.x.size(), dir.string(), dir.string(), DeckFiles::input);
 }
 
 }  // namespace delam::coarse

@@ -15,9 +15,11 @@ namespace {
 constexpr std::size_t kMinParticlesPerThread = 10000;
 }  // namespace
 
-DampedDynamics::DampedDynamics(System& sys, int threads) : sys_(sys), threads_(std::max(1, threads)) {
+DampedDynamics::DampedDynamics(System& sys, int threads)
+    : sys_(sys), threads_(std::max(1, threads)) {
   if (sys_.lattice) {
-    const int usable = static_cast<int>(std::max<std::size_t>(1, sys_.state.x.size() / kMinParticlesPerThread));
+    const int usable =
+        static_cast<int>(std::max<std::size_t>(1, sys_.state.x.size() / kMinParticlesPerThread));
     fast_ = std::make_unique<LatticeForces>(*sys_.lattice, sys_.model, std::min(threads_, usable));
   }
 }
@@ -127,7 +129,8 @@ Energies DampedDynamics::energies(double* max_force) const {
     const Energies e = fast_->compute(x, f);
     if (max_force) {
       double m = 0;
-      for (std::size_t i = 0; i < x.size(); ++i) m = std::max(m, f.x[i] * f.x[i] + f.y[i] * f.y[i] + f.z[i] * f.z[i]);
+      for (std::size_t i = 0; i < x.size(); ++i)
+        m = std::max(m, f.x[i] * f.x[i] + f.y[i] * f.y[i] + f.z[i] * f.z[i]);
       *max_force = std::sqrt(m);
     }
     return e;

@@ -40,8 +40,10 @@ io::LammpsData to_lammps_data(const System& sys, const std::string& title) {
       hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
     }
     const double pad = 5.0;
-    d.box.lo = {std::min(lo.x - pad, m.box.lo.x), std::min(lo.y - pad, m.box.lo.y), std::min(0.0, lo.z - pad)};
-    d.box.hi = {std::max(hi.x + pad, m.box.hi.x), std::max(hi.y + pad, m.box.hi.y), std::max(hi.z + pad, m.box.hi.z)};
+    d.box.lo = {std::min(lo.x - pad, m.box.lo.x), std::min(lo.y - pad, m.box.lo.y),
+                std::min(0.0, lo.z - pad)};
+    d.box.hi = {std::max(hi.x + pad, m.box.hi.x), std::max(hi.y + pad, m.box.hi.y),
+                std::max(hi.z + pad, m.box.hi.z)};
   } else {
     double zlo = 0, zhi = m.box.hi.z;
     for (const Vec3& p : x) {
@@ -63,36 +65,44 @@ io::LammpsData to_lammps_data(const System& sys, const std::string& title) {
   const bool moving = std::any_of(sys.state.v.begin(), sys.state.v.end(),
                                   [](const Vec3& v) { return v.x != 0 || v.y != 0 || v.z != 0; });
   if (moving)
-    for (std::size_t i = 0; i < x.size(); ++i) d.velocities.emplace_back(sys.ids[i], sys.state.v[i]);
+    for (std::size_t i = 0; i < x.size(); ++i)
+      d.velocities.emplace_back(sys.ids[i], sys.state.v[i]);
   for (const Bond& b : sys.topology.bonds) d.bonds.push_back({1, {sys.ids[b.i], sys.ids[b.j]}});
   for (const Quad& q : sys.topology.quads)
     d.impropers.push_back({1, {sys.ids[q.i], sys.ids[q.j], sys.ids[q.k], sys.ids[q.l]}});
   return d;
 }
 
-System system_from_data(const scenario::Scenario& s, const io::LammpsData& d, const std::string& file) {
+System system_from_data(const scenario::Scenario& s, const io::LammpsData& d,
+                        const std::string& file) {
   if (d.style == io::AtomStyle::atomic)
-    throw InputError(file, 0, "atom style atomic has no bonds or impropers; the coarse model needs "
-                              "atom_style molecular (or full) with Bonds and Impropers");
-  if (d.bonds.empty()) throw InputError(file, 0, "no Bonds: the coarse model needs the sheet's bonds");
+    throw InputError(file, 0,
+                     "atom style atomic has no bonds or impropers; the coarse model needs "
+                     "atom_style molecular (or full) with Bonds and Impropers");
+  if (d.bonds.empty())
+    throw InputError(file, 0, "no Bonds: the coarse model needs the sheet's bonds");
   if (d.bond_types != 1 || d.improper_types > 1)
-    throw InputError(file, 0, fmt::format("{} bond types and {} improper types: the coarse model has "
-                                          "one of each", d.bond_types, d.improper_types));
+    throw InputError(file, 0,
+                     fmt::format("{} bond types and {} improper types: the coarse model has "
+                                 "one of each",
+                                 d.bond_types, d.improper_types));
   const scenario::SheetLattice lat = scenario::coarse_lattice(s);
   const bool periodic = lat.periodic;
   if (periodic) {
     const double lx = d.box.hi.x - d.box.lo.x, ly = d.box.hi.y - d.box.lo.y;
     if (std::abs(lx - lat.size_x()) > 1e-6 || std::abs(ly - lat.size_y()) > 1e-6)
-      throw InputError(file, 0, fmt::format("box {:.6f} x {:.6f} A does not match the periodic sheet "
-                                            "of the scenario ({:.6f} x {:.6f} A)", lx, ly,
-                                            lat.size_x(), lat.size_y()));
+      throw InputError(file, 0,
+                       fmt::format("box {:.6f} x {:.6f} A does not match the periodic sheet "
+                                   "of the scenario ({:.6f} x {:.6f} A)",
+                                   lx, ly, lat.size_x(), lat.size_y()));
   }
 
   System sys;
   const std::size_t n = d.atoms.size();
   std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return d.atoms[a].id < d.atoms[b].id; });
+  std::sort(order.begin(), order.end(),
+            [&](auto a, auto b) { return d.atoms[a].id < d.atoms[b].id; });
   std::unordered_map<std::int64_t, int> index_of;
   index_of.reserve(n);
   sys.ids.resize(n);
@@ -109,12 +119,14 @@ System system_from_data(const scenario::Scenario& s, const io::LammpsData& d, co
       sys.state.x[k].y += a.image[1] * lat.size_y();
     }
   }
-  for (const auto& [id, v] : d.velocities) sys.state.v[static_cast<std::size_t>(index_of.at(id))] = v;
+  for (const auto& [id, v] : d.velocities)
+    sys.state.v[static_cast<std::size_t>(index_of.at(id))] = v;
   sys.topology.particles = static_cast<int>(n);
-  for (const auto& b : d.bonds) sys.topology.bonds.push_back({index_of.at(b.atoms[0]), index_of.at(b.atoms[1])});
+  for (const auto& b : d.bonds)
+    sys.topology.bonds.push_back({index_of.at(b.atoms[0]), index_of.at(b.atoms[1])});
   for (const auto& q : d.impropers)
-    sys.topology.quads.push_back({index_of.at(q.atoms[0]), index_of.at(q.atoms[1]), index_of.at(q.atoms[2]),
-                                  index_of.at(q.atoms[3])});
+    sys.topology.quads.push_back({index_of.at(q.atoms[0]), index_of.at(q.atoms[1]),
+                                  index_of.at(q.atoms[2]), index_of.at(q.atoms[3])});
   sys.model = build_model(s, lat, as_read);
   if (periodic) {
     sys.model.box.lo.x = d.box.lo.x;
@@ -133,16 +145,20 @@ std::string format_model_lmp(const scenario::Scenario& s, const System& sys) {
   const auto& c = s.coarse;
   const bool periodic = m.box.periodic_xy;
   fmt::memory_buffer b;
-  append(b, "# delam coarse-grained sheet model (Budrikis et al., Appendix A), LAMMPS metal units\n");
-  append(b, "# {}\n# written by delam {}; included by in.coarse.lmp, reads the data file ${{data}}\n\n",
-         scenario_origin(s), version());
+  append(b,
+         "# delam coarse-grained sheet model (Budrikis et al., Appendix A), LAMMPS metal units\n");
+  append(
+      b,
+      "# {}\n# written by delam {}; included by in.coarse.lmp, reads the data file ${{data}}\n\n",
+      scenario_origin(s), version());
   append(b, "units           metal\natom_style      molecular\n");
   append(b, "boundary        {}\n", periodic ? "p p m" : "m m m");
   append(b, "atom_modify     map array\n");
   append(b, "# no pair style: ghosts for bonds/impropers (span <= 2a) need an explicit cutoff\n");
   append(b, "comm_modify     cutoff {}\n", std::max(14.0, 3 * c.lattice));
   append(b, "read_data       ${{data}}\n");
-  append(b, "mass            * {}   # g/mol (the paper gives none; README \"Particle mass\")\n\n", m.mass);
+  append(b, "mass            * {}   # g/mol (the paper gives none; README \"Particle mass\")\n\n",
+         m.mass);
   append(b, "pair_style      none   # 'zero' would allocate ~0.5 GB of bins for 12 k atoms\n");
   append(b, "bond_style      harmonic\n");
   append(b, "bond_coeff      1 {} {}   # E = K (r - r0)^2, K = n k_s* (eV/A^2), r0 = a (A)\n",
@@ -154,10 +170,13 @@ std::string format_model_lmp(const scenario::Scenario& s, const System& sys) {
 
   append(b, "# ---- groups (defined from the positions just read) ----\n");
   if (!periodic && !m.edge.members.empty()) {
-    append(b, "# edge friction band: particles outside a rectangle {} nm in from every edge\n", c.edge_band_nm);
-    append(b, "region          interior block {} {} {} {} INF INF units box\n",
-           m.inner_xlo, m.inner_xhi, m.inner_ylo, m.inner_yhi);
-    append(b, "group           interior region interior\ngroup           edge subtract all interior\n");
+    append(b, "# edge friction band: particles outside a rectangle {} nm in from every edge\n",
+           c.edge_band_nm);
+    append(b, "region          interior block {} {} {} {} INF INF units box\n", m.inner_xlo,
+           m.inner_xhi, m.inner_ylo, m.inner_yhi);
+    append(
+        b,
+        "group           interior region interior\ngroup           edge subtract all interior\n");
   }
   for (std::size_t k = 0; k < s.nuclei.size(); ++k) {
     const auto& nu = s.nuclei[k];
@@ -167,55 +186,74 @@ std::string format_model_lmp(const scenario::Scenario& s, const System& sys) {
     const std::size_t id = k + 1;
     append(b, "# nucleus {}: centre line ({}, {}) -> ({}, {}) nm, {} nm wide\n", id, nu.from_nm.x,
            nu.from_nm.y, nu.to_nm.x, nu.to_nm.y, nu.width_nm);
-    append(b, "variable        nucleus{}_along atom \"(x-({}))*({})+(y-({}))*({})\"\n", id, x0, ux, y0, uy);
-    append(b, "variable        nucleus{}_across atom \"-(x-({}))*({})+(y-({}))*({})\"\n", id, x0, uy, y0, ux);
-    append(b, "variable        nucleus{0}_in atom \"v_nucleus{0}_along>=0 && v_nucleus{0}_along<={1} && "
-              "abs(v_nucleus{0}_across)<={2}\"\n", id, len, nu.width_nm * 5);
+    append(b, "variable        nucleus{}_along atom \"(x-({}))*({})+(y-({}))*({})\"\n", id, x0, ux,
+           y0, uy);
+    append(b, "variable        nucleus{}_across atom \"-(x-({}))*({})+(y-({}))*({})\"\n", id, x0,
+           uy, y0, ux);
+    append(
+        b,
+        "variable        nucleus{0}_in atom \"v_nucleus{0}_along>=0 && v_nucleus{0}_along<={1} && "
+        "abs(v_nucleus{0}_across)<={2}\"\n",
+        id, len, nu.width_nm * 5);
     append(b, "group           nucleus{0} variable nucleus{0}_in\n", id);
   }
 
-  append(b, "\n# ---- integration and the model's fixes (this order is delam's force order) ----\n");
+  append(b,
+         "\n# ---- integration and the model's fixes (this order is delam's force order) ----\n");
   append(b, "fix             integrate all nve\n");
-  append(b, "fix             adhesion all addforce 0.0 0.0 {}   # eV/A, on every particle\n", -c.adhesion_force);
+  append(b, "fix             adhesion all addforce 0.0 0.0 {}   # eV/A, on every particle\n",
+         -c.adhesion_force);
   append(b, "region          substrate plane 0 0 0 0 0 1 units box\n");
-  append(b, "# E = eps (r_c - z)^2 for z < r_c; its f_ID energy is stale in this LAMMPS: use v_e_wall\n");
-  append(b, "fix             substrate all wall/region substrate harmonic {} 1.0 {}\n", m.wall.epsilon, m.wall.cutoff);
+  append(
+      b,
+      "# E = eps (r_c - z)^2 for z < r_c; its f_ID energy is stale in this LAMMPS: use v_e_wall\n");
+  append(b, "fix             substrate all wall/region substrate harmonic {} 1.0 {}\n",
+         m.wall.epsilon, m.wall.cutoff);
   for (std::size_t k = 0; k < m.indenters.size(); ++k) {
     const auto& ind = m.indenters[k];
-    append(b, "fix             particle{} all indent {} sphere {} {} {} {} side out units box"
-              "   # E = K/3 (R - r)^3\n", k + 1, ind.k, ind.center.x, ind.center.y, ind.center.z, ind.radius);
+    append(b,
+           "fix             particle{} all indent {} sphere {} {} {} {} side out units box"
+           "   # E = K/3 (R - r)^3\n",
+           k + 1, ind.k, ind.center.x, ind.center.y, ind.center.z, ind.radius);
   }
   if (!periodic && !m.edge.members.empty())
-    append(b, "fix             friction edge spring/self {} xy   # eV/A^2, in-plane only\n", m.edge.k);
+    append(b, "fix             friction edge spring/self {} xy   # eV/A^2, in-plane only\n",
+           m.edge.k);
   for (std::size_t k = 0; k < s.nuclei.size(); ++k)
-    append(b, "fix             pull{0} nucleus{0} addforce 0.0 0.0 {1}   # eV/A, upward\n", k + 1, s.nuclei[k].force);
+    append(b, "fix             pull{0} nucleus{0} addforce 0.0 0.0 {1}   # eV/A, upward\n", k + 1,
+           s.nuclei[k].force);
   append(b, "fix             damping all viscous {}   # gamma, eV ps/A^2\n\n", m.damping);
 
   append(b, "# ---- energies of every term (eV) and per-particle outputs ----\n");
-  append(b, "variable        e_wall_atom atom \"(z<{0})*{1}*({0}-z)^2\"\n", m.wall.cutoff, m.wall.epsilon);
+  append(b, "variable        e_wall_atom atom \"(z<{0})*{1}*({0}-z)^2\"\n", m.wall.cutoff,
+         m.wall.epsilon);
   append(b, "compute         e_wall all reduce sum v_e_wall_atom\n");
   std::string indent_sum = "0";
-  for (std::size_t k = 0; k < m.indenters.size(); ++k) indent_sum += fmt::format("+f_particle{}", k + 1);
+  for (std::size_t k = 0; k < m.indenters.size(); ++k)
+    indent_sum += fmt::format("+f_particle{}", k + 1);
   append(b, "variable        e_bond equal ebond\nvariable        e_improper equal eimp\n");
   append(b, "variable        e_wall equal c_e_wall\n");
   append(b, "variable        e_indent equal {}\n", indent_sum);
   append(b, "variable        e_adhesion equal f_adhesion\n");
-  append(b, "variable        e_edge equal {}\n", (!periodic && !m.edge.members.empty()) ? "f_friction" : "0");
+  append(b, "variable        e_edge equal {}\n",
+         (!periodic && !m.edge.members.empty()) ? "f_friction" : "0");
   std::string nuclei_sum = "0";
   for (std::size_t k = 0; k < s.nuclei.size(); ++k) nuclei_sum += fmt::format("+f_pull{}", k + 1);
   append(b, "variable        e_nuclei equal {}\n", nuclei_sum);
   append(b, "compute         pe_atom all pe/atom bond improper\n");
-  append(b, "compute         stress all stress/atom NULL ke bond improper   # bar*A^3 (paper Eq. A1)\n");
+  append(
+      b,
+      "compute         stress all stress/atom NULL ke bond improper   # bar*A^3 (paper Eq. A1)\n");
   return fmt::to_string(b);
 }
 
-void write_lammps_deck(const scenario::Scenario& s, const System& sys, const std::filesystem::path& dir,
-                       const std::string& dir_name) {
+void write_lammps_deck(const scenario::Scenario& s, const System& sys,
+                       const std::filesystem::path& dir, const std::string& dir_name) {
   const auto& c = s.coarse;
   const std::string run_cmd = fmt::format("cd {} && lmp -in {}   (or: mpirun -np N lmp -in {})",
                                           dir_name, DeckFiles::input, DeckFiles::input);
-  io::LammpsData data = to_lammps_data(
-      sys, fmt::format("delam {} coarse sheet, {}; run: {}", version(), scenario_origin(s), run_cmd));
+  io::LammpsData data = to_lammps_data(sys, fmt::format("delam {} coarse sheet, {}; run: {}",
+                                                        version(), scenario_origin(s), run_cmd));
   write_file_atomically(dir / DeckFiles::data, io::format_lammps_data(data));
   write_file_atomically(dir / DeckFiles::model, format_model_lmp(s, sys));
 
@@ -223,8 +261,12 @@ void write_lammps_deck(const scenario::Scenario& s, const System& sys, const std
   append(b, "# delam coarse-grained model: the paper's damped protocol (Appendix A)\n");
   append(b, "# {}\n# written by delam {}\n", scenario_origin(s), version());
   append(b, "# run:  {}\n", run_cmd);
-  append(b, "# Stops when the largest displacement between snapshots ${{chunk}} steps apart is below\n");
-  append(b, "# ${{tol}} A (the paper's criterion), or after ${{maxsteps}} steps. Override with -var NAME VALUE.\n\n");
+  append(
+      b,
+      "# Stops when the largest displacement between snapshots ${{chunk}} steps apart is below\n");
+  append(b,
+         "# ${{tol}} A (the paper's criterion), or after ${{maxsteps}} steps. Override with -var "
+         "NAME VALUE.\n\n");
   append(b, "variable        data index {}\n", DeckFiles::data);
   append(b, "variable        chunk index {}   # steps between snapshots\n", c.snapshot_interval);
   append(b, "variable        tol index {}   # A\n", c.displacement_tolerance);
@@ -234,19 +276,30 @@ void write_lammps_deck(const scenario::Scenario& s, const System& sys, const std
   append(b, "# displacement since the last snapshot (unwrapped coordinates)\n");
   append(b, "compute         unwrapped all property/atom xu yu zu\n");
   append(b, "fix             snapshot all store/state 0 xu yu zu\n");
-  append(b, "variable        moved atom \"sqrt((c_unwrapped[1]-f_snapshot[1])^2+(c_unwrapped[2]-f_snapshot[2])^2+(c_unwrapped[3]-f_snapshot[3])^2)\"\n");
+  append(b,
+         "variable        moved atom "
+         "\"sqrt((c_unwrapped[1]-f_snapshot[1])^2+(c_unwrapped[2]-f_snapshot[2])^2+(c_unwrapped[3]-"
+         "f_snapshot[3])^2)\"\n");
   append(b, "compute         max_moved all reduce max v_moved\n");
   append(b, "thermo          ${{thermo_every}}\n");
-  append(b, "thermo_style    custom step pe v_e_bond v_e_improper v_e_wall v_e_indent v_e_adhesion v_e_edge v_e_nuclei fmax c_max_moved\n");
+  append(b,
+         "thermo_style    custom step pe v_e_bond v_e_improper v_e_wall v_e_indent v_e_adhesion "
+         "v_e_edge v_e_nuclei fmax c_max_moved\n");
   append(b, "thermo_modify   norm no format float %.10g\n");
-  append(b, "dump            trajectory all custom ${{chunk}} traj.dump id x y z xu yu zu fx fy fz c_pe_atom c_stress[*]\n");
+  append(b,
+         "dump            trajectory all custom ${{chunk}} traj.dump id x y z xu yu zu fx fy fz "
+         "c_pe_atom c_stress[*]\n");
   append(b, "dump_modify     trajectory sort id format float %.17g\n\n");
   append(b, "label           protocol\n");
-  append(b, "  variable      left equal \"v_chunk*(v_chunk<=v_maxsteps-step)+(v_maxsteps-step)*(v_chunk>v_maxsteps-step)\"\n");
+  append(b,
+         "  variable      left equal "
+         "\"v_chunk*(v_chunk<=v_maxsteps-step)+(v_maxsteps-step)*(v_chunk>v_maxsteps-step)\"\n");
   append(b, "  run           ${{left}}\n");
   append(b, "  variable      moved_max equal c_max_moved\n");
   append(b, "  print         \"delam-criterion step $(step) max_displacement ${{moved_max}} A\"\n");
-  append(b, "  if            \"${{left}} == ${{chunk}} && ${{moved_max}} < ${{tol}}\" then \"jump SELF converged\"\n");
+  append(b,
+         "  if            \"${{left}} == ${{chunk}} && ${{moved_max}} < ${{tol}}\" then \"jump "
+         "SELF converged\"\n");
   append(b, "  if            \"$(step) >= ${{maxsteps}}\" then \"jump SELF stopped\"\n");
   append(b, "  unfix         snapshot\n");
   append(b, "  fix           snapshot all store/state 0 xu yu zu\n");
@@ -259,7 +312,9 @@ void write_lammps_deck(const scenario::Scenario& s, const System& sys, const std
   append(b, "label           finish\n");
   append(b, "# the final state with forces, per-particle energy and stress\n");
   append(b, "undump          trajectory\n");
-  append(b, "dump            final all custom 1 final.dump id x y z xu yu zu fx fy fz c_pe_atom c_stress[*]\n");
+  append(b,
+         "dump            final all custom 1 final.dump id x y z xu yu zu fx fy fz c_pe_atom "
+         "c_stress[*]\n");
   append(b, "dump_modify     final sort id format float %.17g\n");
   append(b, "run             0\n");
   append(b, "write_data      final.data\n");

@@ -1,12 +1,12 @@
 #include "delam/coarse/lattice_kernel.hpp"
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
-#include <omp.h>
 
 #include "delam/common/error.hpp"
 
@@ -62,7 +62,8 @@ const AsinSeries kAsin;
 }
 
 /// acos(c) for c in [-1, 1] without a library call, so that loops calling it vectorize:
-/// acos(c) = pi - 2 asin(y), y = sqrt((1 + c)/2); for y > 1/2, asin(y) = pi/2 - 2 asin(sqrt((1 - y)/2)).
+/// acos(c) = pi - 2 asin(y), y = sqrt((1 + c)/2); for y > 1/2, asin(y) = pi/2 - 2 asin(sqrt((1 -
+/// y)/2)).
 [[gnu::always_inline]] inline double acos_vectorizable(double c) {
   const double y = std::sqrt(0.5 * (1 + c));
   const bool big = y > 0.5;
@@ -80,7 +81,8 @@ struct Geometry {
 
 /// b - a, minimum image in x and y when Periodic (a compile-time choice: no branch in SIMD loops).
 template <bool Periodic>
-[[gnu::always_inline]] inline void delta(const Geometry& g, int b, int a, double& dx, double& dy, double& dz) {
+[[gnu::always_inline]] inline void delta(const Geometry& g, int b, int a, double& dx, double& dy,
+                                         double& dz) {
   dx = g.x[b] - g.x[a];
   dy = g.y[b] - g.y[a];
   dz = g.z[b] - g.z[a];
@@ -92,8 +94,8 @@ template <bool Periodic>
 
 /// Harmonic bond p-q (E = k (r - r0)^2): force on p into f (q gets -f); returns the energy.
 template <bool Periodic>
-[[gnu::always_inline]] inline double bond_term(const Geometry& g, int p, int q, double k, double r0, double* f,
-                                               int stride) {
+[[gnu::always_inline]] inline double bond_term(const Geometry& g, int p, int q, double k, double r0,
+                                               double* f, int stride) {
   double dx, dy, dz;
   delta<Periodic>(g, p, q, dx, dy, dz);  // x_p - x_q
   const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
@@ -109,13 +111,14 @@ template <bool Periodic>
 /// kernel (terms/improper_harmonic.cpp) with a vectorizable acos. Writes fI, fJ, fK, fL (12
 /// components) to out[c * stride]; returns the energy.
 template <bool Periodic>
-[[gnu::always_inline]] inline double quad_term(const Geometry& g, int qi, int qj, int qk, int ql, double k,
-                                               double chi0, double* out, int stride) {
+[[gnu::always_inline]] inline double quad_term(const Geometry& g, int qi, int qj, int qk, int ql,
+                                               double k, double chi0, double* out, int stride) {
   double ux, uy, uz, wx, wy, wz, tx, ty, tz;
   delta<Periodic>(g, qi, qj, ux, uy, uz);
   delta<Periodic>(g, qk, qj, wx, wy, wz);
   delta<Periodic>(g, ql, qk, tx, ty, tz);
-  const double uu = ux * ux + uy * uy + uz * uz, ww = wx * wx + wy * wy + wz * wz, tt = tx * tx + ty * ty + tz * tz;
+  const double uu = ux * ux + uy * uy + uz * uz, ww = wx * wx + wy * wy + wz * wz,
+               tt = tx * tx + ty * ty + tz * tz;
   const double ru = 1 / std::sqrt(uu), rw = 1 / std::sqrt(ww), rt = 1 / std::sqrt(tt);
   const double c0 = (ux * tx + uy * ty + uz * tz) * ru * rt;
   const double c1 = (ux * wx + uy * wy + uz * wz) * ru * rw;
@@ -128,7 +131,8 @@ template <bool Periodic>
   const double gc = -2 * k * domega / s;  // dE/dc
   const double a0 = s12, a1 = s12 * c2 + c * c1 / q1, a2 = s12 * c1 + c * c2 / q2;
   const double urt = ru * rt, urw = ru * rw, trw = rt * rw;
-  const double c0u = c0 / uu, c0t = c0 / tt, c1u = c1 / uu, c1w = c1 / ww, c2t = c2 / tt, c2w = c2 / ww;
+  const double c0u = c0 / uu, c0t = c0 / tt, c1u = c1 / uu, c1w = c1 / ww, c2t = c2 / tt,
+               c2w = c2 / ww;
   // gu = a0 dc0/du + a1 dc1/du; gw = a1 dc1/dw + a2 dc2/dw; gt = a0 dc0/dt + a2 dc2/dt
   const double gux = a0 * (urt * tx - c0u * ux) + a1 * (urw * wx - c1u * ux);
   const double guy = a0 * (urt * ty - c0u * uy) + a1 * (urw * wy - c1u * uy);
@@ -140,15 +144,18 @@ template <bool Periodic>
   const double gty = a0 * (urt * uy - c0t * ty) + a2 * (-trw * wy - c2t * ty);
   const double gtz = a0 * (urt * uz - c0t * tz) + a2 * (-trw * wz - c2t * tz);
   out[0] = -gc * gux, out[stride] = -gc * guy, out[2 * stride] = -gc * guz;  // I
-  out[3 * stride] = gc * (gux + gwx), out[4 * stride] = gc * (guy + gwy), out[5 * stride] = gc * (guz + gwz);  // J
-  out[6 * stride] = -gc * (gwx - gtx), out[7 * stride] = -gc * (gwy - gty), out[8 * stride] = -gc * (gwz - gtz);  // K
+  out[3 * stride] = gc * (gux + gwx), out[4 * stride] = gc * (guy + gwy),
+          out[5 * stride] = gc * (guz + gwz);  // J
+  out[6 * stride] = -gc * (gwx - gtx), out[7 * stride] = -gc * (gwy - gty),
+          out[8 * stride] = -gc * (gwz - gtz);                                              // K
   out[9 * stride] = -gc * gtx, out[10 * stride] = -gc * gty, out[11 * stride] = -gc * gtz;  // L
   return k * domega * domega;
 }
 
 /// Exact-kernel quad (signed dihedral, Blondel-Karplus gradient); scalar (atan2).
 template <bool Periodic>
-inline double quad_term_exact(const Geometry& g, int qi, int qj, int qk, int ql, double k, double chi0, double out[12]) {
+inline double quad_term_exact(const Geometry& g, int qi, int qj, int qk, int ql, double k,
+                              double chi0, double out[12]) {
   Vec3 u, w, t;
   delta<Periodic>(g, qi, qj, u.x, u.y, u.z);
   delta<Periodic>(g, qk, qj, w.x, w.y, w.z);
@@ -181,11 +188,26 @@ struct Row {
     if constexpr (Wrap) return (c + nx) % nx;
     return c;
   }
-  template <bool Wrap = false> int e(int i) const { return base + col<Wrap>(i + 1); }
-  template <bool Wrap = false> int w(int i) const { return base + col<Wrap>(i - 1); }
-  template <bool Wrap = false> int ur(int i) const { return up + col<Wrap>(i + par); }
-  template <bool Wrap = false> int ul(int i) const { return up + col<Wrap>(i + par - 1); }
-  template <bool Wrap = false> int dr(int i) const { return down + col<Wrap>(i + par); }
+  template <bool Wrap = false>
+  int e(int i) const {
+    return base + col<Wrap>(i + 1);
+  }
+  template <bool Wrap = false>
+  int w(int i) const {
+    return base + col<Wrap>(i - 1);
+  }
+  template <bool Wrap = false>
+  int ur(int i) const {
+    return up + col<Wrap>(i + par);
+  }
+  template <bool Wrap = false>
+  int ul(int i) const {
+    return up + col<Wrap>(i + par - 1);
+  }
+  template <bool Wrap = false>
+  int dr(int i) const {
+    return down + col<Wrap>(i + par);
+  }
 };
 
 enum Dir { kE, kNE, kNW };
@@ -200,7 +222,8 @@ LatticeForces::LatticeForces(const scenario::SheetLattice& lattice, const Model&
     int colour = b % 2;
     // Periodic with an odd number of blocks: the last and the first block touch (rows ny-1, 0).
     if (lat_.periodic && nblocks % 2 == 1 && b == nblocks - 1 && nblocks > 1) colour = 2;
-    colours_[static_cast<std::size_t>(colour)].push_back({b * kBlockRows, std::min(lat_.ny, (b + 1) * kBlockRows)});
+    colours_[static_cast<std::size_t>(colour)].push_back(
+        {b * kBlockRows, std::min(lat_.ny, (b + 1) * kBlockRows)});
   }
   candidates_.assign(model_.indenters.size(), {});
   scratch_.assign(static_cast<std::size_t>(threads_), {});
@@ -243,8 +266,8 @@ inline void quad_of(const Row& row, int i, int idx[4]) {
 /// offsets) are computed by a SIMD loop into scratch s (15 x nx) and then added to f; the two
 /// seam columns of periodic sheets are done one by one.
 template <int D, bool Periodic>
-void row_direction(const Geometry& g, const Row& row, const Params& prm, bool with_quad, double* fx, double* fy,
-                   double* fz, double* s, double& e_bond, double& e_quad) {
+void row_direction(const Geometry& g, const Row& row, const Params& prm, bool with_quad, double* fx,
+                   double* fy, double* fz, double* s, double& e_bond, double& e_quad) {
   const int nx = row.nx;
   constexpr bool periodic = Periodic;
   int lo = 0, hi = nx;  // bond columns [lo, hi)
@@ -256,7 +279,8 @@ void row_direction(const Geometry& g, const Row& row, const Params& prm, bool wi
   const int vlo = periodic ? 1 : lo, vhi = periodic ? nx - 1 : hi;
   double eb = 0;
 #pragma omp simd reduction(+ : eb)
-  for (int i = vlo; i < vhi; ++i) eb += bond_term<Periodic>(g, row.base + i, bond_partner<D>(row, i), prm.kb, prm.r0, s + i, nx);
+  for (int i = vlo; i < vhi; ++i)
+    eb += bond_term<Periodic>(g, row.base + i, bond_partner<D>(row, i), prm.kb, prm.r0, s + i, nx);
 #pragma omp simd
   for (int i = vlo; i < vhi; ++i) {
     const int p = row.base + i;
@@ -293,8 +317,8 @@ void row_direction(const Geometry& g, const Row& row, const Params& prm, bool wi
   if (!prm.exact) {
 #pragma omp simd reduction(+ : eq)
     for (int i = qlo; i < qhi; ++i)
-      eq += quad_term<Periodic>(g, quad_index<D, 0>(row, i), row.base + i, quad_index<D, 2>(row, i), quad_index<D, 3>(row, i),
-                      prm.kq, prm.chi0, s + 3 * nx + i, nx);
+      eq += quad_term<Periodic>(g, quad_index<D, 0>(row, i), row.base + i, quad_index<D, 2>(row, i),
+                                quad_index<D, 3>(row, i), prm.kq, prm.chi0, s + 3 * nx + i, nx);
   } else {
     for (int i = qlo; i < qhi; ++i) {
       int idx[4];
@@ -323,8 +347,10 @@ void row_direction(const Geometry& g, const Row& row, const Params& prm, bool wi
       int idx[4];
       quad_of<D, true>(row, i, idx);
       double out[12];
-      eq += prm.exact ? quad_term_exact<Periodic>(g, idx[0], idx[1], idx[2], idx[3], prm.kq, prm.chi0, out)
-                      : quad_term<Periodic>(g, idx[0], idx[1], idx[2], idx[3], prm.kq, prm.chi0, out, 1);
+      eq +=
+          prm.exact
+              ? quad_term_exact<Periodic>(g, idx[0], idx[1], idx[2], idx[3], prm.kq, prm.chi0, out)
+              : quad_term<Periodic>(g, idx[0], idx[1], idx[2], idx[3], prm.kq, prm.chi0, out, 1);
       for (int a = 0; a < 4; ++a) {
         fx[idx[a]] += out[3 * a];
         fy[idx[a]] += out[3 * a + 1];
@@ -340,8 +366,8 @@ void LatticeForces::rows_internal(const SoA& xs, SoA& f, int row_begin, int row_
                                   double& e_quad, std::vector<double>& scratch) const {
   const int nx = lat_.nx, ny = lat_.ny;
   const bool periodic = lat_.periodic;
-  const Geometry g{xs.x.data(), xs.y.data(), xs.z.data(), periodic, lat_.size_x(), lat_.size_y(),
-                   1 / lat_.size_x(), 1 / lat_.size_y()};
+  const Geometry g{xs.x.data(),   xs.y.data(),   xs.z.data(),       periodic,
+                   lat_.size_x(), lat_.size_y(), 1 / lat_.size_x(), 1 / lat_.size_y()};
   const Params prm{model_.bond.k, model_.bond.r0, model_.improper.k, model_.improper.chi0,
                    model_.improper.kernel == scenario::BendingKernel::exact};
   scratch.resize(static_cast<std::size_t>(15) * nx);
@@ -433,7 +459,8 @@ Energies LatticeForces::compute(const SoA& x, SoA& f) {
   if (below > 0) {
     for (std::size_t i = 0; i < n; ++i)
       if (!(x.z[i] > 0))
-        throw Error(fmt::format("particle {} is at or below the substrate plane (z = {:.6g} A)", i + 1, x.z[i]));
+        throw Error(fmt::format("particle {} is at or below the substrate plane (z = {:.6g} A)",
+                                i + 1, x.z[i]));
   }
   e.adhesion = e_adh;
   e.wall = e_wall;

@@ -33,7 +33,8 @@ FireResult minimize_fire(System& sys, const FireOptions& o) {
   };
   auto max_force = [&] {
     double m = 0;
-    for (std::size_t i = 0; i < n; ++i) m = std::max(m, f.x[i] * f.x[i] + f.y[i] * f.y[i] + f.z[i] * f.z[i]);
+    for (std::size_t i = 0; i < n; ++i)
+      m = std::max(m, f.x[i] * f.x[i] + f.y[i] * f.y[i] + f.z[i] * f.z[i]);
     return std::sqrt(m);
   };
 
@@ -121,7 +122,8 @@ FireResult minimize_fire(System& sys, const FireOptions& o) {
       throw Error(fmt::format("fire iteration {}: {}", it + 1, err.what()));
     }
     r.max_force = max_force();
-    if (!std::isfinite(r.max_force)) throw Error(fmt::format("fire iteration {}: non-finite forces", it + 1));
+    if (!std::isfinite(r.max_force))
+      throw Error(fmt::format("fire iteration {}: non-finite forces", it + 1));
     progress.update(it + 1, r.max_force, "max |F| (eV/A)");
   }
   r.iterations = it;
@@ -135,4 +137,3 @@ FireResult minimize_fire(System& sys, const FireOptions& o) {
 }
 
 }  // namespace delam::coarse
-

@@ -36,10 +36,14 @@ Model build_model(const scenario::Scenario& s, const scenario::SheetLattice& lat
 
   const double zlo = 0, zhi = start_height(s) + 10;
   if (lat.periodic) {
-    m.box = {{-lat.size_x() / 2, -lat.size_y() / 2, zlo}, {lat.size_x() / 2, lat.size_y() / 2, zhi}, true};
+    m.box = {{-lat.size_x() / 2, -lat.size_y() / 2, zlo},
+             {lat.size_x() / 2, lat.size_y() / 2, zhi},
+             true};
   } else {
     const double pad = lat.a;
-    m.box = {{lat.xmin() - pad, lat.ymin() - pad, zlo}, {lat.xmax() + pad, lat.ymax() + pad, zhi}, false};
+    m.box = {{lat.xmin() - pad, lat.ymin() - pad, zlo},
+             {lat.xmax() + pad, lat.ymax() + pad, zhi},
+             false};
     const double band = c.edge_band_nm * 10;
     m.inner_xlo = lat.xmin() + band;
     m.inner_xhi = lat.xmax() - band;

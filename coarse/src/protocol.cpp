@@ -35,10 +35,11 @@ ProtocolResult run_damped_protocol(System& sys, const ProtocolOptions& opt) {
       eta = fmt::format(", ~{:.0f} chunks to the criterion", std::ceil(left));
     }
     previous = d;
-    progress.message(fmt::format("step {}, {:.0f} steps/s, max displacement {:.3e} A per {} steps, max |F| {:.3e} eV/A, "
-                                 "E {:.6g} eV{}",
-                                 sys.step, progress.rate(sys.step), d, opt.snapshot_interval, status.max_force,
-                                 status.energy.potential(), eta));
+    progress.message(fmt::format(
+        "step {}, {:.0f} steps/s, max displacement {:.3e} A per {} steps, max |F| {:.3e} eV/A, "
+        "E {:.6g} eV{}",
+        sys.step, progress.rate(sys.step), d, opt.snapshot_interval, status.max_force,
+        status.energy.potential(), eta));
     if (opt.on_chunk) opt.on_chunk(sys, status);
     if (chunk == opt.snapshot_interval && d < opt.tolerance) {
       result.criterion_met = true;
@@ -76,8 +77,10 @@ std::string format_state_dump(const System& sys, const StateReport& r) {
   if (!m.box.periodic_xy) {
     frame.box.flags = {"mm", "mm", "mm"};
     for (const Vec3& p : sys.state.x) {
-      frame.box.lo = {std::min(frame.box.lo.x, p.x), std::min(frame.box.lo.y, p.y), std::min(frame.box.lo.z, p.z)};
-      frame.box.hi = {std::max(frame.box.hi.x, p.x), std::max(frame.box.hi.y, p.y), std::max(frame.box.hi.z, p.z)};
+      frame.box.lo = {std::min(frame.box.lo.x, p.x), std::min(frame.box.lo.y, p.y),
+                      std::min(frame.box.lo.z, p.z)};
+      frame.box.hi = {std::max(frame.box.hi.x, p.x), std::max(frame.box.hi.y, p.y),
+                      std::max(frame.box.hi.z, p.z)};
     }
   } else {
     frame.box.flags = {"pp", "pp", "mm"};
@@ -86,7 +89,8 @@ std::string format_state_dump(const System& sys, const StateReport& r) {
       frame.box.hi.z = std::max(frame.box.hi.z, p.z);
     }
   }
-  frame.columns = {"type", "x", "y", "z", "fx", "fy", "fz", "pe", "sxx", "syy", "szz", "sxy", "sxz", "syz"};
+  frame.columns = {"type", "x",   "y",   "z",   "fx",  "fy",  "fz",
+                   "pe",   "sxx", "syy", "szz", "sxy", "sxz", "syz"};
   const std::size_t n = sys.state.x.size(), nc = frame.columns.size();
   std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), 0);

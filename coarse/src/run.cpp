@@ -15,9 +15,12 @@ namespace fs = std::filesystem;
 
 const char* to_string(Integrator i) {
   switch (i) {
-    case Integrator::damped: return "damped";
-    case Integrator::fast: return "fast";
-    case Integrator::fire: return "fire";
+    case Integrator::damped:
+      return "damped";
+    case Integrator::fast:
+      return "fast";
+    case Integrator::fire:
+      return "fire";
   }
   return "?";
 }
@@ -29,11 +32,19 @@ using clock_type = std::chrono::steady_clock;
 /// Decides when to checkpoint (first chunk end after N steps or M minutes) and writes them.
 class Checkpointer {
  public:
-  Checkpointer(fs::path file, std::uint64_t hash, Integrator integrator, const RunSettings& s, double elapsed_before)
-      : file_(std::move(file)), hash_(hash), integrator_(integrator), settings_(s), before_(elapsed_before),
-        start_(clock_type::now()), last_(start_) {}
+  Checkpointer(fs::path file, std::uint64_t hash, Integrator integrator, const RunSettings& s,
+               double elapsed_before)
+      : file_(std::move(file)),
+        hash_(hash),
+        integrator_(integrator),
+        settings_(s),
+        before_(elapsed_before),
+        start_(clock_type::now()),
+        last_(start_) {}
 
-  double elapsed() const { return before_ + std::chrono::duration<double>(clock_type::now() - start_).count(); }
+  double elapsed() const {
+    return before_ + std::chrono::duration<double>(clock_type::now() - start_).count();
+  }
 
   bool due(std::int64_t step) const {
     const double minutes = std::chrono::duration<double>(clock_type::now() - last_).count() / 60;
@@ -41,9 +52,9 @@ class Checkpointer {
            (settings_.checkpoint_minutes > 0 && minutes >= settings_.checkpoint_minutes);
   }
 
-  void write(const System& sys, const std::string& phase, std::int64_t chunks, double last_displacement,
-             std::vector<double> scalars = {}, const std::vector<Vec3>* x = nullptr,
-             const std::vector<Vec3>* v = nullptr) {
+  void write(const System& sys, const std::string& phase, std::int64_t chunks,
+             double last_displacement, std::vector<double> scalars = {},
+             const std::vector<Vec3>* x = nullptr, const std::vector<Vec3>* v = nullptr) {
     Checkpoint c;
     c.scenario_hash = hash_;
     c.integrator = to_string(integrator_);
@@ -72,37 +83,45 @@ class Checkpointer {
 };
 
 FireState fire_state_from(const Checkpoint& c) {
-  if (c.scalars.size() != 5) throw InputError("checkpoint", 0, "corrupted checkpoint: FIRE state has the wrong size");
-  return {static_cast<std::int64_t>(c.scalars[0]), c.scalars[1], c.scalars[2], static_cast<int>(c.scalars[3]),
-          static_cast<int>(c.scalars[4]), c.x, c.v};
+  if (c.scalars.size() != 5)
+    throw InputError("checkpoint", 0, "corrupted checkpoint: FIRE state has the wrong size");
+  return {static_cast<std::int64_t>(c.scalars[0]),
+          c.scalars[1],
+          c.scalars[2],
+          static_cast<int>(c.scalars[3]),
+          static_cast<int>(c.scalars[4]),
+          c.x,
+          c.v};
 }
 
 }  // namespace
 
-RunOutcome run_to_state(System& sys, std::uint64_t scenario_hash, const scenario::CoarseParams& params,
-                        const RunSettings& settings, const fs::path& checkpoint_file, bool resume,
-                        const FrameSink& frames) {
+RunOutcome run_to_state(System& sys, std::uint64_t scenario_hash,
+                        const scenario::CoarseParams& params, const RunSettings& settings,
+                        const fs::path& checkpoint_file, bool resume, const FrameSink& frames) {
   RunOutcome out;
   out.integrator = settings.integrator;
   std::optional<Checkpoint> ck;
   if (resume && fs::exists(checkpoint_file)) {
     ck = read_checkpoint(checkpoint_file);
     if (ck->scenario_hash != scenario_hash)
-      throw InputError(checkpoint_file.string(), 0, "the checkpoint belongs to another scenario (its input hash differs)");
+      throw InputError(checkpoint_file.string(), 0,
+                       "the checkpoint belongs to another scenario (its input hash differs)");
     if (ck->integrator != to_string(settings.integrator))
       throw InputError(checkpoint_file.string(), 0,
-                       fmt::format("the checkpoint is of a --integrator {} run, not {}", ck->integrator,
-                                   to_string(settings.integrator)));
+                       fmt::format("the checkpoint is of a --integrator {} run, not {}",
+                                   ck->integrator, to_string(settings.integrator)));
     if (ck->x.size() != sys.state.x.size())
       throw InputError(checkpoint_file.string(), 0,
-                       fmt::format("corrupted checkpoint: {} particles, the scenario has {}", ck->x.size(),
-                                   sys.state.x.size()));
+                       fmt::format("corrupted checkpoint: {} particles, the scenario has {}",
+                                   ck->x.size(), sys.state.x.size()));
     sys.state.x = ck->x;
     sys.state.v = ck->v;
     sys.step = ck->step;
     out.resumed = true;
   }
-  Checkpointer saver(checkpoint_file, scenario_hash, settings.integrator, settings, ck ? ck->elapsed_seconds : 0.0);
+  Checkpointer saver(checkpoint_file, scenario_hash, settings.integrator, settings,
+                     ck ? ck->elapsed_seconds : 0.0);
 
   ProtocolOptions popt;
   popt.snapshot_interval = params.snapshot_interval;
@@ -111,7 +130,8 @@ RunOutcome run_to_state(System& sys, std::uint64_t scenario_hash, const scenario
   popt.quiet = settings.quiet;
   popt.threads = settings.threads;
   popt.chunks_done = ck ? ck->chunks : 0;
-  if (settings.steps) popt.tolerance = 0;  // exactly N steps; the criterion is reported, not applied
+  if (settings.steps)
+    popt.tolerance = 0;  // exactly N steps; the criterion is reported, not applied
 
   auto damped_phase = [&](const std::string& phase, double stop_below) {
     popt.stop_below = stop_below;
@@ -126,7 +146,8 @@ RunOutcome run_to_state(System& sys, std::uint64_t scenario_hash, const scenario
     out.last_max_displacement = r.last_max_displacement;
     out.max_force = r.max_force;
     out.energy = r.energy;
-    out.criterion_met = settings.steps ? r.last_max_displacement < params.displacement_tolerance : r.criterion_met;
+    out.criterion_met =
+        settings.steps ? r.last_max_displacement < params.displacement_tolerance : r.criterion_met;
     return r;
   };
 
@@ -139,10 +160,9 @@ RunOutcome run_to_state(System& sys, std::uint64_t scenario_hash, const scenario
     fo.checkpoint_every = 1000;
     fo.on_checkpoint = [&](const FireState& st) {
       if (!saver.due(sys.step)) return;
-      saver.write(sys, phase, popt.chunks_done,
-                  out.last_max_displacement,
-                  {static_cast<double>(st.iteration), st.dt, st.alpha, static_cast<double>(st.positive),
-                   static_cast<double>(st.negative)},
+      saver.write(sys, phase, popt.chunks_done, out.last_max_displacement,
+                  {static_cast<double>(st.iteration), st.dt, st.alpha,
+                   static_cast<double>(st.positive), static_cast<double>(st.negative)},
                   &st.x, &st.v);
     };
     FireState resumed;
@@ -205,7 +225,8 @@ RunOutcome run_to_state(System& sys, std::uint64_t scenario_hash, const scenario
           const Vec3 a1 = x1[i] - x0[i], a2 = sys.state.x[i] - x1[i];
           d11 += dot(a1, a1), d12 += dot(a1, a2), d22 += dot(a2, a2);
         }
-        const double ratio = d11 > 0 ? d12 / d11 : 0, cosine = d11 > 0 && d22 > 0 ? d12 / std::sqrt(d11 * d22) : 0;
+        const double ratio = d11 > 0 ? d12 / d11 : 0,
+                     cosine = d11 > 0 && d22 > 0 ? d12 / std::sqrt(d11 * d22) : 0;
         double jump_max = 0;
         // Jump along the slowest mode, but only to where the damped run would be a chunk before it
         // meets the criterion (its chunk displacement d R^k falls to the tolerance, R = r^2 per
@@ -213,23 +234,27 @@ RunOutcome run_to_state(System& sys, std::uint64_t scenario_hash, const scenario
         // equilibrium it is still creeping toward.
         double chunks_ahead = 0;
         if (cosine > settings.fast_min_cosine && ratio > 0 && ratio < 0.999)
-          chunks_ahead = std::floor(std::log(params.displacement_tolerance / d) / std::log(ratio * ratio)) - 1;
+          chunks_ahead =
+              std::floor(std::log(params.displacement_tolerance / d) / std::log(ratio * ratio)) - 1;
         if (chunks_ahead >= 1) {
           double scale = ratio * (1 - std::pow(ratio, 2 * chunks_ahead)) / (1 - ratio);
-          for (std::size_t i = 0; i < x0.size(); ++i) jump_max = std::max(jump_max, norm(sys.state.x[i] - x1[i]));
+          for (std::size_t i = 0; i < x0.size(); ++i)
+            jump_max = std::max(jump_max, norm(sys.state.x[i] - x1[i]));
           jump_max *= scale;
-          if (jump_max > settings.fast_max_jump) scale *= settings.fast_max_jump / jump_max, jump_max = settings.fast_max_jump;
+          if (jump_max > settings.fast_max_jump)
+            scale *= settings.fast_max_jump / jump_max, jump_max = settings.fast_max_jump;
           for (std::size_t i = 0; i < x0.size(); ++i) {
             sys.state.x[i] += scale * (sys.state.x[i] - x1[i]);
             sys.state.v[i] = {};
           }
           ++out.fire_iterations;  // extrapolations
         }
-        progress.message(fmt::format("step {}, max displacement {:.3e} A per {} steps, max |F| {:.3e} eV/A; "
-                                     "extrapolated {:.3g} A, {:.0f} chunks ahead (decay ratio {:.4f} per {} steps, "
-                                     "cosine {:.3f})",
-                                     sys.step, d, params.snapshot_interval, status.max_force, jump_max,
-                                     std::max(0.0, chunks_ahead), ratio, half, cosine));
+        progress.message(fmt::format(
+            "step {}, max displacement {:.3e} A per {} steps, max |F| {:.3e} eV/A; "
+            "extrapolated {:.3g} A, {:.0f} chunks ahead (decay ratio {:.4f} per {} steps, "
+            "cosine {:.3f})",
+            sys.step, d, params.snapshot_interval, status.max_force, jump_max,
+            std::max(0.0, chunks_ahead), ratio, half, cosine));
         if (saver.due(sys.step)) saver.write(sys, "tail", popt.chunks_done, d);
       }
       break;

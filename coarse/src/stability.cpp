@@ -33,7 +33,8 @@ double max_angular_frequency(const scenario::Scenario& s) {
   sys.model.bond = {n * s.coarse.k_stretch, s.coarse.lattice};
   sys.model.improper = {static_cast<double>(n) * n * n * s.coarse.k_bend, 3.14159265358979323846,
                         scenario::BendingKernel::exact};
-  sys.model.box = {{-lat.size_x() / 2, -lat.size_y() / 2, -10}, {lat.size_x() / 2, lat.size_y() / 2, 10}, true};
+  sys.model.box = {
+      {-lat.size_x() / 2, -lat.size_y() / 2, -10}, {lat.size_x() / 2, lat.size_y() / 2, 10}, true};
   const std::size_t count = static_cast<std::size_t>(lat.count());
   std::vector<Vec3> x0(count), xp(count), xm(count), fp(count), fm(count), v(count), hv(count);
   for (int j = 0; j < lat.ny; ++j)
@@ -74,10 +75,11 @@ void check_timestep_stability(const scenario::Scenario& s) {
   if (omega_dt < 2.0) return;
   // omega scales as 1/sqrt(m): stable with margin (omega dt <= 1.6) from this mass on.
   const double needed = s.coarse.mass * (omega_dt / 1.6) * (omega_dt / 1.6);
-  throw InputError(s.source.string(), 0, "coarse.mass", fmt::format("{}", s.coarse.mass),
-                   fmt::format("timestep {} ps is unstable for {} layer(s) at this mass (omega_max dt = "
-                               "{:.2f} >= 2); use coarse.mass >= {:.3g} g/mol or a smaller coarse.timestep",
-                               s.coarse.timestep, s.sheet.layers, omega_dt, needed));
+  throw InputError(
+      s.source.string(), 0, "coarse.mass", fmt::format("{}", s.coarse.mass),
+      fmt::format("timestep {} ps is unstable for {} layer(s) at this mass (omega_max dt = "
+                  "{:.2f} >= 2); use coarse.mass >= {:.3g} g/mol or a smaller coarse.timestep",
+                  s.coarse.timestep, s.sheet.layers, omega_dt, needed));
 }
 
 }  // namespace delam::coarse

@@ -16,15 +16,17 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kObservables[] = {"energy_bond", "energy_improper", "energy_wall", "energy_indent",
-                                        "energy_adhesion", "energy_edge_springs", "energy_nuclei",
-                                        "energy_potential", "max_force", "max_displacement"};
+constexpr const char* kObservables[] = {
+    "energy_bond",     "energy_improper",     "energy_wall",   "energy_indent",
+    "energy_adhesion", "energy_edge_springs", "energy_nuclei", "energy_potential",
+    "max_force",       "max_displacement"};
 constexpr int kObservableCount = 10;
 
 void observables_of(const ChunkStatus& st, double out[kObservableCount]) {
   const Energies& e = st.energy;
-  const double values[kObservableCount] = {e.bond, e.improper, e.wall, e.indent, e.adhesion, e.edge_springs,
-                                           e.nuclei, e.potential(), st.max_force, st.max_displacement};
+  const double values[kObservableCount] = {
+      e.bond,         e.improper, e.wall,        e.indent,     e.adhesion,
+      e.edge_springs, e.nuclei,   e.potential(), st.max_force, st.max_displacement};
   std::memcpy(out, values, sizeof values);
 }
 
@@ -32,12 +34,15 @@ const char* unit_of(int k) { return k < 8 ? "eV" : k == 8 ? "eV Angstrom-1" : "A
 
 }  // namespace
 
-TrajectoryRecorder::TrajectoryRecorder(fs::path file, std::size_t particles, std::int64_t keep_bytes)
+TrajectoryRecorder::TrajectoryRecorder(fs::path file, std::size_t particles,
+                                       std::int64_t keep_bytes)
     : file_(std::move(file)), n_(particles) {
   std::error_code ec;
   if (fs::exists(file_, ec)) fs::resize_file(file_, static_cast<std::uintmax_t>(keep_bytes), ec);
   out_ = std::fopen(file_.c_str(), keep_bytes > 0 ? "ab" : "wb");
-  if (!out_) throw Error(fmt::format("{}: cannot write the trajectory record: {}", file_.string(), std::strerror(errno)));
+  if (!out_)
+    throw Error(fmt::format("{}: cannot write the trajectory record: {}", file_.string(),
+                            std::strerror(errno)));
 }
 
 TrajectoryRecorder::~TrajectoryRecorder() {
@@ -48,22 +53,26 @@ void TrajectoryRecorder::record(const System& sys, const ChunkStatus& st) {
   const double time = static_cast<double>(sys.step) * sys.model.timestep;
   double obs[kObservableCount];
   observables_of(st, obs);
-  bool ok = std::fwrite(&sys.step, sizeof sys.step, 1, out_) == 1 && std::fwrite(&time, sizeof time, 1, out_) == 1 &&
+  bool ok = std::fwrite(&sys.step, sizeof sys.step, 1, out_) == 1 &&
+            std::fwrite(&time, sizeof time, 1, out_) == 1 &&
             std::fwrite(obs, sizeof obs, 1, out_) == 1 &&
             std::fwrite(sys.state.x.data(), sizeof(Vec3), n_, out_) == n_;
-  if (!ok) throw Error(fmt::format("{}: trajectory write failed: {}", file_.string(), std::strerror(errno)));
+  if (!ok)
+    throw Error(
+        fmt::format("{}: trajectory write failed: {}", file_.string(), std::strerror(errno)));
   last_step_ = sys.step;
 }
 
 std::int64_t TrajectoryRecorder::sync() {
   if (std::fflush(out_) != 0 || ::fsync(::fileno(out_)) != 0)
-    throw Error(fmt::format("{}: trajectory flush failed: {}", file_.string(), std::strerror(errno)));
+    throw Error(
+        fmt::format("{}: trajectory flush failed: {}", file_.string(), std::strerror(errno)));
   return static_cast<std::int64_t>(std::ftell(out_));
 }
 
-void write_run_h5md(const fs::path& h5md, const fs::path& record, const System& sys, const scenario::Scenario& s,
-                    const std::vector<Vec3>& final_force, const std::vector<Virial>& final_stress,
-                    const ChunkStatus& final_status) {
+void write_run_h5md(const fs::path& h5md, const fs::path& record, const System& sys,
+                    const scenario::Scenario& s, const std::vector<Vec3>& final_force,
+                    const std::vector<Virial>& final_stress, const ChunkStatus& final_status) {
   io::H5mdHeader header;
   header.creator_version = std::string(version());
   header.ids = sys.ids;
@@ -72,22 +81,26 @@ void write_run_h5md(const fs::path& h5md, const fs::path& record, const System& 
   header.box.ly = sys.model.box.ly();
   header.scenario_toml = s.text;
   header.model = "coarse";
-  header.extra = {{"scenario_name", s.name}, {"scenario_fnv1a64", fmt::format("{:016x}", s.source_hash)}};
+  header.extra = {{"scenario_name", s.name},
+                  {"scenario_fnv1a64", fmt::format("{:016x}", s.source_hash)}};
   io::H5mdWriter writer(h5md, header);
   const std::size_t n = sys.state.x.size();
   std::vector<Vec3> x(n);
   std::ifstream in(record, std::ios::binary);
   auto frame = [&](std::int64_t step, double time, const double* obs, const Vec3* pos) {
     writer.append_position(step, time, pos);
-    for (int k = 0; k < kObservableCount; ++k) writer.append_observable(kObservables[k], step, time, obs[k], unit_of(k));
+    for (int k = 0; k < kObservableCount; ++k)
+      writer.append_observable(kObservables[k], step, time, obs[k], unit_of(k));
   };
   std::int64_t step = -1;
   double time = 0, obs[kObservableCount];
   while (in.read(reinterpret_cast<char*>(&step), sizeof step)) {
-    if (!in.read(reinterpret_cast<char*>(&time), sizeof time) || !in.read(reinterpret_cast<char*>(obs), sizeof obs) ||
+    if (!in.read(reinterpret_cast<char*>(&time), sizeof time) ||
+        !in.read(reinterpret_cast<char*>(obs), sizeof obs) ||
         !in.read(reinterpret_cast<char*>(x.data()), static_cast<std::streamsize>(n * sizeof(Vec3))))
       throw Error(fmt::format("{}: truncated trajectory record", record.string()));
-    if (step == sys.step) break;  // the final state is written below, with its velocities and stress
+    if (step == sys.step)
+      break;  // the final state is written below, with its velocities and stress
     frame(step, time, obs, x.data());
   }
   const double t_end = static_cast<double>(sys.step) * sys.model.timestep;

@@ -27,8 +27,9 @@ void put_big_endian(std::string& out, T value) {
 
 }  // namespace
 
-void write_vtk(const std::filesystem::path& file, const System& sys, std::span<const std::array<int, 3>> tris,
-               std::span<const double> trace, const std::string& title) {
+void write_vtk(const std::filesystem::path& file, const System& sys,
+               std::span<const std::array<int, 3>> tris, std::span<const double> trace,
+               const std::string& title) {
   const auto& x = sys.state.x;
   std::string out;
   out.reserve(x.size() * 48 + tris.size() * 16 + 256);
@@ -48,7 +49,8 @@ void write_vtk(const std::filesystem::path& file, const System& sys, std::span<c
     put_big_endian<std::int32_t>(out, 3);
     for (int v : t) put_big_endian<std::int32_t>(out, v);
   }
-  out += fmt::format("\nPOINT_DATA {}\nSCALARS height_A double 1\nLOOKUP_TABLE default\n", x.size());
+  out +=
+      fmt::format("\nPOINT_DATA {}\nSCALARS height_A double 1\nLOOKUP_TABLE default\n", x.size());
   for (const Vec3& p : x) put_big_endian(out, p.z);
   out += "\nSCALARS stress_trace_GPa double 1\nLOOKUP_TABLE default\n";
   for (double v : trace) put_big_endian(out, v);

@@ -74,8 +74,8 @@ StagedDirectory::StagedDirectory(fs::path target, ExistingOutput mode)
   }
   fs::create_directories(staging_, ec);
   if (ec)
-    throw Error(fmt::format("{}: cannot create output directory: {}", staging_.string(),
-                            ec.message()));
+    throw Error(
+        fmt::format("{}: cannot create output directory: {}", staging_.string(), ec.message()));
 }
 
 StagedDirectory::~StagedDirectory() {

@@ -18,8 +18,8 @@ namespace delam {
 namespace fs = std::filesystem;
 
 std::string ProcessResult::describe() const {
-  if (term_signal != 0) return fmt::format("killed by signal {} ({})", term_signal,
-                                           strsignal(term_signal));
+  if (term_signal != 0)
+    return fmt::format("killed by signal {} ({})", term_signal, strsignal(term_signal));
   return fmt::format("exit code {}", exit_code);
 }
 

@@ -7,9 +7,15 @@
 namespace delam {
 using clock = std::chrono::steady_clock;
 
-Progress::Progress(std::string label, std::int64_t total, double interval_s, bool quiet, std::int64_t first_step)
-    : label_(std::move(label)), total_(total), interval_s_(interval_s), quiet_(quiet), first_step_(first_step),
-      start_(clock::now()), last_(start_) {}
+Progress::Progress(std::string label, std::int64_t total, double interval_s, bool quiet,
+                   std::int64_t first_step)
+    : label_(std::move(label)),
+      total_(total),
+      interval_s_(interval_s),
+      quiet_(quiet),
+      first_step_(first_step),
+      start_(clock::now()),
+      last_(start_) {}
 
 double Progress::elapsed_s() const {
   return std::chrono::duration<double>(clock::now() - start_).count();
@@ -22,7 +28,8 @@ double Progress::rate(std::int64_t step) const {
 
 void Progress::message(const std::string& text, bool force) {
   auto now = clock::now();
-  if (quiet_ || (!force && std::chrono::duration<double>(now - last_).count() < interval_s_)) return;
+  if (quiet_ || (!force && std::chrono::duration<double>(now - last_).count() < interval_s_))
+    return;
   last_ = now;
   std::fprintf(stderr, "%s: %s\n", label_.c_str(), text.c_str());
 }

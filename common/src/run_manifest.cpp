@@ -11,8 +11,9 @@
 namespace delam {
 
 void write_run_manifest(const std::filesystem::path& dir, const RunManifest& m) {
-  nlohmann::json j = {{"format", "delam-run"}, {"version", RunManifest::kVersion}, {"model", m.model},
-                      {"scenario", m.scenario}, {"outputs", m.outputs}, {"status", m.status},
+  nlohmann::json j = {{"format", "delam-run"}, {"version", RunManifest::kVersion},
+                      {"model", m.model},      {"scenario", m.scenario},
+                      {"outputs", m.outputs},  {"status", m.status},
                       {"message", m.message}};
   write_file_atomically(dir / "run.json", j.dump(2) + "\n");
 }
@@ -28,10 +29,12 @@ RunManifest read_run_manifest(const std::filesystem::path& dir) {
     throw InputError(file.string(), 0, fmt::format("malformed JSON: {}", e.what()));
   }
   if (j.value("format", "") != "delam-run")
-    throw InputError(file.string(), 0, "format", j.value("format", "(missing)"), "expected \"delam-run\"");
+    throw InputError(file.string(), 0, "format", j.value("format", "(missing)"),
+                     "expected \"delam-run\"");
   if (j.value("version", 0) != RunManifest::kVersion)
-    throw InputError(file.string(), 0, "version", std::to_string(j.value("version", 0)),
-                     fmt::format("unsupported run.json version (this delam reads {})", RunManifest::kVersion));
+    throw InputError(
+        file.string(), 0, "version", std::to_string(j.value("version", 0)),
+        fmt::format("unsupported run.json version (this delam reads {})", RunManifest::kVersion));
   RunManifest m;
   m.model = j.value("model", "");
   m.scenario = j.value("scenario", "scenario.toml");

@@ -487,12 +487,13 @@ void print_summary(std::ostream& out, const MeasuredRun& r) {
                r.m.edges.contraction_nm[2], r.m.edges.contraction_nm[3],
                r.m.edges.centroid_drift_x_nm, r.m.edges.centroid_drift_y_nm);
   if (r.m.stress.available) {
-    fmt::print(out, "  stress trace [{:.3g}, {:.3g}] GPa; ", r.m.stress.trace_min_GPa, r.m.stress.trace_max_GPa);
+    fmt::print(out, "  stress trace [{:.3g}, {:.3g}] GPa; ", r.m.stress.trace_min_GPa,
+               r.m.stress.trace_max_GPa);
     if (std::isnan(r.m.stress.sigma_zz_over_trace_rms))
       fmt::print(out, "sigma_zz/Tr undefined (no attached sheet outside the caps)\n");
     else
-      fmt::print(out, "sigma_zz/Tr {:.3g} (RMS), {:.3g} (max)\n", r.m.stress.sigma_zz_over_trace_rms,
-                 r.m.stress.sigma_zz_over_trace_max);
+      fmt::print(out, "sigma_zz/Tr {:.3g} (RMS), {:.3g} (max)\n",
+                 r.m.stress.sigma_zz_over_trace_rms, r.m.stress.sigma_zz_over_trace_max);
   }
   for (const std::string& n : r.run.sheet.notes) fmt::print(out, "  note: {}\n", n);
 }

@@ -2,8 +2,6 @@
 
 #include <fmt/format.h>
 
-#include "delam/common/format.hpp"
-
 #include <cctype>
 #include <cmath>
 #include <fstream>
@@ -11,15 +9,19 @@
 #include <unordered_set>
 
 #include "delam/common/error.hpp"
+#include "delam/common/format.hpp"
 #include "delam/io/text_scan.hpp"
 
 namespace delam::io {
 
 const char* to_string(AtomStyle style) {
   switch (style) {
-    case AtomStyle::atomic: return "atomic";
-    case AtomStyle::molecular: return "molecular";
-    case AtomStyle::full: return "full";
+    case AtomStyle::atomic:
+      return "atomic";
+    case AtomStyle::molecular:
+      return "molecular";
+    case AtomStyle::full:
+      return "full";
   }
   return "?";
 }
@@ -56,7 +58,8 @@ struct Parser {
   }
 };
 
-bool ends_with_words(const std::vector<std::string_view>& f, std::initializer_list<std::string_view> words) {
+bool ends_with_words(const std::vector<std::string_view>& f,
+                     std::initializer_list<std::string_view> words) {
   if (f.size() < words.size()) return false;
   std::size_t k = f.size() - words.size();
   for (auto w : words)
@@ -79,7 +82,8 @@ std::string style_comment(std::string_view line) {
 }  // namespace
 
 Vec3 unwrapped_position(const DataBox& box, const DataAtom& a) {
-  const Vec3 A{box.hi.x - box.lo.x, 0, 0}, B{box.xy, box.hi.y - box.lo.y, 0}, C{box.xz, box.yz, box.hi.z - box.lo.z};
+  const Vec3 A{box.hi.x - box.lo.x, 0, 0}, B{box.xy, box.hi.y - box.lo.y, 0},
+      C{box.xz, box.yz, box.hi.z - box.lo.z};
   return a.x + static_cast<double>(a.image[0]) * A + static_cast<double>(a.image[1]) * B +
          static_cast<double>(a.image[2]) * C;
 }
@@ -101,22 +105,44 @@ LammpsData read_lammps_data(const std::filesystem::path& path) {
   // Header: until the first line that is not "<numbers> keyword".
   while (p.next_nonblank()) {
     const auto& f = p.fields;
-    if (ends_with_words(f, {"atoms"})) natoms = p.integer(0, "atom count");
-    else if (ends_with_words(f, {"bonds"})) nbonds = p.integer(0, "bond count");
-    else if (ends_with_words(f, {"angles"})) d.angles = p.integer(0, "angle count");
-    else if (ends_with_words(f, {"dihedrals"})) d.dihedrals = p.integer(0, "dihedral count");
-    else if (ends_with_words(f, {"impropers"})) nimpropers = p.integer(0, "improper count");
-    else if (ends_with_words(f, {"atom", "types"})) d.atom_types = static_cast<int>(p.integer(0, "type count"));
-    else if (ends_with_words(f, {"bond", "types"})) d.bond_types = static_cast<int>(p.integer(0, "type count"));
-    else if (ends_with_words(f, {"angle", "types"})) d.angle_types = static_cast<int>(p.integer(0, "type count"));
-    else if (ends_with_words(f, {"dihedral", "types"})) d.dihedral_types = static_cast<int>(p.integer(0, "type count"));
-    else if (ends_with_words(f, {"improper", "types"})) d.improper_types = static_cast<int>(p.integer(0, "type count"));
-    else if (f.size() >= 3 && f[1] == "extra") continue;  // "N extra bond per atom" etc.
-    else if (f.size() == 4 && f[2] == "xlo" && f[3] == "xhi") { d.box.lo.x = p.number(0, "xlo"); d.box.hi.x = p.number(1, "xhi"); have_x = true; }
-    else if (f.size() == 4 && f[2] == "ylo" && f[3] == "yhi") { d.box.lo.y = p.number(0, "ylo"); d.box.hi.y = p.number(1, "yhi"); have_y = true; }
-    else if (f.size() == 4 && f[2] == "zlo" && f[3] == "zhi") { d.box.lo.z = p.number(0, "zlo"); d.box.hi.z = p.number(1, "zhi"); have_z = true; }
-    else if (f.size() == 6 && f[3] == "xy" && f[4] == "xz" && f[5] == "yz") {
-      d.box.xy = p.number(0, "xy"); d.box.xz = p.number(1, "xz"); d.box.yz = p.number(2, "yz");
+    if (ends_with_words(f, {"atoms"}))
+      natoms = p.integer(0, "atom count");
+    else if (ends_with_words(f, {"bonds"}))
+      nbonds = p.integer(0, "bond count");
+    else if (ends_with_words(f, {"angles"}))
+      d.angles = p.integer(0, "angle count");
+    else if (ends_with_words(f, {"dihedrals"}))
+      d.dihedrals = p.integer(0, "dihedral count");
+    else if (ends_with_words(f, {"impropers"}))
+      nimpropers = p.integer(0, "improper count");
+    else if (ends_with_words(f, {"atom", "types"}))
+      d.atom_types = static_cast<int>(p.integer(0, "type count"));
+    else if (ends_with_words(f, {"bond", "types"}))
+      d.bond_types = static_cast<int>(p.integer(0, "type count"));
+    else if (ends_with_words(f, {"angle", "types"}))
+      d.angle_types = static_cast<int>(p.integer(0, "type count"));
+    else if (ends_with_words(f, {"dihedral", "types"}))
+      d.dihedral_types = static_cast<int>(p.integer(0, "type count"));
+    else if (ends_with_words(f, {"improper", "types"}))
+      d.improper_types = static_cast<int>(p.integer(0, "type count"));
+    else if (f.size() >= 3 && f[1] == "extra")
+      continue;  // "N extra bond per atom" etc.
+    else if (f.size() == 4 && f[2] == "xlo" && f[3] == "xhi") {
+      d.box.lo.x = p.number(0, "xlo");
+      d.box.hi.x = p.number(1, "xhi");
+      have_x = true;
+    } else if (f.size() == 4 && f[2] == "ylo" && f[3] == "yhi") {
+      d.box.lo.y = p.number(0, "ylo");
+      d.box.hi.y = p.number(1, "yhi");
+      have_y = true;
+    } else if (f.size() == 4 && f[2] == "zlo" && f[3] == "zhi") {
+      d.box.lo.z = p.number(0, "zlo");
+      d.box.hi.z = p.number(1, "zhi");
+      have_z = true;
+    } else if (f.size() == 6 && f[3] == "xy" && f[4] == "xz" && f[5] == "yz") {
+      d.box.xy = p.number(0, "xy");
+      d.box.xz = p.number(1, "xz");
+      d.box.yz = p.number(2, "yz");
       d.box.triclinic = true;
     } else {
       found_section = true;  // a section keyword
@@ -124,7 +150,8 @@ LammpsData read_lammps_data(const std::filesystem::path& path) {
     }
   }
   if (natoms < 0) p.fail("header has no \"N atoms\" line (not a LAMMPS data file?)");
-  if (!(have_x && have_y && have_z)) p.fail("header lacks the xlo xhi / ylo yhi / zlo zhi box lines");
+  if (!(have_x && have_y && have_z))
+    p.fail("header lacks the xlo xhi / ylo yhi / zlo zhi box lines");
   if (d.atom_types < 1) p.fail("header: atom types must be at least 1");
   d.masses.assign(static_cast<std::size_t>(d.atom_types), 0.0);
 
@@ -134,10 +161,12 @@ LammpsData read_lammps_data(const std::filesystem::path& path) {
   auto read_lines = [&](const std::string& name, std::int64_t count, auto&& handle) {
     for (std::int64_t k = 0; k < count; ++k) {
       if (!p.next_nonblank())
-        p.fail(fmt::format("file ends inside the {} section ({} of {} lines read)", name, k, count));
+        p.fail(
+            fmt::format("file ends inside the {} section ({} of {} lines read)", name, k, count));
       if (!p.fields.empty() && std::isalpha(static_cast<unsigned char>(p.fields[0][0])))
-        p.fail(fmt::format("the {} section has {} lines where the header promises {} (found \"{}\")",
-                           name, k, count, trim(p.line)));
+        p.fail(
+            fmt::format("the {} section has {} lines where the header promises {} (found \"{}\")",
+                        name, k, count, trim(p.line)));
       handle();
     }
   };
@@ -150,27 +179,37 @@ LammpsData read_lammps_data(const std::filesystem::path& path) {
     if (name == "Masses") {
       read_lines(name, d.atom_types, [&] {
         std::int64_t t = p.integer(0, "atom type");
-        if (t < 1 || t > d.atom_types) p.fail(fmt::format("Masses: atom type {} out of range 1..{}", t, d.atom_types));
+        if (t < 1 || t > d.atom_types)
+          p.fail(fmt::format("Masses: atom type {} out of range 1..{}", t, d.atom_types));
         d.masses[static_cast<std::size_t>(t - 1)] = p.number(1, "mass");
       });
     } else if (name == "Atoms") {
       have_atoms = true;
       std::string comment = style_comment(p.line);
       std::optional<AtomStyle> style;
-      if (comment == "atomic") style = AtomStyle::atomic;
-      else if (comment == "molecular") style = AtomStyle::molecular;
-      else if (comment == "full") style = AtomStyle::full;
+      if (comment == "atomic")
+        style = AtomStyle::atomic;
+      else if (comment == "molecular")
+        style = AtomStyle::molecular;
+      else if (comment == "full")
+        style = AtomStyle::full;
       else if (!comment.empty())
-        p.fail(fmt::format("Atoms section: unsupported atom style \"{}\" (delam reads atomic, molecular, full)", comment));
+        p.fail(fmt::format(
+            "Atoms section: unsupported atom style \"{}\" (delam reads atomic, molecular, full)",
+            comment));
       d.atoms.reserve(static_cast<std::size_t>(natoms));
       read_lines(name, natoms, [&] {
         const std::size_t n = p.fields.size();
         if (!style) {
           // Column counts are unambiguous: 5/8 atomic, 6/9 molecular, 7/10 full.
-          if (n == 5 || n == 8) style = AtomStyle::atomic;
-          else if (n == 6 || n == 9) style = AtomStyle::molecular;
-          else if (n == 7 || n == 10) style = AtomStyle::full;
-          else p.fail(fmt::format("Atoms: {} columns match no supported atom style", n));
+          if (n == 5 || n == 8)
+            style = AtomStyle::atomic;
+          else if (n == 6 || n == 9)
+            style = AtomStyle::molecular;
+          else if (n == 7 || n == 10)
+            style = AtomStyle::full;
+          else
+            p.fail(fmt::format("Atoms: {} columns match no supported atom style", n));
         }
         std::size_t base = *style == AtomStyle::atomic ? 5 : *style == AtomStyle::molecular ? 6 : 7;
         if (n != base && n != base + 3)
@@ -199,13 +238,15 @@ LammpsData read_lammps_data(const std::filesystem::path& path) {
       d.velocities.reserve(static_cast<std::size_t>(natoms));
       read_lines(name, natoms, [&] {
         std::int64_t id = p.integer(0, "atom id");
-        d.velocities.emplace_back(id, Vec3{p.number(1, "vx"), p.number(2, "vy"), p.number(3, "vz")});
+        d.velocities.emplace_back(id,
+                                  Vec3{p.number(1, "vx"), p.number(2, "vy"), p.number(3, "vz")});
       });
     } else if (name == "Bonds") {
       d.bonds.reserve(static_cast<std::size_t>(nbonds));
       read_lines(name, nbonds, [&] {
         if (p.fields.size() != 4) p.fail("Bonds: expected \"id type atom1 atom2\"");
-        DataBond b{static_cast<int>(p.integer(1, "bond type")), {p.integer(2, "atom id"), p.integer(3, "atom id")}};
+        DataBond b{static_cast<int>(p.integer(1, "bond type")),
+                   {p.integer(2, "atom id"), p.integer(3, "atom id")}};
         if (b.type < 1 || b.type > d.bond_types)
           p.fail(fmt::format("Bonds: bond type {} out of range 1..{}", b.type, d.bond_types));
         d.bonds.push_back(b);
@@ -215,9 +256,11 @@ LammpsData read_lammps_data(const std::filesystem::path& path) {
       read_lines(name, nimpropers, [&] {
         if (p.fields.size() != 6) p.fail("Impropers: expected \"id type atom1 atom2 atom3 atom4\"");
         DataImproper q{static_cast<int>(p.integer(1, "improper type")),
-                       {p.integer(2, "atom id"), p.integer(3, "atom id"), p.integer(4, "atom id"), p.integer(5, "atom id")}};
+                       {p.integer(2, "atom id"), p.integer(3, "atom id"), p.integer(4, "atom id"),
+                        p.integer(5, "atom id")}};
         if (q.type < 1 || q.type > d.improper_types)
-          p.fail(fmt::format("Impropers: improper type {} out of range 1..{}", q.type, d.improper_types));
+          p.fail(fmt::format("Impropers: improper type {} out of range 1..{}", q.type,
+                             d.improper_types));
         d.impropers.push_back(q);
       });
     } else if (name == "Angles") {
@@ -239,40 +282,47 @@ LammpsData read_lammps_data(const std::filesystem::path& path) {
     } else if (name == "Improper Coeffs" || name == "AngleAngle Coeffs") {
       read_lines(name, d.improper_types, [] {});
     } else {
-      throw InputError(p.file, section_line, fmt::format("unknown or misplaced line \"{}\"", trim(p.line)));
+      throw InputError(p.file, section_line,
+                       fmt::format("unknown or misplaced line \"{}\"", trim(p.line)));
     }
   }
 
-  if (!have_atoms && natoms > 0) p.fail(fmt::format("no Atoms section (header says {} atoms)", natoms));
+  if (!have_atoms && natoms > 0)
+    p.fail(fmt::format("no Atoms section (header says {} atoms)", natoms));
   if (natoms == 0) throw InputError(p.file, 0, "data file has zero atoms");
-  if (nbonds > 0 && d.bonds.empty()) p.fail(fmt::format("no Bonds section (header says {} bonds)", nbonds));
+  if (nbonds > 0 && d.bonds.empty())
+    p.fail(fmt::format("no Bonds section (header says {} bonds)", nbonds));
   if (nimpropers > 0 && d.impropers.empty())
     p.fail(fmt::format("no Impropers section (header says {} impropers)", nimpropers));
   auto check_atom = [&](std::int64_t id, const char* what, std::size_t index) {
     if (!ids.count(id))
-      throw InputError(p.file, 0, fmt::format("{} {} names atom {}, which is not in the Atoms section",
-                                              what, index + 1, id));
+      throw InputError(p.file, 0,
+                       fmt::format("{} {} names atom {}, which is not in the Atoms section", what,
+                                   index + 1, id));
   };
   for (std::size_t i = 0; i < d.bonds.size(); ++i)
     for (auto id : d.bonds[i].atoms) check_atom(id, "bond", i);
   for (std::size_t i = 0; i < d.impropers.size(); ++i)
     for (auto id : d.impropers[i].atoms) check_atom(id, "improper", i);
   if (have_velocities)
-    for (std::size_t i = 0; i < d.velocities.size(); ++i) check_atom(d.velocities[i].first, "velocity line", i);
+    for (std::size_t i = 0; i < d.velocities.size(); ++i)
+      check_atom(d.velocities[i].first, "velocity line", i);
   return d;
 }
 
 std::string format_lammps_data(const LammpsData& d) {
   fmt::memory_buffer out;
-  auto put = [&]<class... A>(fmt::format_string<A...> fs, A&&... args) { append(out, fs, std::forward<A>(args)...); };
+  auto put = [&]<class... A>(fmt::format_string<A...> fs, A&&... args) {
+    append(out, fs, std::forward<A>(args)...);
+  };
   put("{}\n\n", d.title);
   put("{} atoms\n{} atom types\n", d.atoms.size(), d.atom_types);
   if (d.style != AtomStyle::atomic) {
     put("{} bonds\n{} bond types\n", d.bonds.size(), d.bond_types);
     put("{} impropers\n{} improper types\n", d.impropers.size(), d.improper_types);
   }
-  put("\n{} {} xlo xhi\n{} {} ylo yhi\n{} {} zlo zhi\n", d.box.lo.x,
-      d.box.hi.x, d.box.lo.y, d.box.hi.y, d.box.lo.z, d.box.hi.z);
+  put("\n{} {} xlo xhi\n{} {} ylo yhi\n{} {} zlo zhi\n", d.box.lo.x, d.box.hi.x, d.box.lo.y,
+      d.box.hi.y, d.box.lo.z, d.box.hi.z);
   if (d.box.triclinic) put("{} {} {} xy xz yz\n", d.box.xy, d.box.xz, d.box.yz);
   if (!d.masses.empty()) {
     put("\nMasses\n\n");

@@ -45,7 +45,8 @@ std::vector<std::array<int, 3>> lattice_triangles(const SheetLattice& lat, bool 
       };
       // A triangle crosses a seam when one of its corners' column or row wrapped.
       const bool up_crosses = lat.periodic && (i + 1 >= lat.nx || j + 1 >= lat.ny);
-      const bool down_crosses = lat.periodic && (j + 1 >= lat.ny || (j % 2 ? i + 1 >= lat.nx : i == 0));
+      const bool down_crosses =
+          lat.periodic && (j + 1 >= lat.ny || (j % 2 ? i + 1 >= lat.nx : i == 0));
       add(here, right, ur, up_crosses);
       add(here, ur, ul, down_crosses);
     }
@@ -59,14 +60,15 @@ SheetLattice coarse_lattice(const Scenario& s) {
   double lx = s.sheet.size_nm.x * 10, ly = s.sheet.size_nm.y * 10;
   lat.nx = static_cast<int>(std::lround(lx / lat.a));
   double rows = ly / lat.row_spacing();
-  lat.ny = lat.periodic ? 2 * static_cast<int>(std::lround(rows / 2)) : static_cast<int>(std::lround(rows));
+  lat.ny = lat.periodic ? 2 * static_cast<int>(std::lround(rows / 2))
+                        : static_cast<int>(std::lround(rows));
   return lat;
 }
 
 std::string describe_lattice(const Scenario& s, const SheetLattice& lat) {
   std::string text = fmt::format("{:.2f} x {:.2f} nm ({} x {} = {} particles, {})",
-                                 lat.size_x() / 10, lat.size_y() / 10, lat.nx, lat.ny,
-                                 lat.count(), lat.periodic ? "periodic" : "open");
+                                 lat.size_x() / 10, lat.size_y() / 10, lat.nx, lat.ny, lat.count(),
+                                 lat.periodic ? "periodic" : "open");
   if (std::abs(lat.size_x() / 10 - s.sheet.size_nm.x) > 1e-9 ||
       std::abs(lat.size_y() / 10 - s.sheet.size_nm.y) > 1e-9)
     text += fmt::format("; requested {} x {} nm", s.sheet.size_nm.x, s.sheet.size_nm.y);

@@ -46,8 +46,8 @@ void place_particle_field(TomlTable& table, const ParticleField& field, const Sh
                field.diameter_nm};
     bool ok = true;
     for (std::size_t k = 0; k < particles.size() && ok; ++k) {
-      double need = k < listed ? (p.diameter_nm + particles[k].diameter_nm) / 2
-                               : field.min_separation_nm;
+      double need =
+          k < listed ? (p.diameter_nm + particles[k].diameter_nm) / 2 : field.min_separation_nm;
       ok = separation(p, particles[k]) >= need;
     }
     if (!ok) continue;
@@ -57,8 +57,8 @@ void place_particle_field(TomlTable& table, const ParticleField& field, const Sh
   if (placed < wanted)
     table.fail("density_per_um2",
                fmt::format("could place only {} of {} particles at min_separation_nm = {} "
-                           "(after {} attempts)", placed, wanted, field.min_separation_nm,
-                           max_attempts));
+                           "(after {} attempts)",
+                           placed, wanted, field.min_separation_nm, max_attempts));
 }
 
 }  // namespace delam::scenario

@@ -4,8 +4,8 @@
 
 #include <cctype>
 #include <cmath>
-#include <numbers>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 #include "delam/common/error.hpp"
@@ -58,7 +58,8 @@ void positive(TomlTable& t, std::string_view key, double v) {
 
 void read_sheet(TomlTable t, Scenario& s) {
   s.sheet.size_nm = read_vec2(t, "size_nm");
-  if (!(s.sheet.size_nm.x > 0 && s.sheet.size_nm.y > 0)) t.fail("size_nm", "sizes must be positive");
+  if (!(s.sheet.size_nm.x > 0 && s.sheet.size_nm.y > 0))
+    t.fail("size_nm", "sizes must be positive");
   std::int64_t layers = t.integer("layers", 1);
   if (layers < 1 || layers > 1000) t.fail("layers", "must be an integer from 1 to 1000");
   s.sheet.layers = static_cast<int>(layers);
@@ -121,7 +122,8 @@ void read_atomistic(TomlTable t, AtomisticParams& a) {
   const char* model_name = to_string(a.model);
   if (auto lj = t.table("lj")) {
     if (a.model != AtomisticModel::lj_wall)
-      t.fail("lj", fmt::format("[atomistic.lj] applies to model \"A\" only (model = \"{}\")", model_name));
+      t.fail("lj", fmt::format("[atomistic.lj] applies to model \"A\" only (model = \"{}\")",
+                               model_name));
     pos(*lj, "epsilon", a.lj.epsilon);
     pos(*lj, "sigma", a.lj.sigma);
     pos(*lj, "cutoff", a.lj.cutoff);
@@ -131,7 +133,9 @@ void read_atomistic(TomlTable t, AtomisticParams& a) {
   }
   if (auto si = t.table("silicon")) {
     if (a.model != AtomisticModel::silicon)
-      t.fail("silicon", fmt::format("[atomistic.silicon] applies to model \"B\" only (model = \"{}\")", model_name));
+      t.fail("silicon",
+             fmt::format("[atomistic.silicon] applies to model \"B\" only (model = \"{}\")",
+                         model_name));
     pos(*si, "lattice", a.silicon.lattice);
     pos(*si, "thickness_nm", a.silicon.thickness_nm);
     if (a.silicon.thickness_nm * 10 < a.silicon.lattice)
@@ -158,7 +162,8 @@ void read_atomistic(TomlTable t, AtomisticParams& a) {
     pos(*pr, "contact_fraction", p.contact_fraction);
     if (p.contact_fraction > 1) pr->fail("contact_fraction", "must be at most 1");
     pos(*pr, "particle_clearance", p.particle_clearance);
-    if (p.particle_clearance < 1) pr->fail("particle_clearance", "must be at least 1 (in particle radii)");
+    if (p.particle_clearance < 1)
+      pr->fail("particle_clearance", "must be at least 1 (in particle radii)");
     steps(*pr, "check_interval", p.check_interval, 1);
     steps(*pr, "contact_max_steps", p.contact_max_steps, 0);
     nonneg(*pr, "damping", p.damping);
@@ -192,8 +197,9 @@ double distance(const Vec2& a, const Vec2& b, const SheetLattice& lat) {
 void check_particle(TomlTable& t, const Particle& p, const SheetLattice& lat) {
   double hx = lat.size_x() / 20.0, hy = lat.size_y() / 20.0;  // half sizes, nm
   double r = p.diameter_nm / 2;
-  bool inside = lat.periodic ? (std::abs(p.center_nm.x) <= hx && std::abs(p.center_nm.y) <= hy)
-                             : (std::abs(p.center_nm.x) + r <= hx && std::abs(p.center_nm.y) + r <= hy);
+  bool inside = lat.periodic
+                    ? (std::abs(p.center_nm.x) <= hx && std::abs(p.center_nm.y) <= hy)
+                    : (std::abs(p.center_nm.x) + r <= hx && std::abs(p.center_nm.y) + r <= hy);
   if (!inside)
     t.fail("center_nm", fmt::format("particle (diameter {} nm) is off the {:.2f} x {:.2f} nm sheet",
                                     p.diameter_nm, 2 * hx, 2 * hy));
@@ -211,16 +217,15 @@ void check_nucleus(TomlTable& t, const Nucleus& n, const SheetLattice& lat) {
       double cx = end.x + sgn * px, cy = end.y + sgn * py;
       if (std::abs(cx) > hx || std::abs(cy) > hy)
         t.fail(e == 0 ? "from_nm" : "to_nm",
-               fmt::format("nucleus corner ({:.3f}, {:.3f}) nm is outside the {:.2f} x {:.2f} nm sheet",
-                           cx, cy, 2 * hx, 2 * hy));
+               fmt::format(
+                   "nucleus corner ({:.3f}, {:.3f}) nm is outside the {:.2f} x {:.2f} nm sheet", cx,
+                   cy, 2 * hx, 2 * hy));
     }
 }
 
 }  // namespace
 
-const char* to_string(AtomisticModel model) {
-  return model == AtomisticModel::lj_wall ? "A" : "B";
-}
+const char* to_string(AtomisticModel model) { return model == AtomisticModel::lj_wall ? "A" : "B"; }
 
 Scenario parse_scenario(std::string_view text, const std::string& origin) {
   TomlDocument doc(text, origin);
@@ -242,8 +247,7 @@ Scenario parse_scenario(std::string_view text, const std::string& origin) {
   s.description = root.string("description", "");
 
   auto sheet = root.table("sheet");
-  if (!sheet)
-    throw InputError(origin, 0, "sheet: required table [sheet] is missing");
+  if (!sheet) throw InputError(origin, 0, "sheet: required table [sheet] is missing");
   read_sheet(*sheet, s);
   if (auto coarse = root.table("coarse")) read_coarse(*coarse, s.coarse);
   std::optional<TomlTable> atomistic = root.table("atomistic");
@@ -279,9 +283,10 @@ Scenario parse_scenario(std::string_view text, const std::string& origin) {
       const Vec2 c = rotated(p.center_nm, s.atomistic.particle_rotation_deg);
       const double r = p.diameter_nm / 2;
       if (std::abs(c.x) + r > lat.size_x() / 20.0 || std::abs(c.y) + r > lat.size_y() / 20.0)
-        t.fail("center_nm", fmt::format("rotated by atomistic.particle_rotation_deg = {} the particle "
-                                        "(diameter {} nm) is off the sheet (at {:.3f}, {:.3f} nm)",
-                                        s.atomistic.particle_rotation_deg, p.diameter_nm, c.x, c.y));
+        t.fail("center_nm",
+               fmt::format("rotated by atomistic.particle_rotation_deg = {} the particle "
+                           "(diameter {} nm) is off the sheet (at {:.3f}, {:.3f} nm)",
+                           s.atomistic.particle_rotation_deg, p.diameter_nm, c.x, c.y));
     }
     s.particles.push_back(p);
   }
@@ -289,8 +294,8 @@ Scenario parse_scenario(std::string_view text, const std::string& origin) {
     for (std::size_t j = 0; j < i; ++j) {
       double d = distance(s.particles[i].center_nm, s.particles[j].center_nm, lat);
       if (d < (s.particles[i].diameter_nm + s.particles[j].diameter_nm) / 2)
-        particle_tables[i].fail("center_nm",
-                                fmt::format("overlaps particles[{}] (centres {:.3f} nm apart)", j, d));
+        particle_tables[i].fail(
+            "center_nm", fmt::format("overlaps particles[{}] (centres {:.3f} nm apart)", j, d));
     }
 
   if (auto field = root.table("particle_field")) {

@@ -1,11 +1,11 @@
 #include "delam/scenario/toml_reader.hpp"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "delam/common/error.hpp"
 
@@ -59,8 +59,8 @@ void TomlTable::fail(std::string_view key, std::string_view reason) const {
 }
 
 void TomlTable::fail_table(std::string_view reason) const {
-  throw InputError(file_, line(), fmt::format("{}: {}", prefix_.empty() ? "(top level)" : prefix_,
-                                              reason));
+  throw InputError(file_, line(),
+                   fmt::format("{}: {}", prefix_.empty() ? "(top level)" : prefix_, reason));
 }
 
 const toml::node* TomlTable::get(std::string_view key) {
@@ -71,8 +71,7 @@ const toml::node* TomlTable::get(std::string_view key) {
 
 const toml::node& TomlTable::require(std::string_view key) {
   const toml::node* n = get(key);
-  if (!n)
-    throw InputError(file_, line(), fmt::format("{}: required key is missing", path(key)));
+  if (!n) throw InputError(file_, line(), fmt::format("{}: required key is missing", path(key)));
   return *n;
 }
 
@@ -125,7 +124,8 @@ bool TomlTable::boolean(std::string_view key, bool fallback) {
 std::vector<double> TomlTable::numbers(std::string_view key, std::size_t length) {
   const toml::node& n = require(key);
   auto arr = n.as_array();
-  if (!arr || arr->size() != length) fail(key, fmt::format("expected an array of {} numbers", length));
+  if (!arr || arr->size() != length)
+    fail(key, fmt::format("expected an array of {} numbers", length));
   std::vector<double> out;
   for (const toml::node& e : *arr) {
     auto v = as_number(e);

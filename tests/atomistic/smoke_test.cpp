@@ -6,8 +6,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <csignal>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -31,7 +31,9 @@ const bool kMpiAsRoot = [] {
   return true;
 }();
 
-std::string input(const std::string& name) { return std::string(DELAM_SOURCE_DIR) + "/inputs/" + name; }
+std::string input(const std::string& name) {
+  return std::string(DELAM_SOURCE_DIR) + "/inputs/" + name;
+}
 
 json read_json(const fs::path& file) { return json::parse(read_text(file)); }
 
@@ -48,7 +50,9 @@ struct Contact {
   std::size_t away = 0, contacted = 0;
   double mean_height = 0;  ///< of the contacted atoms, A
   double max_height = 0;   ///< of every sheet atom, A
-  double fraction() const { return away ? static_cast<double>(contacted) / static_cast<double>(away) : 0.0; }
+  double fraction() const {
+    return away ? static_cast<double>(contacted) / static_cast<double>(away) : 0.0;
+  }
 };
 
 /// Measured from final.dump and setup.json alone (not from the deck's own numbers): sheet atoms
@@ -91,7 +95,8 @@ Contact run_smoke(const std::string& scenario, const std::string& model, const T
   EXPECT_EQ(read_run_manifest(run).status, "generated");
   const auto out = run_delam({"atomistic", "run", run.string(), "--np", "2"});
   EXPECT_TRUE(out.result.ok()) << out.output;
-  EXPECT_NE(out.output.find("atomistic run: stage 3/4 (contact)"), std::string::npos) << "no progress lines";
+  EXPECT_NE(out.output.find("atomistic run: stage 3/4 (contact)"), std::string::npos)
+      << "no progress lines";
   const RunManifest m = read_run_manifest(run);
   EXPECT_EQ(m.model, model);
   EXPECT_EQ(m.status, "complete") << m.message;
@@ -108,14 +113,17 @@ Contact run_smoke(const std::string& scenario, const std::string& model, const T
   EXPECT_EQ(data.atoms.size(), setup["atoms"]["total"].get<std::size_t>());
   const auto dump = io::read_dump((run / "final.dump").string());
   EXPECT_EQ(dump.front().ids.size(), setup["atoms"]["sheet"].get<std::size_t>());
-  for (int k = 1; k <= 6; ++k) EXPECT_GE(io::column_index(dump.front(), fmt::format("c_stress[{}]", k)), 0);
+  for (int k = 1; k <= 6; ++k)
+    EXPECT_GE(io::column_index(dump.front(), fmt::format("c_stress[{}]", k)), 0);
   EXPECT_TRUE(std::is_sorted(dump.front().ids.begin(), dump.front().ids.end()));
 
   const Contact c = measure_contact(run);
-  fmt::print("{}: {} of {} sheet atoms away from the particles are in contact ({:.4f}), mean height {:.3f} A, "
-             "highest atom {:.2f} A; delam reports {:.4f} at step {}\n",
-             scenario, c.contacted, c.away, c.fraction(), c.mean_height, c.max_height,
-             summary["final"]["contacted_fraction"].get<double>(), summary["final_step"].get<long>());
+  fmt::print(
+      "{}: {} of {} sheet atoms away from the particles are in contact ({:.4f}), mean height "
+      "{:.3f} A, "
+      "highest atom {:.2f} A; delam reports {:.4f} at step {}\n",
+      scenario, c.contacted, c.away, c.fraction(), c.mean_height, c.max_height,
+      summary["final"]["contacted_fraction"].get<double>(), summary["final_step"].get<long>());
   EXPECT_NEAR(c.fraction(), summary["final"]["contacted_fraction"].get<double>(), 1e-5);
   return c;
 }
@@ -125,8 +133,9 @@ TEST(AtomisticSmoke, ModelAOpenSheetEndsInContactAwayFromTheParticles) {
   const Contact c = run_smoke("atomistic-A-open-smoke.toml", "atomistic-A", dir);
   EXPECT_GE(c.fraction(), 0.95);
   EXPECT_NEAR(c.mean_height, std::pow(2.0, 1.0 / 6.0), 0.1);  // the LJ minimum, sigma = 1 A
-  EXPECT_GT(c.max_height, 6.0);  // draped over the 0.6 nm particles
-  // ctest keeps this run as the fixture of the coarse-vs-atomistic comparison (tests/CMakeLists.txt).
+  EXPECT_GT(c.max_height, 6.0);                               // draped over the 0.6 nm particles
+  // ctest keeps this run as the fixture of the coarse-vs-atomistic comparison
+  // (tests/CMakeLists.txt).
   if (const char* keep = std::getenv("DELAM_ATOMISTIC_KEEP_RUN"); keep && *keep && !HasFailure()) {
     const fs::path target(keep);
     fs::remove_all(target);
@@ -173,7 +182,8 @@ void expect_marked_failed(const fs::path& run, const std::string& needle) {
   EXPECT_NE(m.message.find(needle), std::string::npos) << m.message;
   EXPECT_EQ(m.message.find('\n'), std::string::npos);
   // the setup is intact: it can be rerun once the cause is fixed
-  for (const char* f : {"in.atomistic.lmp", "system.lmp", "substrate.lmp", "setup.json", "scenario.toml"})
+  for (const char* f :
+       {"in.atomistic.lmp", "system.lmp", "substrate.lmp", "setup.json", "scenario.toml"})
     EXPECT_TRUE(fs::exists(run / f)) << f;
   EXPECT_FALSE(fs::exists(run / "final.dump"));
   EXPECT_FALSE(fs::exists(run / "final.data"));
@@ -185,8 +195,10 @@ TEST(AtomisticBadInput, UnknownModelNamesTheKeyAndWritesNothing) {
   std::string text = read_text(input("atomistic-A-tiny.toml"));
   text.replace(text.find("model = \"A\""), 11, "model = \"C\"");
   write_text(dir / "bad.toml", text);
-  const auto out = run_delam({"atomistic", "generate", (dir / "bad.toml").string(), "-o", (dir / "run").string()});
-  expect_one_line_failure(out, "bad.toml:19: atomistic.model = \"C\": expected one of \"A\" | \"B\"");
+  const auto out = run_delam(
+      {"atomistic", "generate", (dir / "bad.toml").string(), "-o", (dir / "run").string()});
+  expect_one_line_failure(out,
+                          "bad.toml:19: atomistic.model = \"C\": expected one of \"A\" | \"B\"");
   EXPECT_FALSE(fs::exists(dir / "run"));
   EXPECT_FALSE(fs::exists(dir / "run.partial"));
 }
@@ -194,16 +206,21 @@ TEST(AtomisticBadInput, UnknownModelNamesTheKeyAndWritesNothing) {
 TEST(AtomisticBadInput, ImpossibleGeometryNamesTheKey) {
   TempDir dir("delam-bad-geometry");
   std::string text = read_text(input("atomistic-A-tiny.toml"));
-  text.replace(text.find("center_nm = [0.3, 0.2]"), 22, "center_nm = [0.9, 0.9]");  // rotated 10 deg: off the sheet
+  text.replace(text.find("center_nm = [0.3, 0.2]"), 22,
+               "center_nm = [0.9, 0.9]");  // rotated 10 deg: off the sheet
   write_text(dir / "off.toml", text);
-  auto out = run_delam({"atomistic", "generate", (dir / "off.toml").string(), "-o", (dir / "run").string()});
-  expect_one_line_failure(out, "off.toml: particles[0].center_nm = [0.9, 0.9]: rotated by "
-                               "atomistic.particle_rotation_deg = 10 to (0.730, 1.043) nm, the particle (diameter 0.4 nm) "
-                               "is off the");
+  auto out = run_delam(
+      {"atomistic", "generate", (dir / "off.toml").string(), "-o", (dir / "run").string()});
+  expect_one_line_failure(
+      out,
+      "off.toml: particles[0].center_nm = [0.9, 0.9]: rotated by "
+      "atomistic.particle_rotation_deg = 10 to (0.730, 1.043) nm, the particle (diameter 0.4 nm) "
+      "is off the");
   text = read_text(input("atomistic-A-tiny.toml"));
   text.replace(text.find("size_nm = [2.5, 2.5]"), 20, "size_nm = [0.8, 2.5]");
   write_text(dir / "small.toml", text);
-  out = run_delam({"atomistic", "generate", (dir / "small.toml").string(), "-o", (dir / "run").string()});
+  out = run_delam(
+      {"atomistic", "generate", (dir / "small.toml").string(), "-o", (dir / "run").string()});
   EXPECT_FALSE(out.result.ok());
   EXPECT_EQ(error_lines(out.output).size(), 1u) << out.output;
   EXPECT_FALSE(fs::exists(dir / "run"));
@@ -211,9 +228,10 @@ TEST(AtomisticBadInput, ImpossibleGeometryNamesTheKey) {
 
 TEST(AtomisticBadInput, MissingPotentialAtGenerateAndAtRun) {
   TempDir dir("delam-bad-potential");
-  auto out = run_delam({"atomistic", "generate", input("atomistic-B-tiny.toml"), "-o", (dir / "run").string(),
-                        "--potentials", (dir / "nowhere").string()});
-  expect_one_line_failure(out, (dir / "nowhere" / "CH.airebo").string() + ": potential file not found");
+  auto out = run_delam({"atomistic", "generate", input("atomistic-B-tiny.toml"), "-o",
+                        (dir / "run").string(), "--potentials", (dir / "nowhere").string()});
+  expect_one_line_failure(out,
+                          (dir / "nowhere" / "CH.airebo").string() + ": potential file not found");
   EXPECT_FALSE(fs::exists(dir / "run"));
   const fs::path run = generate_tiny(dir, "atomistic-B-tiny.toml");
   fs::remove(run / "SiC_CSi.tersoff");
@@ -226,7 +244,8 @@ TEST(AtomisticBadInput, MissingPotentialAtGenerateAndAtRun) {
 TEST(AtomisticBadInput, MissingLammpsIsReportedBeforeAnythingStarts) {
   TempDir dir("delam-bad-lmp");
   const fs::path run = generate_tiny(dir);
-  const auto out = run_delam({"atomistic", "run", run.string(), "--lmp", (dir / "no-lmp").string()});
+  const auto out =
+      run_delam({"atomistic", "run", run.string(), "--lmp", (dir / "no-lmp").string()});
   expect_one_line_failure(out, "LAMMPS executable '" + (dir / "no-lmp").string() + "' not found");
   expect_marked_failed(run, "not found");
   EXPECT_FALSE(fs::exists(run / "log.lammps"));
@@ -263,9 +282,11 @@ TEST(AtomisticBadInput, KilledLammpsMarksTheRunFailed) {
   const fs::path run = generate_tiny(dir);
   // a real lmp, killed with SIGKILL shortly after it started (as by an OOM killer or a scheduler)
   const fs::path wrapper = dir / "lmp-killed";
-  write_text(wrapper, fmt::format("#!/bin/sh\n{} \"$@\" &\nchild=$!\nsleep 0.5\nkill -KILL $child\nwait $child\n"
-                                  "kill -KILL $$\n",
-                                  lammps_executable()));
+  write_text(
+      wrapper,
+      fmt::format("#!/bin/sh\n{} \"$@\" &\nchild=$!\nsleep 0.5\nkill -KILL $child\nwait $child\n"
+                  "kill -KILL $$\n",
+                  lammps_executable()));
   ::chmod(wrapper.c_str(), 0755);
   const auto out = run_delam({"atomistic", "run", run.string(), "-q", "--lmp", wrapper.string()});
   expect_one_line_failure(out, "killed by signal 9");
@@ -277,15 +298,19 @@ TEST(AtomisticBadInput, InterruptedDelamMarksTheRunFailed) {
   const fs::path run = generate_tiny(dir);
   // LAMMPS starts, then delam itself receives SIGTERM (as from a scheduler or `kill`)
   const fs::path wrapper = dir / "lmp-interrupt";
-  write_text(wrapper, fmt::format("#!/bin/sh\n{} \"$@\" &\nchild=$!\nsleep 0.5\nkill -TERM $PPID\nsleep 0.2\n"
-                                  "kill -KILL $child\nwait $child\n",
-                                  lammps_executable()));
+  write_text(
+      wrapper,
+      fmt::format("#!/bin/sh\n{} \"$@\" &\nchild=$!\nsleep 0.5\nkill -TERM $PPID\nsleep 0.2\n"
+                  "kill -KILL $child\nwait $child\n",
+                  lammps_executable()));
   ::chmod(wrapper.c_str(), 0755);
   const auto out = run_delam({"atomistic", "run", run.string(), "-q", "--lmp", wrapper.string()});
   EXPECT_EQ(out.result.term_signal, SIGTERM) << out.output;
   const RunManifest m = read_run_manifest(run);
   EXPECT_EQ(m.status, "failed");
-  EXPECT_NE(m.message.find("interrupted: delam was stopped by a signal while LAMMPS ran"), std::string::npos) << m.message;
+  EXPECT_NE(m.message.find("interrupted: delam was stopped by a signal while LAMMPS ran"),
+            std::string::npos)
+      << m.message;
   EXPECT_FALSE(fs::exists(run / ".delam-interrupted" / "run.json"));
   EXPECT_FALSE(fs::exists(run / "final.dump"));
 }
@@ -293,13 +318,15 @@ TEST(AtomisticBadInput, InterruptedDelamMarksTheRunFailed) {
 TEST(AtomisticSlurm, EmittedScriptRunsTheDeckUnmodified) {
   TempDir dir("delam-slurm");
   const fs::path run = generate_tiny(dir);
-  auto out = run_delam({"atomistic", "run", run.string(), "--emit", "slurm", "--nodes", "2", "--ntasks", "8",
-                        "--time", "02:00:00", "--partition", "short", "--module", "lammps/2021"});
+  auto out =
+      run_delam({"atomistic", "run", run.string(), "--emit", "slurm", "--nodes", "2", "--ntasks",
+                 "8", "--time", "02:00:00", "--partition", "short", "--module", "lammps/2021"});
   ASSERT_TRUE(out.result.ok()) << out.output;
   const std::string script = read_text(run / "job.slurm");
-  for (const char* line : {"#!/bin/bash\n", "#SBATCH --nodes=2\n", "#SBATCH --ntasks=8\n", "#SBATCH --time=02:00:00\n",
-                           "#SBATCH --partition=short\n", "module load lammps/2021\n",
-                           "srun lmp -in in.atomistic.lmp -log log.lammps -nocite\n"})
+  for (const char* line :
+       {"#!/bin/bash\n", "#SBATCH --nodes=2\n", "#SBATCH --ntasks=8\n", "#SBATCH --time=02:00:00\n",
+        "#SBATCH --partition=short\n", "module load lammps/2021\n",
+        "srun lmp -in in.atomistic.lmp -log log.lammps -nocite\n"})
     EXPECT_NE(script.find(line), std::string::npos) << line << "\n" << script;
   EXPECT_EQ(read_run_manifest(run).outputs.at("slurm_script"), "job.slurm");
   EXPECT_EQ(read_run_manifest(run).status, "generated");
@@ -312,7 +339,9 @@ TEST(AtomisticSlurm, EmittedScriptRunsTheDeckUnmodified) {
   write_text(bin / "module", "#!/bin/sh\nexit 0\n");
   for (const char* f : {"srun", "lmp", "module"}) ::chmod((bin / f).c_str(), 0755);
   const std::string path = bin.string() + ":" + std::getenv("PATH");
-  out = run_command({"/usr/bin/env", "PATH=" + path, "SLURM_SUBMIT_DIR=" + run.string(), "/bin/bash", (run / "job.slurm").string()}, dir.path());
+  out = run_command({"/usr/bin/env", "PATH=" + path, "SLURM_SUBMIT_DIR=" + run.string(),
+                     "/bin/bash", (run / "job.slurm").string()},
+                    dir.path());
   ASSERT_TRUE(out.result.ok()) << out.output;
   const std::string log = read_text(run / "log.lammps");
   EXPECT_NE(log.find("delam-complete"), std::string::npos);
@@ -321,9 +350,11 @@ TEST(AtomisticSlurm, EmittedScriptRunsTheDeckUnmodified) {
             read_json(run / "setup.json")["atoms"]["sheet"].get<std::size_t>());
 
   // mpirun flavour
-  out = run_delam({"atomistic", "run", run.string(), "--emit", "slurm", "--ntasks", "4", "--launcher", "mpirun"});
+  out = run_delam({"atomistic", "run", run.string(), "--emit", "slurm", "--ntasks", "4",
+                   "--launcher", "mpirun"});
   ASSERT_TRUE(out.result.ok()) << out.output;
-  EXPECT_NE(read_text(run / "job.slurm").find("mpirun -np \"${SLURM_NTASKS:-4}\" lmp -in in.atomistic.lmp"),
+  EXPECT_NE(read_text(run / "job.slurm")
+                .find("mpirun -np \"${SLURM_NTASKS:-4}\" lmp -in in.atomistic.lmp"),
             std::string::npos);
   // options that only make sense for --emit are refused when running
   out = run_delam({"atomistic", "run", run.string(), "--nodes", "2"});

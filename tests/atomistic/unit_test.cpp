@@ -23,14 +23,18 @@ namespace {
 using atomistic::AtomisticSetup;
 using scenario::AtomisticModel;
 
-std::string scenario_text(const std::string& boundary, const std::string& atomistic, double size = 5.0,
-                          const std::string& particles = "[[particles]]\ncenter_nm = [0.8, 0.0]\ndiameter_nm = 0.6\n") {
-  return fmt::format("schema = 1\nname = \"unit\"\n[sheet]\nsize_nm = [{0}, {0}]\nboundary = \"{1}\"\n{2}"
-                     "[coarse]\nedge_band_nm = 1.0\n{3}",
-                     size, boundary, particles, atomistic);
+std::string scenario_text(
+    const std::string& boundary, const std::string& atomistic, double size = 5.0,
+    const std::string& particles = "[[particles]]\ncenter_nm = [0.8, 0.0]\ndiameter_nm = 0.6\n") {
+  return fmt::format(
+      "schema = 1\nname = \"unit\"\n[sheet]\nsize_nm = [{0}, {0}]\nboundary = \"{1}\"\n{2}"
+      "[coarse]\nedge_band_nm = 1.0\n{3}",
+      size, boundary, particles, atomistic);
 }
 
-scenario::Scenario parse(const std::string& text) { return scenario::parse_scenario(text, "unit.toml"); }
+scenario::Scenario parse(const std::string& text) {
+  return scenario::parse_scenario(text, "unit.toml");
+}
 
 std::string error_of(const std::string& text) {
   try {
@@ -61,8 +65,10 @@ TEST(AtomisticScenario, DefaultsAreThePaperValues) {
 }
 
 TEST(AtomisticScenario, OverridesAreRead) {
-  const auto s = parse(scenario_text("open", "[atomistic]\nparticle_rotation_deg = 0\n[atomistic.lj]\nepsilon = 0.05\n"
-                                             "sigma = 1.2\ncutoff = 10\n[atomistic.protocol]\nseed = 7\n"));
+  const auto s =
+      parse(scenario_text("open",
+                          "[atomistic]\nparticle_rotation_deg = 0\n[atomistic.lj]\nepsilon = 0.05\n"
+                          "sigma = 1.2\ncutoff = 10\n[atomistic.protocol]\nseed = 7\n"));
   EXPECT_DOUBLE_EQ(s.atomistic.lj.epsilon, 0.05);
   EXPECT_DOUBLE_EQ(s.atomistic.lj.sigma, 1.2);
   EXPECT_DOUBLE_EQ(s.atomistic.lj.cutoff, 10.0);
@@ -78,20 +84,25 @@ TEST(AtomisticScenario, BadValuesNameFileLineKeyAndValue) {
             "unit.toml:12: atomistic.modle = \"A\": unknown key");
   EXPECT_EQ(error_of(scenario_text("open", "[atomistic.lj]\nsigma = -1\n")),
             "unit.toml:12: atomistic.lj.sigma = -1: must be positive");
-  EXPECT_NE(error_of(scenario_text("open", "[atomistic]\nmodel = \"B\"\n[atomistic.lj]\nsigma = 1\n"))
-                .find("[atomistic.lj] applies to model \"A\" only"),
+  EXPECT_NE(
+      error_of(scenario_text("open", "[atomistic]\nmodel = \"B\"\n[atomistic.lj]\nsigma = 1\n"))
+          .find("[atomistic.lj] applies to model \"A\" only"),
+      std::string::npos);
+  EXPECT_NE(error_of(scenario_text("open", "[atomistic.protocol]\ncontact_fraction = 1.5\n"))
+                .find("must be at most 1"),
             std::string::npos);
-  EXPECT_NE(error_of(scenario_text("open", "[atomistic.protocol]\ncontact_fraction = 1.5\n")).find("must be at most 1"),
-            std::string::npos);
-  EXPECT_NE(error_of(scenario_text("open", "[atomistic.protocol]\ncheck_interval = 0\n")).find("check_interval = 0"),
+  EXPECT_NE(error_of(scenario_text("open", "[atomistic.protocol]\ncheck_interval = 0\n"))
+                .find("check_interval = 0"),
             std::string::npos);
 }
 
 TEST(AtomisticScenario, RotatedParticleOffTheSheetIsRejected) {
-  // 4.9 nm from the centre along x: on the 10 nm sheet, but rotated by 45 deg its footprint leaves it
+  // 4.9 nm from the centre along x: on the 10 nm sheet, but rotated by 45 deg its footprint leaves
+  // it
   const std::string particle = "[[particles]]\ncenter_nm = [4.3, 3.0]\ndiameter_nm = 0.6\n";
   EXPECT_NO_THROW(parse(scenario_text("open", "", 10.0, particle)));
-  const std::string e = error_of(scenario_text("open", "[atomistic]\nparticle_rotation_deg = 45\n", 10.0, particle));
+  const std::string e =
+      error_of(scenario_text("open", "[atomistic]\nparticle_rotation_deg = 45\n", 10.0, particle));
   EXPECT_EQ(e.rfind("unit.toml:7: particles[0].center_nm = ", 0), 0u) << e;
   EXPECT_NE(e.find("off the sheet"), std::string::npos) << e;
 }
@@ -144,7 +155,8 @@ TEST(GrapheneSheet, ArmchairAlongXAndOpenSheetCentred) {
   double xlo = 1e9, xhi = -1e9, ylo = 1e9, yhi = -1e9;
   for (std::int64_t i = 0; i < set.sheet_atoms; ++i) {
     const Vec3& p = set.x[static_cast<std::size_t>(i)];
-    xlo = std::min(xlo, p.x), xhi = std::max(xhi, p.x), ylo = std::min(ylo, p.y), yhi = std::max(yhi, p.y);
+    xlo = std::min(xlo, p.x), xhi = std::max(xhi, p.x), ylo = std::min(ylo, p.y),
+    yhi = std::max(yhi, p.y);
   }
   EXPECT_NEAR(xlo + xhi, 0.0, 1e-9);
   EXPECT_NEAR(ylo + yhi, 0.0, 1e-9);
@@ -184,8 +196,9 @@ TEST(Particles, LayoutRotatedAboutTheCentre) {
 
 TEST(Particles, PeriodicImagesReachAcrossTheSeam) {
   // particle 0.3 nm from the +x face: its image at x - Lx reaches the -x side of the box
-  const auto s = parse(scenario_text("periodic", "[atomistic]\nparticle_rotation_deg = 0\n[atomistic.lj]\ncutoff = 5.0\n",
-                                     5.0, "[[particles]]\ncenter_nm = [2.2, 0.0]\ndiameter_nm = 0.6\n"));
+  const auto s = parse(scenario_text(
+      "periodic", "[atomistic]\nparticle_rotation_deg = 0\n[atomistic.lj]\ncutoff = 5.0\n", 5.0,
+      "[[particles]]\ncenter_nm = [2.2, 0.0]\ndiameter_nm = 0.6\n"));
   const AtomisticSetup set = atomistic::build_setup(s);
   ASSERT_GE(set.spheres.size(), 2u);
   const double lx = set.lattice.size_x();
@@ -205,14 +218,18 @@ TEST(Particles, NothingLeftForTheContactCriterionIsRejected) {
     atomistic::build_setup(s);
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("atomistic.protocol.particle_clearance = 40"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("atomistic.protocol.particle_clearance = 40"),
+              std::string::npos)
+        << e.what();
   }
 }
 
 TEST(Silicon, DiamondSlabWithTopLayerAtZeroAndCarvedSpheres) {
-  const auto s = parse(scenario_text("open", "[atomistic]\nmodel = \"B\"\n[atomistic.silicon]\nthickness_nm = 1.0\nmargin_nm = 0.5\n"
-                                     "[atomistic.protocol]\nparticle_clearance = 2.0\n",
-                                     3.0, "[[particles]]\ncenter_nm = [0.0, 0.0]\ndiameter_nm = 1.2\n"));
+  const auto s = parse(scenario_text(
+      "open",
+      "[atomistic]\nmodel = \"B\"\n[atomistic.silicon]\nthickness_nm = 1.0\nmargin_nm = 0.5\n"
+      "[atomistic.protocol]\nparticle_clearance = 2.0\n",
+      3.0, "[[particles]]\ncenter_nm = [0.0, 0.0]\ndiameter_nm = 1.2\n"));
   const AtomisticSetup set = atomistic::build_setup(s);
   const double a = 5.431, bond = a * std::sqrt(3.0) / 4;
   ASSERT_GT(set.slab_atoms, 0);
@@ -229,10 +246,13 @@ TEST(Silicon, DiamondSlabWithTopLayerAtZeroAndCarvedSpheres) {
   EXPECT_NEAR(ztop, 0.0, 1e-12);
   EXPECT_GT(zbottom, -10.0);
   EXPECT_LE(zbottom, -10.0 + a / 4 + 1e-9);
-  // (001) layers a/4 apart from z = 0 down to the thickness (8 layers in 10 A), 2 atoms per a^2 each
+  // (001) layers a/4 apart from z = 0 down to the thickness (8 layers in 10 A), 2 atoms per a^2
+  // each
   const double area = (set.silicon.xhi - set.silicon.xlo) * (set.silicon.yhi - set.silicon.ylo);
-  EXPECT_NEAR(static_cast<double>(set.slab_atoms), 8 * 2 * area / (a * a), 0.03 * 8 * 2 * area / (a * a));  // edges of a small slab
-  // interior atoms have 4 neighbours at a sqrt(3)/4; sphere atoms lie inside the sphere, above z = 0
+  EXPECT_NEAR(static_cast<double>(set.slab_atoms), 8 * 2 * area / (a * a),
+              0.03 * 8 * 2 * area / (a * a));  // edges of a small slab
+  // interior atoms have 4 neighbours at a sqrt(3)/4; sphere atoms lie inside the sphere, above z =
+  // 0
   const Vec3 c = set.spheres[0].center;
   int interior = 0;
   for (std::size_t n = first; n < set.x.size(); n += 7) {
@@ -253,8 +273,9 @@ TEST(Silicon, DiamondSlabWithTopLayerAtZeroAndCarvedSpheres) {
 }
 
 TEST(Silicon, PeriodicBoxFitsTheCrystalWithinMaxStrain) {
-  const auto s = parse(scenario_text("periodic", "[atomistic]\nmodel = \"B\"\n[atomistic.silicon]\nthickness_nm = 0.6\n",
-                                     20.0, ""));
+  const auto s = parse(scenario_text(
+      "periodic", "[atomistic]\nmodel = \"B\"\n[atomistic.silicon]\nthickness_nm = 0.6\n", 20.0,
+      ""));
   const AtomisticSetup set = atomistic::build_setup(s);
   EXPECT_LE(std::abs(set.silicon.strain_x), 0.01);
   EXPECT_LE(std::abs(set.silicon.strain_y), 0.01);
@@ -266,21 +287,23 @@ TEST(Silicon, PeriodicBoxFitsTheCrystalWithinMaxStrain) {
   std::map<std::tuple<long, long, long>, int> seen;
   for (std::size_t n = static_cast<std::size_t>(set.sheet_atoms); n < set.x.size(); ++n) {
     const Vec3& p = set.x[n];
-    auto key = std::make_tuple(std::lround(std::fmod(p.x + 10 * lx, lx) * 1e4) % std::lround(lx * 1e4),
-                               std::lround(std::fmod(p.y + 10 * ly, ly) * 1e4) % std::lround(ly * 1e4),
-                               std::lround(p.z * 1e4));
+    auto key =
+        std::make_tuple(std::lround(std::fmod(p.x + 10 * lx, lx) * 1e4) % std::lround(lx * 1e4),
+                        std::lround(std::fmod(p.y + 10 * ly, ly) * 1e4) % std::lround(ly * 1e4),
+                        std::lround(p.z * 1e4));
     EXPECT_EQ(seen[key]++, 0);
   }
 }
 
 TEST(Silicon, StrainLimitIsEnforced) {
-  const auto s = parse(scenario_text("periodic", "[atomistic]\nmodel = \"B\"\n[atomistic.silicon]\nmax_strain = 1e-6\n",
-                                     3.0, ""));
+  const auto s = parse(scenario_text(
+      "periodic", "[atomistic]\nmodel = \"B\"\n[atomistic.silicon]\nmax_strain = 1e-6\n", 3.0, ""));
   try {
     atomistic::build_setup(s);
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("atomistic.silicon.max_strain = 1e-06"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("atomistic.silicon.max_strain = 1e-06"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -326,7 +349,8 @@ TEST(Deck, HeadersNameScenarioVersionAndCommand) {
   EXPECT_NE(deck.find("substrate plane is z = 0"), std::string::npos);
   const std::string sys = atomistic::format_system_lmp(s, set, "RUNDIR");
   EXPECT_NE(sys.find("run: cd RUNDIR && lmp -in in.atomistic.lmp"), std::string::npos);
-  EXPECT_NE(atomistic::format_substrate_lmp(s, set, "RUNDIR").find("run: cd RUNDIR && lmp -in in.atomistic.lmp"),
+  EXPECT_NE(atomistic::format_substrate_lmp(s, set, "RUNDIR")
+                .find("run: cd RUNDIR && lmp -in in.atomistic.lmp"),
             std::string::npos);
   EXPECT_NE(sys.find("boundary        m m m"), std::string::npos);
   EXPECT_NE(sys.find("pair_style      airebo 3.0 1 1"), std::string::npos);
@@ -337,13 +361,16 @@ TEST(Deck, HeadersNameScenarioVersionAndCommand) {
 
 TEST(RunMonitor, ReadsStagesResultsAndFailures) {
   atomistic::RunMonitor m;
-  for (const char* line : {"LAMMPS (29 Sep 2021 - Update 2)", "delam-stage 1 minimize", "      100   -1234.5   -1234.5",
-                           "delam-minimized step 20 sheet_energy_per_atom -7.4265837613 lx 25.1 ly 24.2 fnorm 1e-07",
-                           "delam-stage 3 contact", "delam-check contact step 300 contacted 0.5 zmin 1.0",
-                           "delam-contact reached step 700 contacted 0.912",
-                           "delam-relax met step 1200 max_displacement 0.004",
-                           "delam-final step 1200 contacted 0.97 away_atoms 321 e_substrate -12.5 pe -100",
-                           "delam-complete", "Total wall time: 0:00:01"}) m.line(line);
+  for (const char* line :
+       {"LAMMPS (29 Sep 2021 - Update 2)", "delam-stage 1 minimize",
+        "      100   -1234.5   -1234.5",
+        "delam-minimized step 20 sheet_energy_per_atom -7.4265837613 lx 25.1 ly 24.2 fnorm 1e-07",
+        "delam-stage 3 contact", "delam-check contact step 300 contacted 0.5 zmin 1.0",
+        "delam-contact reached step 700 contacted 0.912",
+        "delam-relax met step 1200 max_displacement 0.004",
+        "delam-final step 1200 contacted 0.97 away_atoms 321 e_substrate -12.5 pe -100",
+        "delam-complete", "Total wall time: 0:00:01"})
+    m.line(line);
   EXPECT_EQ(m.stage(), 3);
   EXPECT_FALSE(m.error().has_value());
   EXPECT_TRUE(m.finished());
@@ -373,9 +400,12 @@ namespace {
 
 // inputs/atomistic-reference.toml documents every [atomistic] key with its default: keep it true.
 TEST(AtomisticScenario, ReferenceFileSpellsOutTheDefaults) {
-  const auto doc = scenario::read_scenario(std::string(DELAM_SOURCE_DIR) + "/inputs/atomistic-reference.toml");
-  const auto def = scenario::parse_scenario("schema = 1\nname = \"d\"\n[sheet]\nsize_nm = [10.0, 10.0]\n"
-                                            "[coarse]\nedge_band_nm = 2.0\n", "defaults");
+  const auto doc =
+      scenario::read_scenario(std::string(DELAM_SOURCE_DIR) + "/inputs/atomistic-reference.toml");
+  const auto def = scenario::parse_scenario(
+      "schema = 1\nname = \"d\"\n[sheet]\nsize_nm = [10.0, 10.0]\n"
+      "[coarse]\nedge_band_nm = 2.0\n",
+      "defaults");
   const auto &a = doc.atomistic, &b = def.atomistic;
   EXPECT_EQ(a.model, b.model);
   EXPECT_EQ(a.bond_length, b.bond_length);
@@ -405,8 +435,10 @@ TEST(AtomisticScenario, ReferenceFileSpellsOutTheDefaults) {
   EXPECT_EQ(p.relax_max_steps, q.relax_max_steps);
   EXPECT_EQ(p.dump_interval, q.dump_interval);
   // the commented [atomistic.silicon] block: its values are the defaults too
-  const std::string text = read_text(std::string(DELAM_SOURCE_DIR) + "/inputs/atomistic-reference.toml");
-  for (const std::string line : {"# lattice = 5.431", "# thickness_nm = 3.0", "# margin_nm = 2.0", "# max_strain = 0.01"})
+  const std::string text =
+      read_text(std::string(DELAM_SOURCE_DIR) + "/inputs/atomistic-reference.toml");
+  for (const std::string line :
+       {"# lattice = 5.431", "# thickness_nm = 3.0", "# margin_nm = 2.0", "# max_strain = 0.01"})
     EXPECT_NE(text.find(line), std::string::npos) << line;
   EXPECT_EQ(b.silicon.lattice, 5.431);
   EXPECT_EQ(b.silicon.thickness_nm, 3.0);

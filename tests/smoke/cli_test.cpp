@@ -32,24 +32,29 @@ void write_expected_csv(const fs::path& dump, const fs::path& csv) {
   const auto& f = frames.back();
   const auto x = dump_column(f, "x"), y = dump_column(f, "y"), z = dump_column(f, "z");
   std::string text;
-  for (std::size_t i = 0; i < f.ids.size(); ++i) text += fmt::format("{},{},{},{}\n", f.ids[i], x[i], y[i], z[i]);
+  for (std::size_t i = 0; i < f.ids.size(); ++i)
+    text += fmt::format("{},{},{},{}\n", f.ids[i], x[i], y[i], z[i]);
   write_text(csv, text);
 }
 
 void expect_python_readers(const fs::path& csv, const fs::path& data, const fs::path& dump) {
-  const CommandOutput out = run_command({"/usr/bin/python3", std::string(DELAM_SOURCE_DIR) + "/tests/python/check_readers.py",
-                                         csv.string(), "--data", data.string(), "--dump", dump.string()});
+  const CommandOutput out = run_command(
+      {"/usr/bin/python3", std::string(DELAM_SOURCE_DIR) + "/tests/python/check_readers.py",
+       csv.string(), "--data", data.string(), "--dump", dump.string()});
   EXPECT_TRUE(out.result.ok()) << out.output;
-  for (const char* reader : {"ok: ase lammps-data", "ok: MDAnalysis DATA", "ok: ase lammps-dump-text", "ok: MDAnalysis LAMMPSDUMP"})
+  for (const char* reader : {"ok: ase lammps-data", "ok: MDAnalysis DATA",
+                             "ok: ase lammps-dump-text", "ok: MDAnalysis LAMMPSDUMP"})
     EXPECT_NE(out.output.find(reader), std::string::npos) << out.output;
 }
 
 TEST(CoarseCli, RunWritesCompleteOutputsThatAseAndMdanalysisRead) {
   TempDir dir("delam-smoke-run");
   const fs::path out = dir / "run";
-  const CommandOutput r = run_delam({"coarse", "run", kSmoke, "-o", out.string(), "--steps", "3000", "-q"});
+  const CommandOutput r =
+      run_delam({"coarse", "run", kSmoke, "-o", out.string(), "--steps", "3000", "-q"});
   ASSERT_TRUE(r.result.ok()) << r.output;
-  EXPECT_NE(r.output.find("results written to " + fs::absolute(out).string()), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("results written to " + fs::absolute(out).string()), std::string::npos)
+      << r.output;
   for (const char* f : {"final.data", "final.dump", "summary.json", "run.json", "scenario.toml"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   EXPECT_FALSE(fs::exists(dir / "run.partial"));
@@ -83,33 +88,38 @@ TEST(CoarseCli, RunToTheCriterionSettlesOnTheParticles) {
 
 TEST(CoarseCli, EvalOfTheExportedDataWritesTheDumpAndEnergies) {
   TempDir dir("delam-smoke-eval");
-  const CommandOutput e = run_delam({"coarse", "export-lammps", kSmoke, "-o", (dir / "deck").string()});
+  const CommandOutput e =
+      run_delam({"coarse", "export-lammps", kSmoke, "-o", (dir / "deck").string()});
   ASSERT_TRUE(e.result.ok()) << e.output;
   for (const char* f : {"sheet.data", "model.lmp", "in.coarse.lmp", "run.json", "scenario.toml"})
     EXPECT_TRUE(fs::exists(dir / "deck" / f)) << f;
-  const CommandOutput r = run_delam({"coarse", "eval", kSmoke, "--data", (dir / "deck" / "sheet.data").string(), "-o",
-                                     (dir / "eval.dump").string()});
+  const CommandOutput r =
+      run_delam({"coarse", "eval", kSmoke, "--data", (dir / "deck" / "sheet.data").string(), "-o",
+                 (dir / "eval.dump").string()});
   ASSERT_TRUE(r.result.ok()) << r.output;
   // 24 x 28 lattice: E = 23*28 + 27*47 bonds, 3F - E = 3*27*46 - 1913 interior edges (quads).
-  EXPECT_NE(r.output.find("672 particles, 1913 bonds, 1813 impropers"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("672 particles, 1913 bonds, 1813 impropers"), std::string::npos)
+      << r.output;
   const auto at = r.output.find("energy (eV): bond ");
   ASSERT_NE(at, std::string::npos) << r.output;
   EXPECT_LT(std::stod(r.output.substr(at + 18)), 1e-20);  // flat lattice: unstretched
-  EXPECT_NE(r.output.find("adhesion 14.784 "), std::string::npos) << r.output;  // 672 x 0.001 eV/A x 22 A
+  EXPECT_NE(r.output.find("adhesion 14.784 "), std::string::npos)
+      << r.output;  // 672 x 0.001 eV/A x 22 A
   const auto frames = io::read_dump((dir / "eval.dump").string());
   ASSERT_EQ(frames.size(), 1u);
-  EXPECT_EQ(frames[0].columns, (std::vector<std::string>{"type", "x", "y", "z", "fx", "fy", "fz", "pe", "sxx", "syy",
-                                                          "szz", "sxy", "sxz", "syz"}));
+  EXPECT_EQ(frames[0].columns,
+            (std::vector<std::string>{"type", "x", "y", "z", "fx", "fy", "fz", "pe", "sxx", "syy",
+                                      "szz", "sxy", "sxz", "syz"}));
   // Flat sheet above everything: the only force is the adhesion, -0.001 eV/A.
   for (double fz : dump_column(frames[0], "fz")) EXPECT_NEAR(fz, -0.001, 1e-12);
 }
 
 struct BadInput {
   std::string name;
-  std::vector<std::string> args;      // {scenario} and {data} and {out} are substituted
-  std::string scenario_text;          // written to bad.toml when not empty
-  std::string data_text;              // written to bad.data when not empty
-  std::string expect;                 // fragment of the error line
+  std::vector<std::string> args;  // {scenario} and {data} and {out} are substituted
+  std::string scenario_text;      // written to bad.toml when not empty
+  std::string data_text;          // written to bad.data when not empty
+  std::string expect;             // fragment of the error line
 };
 
 void PrintTo(const BadInput& c, std::ostream* os) { *os << c.name; }
@@ -142,7 +152,8 @@ TEST_P(CliBadInput, OneLineErrorNonZeroExitAndNoOutput) {
   ASSERT_EQ(lines.size(), 1u) << r.output;
   EXPECT_EQ(lines[0].rfind("delam: error: ", 0), 0u) << lines[0];
   EXPECT_NE(lines[0].find(c.expect), std::string::npos) << lines[0] << "\n  lacks: " << c.expect;
-  for (const char* left : {"out", "out.partial", "out.dump"}) EXPECT_FALSE(fs::exists(dir / left)) << left;
+  for (const char* left : {"out", "out.partial", "out.dump"})
+    EXPECT_FALSE(fs::exists(dir / left)) << left;
   for (const auto& entry : fs::directory_iterator(dir.path()))
     EXPECT_EQ(entry.path().filename().string().find(".tmp-"), std::string::npos) << entry.path();
 }
@@ -180,36 +191,83 @@ std::string edit(std::string text, const std::string& from, const std::string& t
 INSTANTIATE_TEST_SUITE_P(
     Cases, CliBadInput,
     ::testing::Values(
-        BadInput{"unknown_key", {"coarse", "run", "{scenario}", "-o", "{out}"}, smoke_with("layers = 1", "layrs = 1"), "",
+        BadInput{"unknown_key",
+                 {"coarse", "run", "{scenario}", "-o", "{out}"},
+                 smoke_with("layers = 1", "layrs = 1"),
+                 "",
                  "bad.toml:8: sheet.layrs = 1: unknown key"},
-        BadInput{"wrong_type", {"coarse", "run", "{scenario}", "-o", "{out}"}, smoke_with("layers = 1", "layers = \"one\""), "",
+        BadInput{"wrong_type",
+                 {"coarse", "run", "{scenario}", "-o", "{out}"},
+                 smoke_with("layers = 1", "layers = \"one\""),
+                 "",
                  "bad.toml:8: sheet.layers = \"one\": expected an integer"},
-        BadInput{"missing_key", {"coarse", "run", "{scenario}", "-o", "{out}"}, smoke_with("size_nm = [12.0, 12.0]", ""), "",
+        BadInput{"missing_key",
+                 {"coarse", "run", "{scenario}", "-o", "{out}"},
+                 smoke_with("size_nm = [12.0, 12.0]", ""),
+                 "",
                  "sheet.size_nm: required key is missing"},
-        BadInput{"negative_size", {"coarse", "run", "{scenario}", "-o", "{out}"}, smoke_with("[12.0, 12.0]", "[12.0, -12.0]"), "",
+        BadInput{"negative_size",
+                 {"coarse", "run", "{scenario}", "-o", "{out}"},
+                 smoke_with("[12.0, 12.0]", "[12.0, -12.0]"),
+                 "",
                  "bad.toml:7: sheet.size_nm = [ 12.0, -12.0 ]: sizes must be positive"},
-        BadInput{"particle_off_sheet", {"coarse", "run", "{scenario}", "-o", "{out}"}, smoke_with("[2.0, 0.0]", "[5.5, 0.0]"), "",
-                 "bad.toml:16: particles[1].center_nm = [ 5.5, 0.0 ]: particle (diameter 2 nm) is off the"},
-        BadInput{"overlapping", {"coarse", "run", "{scenario}", "-o", "{out}"}, smoke_with("[2.0, 0.0]", "[-1.0, 0.5]"), "",
+        BadInput{"particle_off_sheet",
+                 {"coarse", "run", "{scenario}", "-o", "{out}"},
+                 smoke_with("[2.0, 0.0]", "[5.5, 0.0]"),
+                 "",
+                 "bad.toml:16: particles[1].center_nm = [ 5.5, 0.0 ]: particle (diameter 2 nm) is "
+                 "off the"},
+        BadInput{"overlapping",
+                 {"coarse", "run", "{scenario}", "-o", "{out}"},
+                 smoke_with("[2.0, 0.0]", "[-1.0, 0.5]"),
+                 "",
                  "particles[1].center_nm = [ -1.0, 0.5 ]: overlaps particles[0]"},
-        BadInput{"nucleus_outside", {"coarse", "run", "{scenario}", "-o", "{out}"},
-                 read_text(kSmoke) + "\n[[nuclei]]\nfrom_nm = [-7.0, 1.0]\nto_nm = [0.0, 1.0]\nwidth_nm = 1.0\n", "",
+        BadInput{"nucleus_outside",
+                 {"coarse", "run", "{scenario}", "-o", "{out}"},
+                 read_text(kSmoke) +
+                     "\n[[nuclei]]\nfrom_nm = [-7.0, 1.0]\nto_nm = [0.0, 1.0]\nwidth_nm = 1.0\n",
+                 "",
                  "nuclei[0].from_nm = [ -7.0, 1.0 ]: nucleus corner"},
-        BadInput{"unstable_mass", {"coarse", "run", "{scenario}", "-o", "{out}"}, smoke_with("layers = 1", "layers = 10"), "",
+        BadInput{"unstable_mass",
+                 {"coarse", "run", "{scenario}", "-o", "{out}"},
+                 smoke_with("layers = 1", "layers = 10"),
+                 "",
                  "coarse.mass = 1: timestep 0.0005 ps is unstable for 10 layer(s)"},
-        BadInput{"missing_scenario", {"coarse", "run", "nowhere.toml", "-o", "{out}"}, "", "", "nowhere.toml: cannot open scenario file"},
-        BadInput{"missing_data", {"coarse", "eval", "{scenario}", "--data", "nowhere.data", "-o", "{dump}"}, "", "",
+        BadInput{"missing_scenario",
+                 {"coarse", "run", "nowhere.toml", "-o", "{out}"},
+                 "",
+                 "",
+                 "nowhere.toml: cannot open scenario file"},
+        BadInput{"missing_data",
+                 {"coarse", "eval", "{scenario}", "--data", "nowhere.data", "-o", "{dump}"},
+                 "",
+                 "",
                  "nowhere.data: cannot open LAMMPS data file"},
-        BadInput{"malformed_data", {"coarse", "eval", "{scenario}", "--data", "{data}", "-o", "{dump}"}, "",
-                 edit(kGoodData, "2 1 1 5.0 0.0 25.0", "2 1 1 5.0 zero 25.0"), "bad.data:17: expected a finite number y"},
-        BadInput{"truncated_data", {"coarse", "eval", "{scenario}", "--data", "{data}", "-o", "{dump}"}, "",
-                 kGoodData.substr(0, kGoodData.find("4 1 1 7.5")), "file ends inside the Atoms section (3 of 4 lines read)"},
-        BadInput{"bond_to_missing_atom", {"coarse", "eval", "{scenario}", "--data", "{data}", "-o", "{dump}"}, "",
-                 edit(kGoodData, "2 1 2 3", "2 1 2 7"), "bond 2 names atom 7, which is not in the Atoms section"},
-        BadInput{"duplicate_ids", {"coarse", "eval", "{scenario}", "--data", "{data}", "-o", "{dump}"}, "",
-                 edit(kGoodData, "3 1 1 2.5", "2 1 1 2.5"), "bad.data:18: Atoms: duplicate atom id 2"},
-        BadInput{"atomic_style", {"coarse", "eval", "{scenario}", "--data", "{data}", "-o", "{dump}"}, "",
-                 "t\n\n1 atoms\n1 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\n\nAtoms # atomic\n\n1 1 0.5 0.5 0.5\n",
+        BadInput{"malformed_data",
+                 {"coarse", "eval", "{scenario}", "--data", "{data}", "-o", "{dump}"},
+                 "",
+                 edit(kGoodData, "2 1 1 5.0 0.0 25.0", "2 1 1 5.0 zero 25.0"),
+                 "bad.data:17: expected a finite number y"},
+        BadInput{"truncated_data",
+                 {"coarse", "eval", "{scenario}", "--data", "{data}", "-o", "{dump}"},
+                 "",
+                 kGoodData.substr(0, kGoodData.find("4 1 1 7.5")),
+                 "file ends inside the Atoms section (3 of 4 lines read)"},
+        BadInput{"bond_to_missing_atom",
+                 {"coarse", "eval", "{scenario}", "--data", "{data}", "-o", "{dump}"},
+                 "",
+                 edit(kGoodData, "2 1 2 3", "2 1 2 7"),
+                 "bond 2 names atom 7, which is not in the Atoms section"},
+        BadInput{"duplicate_ids",
+                 {"coarse", "eval", "{scenario}", "--data", "{data}", "-o", "{dump}"},
+                 "",
+                 edit(kGoodData, "3 1 1 2.5", "2 1 1 2.5"),
+                 "bad.data:18: Atoms: duplicate atom id 2"},
+        BadInput{"atomic_style",
+                 {"coarse", "eval", "{scenario}", "--data", "{data}", "-o", "{dump}"},
+                 "",
+                 "t\n\n1 atoms\n1 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\n\nAtoms # "
+                 "atomic\n\n1 1 0.5 0.5 0.5\n",
                  "atom style atomic has no bonds or impropers"}),
     [](const auto& p) { return p.param.name; });
 
@@ -217,7 +275,8 @@ TEST(CoarseCli, RefusesANonEmptyOutputDirectory) {
   TempDir dir("delam-smoke-nonempty");
   fs::create_directories(dir / "out");
   write_text(dir / "out" / "keep.txt", "precious");
-  const CommandOutput r = run_delam({"coarse", "run", kSmoke, "-o", (dir / "out").string(), "--steps", "10"});
+  const CommandOutput r =
+      run_delam({"coarse", "run", kSmoke, "-o", (dir / "out").string(), "--steps", "10"});
   EXPECT_EQ(r.result.exit_code, 1);
   EXPECT_NE(r.output.find("output exists and is not empty"), std::string::npos) << r.output;
   EXPECT_EQ(read_text(dir / "out" / "keep.txt"), "precious");
@@ -226,7 +285,8 @@ TEST(CoarseCli, RefusesANonEmptyOutputDirectory) {
 TEST(CoarseCli, RefusesAnUnwritableOutputDirectory) {
   TempDir dir("delam-smoke-unwritable");
   write_text(dir / "file", "a regular file, not a directory");
-  const CommandOutput r = run_delam({"coarse", "run", kSmoke, "-o", (dir / "file" / "out").string(), "--steps", "10"});
+  const CommandOutput r =
+      run_delam({"coarse", "run", kSmoke, "-o", (dir / "file" / "out").string(), "--steps", "10"});
   EXPECT_EQ(r.result.exit_code, 1);
   EXPECT_NE(r.output.find("cannot create output directory"), std::string::npos) << r.output;
   EXPECT_EQ(lines_of(r.output).size(), 1u) << r.output;

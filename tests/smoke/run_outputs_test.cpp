@@ -1,8 +1,8 @@
 // delam coarse run end to end: H5MD that h5py and MDAnalysis read (open and in-plane periodic),
 // resume after kill -9 to the very same final state, and the --resume error paths.
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -26,7 +26,8 @@ const std::string kSmoke = std::string(DELAM_SOURCE_DIR) + "/inputs/smoke-two-pa
 
 nlohmann::json h5md_report(const fs::path& file) {
   const CommandOutput out = run_command(
-      {"/usr/bin/python3", std::string(DELAM_SOURCE_DIR) + "/tests/compare_xval/h5md_check.py", file.string()});
+      {"/usr/bin/python3", std::string(DELAM_SOURCE_DIR) + "/tests/compare_xval/h5md_check.py",
+       file.string()});
   EXPECT_TRUE(out.result.ok()) << out.output;
   const auto start = out.output.find("[{");
   if (start == std::string::npos) {
@@ -40,15 +41,19 @@ TEST(CoarseRunOutputs, H5mdOpensInH5pyAndMdanalysisForOpenAndPeriodicSheets) {
   TempDir dir("delam-smoke-h5md");
   std::string periodic = read_text(kSmoke);
   periodic.replace(periodic.find("boundary = \"open\""), 17, "boundary = \"periodic\"");
-  periodic.replace(periodic.find("name = \"smoke-two-particles\""), 28, "name = \"smoke-periodic\"");
+  periodic.replace(periodic.find("name = \"smoke-two-particles\""), 28,
+                   "name = \"smoke-periodic\"");
   write_text(dir / "periodic.toml", periodic);
-  for (const auto& [scenario, label] : {std::pair{kSmoke, "open"}, {(dir / "periodic.toml").string(), "periodic"}}) {
+  for (const auto& [scenario, label] :
+       {std::pair{kSmoke, "open"}, {(dir / "periodic.toml").string(), "periodic"}}) {
     const fs::path out = dir / label;
-    const CommandOutput r = run_delam({"coarse", "run", scenario, "-o", out.string(), "--steps", "30000", "-q"});
+    const CommandOutput r =
+        run_delam({"coarse", "run", scenario, "-o", out.string(), "--steps", "30000", "-q"});
     ASSERT_TRUE(r.result.ok()) << r.output;
     const auto rep = h5md_report(out / "trajectory.h5");
     EXPECT_EQ(rep["h5md_version"], nlohmann::json::array({1, 1}));
-    EXPECT_EQ(rep["shapes"]["position"], nlohmann::json::array({3, 672, 3})) << rep.dump();  // 3 chunks
+    EXPECT_EQ(rep["shapes"]["position"], nlohmann::json::array({3, 672, 3}))
+        << rep.dump();  // 3 chunks
     EXPECT_EQ(rep["shapes"]["stress"], nlohmann::json::array({1, 672, 6}));
     EXPECT_EQ(rep["units"]["position"], "angstrom");
     EXPECT_EQ(rep["units"]["stress"], "bar angstrom3");
@@ -57,7 +62,8 @@ TEST(CoarseRunOutputs, H5mdOpensInH5pyAndMdanalysisForOpenAndPeriodicSheets) {
     EXPECT_EQ(rep["mda_n_frames"], 3);
     EXPECT_EQ(rep["mda_step"], 30000);
     EXPECT_LT(rep["mda_max_position_error"].get<double>(), 1e-4);  // MDAnalysis keeps float32
-    for (const char* o : {"energy_bond", "energy_improper", "energy_wall", "max_force", "max_displacement"})
+    for (const char* o :
+         {"energy_bond", "energy_improper", "energy_wall", "max_force", "max_displacement"})
       EXPECT_TRUE(rep["observables"].contains(o)) << o;
     if (std::string(label) == "periodic") {
       EXPECT_EQ(rep["boundary"], nlohmann::json::array({"periodic", "periodic", "periodic"}));
@@ -88,7 +94,8 @@ pid_t spawn(const std::vector<std::string>& args) {
 
 TEST(CoarseRunOutputs, ResumeAfterKill9EndsInTheSameFinalState) {
   TempDir dir("delam-smoke-resume");
-  const std::vector<std::string> common{"coarse", "run", kSmoke, "--steps", "40000", "--checkpoint-steps", "10000", "-q"};
+  const std::vector<std::string> common{
+      "coarse", "run", kSmoke, "--steps", "40000", "--checkpoint-steps", "10000", "-q"};
   auto with = [&](std::vector<std::string> extra) {
     std::vector<std::string> a{DELAM_BINARY};
     a.insert(a.end(), common.begin(), common.end());
@@ -131,16 +138,20 @@ TEST(CoarseRunOutputs, ResumeRefusesNothingToResumeAndCorruptedCheckpoints) {
   write_text(dir / "bad.partial" / "checkpoint.bin", "DELAMCKP garbage that is no checkpoint");
   r = run_delam({"coarse", "run", kSmoke, "-o", (dir / "bad").string(), "--resume"});
   EXPECT_EQ(r.result.exit_code, 1);
-  EXPECT_NE(r.output.find("checkpoint.bin: corrupted checkpoint: checksum mismatch"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("checkpoint.bin: corrupted checkpoint: checksum mismatch"),
+            std::string::npos)
+      << r.output;
   EXPECT_EQ(r.output.find('\n'), r.output.size() - 1) << "one line: " << r.output;
   EXPECT_FALSE(fs::exists(dir / "bad"));
 
   write_text(dir / "other.toml", read_text(kSmoke) + "\n# edited\n");
   fs::create_directories(dir / "diff.partial");
   write_text(dir / "diff.partial" / "scenario.toml", read_text(kSmoke));
-  r = run_delam({"coarse", "run", (dir / "other.toml").string(), "-o", (dir / "diff").string(), "--resume"});
+  r = run_delam(
+      {"coarse", "run", (dir / "other.toml").string(), "-o", (dir / "diff").string(), "--resume"});
   EXPECT_EQ(r.result.exit_code, 1);
-  EXPECT_NE(r.output.find("differs from the scenario of the interrupted run"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("differs from the scenario of the interrupted run"), std::string::npos)
+      << r.output;
 }
 
 }  // namespace

@@ -70,7 +70,8 @@ CommandOutput run_lammps(const fs::path& dir, const std::string& input,
   argv.insert(argv.end(), extra.begin(), extra.end());
   CommandOutput out = run_command(argv, dir);
   if (!out.result.ok()) {
-    std::string tail = out.output.size() > 3000 ? out.output.substr(out.output.size() - 3000) : out.output;
+    std::string tail =
+        out.output.size() > 3000 ? out.output.substr(out.output.size() - 3000) : out.output;
     ADD_FAILURE() << "lmp failed (" << out.result.describe() << ") in " << dir << ":\n" << tail;
   }
   return out;
@@ -105,7 +106,8 @@ std::vector<double> dump_column(const io::DumpFrame& frame, const std::string& n
   }
   std::vector<double> out(frame.ids.size());
   const std::size_t nc = frame.columns.size();
-  for (std::size_t i = 0; i < out.size(); ++i) out[i] = frame.values[i * nc + static_cast<std::size_t>(c)];
+  for (std::size_t i = 0; i < out.size(); ++i)
+    out[i] = frame.values[i * nc + static_cast<std::size_t>(c)];
   return out;
 }
 

@@ -35,12 +35,14 @@ struct CommandOutput {
   std::string output;  ///< merged stdout+stderr
 };
 /// Run a program (argument vector) in `dir` and collect its output.
-CommandOutput run_command(const std::vector<std::string>& argv, const std::filesystem::path& dir = {});
+CommandOutput run_command(const std::vector<std::string>& argv,
+                          const std::filesystem::path& dir = {});
 /// Run `lmp -in input` in `dir`; asserts success (and prints the log tail on failure).
 CommandOutput run_lammps(const std::filesystem::path& dir, const std::string& input,
                          const std::vector<std::string>& extra_args = {});
 /// Run the delam CLI.
-CommandOutput run_delam(const std::vector<std::string>& args, const std::filesystem::path& dir = {});
+CommandOutput run_delam(const std::vector<std::string>& args,
+                        const std::filesystem::path& dir = {});
 
 /// Parse "TAG v1 v2 ..." from LAMMPS output lines.
 std::vector<double> tagged_values(const std::string& output, const std::string& tag);
@@ -66,7 +68,9 @@ void perturb_into_contact(coarse::System& sys, std::uint64_t seed, double inplan
 
 /// A gently perturbed flat sheet lying inside the wall's range (z = 0.6 +- noise A), so that it
 /// touches the substrate everywhere and sits up to 0.6 A inside every sphere's footprint: contact
-/// with wall and spheres at moderate forces, suitable for running dynamics. In-plane noise +-noise A.
-void flat_in_contact(coarse::System& sys, std::uint64_t seed, double noise = 0.05, double velocity = 0.0);
+/// with wall and spheres at moderate forces, suitable for running dynamics. In-plane noise +-noise
+/// A.
+void flat_in_contact(coarse::System& sys, std::uint64_t seed, double noise = 0.05,
+                     double velocity = 0.0);
 
 }  // namespace delam::test

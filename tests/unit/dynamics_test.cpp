@@ -1,9 +1,10 @@
 // Damped velocity Verlet: reversibility and energy conservation without damping, dissipation with
 // it, and the paper's stop criterion.
+#include "delam/coarse/dynamics.hpp"
+
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include "delam/coarse/dynamics.hpp"
 #include "delam/coarse/protocol.hpp"
 #include "delam/coarse/stability.hpp"
 #include "delam/common/error.hpp"
@@ -29,7 +30,9 @@ edge_band_nm = 1.0
                                   "dyn.toml");
 }
 
-double total_energy(const System& sys, DampedDynamics& md) { return md.energies().potential() + kinetic_energy(sys); }
+double total_energy(const System& sys, DampedDynamics& md) {
+  return md.energies().potential() + kinetic_energy(sys);
+}
 
 TEST(Dynamics, WithoutDampingVerletIsTimeReversible) {
   const auto s = scenario_with("damping = 0.0\n");
@@ -47,11 +50,13 @@ TEST(Dynamics, WithoutDampingVerletIsTimeReversible) {
 
 /// Largest |E(t) - E(0)| over 1 ps of undamped dynamics of a rough, hot, free-floating sheet.
 double energy_error(double timestep) {
-  const auto s = scenario_with(fmt::format("damping = 0.0\nedge_spring_k = 0.0\nstart_gap = 30.0\ntimestep = {}\n", timestep));
+  const auto s = scenario_with(fmt::format(
+      "damping = 0.0\nedge_spring_k = 0.0\nstart_gap = 30.0\ntimestep = {}\n", timestep));
   System sys = build_flat_sheet(s);
   test::Random rng(5);
   for (std::size_t i = 0; i < sys.state.x.size(); ++i) {
-    sys.state.x[i] += Vec3{rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05)};
+    sys.state.x[i] +=
+        Vec3{rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05)};
     sys.state.v[i] = {rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)};
   }
   DampedDynamics md(sys);
@@ -74,8 +79,11 @@ TEST(Dynamics, WithoutDampingTheEnergyErrorIsSecondOrderInTheTimestep) {
 TEST(Dynamics, UnstableTimestepsAreRejectedWithTheMassNeeded) {
   // omega_max dt: n = 1 and 5 are stable at 1 g/mol and the paper's 0.5 fs; n = 10 is not.
   auto scen = [](int layers, double mass) {
-    return scenario::parse_scenario(fmt::format("schema = 1\nname = \"s\"\n[sheet]\nsize_nm = [20.0, 20.0]\n"
-                                                "layers = {}\n[coarse]\nmass = {}\n", layers, mass), "s.toml");
+    return scenario::parse_scenario(
+        fmt::format("schema = 1\nname = \"s\"\n[sheet]\nsize_nm = [20.0, 20.0]\n"
+                    "layers = {}\n[coarse]\nmass = {}\n",
+                    layers, mass),
+        "s.toml");
   };
   EXPECT_NEAR(max_angular_frequency(scen(1, 1.0)) * 0.0005, 0.764, 0.01);
   EXPECT_NO_THROW(check_timestep_stability(scen(5, 1.0)));
@@ -83,7 +91,10 @@ TEST(Dynamics, UnstableTimestepsAreRejectedWithTheMassNeeded) {
     check_timestep_stability(scen(10, 1.0));
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("coarse.mass = 1: timestep 0.0005 ps is unstable for 10 layer(s)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(
+                  "coarse.mass = 1: timestep 0.0005 ps is unstable for 10 layer(s)"),
+              std::string::npos)
+        << e.what();
   }
   EXPECT_NO_THROW(check_timestep_stability(scen(10, 2.7)));
 }
@@ -113,7 +124,8 @@ size_nm = [4.0, 4.0]
 edge_band_nm = 1.0
 edge_spring_k = 0.0
 start_gap = 50.0
-)", "fall.toml");
+)",
+                                    "fall.toml");
   System sys = build_flat_sheet(s);
   DampedDynamics md(sys);
   md.run(10000);  // 5 ps, ~24 damping times m / (gamma ftm2v)
@@ -145,7 +157,8 @@ size_nm = [4.0, 4.0]
 [coarse]
 edge_band_nm = 1.0
 snapshot_interval = 500
-)", "rest.toml");
+)",
+                                    "rest.toml");
   System sys = build_flat_sheet(s);
   for (Vec3& x : sys.state.x) x.z = 1.0 - 0.001 / 2;
   ProtocolOptions opt;

@@ -1,9 +1,10 @@
 // LAMMPS data files: exact round trip, strict errors with file and line.
+#include "delam/io/lammps_data.hpp"
+
 #include <gtest/gtest.h>
 
 #include "delam/coarse/lammps_files.hpp"
 #include "delam/common/error.hpp"
-#include "delam/io/lammps_data.hpp"
 #include "delam/scenario/scenario.hpp"
 #include "support.hpp"
 
@@ -81,12 +82,14 @@ name = "rt"
 [sheet]
 size_nm = [3.0, 3.0]
 boundary = "periodic"
-)", "rt.toml");
+)",
+                                    "rt.toml");
   coarse::System sys = coarse::build_flat_sheet(s);
   test::perturb_into_contact(sys, 1, 7.0, 0.3, 1.0);  // moves some particles across the seams
   test::TempDir dir;
   test::write_text(dir / "rt.data", format_lammps_data(coarse::to_lammps_data(sys, "rt")));
-  const coarse::System back = coarse::system_from_data(s, read_lammps_data(dir / "rt.data"), "rt.data");
+  const coarse::System back =
+      coarse::system_from_data(s, read_lammps_data(dir / "rt.data"), "rt.data");
   ASSERT_EQ(back.state.x.size(), sys.state.x.size());
   for (std::size_t i = 0; i < sys.state.x.size(); ++i) {
     EXPECT_NEAR(back.state.x[i].x, sys.state.x[i].x, 1e-12);  // unwrapped via image flags
@@ -98,11 +101,15 @@ boundary = "periodic"
 
 TEST(LammpsData, InfersTheAtomStyleFromColumnCounts) {
   test::TempDir dir;
-  test::write_text(dir / "a.data", "t\n\n2 atoms\n1 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\n\nAtoms\n\n1 1 0.1 0.2 0.3 0 0 0\n2 1 0.4 0.5 0.6 1 0 0\n");
+  test::write_text(dir / "a.data",
+                   "t\n\n2 atoms\n1 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo "
+                   "zhi\n\nAtoms\n\n1 1 0.1 0.2 0.3 0 0 0\n2 1 0.4 0.5 0.6 1 0 0\n");
   const LammpsData d = read_lammps_data(dir / "a.data");
   EXPECT_EQ(d.style, AtomStyle::atomic);
   EXPECT_EQ(d.atoms[1].image[0], 1);
-  test::write_text(dir / "f.data", "t\n\n1 atoms\n1 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\n\nAtoms # full\n\n1 7 1 -0.5 0.1 0.2 0.3\n");
+  test::write_text(dir / "f.data",
+                   "t\n\n1 atoms\n1 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\n\nAtoms # "
+                   "full\n\n1 7 1 -0.5 0.1 0.2 0.3\n");
   const LammpsData f = read_lammps_data(dir / "f.data");
   EXPECT_EQ(f.style, AtomStyle::full);
   EXPECT_EQ(f.atoms[0].molecule, 7);
@@ -110,27 +117,43 @@ TEST(LammpsData, InfersTheAtomStyleFromColumnCounts) {
 }
 
 TEST(LammpsData, ErrorsNameTheFileAndLine) {
-  EXPECT_NE(error_of(edit(kSmall, "3 1 1 1.5", "2 1 1 1.5")).find("bad.data:22: Atoms: duplicate atom id 2"), std::string::npos);
-  EXPECT_NE(error_of(edit(kSmall, "2 1 2 3", "2 1 2 9")).find("bond 2 names atom 9, which is not in the Atoms section"), std::string::npos);
-  EXPECT_NE(error_of(edit(kSmall, "1 1 1 2 3 4", "1 1 1 2 3 5")).find("improper 1 names atom 5"), std::string::npos);
+  EXPECT_NE(error_of(edit(kSmall, "3 1 1 1.5", "2 1 1 1.5"))
+                .find("bad.data:22: Atoms: duplicate atom id 2"),
+            std::string::npos);
+  EXPECT_NE(error_of(edit(kSmall, "2 1 2 3", "2 1 2 9"))
+                .find("bond 2 names atom 9, which is not in the Atoms section"),
+            std::string::npos);
+  EXPECT_NE(error_of(edit(kSmall, "1 1 1 2 3 4", "1 1 1 2 3 5")).find("improper 1 names atom 5"),
+            std::string::npos);
   EXPECT_NE(error_of(edit(kSmall, "4 atoms", "5 atoms")).find("Bonds"), std::string::npos);
-  EXPECT_NE(error_of(std::string(kSmall).substr(0, std::string(kSmall).find("4 1 1 2.5"))).find("file ends inside the Atoms section (3 of 4 lines read)"), std::string::npos);
-  EXPECT_NE(error_of(edit(kSmall, "2 1 1 2.0 1.0 1.0", "2 1 1 2.0 abc 1.0")).find("bad.data:21: expected a finite number y"), std::string::npos);
-  EXPECT_NE(error_of(edit(kSmall, "Impropers\n", "Improperz\n")).find("unknown or misplaced line \"Improperz\""), std::string::npos);
-  EXPECT_NE(error_of(edit(kSmall, "1 1 1 2 3 4", "1 2 1 2 3 4")).find("improper type 2 out of range"), std::string::npos);
+  EXPECT_NE(error_of(std::string(kSmall).substr(0, std::string(kSmall).find("4 1 1 2.5")))
+                .find("file ends inside the Atoms section (3 of 4 lines read)"),
+            std::string::npos);
+  EXPECT_NE(error_of(edit(kSmall, "2 1 1 2.0 1.0 1.0", "2 1 1 2.0 abc 1.0"))
+                .find("bad.data:21: expected a finite number y"),
+            std::string::npos);
+  EXPECT_NE(error_of(edit(kSmall, "Impropers\n", "Improperz\n"))
+                .find("unknown or misplaced line \"Improperz\""),
+            std::string::npos);
+  EXPECT_NE(
+      error_of(edit(kSmall, "1 1 1 2 3 4", "1 2 1 2 3 4")).find("improper type 2 out of range"),
+      std::string::npos);
   EXPECT_NE(error_of("").find("empty file"), std::string::npos);
   EXPECT_NE(error_of("hello\nworld\n").find("no \"N atoms\" line"), std::string::npos);
 }
 
 TEST(LammpsData, CoarseModelRejectsFilesThatCannotCarryIt) {
   test::TempDir dir;
-  test::write_text(dir / "a.data", "t\n\n1 atoms\n1 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\n\nAtoms # atomic\n\n1 1 0.1 0.2 0.3\n");
+  test::write_text(dir / "a.data",
+                   "t\n\n1 atoms\n1 atom types\n0 1 xlo xhi\n0 1 ylo yhi\n0 1 zlo zhi\n\nAtoms # "
+                   "atomic\n\n1 1 0.1 0.2 0.3\n");
   auto s = scenario::parse_scenario(scenario::builtin_two_particles_toml(), "builtin");
   try {
     coarse::system_from_data(s, read_lammps_data(dir / "a.data"), "a.data");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("a.data: atom style atomic has no bonds"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("a.data: atom style atomic has no bonds"),
+              std::string::npos);
   }
 }
 

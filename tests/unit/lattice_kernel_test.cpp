@@ -1,8 +1,9 @@
 // The fast lattice kernel against its oracle, evaluate_reference(), and its thread invariance.
+#include "delam/coarse/lattice_kernel.hpp"
+
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include "delam/coarse/lattice_kernel.hpp"
 #include "delam/coarse/model.hpp"
 #include "delam/scenario/scenario.hpp"
 #include "support.hpp"
@@ -18,7 +19,8 @@ struct KernelCase {
 void PrintTo(const KernelCase& c, std::ostream* os) { *os << c.name; }
 
 scenario::Scenario scenario_for(const KernelCase& c) {
-  return scenario::parse_scenario(fmt::format(R"(schema = 1
+  return scenario::parse_scenario(
+      fmt::format(R"(schema = 1
 name = "k"
 [sheet]
 size_nm = [{0}, {0}]
@@ -38,8 +40,9 @@ width_nm = 0.8
 edge_band_nm = 1.0
 bending_kernel = "{4}"
 )",
-                                              c.size_nm, c.layers, c.boundary, c.size_nm / 2 - (c.boundary == "periodic" ? 0.3 : 1.3), c.kernel),
-                                  "k.toml");
+                  c.size_nm, c.layers, c.boundary,
+                  c.size_nm / 2 - (c.boundary == "periodic" ? 0.3 : 1.3), c.kernel),
+      "k.toml");
 }
 
 class LatticeKernel : public ::testing::TestWithParam<KernelCase> {};
@@ -64,7 +67,8 @@ TEST_P(LatticeKernel, MatchesTheReferenceOnRoughSheets) {
   double fmax = 0, err = 0;
   for (std::size_t i = 0; i < ref.size(); ++i) {
     fmax = std::max({fmax, std::abs(ref[i].x), std::abs(ref[i].y), std::abs(ref[i].z)});
-    err = std::max({err, std::abs(ref[i].x - f.x[i]), std::abs(ref[i].y - f.y[i]), std::abs(ref[i].z - f.z[i])});
+    err = std::max({err, std::abs(ref[i].x - f.x[i]), std::abs(ref[i].y - f.y[i]),
+                    std::abs(ref[i].z - f.z[i])});
   }
   EXPECT_GT(fmax, 1.0);
   EXPECT_LT(err, 1e-12 * fmax) << err << " of " << fmax;
@@ -90,7 +94,8 @@ TEST_P(LatticeKernel, IsBitwiseIndependentOfTheThreadCount) {
   SoA f1, f2;
   f1.resize(x.size());
   f2.resize(x.size());
-  LatticeForces one(scenario::coarse_lattice(s), sys.model, 1), two(scenario::coarse_lattice(s), sys.model, 2);
+  LatticeForces one(scenario::coarse_lattice(s), sys.model, 1),
+      two(scenario::coarse_lattice(s), sys.model, 2);
   const Energies e1 = one.compute(x, f1), e2 = two.compute(x, f2);
   EXPECT_EQ(f1.x, f2.x);
   EXPECT_EQ(f1.y, f2.y);
@@ -99,14 +104,15 @@ TEST_P(LatticeKernel, IsBitwiseIndependentOfTheThreadCount) {
   EXPECT_EQ(e1.improper, e2.improper);
 }
 
-INSTANTIATE_TEST_SUITE_P(Sheets, LatticeKernel,
-                         ::testing::Values(KernelCase{"open_n1_lammps", "open", "lammps", 1, 7.0},
-                                           KernelCase{"open_n5_lammps", "open", "lammps", 5, 9.0},
-                                           KernelCase{"periodic_n1_lammps", "periodic", "lammps", 1, 7.0},
-                                           KernelCase{"periodic_n5_lammps", "periodic", "lammps", 5, 12.0},
-                                           KernelCase{"open_n1_exact", "open", "exact", 1, 7.0},
-                                           KernelCase{"periodic_n2_exact", "periodic", "exact", 2, 9.0}),
-                         [](const auto& p) { return p.param.name; });
+INSTANTIATE_TEST_SUITE_P(
+    Sheets, LatticeKernel,
+    ::testing::Values(KernelCase{"open_n1_lammps", "open", "lammps", 1, 7.0},
+                      KernelCase{"open_n5_lammps", "open", "lammps", 5, 9.0},
+                      KernelCase{"periodic_n1_lammps", "periodic", "lammps", 1, 7.0},
+                      KernelCase{"periodic_n5_lammps", "periodic", "lammps", 5, 12.0},
+                      KernelCase{"open_n1_exact", "open", "exact", 1, 7.0},
+                      KernelCase{"periodic_n2_exact", "periodic", "exact", 2, 9.0}),
+    [](const auto& p) { return p.param.name; });
 
 }  // namespace
 }  // namespace delam::coarse

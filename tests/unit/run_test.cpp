@@ -1,5 +1,7 @@
 // coarse runs: fast lands where damped lands, FIRE converges, thread-count independence,
 // checkpoints, VTK output.
+#include "delam/coarse/run.hpp"
+
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -9,7 +11,6 @@
 #include <sstream>
 
 #include "delam/coarse/checkpoint.hpp"
-#include "delam/coarse/run.hpp"
 #include "delam/coarse/vtk.hpp"
 #include "delam/common/error.hpp"
 #include "delam/scenario/scenario.hpp"
@@ -60,7 +61,8 @@ TEST(Run, FastLandsWhereDampedLands) {
   double dz = 0, dxy = 0;
   for (std::size_t i = 0; i < damped.state.x.size(); ++i) {
     dz = std::max(dz, std::abs(damped.state.x[i].z - fast.state.x[i].z));
-    dxy = std::max({dxy, std::abs(damped.state.x[i].x - fast.state.x[i].x), std::abs(damped.state.x[i].y - fast.state.x[i].y)});
+    dxy = std::max({dxy, std::abs(damped.state.x[i].x - fast.state.x[i].x),
+                    std::abs(damped.state.x[i].y - fast.state.x[i].y)});
   }
   // The damped run stops once it moves < 0.01 A per 10^4 steps, short of the equilibrium that the
   // fast path reaches; the bound for "the same state" is 0.2 A in height.
@@ -109,12 +111,15 @@ TEST(Run, ResumingAFromCheckpointIsBitwiseTheSameRun) {
   st.checkpoint_steps = 2000;
   st.checkpoint_minutes = 0;
   System first = build_flat_sheet(s);
-  run_to_state(first, s.source_hash, s.coarse, st, dir / "checkpoint.bin", false, {});  // "killed" at 4000
+  run_to_state(first, s.source_hash, s.coarse, st, dir / "checkpoint.bin", false,
+               {});  // "killed" at 4000
   st.steps = 8000;
   System resumed = build_flat_sheet(s);
-  const RunOutcome r = run_to_state(resumed, s.source_hash, s.coarse, st, dir / "checkpoint.bin", true, {});
+  const RunOutcome r =
+      run_to_state(resumed, s.source_hash, s.coarse, st, dir / "checkpoint.bin", true, {});
   EXPECT_TRUE(r.resumed);
-  for (std::size_t i = 0; i < whole.state.x.size(); ++i) ASSERT_EQ(whole.state.x[i], resumed.state.x[i]) << i;
+  for (std::size_t i = 0; i < whole.state.x.size(); ++i)
+    ASSERT_EQ(whole.state.x[i], resumed.state.x[i]) << i;
 }
 
 TEST(Run, CheckpointsRefuseCorruptionAndOtherScenarios) {
@@ -133,7 +138,9 @@ TEST(Run, CheckpointsRefuseCorruptionAndOtherScenarios) {
     read_checkpoint(dir / "bad.bin");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("corrupted checkpoint: checksum mismatch"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("corrupted checkpoint: checksum mismatch"),
+              std::string::npos)
+        << e.what();
   }
   test::write_text(dir / "junk.bin", "not a checkpoint at all");
   EXPECT_THROW(read_checkpoint(dir / "junk.bin"), InputError);
@@ -142,7 +149,8 @@ TEST(Run, CheckpointsRefuseCorruptionAndOtherScenarios) {
   System sys = build_flat_sheet(s);
   RunSettings st;
   st.quiet = true;
-  EXPECT_THROW(run_to_state(sys, s.source_hash, s.coarse, st, dir / "ck.bin", true, {}), InputError);
+  EXPECT_THROW(run_to_state(sys, s.source_hash, s.coarse, st, dir / "ck.bin", true, {}),
+               InputError);
 }
 
 TEST(Run, ExplodingRunsAreStoppedWithTheStepAndParticle) {
@@ -170,9 +178,11 @@ double big_endian_double(const char* p) {
 TEST(Run, VtkMeshParsesBackWithHeightAndStress) {
   const auto s = small(5.0);
   System sys = build_flat_sheet(s);
-  for (std::size_t i = 0; i < sys.state.x.size(); ++i) sys.state.x[i].z = 3.0 + 0.01 * static_cast<double>(i);
+  for (std::size_t i = 0; i < sys.state.x.size(); ++i)
+    sys.state.x[i].z = 3.0 + 0.01 * static_cast<double>(i);
   const auto tris = sheet_triangles(*sys.lattice);
-  EXPECT_EQ(tris.size(), static_cast<std::size_t>(2 * (sys.lattice->nx - 1) * (sys.lattice->ny - 1)));
+  EXPECT_EQ(tris.size(),
+            static_cast<std::size_t>(2 * (sys.lattice->nx - 1) * (sys.lattice->ny - 1)));
   std::vector<double> trace(sys.state.x.size(), 1.5);
   test::TempDir dir;
   write_vtk(dir / "m.vtk", sys, tris, trace, "test mesh");
@@ -183,13 +193,20 @@ TEST(Run, VtkMeshParsesBackWithHeightAndStress) {
   ASSERT_NE(at, std::string::npos);
   const char* p = text.data() + at + points.size();
   EXPECT_DOUBLE_EQ(big_endian_double(p + 8 * (3 * 5 + 2)), sys.state.x[5].z);
-  EXPECT_NE(text.find(fmt::format("POLYGONS {} {}\n", tris.size(), 4 * tris.size())), std::string::npos);
+  EXPECT_NE(text.find(fmt::format("POLYGONS {} {}\n", tris.size(), 4 * tris.size())),
+            std::string::npos);
   const auto h = text.find("SCALARS height_A double 1\nLOOKUP_TABLE default\n");
   ASSERT_NE(h, std::string::npos);
-  EXPECT_DOUBLE_EQ(big_endian_double(text.data() + h + std::strlen("SCALARS height_A double 1\nLOOKUP_TABLE default\n") + 8 * 7), sys.state.x[7].z);
+  EXPECT_DOUBLE_EQ(
+      big_endian_double(text.data() + h +
+                        std::strlen("SCALARS height_A double 1\nLOOKUP_TABLE default\n") + 8 * 7),
+      sys.state.x[7].z);
   const auto st = text.find("SCALARS stress_trace_GPa double 1\nLOOKUP_TABLE default\n");
   ASSERT_NE(st, std::string::npos);
-  EXPECT_DOUBLE_EQ(big_endian_double(text.data() + st + std::strlen("SCALARS stress_trace_GPa double 1\nLOOKUP_TABLE default\n")), 1.5);
+  EXPECT_DOUBLE_EQ(
+      big_endian_double(text.data() + st +
+                        std::strlen("SCALARS stress_trace_GPa double 1\nLOOKUP_TABLE default\n")),
+      1.5);
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 // Scenario format v1: defaults, the lattice it defines, and every error case naming file, line,
 // key and value.
+#include "delam/scenario/scenario.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,7 +9,6 @@
 
 #include "delam/common/error.hpp"
 #include "delam/scenario/lattice.hpp"
-#include "delam/scenario/scenario.hpp"
 
 namespace delam::scenario {
 namespace {
@@ -57,8 +58,8 @@ TEST(Scenario, BuiltinHasThePaperDefaults) {
 TEST(Scenario, LatticeFollowsTheSizeRule) {
   Scenario s = parse_scenario(kBase, "t");
   SheetLattice lat = coarse_lattice(s);
-  EXPECT_EQ(lat.nx, 80);                                 // round(400 / 5)
-  EXPECT_EQ(lat.ny, 92);                                 // round(400 / 4.330) = round(92.38)
+  EXPECT_EQ(lat.nx, 80);  // round(400 / 5)
+  EXPECT_EQ(lat.ny, 92);  // round(400 / 4.330) = round(92.38)
   EXPECT_NEAR(lat.size_y(), 92 * 5 * std::sqrt(3.0) / 2, 1e-12);
   // Centred on the origin: the bounding box is symmetric and so is the mean position.
   double sx = 0, sy = 0;
@@ -71,7 +72,8 @@ TEST(Scenario, LatticeFollowsTheSizeRule) {
   EXPECT_NEAR(sx / lat.count(), 0, 1e-9);
   EXPECT_NEAR(sy / lat.count(), 0, 1e-9);
   EXPECT_NEAR(lat.xmin(), -lat.xmax(), 1e-12);
-  EXPECT_NEAR(lat.position(1, 1, 0).x - lat.position(1, 0, 0).x, 2.5, 1e-12);  // odd rows shifted a/2
+  EXPECT_NEAR(lat.position(1, 1, 0).x - lat.position(1, 0, 0).x, 2.5,
+              1e-12);  // odd rows shifted a/2
   EXPECT_NE(describe_lattice(s, lat).find("requested 40 x 40 nm"), std::string::npos);
 }
 
@@ -109,35 +111,78 @@ TEST_P(ScenarioErrors, NameFileLineKeyAndValue) {
   }
   const std::string msg = error_of(text);
   EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
-  for (const auto& fragment : c.expect) EXPECT_NE(msg.find(fragment), std::string::npos) << msg << "\n  lacks: " << fragment;
+  for (const auto& fragment : c.expect)
+    EXPECT_NE(msg.find(fragment), std::string::npos) << msg << "\n  lacks: " << fragment;
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, ScenarioErrors,
     ::testing::Values(
-        BadCase{"unknown_top_key", "", "colour = 3\n", {"case.toml:10", "colour", "3", "unknown key"}},
-        BadCase{"unknown_sheet_key", "layers = 1", "layer = 1", {"case.toml:5", "sheet.layer", "unknown key"}},
-        BadCase{"wrong_type", "size_nm = [40.0, 40.0]", "size_nm = \"big\"", {"case.toml:4", "sheet.size_nm", "\"big\"", "expected an array of 2 numbers"}},
-        BadCase{"missing_name", "name = \"t\"\n", "", {"case.toml", "name", "required key is missing"}},
-        BadCase{"negative_size", "[40.0, 40.0]", "[-40.0, 40.0]", {"case.toml:4", "sheet.size_nm", "-40.0", "positive"}},
-        BadCase{"particle_off_sheet", "[-7.5, 0.0]", "[-18.0, 0.0]", {"case.toml:8", "particles[0].center_nm", "-18.0", "off the"}},
-        BadCase{"overlapping", "", "[[particles]]\ncenter_nm = [-2.0, 0.0]\ndiameter_nm = 8.0\n", {"case.toml:11", "particles[1].center_nm", "overlaps particles[0]"}},
-        BadCase{"nucleus_outside", "", "[[nuclei]]\nfrom_nm = [-25.0, 5.0]\nto_nm = [-5.0, 5.0]\nwidth_nm = 1.0\n", {"case.toml:11", "nuclei[0].from_nm", "-25.0", "outside"}},
-        BadCase{"schema", "schema = 1", "schema = 2", {"case.toml:1", "schema", "2", "unsupported scenario schema"}},
-        BadCase{"boundary", "\"open\"", "\"closed\"", {"case.toml:6", "sheet.boundary", "\"closed\"", "\"open\" | \"periodic\""}},
+        BadCase{
+            "unknown_top_key", "", "colour = 3\n", {"case.toml:10", "colour", "3", "unknown key"}},
+        BadCase{"unknown_sheet_key",
+                "layers = 1",
+                "layer = 1",
+                {"case.toml:5", "sheet.layer", "unknown key"}},
+        BadCase{"wrong_type",
+                "size_nm = [40.0, 40.0]",
+                "size_nm = \"big\"",
+                {"case.toml:4", "sheet.size_nm", "\"big\"", "expected an array of 2 numbers"}},
+        BadCase{
+            "missing_name", "name = \"t\"\n", "", {"case.toml", "name", "required key is missing"}},
+        BadCase{"negative_size",
+                "[40.0, 40.0]",
+                "[-40.0, 40.0]",
+                {"case.toml:4", "sheet.size_nm", "-40.0", "positive"}},
+        BadCase{"particle_off_sheet",
+                "[-7.5, 0.0]",
+                "[-18.0, 0.0]",
+                {"case.toml:8", "particles[0].center_nm", "-18.0", "off the"}},
+        BadCase{"overlapping",
+                "",
+                "[[particles]]\ncenter_nm = [-2.0, 0.0]\ndiameter_nm = 8.0\n",
+                {"case.toml:11", "particles[1].center_nm", "overlaps particles[0]"}},
+        BadCase{"nucleus_outside",
+                "",
+                "[[nuclei]]\nfrom_nm = [-25.0, 5.0]\nto_nm = [-5.0, 5.0]\nwidth_nm = 1.0\n",
+                {"case.toml:11", "nuclei[0].from_nm", "-25.0", "outside"}},
+        BadCase{"schema",
+                "schema = 1",
+                "schema = 2",
+                {"case.toml:1", "schema", "2", "unsupported scenario schema"}},
+        BadCase{"boundary",
+                "\"open\"",
+                "\"closed\"",
+                {"case.toml:6", "sheet.boundary", "\"closed\"", "\"open\" | \"periodic\""}},
         BadCase{"layers_zero", "layers = 1", "layers = 0", {"case.toml:5", "sheet.layers", "0"}},
-        BadCase{"float_layers", "layers = 1", "layers = 1.5", {"case.toml:5", "sheet.layers", "1.5", "integer"}},
+        BadCase{"float_layers",
+                "layers = 1",
+                "layers = 1.5",
+                {"case.toml:5", "sheet.layers", "1.5", "integer"}},
         BadCase{"syntax", "layers = 1", "layers = = 1", {"case.toml:5", "TOML syntax error"}},
-        BadCase{"coarse_unknown", "", "[coarse]\nk_strech = 20.0\n", {"case.toml:11", "coarse.k_strech", "unknown key"}},
-        BadCase{"coarse_negative", "", "[coarse]\nmass = -1.0\n", {"case.toml:11", "coarse.mass", "-1.0", "positive"}},
-        BadCase{"kernel", "", "[coarse]\nbending_kernel = \"fast\"\n", {"case.toml:11", "coarse.bending_kernel", "\"fast\""}},
-        BadCase{"tiny_sheet", "[40.0, 40.0]", "[1.0, 1.0]", {"case.toml:4", "sheet.size_nm", "too small"}}),
+        BadCase{"coarse_unknown",
+                "",
+                "[coarse]\nk_strech = 20.0\n",
+                {"case.toml:11", "coarse.k_strech", "unknown key"}},
+        BadCase{"coarse_negative",
+                "",
+                "[coarse]\nmass = -1.0\n",
+                {"case.toml:11", "coarse.mass", "-1.0", "positive"}},
+        BadCase{"kernel",
+                "",
+                "[coarse]\nbending_kernel = \"fast\"\n",
+                {"case.toml:11", "coarse.bending_kernel", "\"fast\""}},
+        BadCase{"tiny_sheet",
+                "[40.0, 40.0]",
+                "[1.0, 1.0]",
+                {"case.toml:4", "sheet.size_nm", "too small"}}),
     [](const auto& p) { return std::string(p.param.name); });
 
 TEST(Scenario, ParticleFieldIsDeterministicAndRespectsSeparation) {
-  const std::string text = std::string(kBase) +
-                           "[particle_field]\ndensity_per_um2 = 2000.0\ndiameter_nm = 4.0\nseed = 7\n"
-                           "min_separation_nm = 6.0\n";
+  const std::string text =
+      std::string(kBase) +
+      "[particle_field]\ndensity_per_um2 = 2000.0\ndiameter_nm = 4.0\nseed = 7\n"
+      "min_separation_nm = 6.0\n";
   Scenario a = parse_scenario(text, "t"), b = parse_scenario(text, "t");
   const auto lat = coarse_lattice(a);
   const auto expected = std::llround(2000.0 * lat.size_x() * lat.size_y() * 1e-8);
@@ -150,9 +195,10 @@ TEST(Scenario, ParticleFieldIsDeterministicAndRespectsSeparation) {
       EXPECT_GE(d, 6.0 - 1e-12);
     }
   }
-  EXPECT_NE(error_of(std::string(kBase) + "[particle_field]\ndensity_per_um2 = 1e6\ndiameter_nm = 4.0\n")
-                .find("could place only"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of(std::string(kBase) + "[particle_field]\ndensity_per_um2 = 1e6\ndiameter_nm = 4.0\n")
+          .find("could place only"),
+      std::string::npos);
 }
 
 }  // namespace

@@ -17,7 +17,8 @@ namespace {
 
 using scenario::BendingKernel;
 
-scenario::Scenario small_scenario(const std::string& boundary, int layers, const std::string& kernel) {
+scenario::Scenario small_scenario(const std::string& boundary, int layers,
+                                  const std::string& kernel) {
   return scenario::parse_scenario(fmt::format(R"(schema = 1
 name = "unit"
 [sheet]
@@ -45,7 +46,8 @@ bending_kernel = "{}"
 
 /// A rough sheet: in contact with wall and spheres, and no quad near flat (so both kernels are
 /// smooth there).
-System rough_sheet(const std::string& boundary, const std::string& kernel, std::uint64_t seed, int layers = 1) {
+System rough_sheet(const std::string& boundary, const std::string& kernel, std::uint64_t seed,
+                   int layers = 1) {
   const auto s = small_scenario(boundary, layers, kernel);
   System sys = build_flat_sheet(s);
   test::perturb_into_contact(sys, seed, 0.4, 0.4, 0.0);
@@ -76,12 +78,14 @@ double& coord(Vec3& v, int d) { return d == 0 ? v.x : d == 1 ? v.y : v.z; }
 double finite_difference_error(const System& sys, double h = 1e-5) {
   const auto f = forces(sys);
   double worst = 0, scale = 0;
-  for (const Vec3& fi : f) scale = std::max({scale, std::abs(fi.x), std::abs(fi.y), std::abs(fi.z)});
+  for (const Vec3& fi : f)
+    scale = std::max({scale, std::abs(fi.x), std::abs(fi.y), std::abs(fi.z)});
   for (std::size_t i = 0; i < sys.state.x.size(); ++i) {
     System local = sys;
     const int p = static_cast<int>(i);
     std::erase_if(local.topology.bonds, [&](const Bond& b) { return b.i != p && b.j != p; });
-    std::erase_if(local.topology.quads, [&](const Quad& q) { return q.i != p && q.j != p && q.k != p && q.l != p; });
+    std::erase_if(local.topology.quads,
+                  [&](const Quad& q) { return q.i != p && q.j != p && q.k != p && q.l != p; });
     for (int d = 0; d < 3; ++d) {
       double& c = coord(local.state.x[i], d);
       const double c0 = c;
@@ -113,7 +117,8 @@ TEST(Terms, BondAnalytic) {
 TEST(Terms, ImproperAnalyticFold) {
   // J-K along x; I in the plane at +y; L folded out of the plane by theta around J-K.
   const double theta = 0.3, h = 5 * std::sqrt(3.0) / 2;
-  const Vec3 xi{2.5, h, 0}, xj{0, 0, 0}, xk{5, 0, 0}, xl{2.5, -h * std::cos(theta), h * std::sin(theta)};
+  const Vec3 xi{2.5, h, 0}, xj{0, 0, 0}, xk{5, 0, 0},
+      xl{2.5, -h * std::cos(theta), h * std::sin(theta)};
   for (auto kernel : {BendingKernel::lammps, BendingKernel::exact}) {
     ImproperHarmonic p{2.0, std::numbers::pi, kernel};
     std::vector<Vec3> x{xi, xj, xk, xl}, f(4);
@@ -133,7 +138,8 @@ TEST(Terms, FlatSheetHasZeroBendingEnergy) {
     const auto s = small_scenario("open", 5, kernel);
     System sys = build_flat_sheet(s);
     std::vector<Vec3> f(sys.state.x.size());
-    const double e = compute_impropers(sys.model.improper, sys.topology.quads, sys.model.box, sys.state.x, {f, {}, {}});
+    const double e = compute_impropers(sys.model.improper, sys.topology.quads, sys.model.box,
+                                       sys.state.x, {f, {}, {}});
     EXPECT_LT(e, 1e-10) << kernel;
     double fmax = 0;
     for (const Vec3& fi : f) fmax = std::max(fmax, norm(fi));
@@ -153,10 +159,14 @@ TEST(Terms, LammpsKernelEqualsExactAwayFromTheClamp) {
   System a = rough_sheet("open", "lammps", 11), b = rough_sheet("open", "exact", 11);
   // No quad within the clamp's reach (|chi - pi| < 0.001) in this rough sheet:
   for (const Quad& q : a.topology.quads)
-    ASSERT_GT(std::numbers::pi - improper_angle(a.model.improper, a.state.x[q.i], a.state.x[q.j], a.state.x[q.k], a.state.x[q.l]), 0.0012);
+    ASSERT_GT(std::numbers::pi - improper_angle(a.model.improper, a.state.x[q.i], a.state.x[q.j],
+                                                a.state.x[q.k], a.state.x[q.l]),
+              0.0012);
   std::vector<Vec3> fa(a.state.x.size()), fb(b.state.x.size());
-  const double ea = compute_impropers(a.model.improper, a.topology.quads, a.model.box, a.state.x, {fa, {}, {}});
-  const double eb = compute_impropers(b.model.improper, b.topology.quads, b.model.box, b.state.x, {fb, {}, {}});
+  const double ea =
+      compute_impropers(a.model.improper, a.topology.quads, a.model.box, a.state.x, {fa, {}, {}});
+  const double eb =
+      compute_impropers(b.model.improper, b.topology.quads, b.model.box, b.state.x, {fb, {}, {}});
   EXPECT_NEAR(ea, eb, 1e-10 * eb);
   for (std::size_t i = 0; i < fa.size(); ++i) EXPECT_LT(norm(fa[i] - fb[i]), 1e-9);
   EXPECT_LT(finite_difference_error(a), 1e-6);
@@ -166,11 +176,14 @@ TEST(Terms, LammpsKernelIsClampedNearFlat) {
   // |chi - pi| = 1e-4 rad: LAMMPS divides by max(sin chi, 0.001), so its force is 10x weaker
   // than -grad E; the exact kernel is not.
   const double theta = 1e-4, h = 5 * std::sqrt(3.0) / 2;
-  std::vector<Vec3> x{{2.5, h, 0}, {0, 0, 0}, {5, 0, 0}, {2.5, -h * std::cos(theta), h * std::sin(theta)}};
+  std::vector<Vec3> x{
+      {2.5, h, 0}, {0, 0, 0}, {5, 0, 0}, {2.5, -h * std::cos(theta), h * std::sin(theta)}};
   const Quad q{0, 1, 2, 3};
   std::vector<Vec3> fl(4), fe(4);
-  compute_impropers({1.0, std::numbers::pi, BendingKernel::lammps}, {&q, 1}, SimBox{}, x, {fl, {}, {}});
-  compute_impropers({1.0, std::numbers::pi, BendingKernel::exact}, {&q, 1}, SimBox{}, x, {fe, {}, {}});
+  compute_impropers({1.0, std::numbers::pi, BendingKernel::lammps}, {&q, 1}, SimBox{}, x,
+                    {fl, {}, {}});
+  compute_impropers({1.0, std::numbers::pi, BendingKernel::exact}, {&q, 1}, SimBox{}, x,
+                    {fe, {}, {}});
   EXPECT_NEAR(fl[3].z / fe[3].z, std::sin(theta) / 0.001, 1e-3);
 }
 
@@ -199,7 +212,8 @@ TEST(Terms, InternalEnergyIsInvariantUnderRigidMotion) {
     auto internal = [&](const std::vector<Vec3>& x) {
       std::vector<Vec3> f(x.size());
       return compute_bonds(sys.model.bond, sys.topology.bonds, sys.model.box, x, {f, {}, {}}) +
-             compute_impropers(sys.model.improper, sys.topology.quads, sys.model.box, x, {f, {}, {}});
+             compute_impropers(sys.model.improper, sys.topology.quads, sys.model.box, x,
+                               {f, {}, {}});
     };
     const double e0 = internal(sys.state.x);
     // Rotation about an arbitrary axis (Rodrigues) plus a translation.
@@ -207,8 +221,8 @@ TEST(Terms, InternalEnergyIsInvariantUnderRigidMotion) {
     const double a = 0.7;
     std::vector<Vec3> moved;
     for (const Vec3& p : sys.state.x)
-      moved.push_back(std::cos(a) * p + std::sin(a) * cross(axis, p) + (1 - std::cos(a)) * dot(axis, p) * axis +
-                      Vec3{3.1, -7.2, 11.0});
+      moved.push_back(std::cos(a) * p + std::sin(a) * cross(axis, p) +
+                      (1 - std::cos(a)) * dot(axis, p) * axis + Vec3{3.1, -7.2, 11.0});
     EXPECT_NEAR(internal(moved), e0, 1e-10 * e0) << kernel;
   }
 }
@@ -224,13 +238,15 @@ TEST(Terms, PerAtomVirialSumsToTheSystemVirial) {
   Virial expect{}, got{};
   for (std::size_t i = 0; i < f.size(); ++i) {
     const Vec3& x = sys.state.x[i];
-    const Virial xi{x.x * f[i].x, x.y * f[i].y, x.z * f[i].z, x.x * f[i].y, x.x * f[i].z, x.y * f[i].z};
+    const Virial xi{x.x * f[i].x, x.y * f[i].y, x.z * f[i].z,
+                    x.x * f[i].y, x.x * f[i].z, x.y * f[i].z};
     for (int c = 0; c < 6; ++c) {
       expect[c] += xi[c];
       got[c] += w[i][c];
     }
   }
-  for (int c = 0; c < 6; ++c) EXPECT_NEAR(got[c], expect[c], 1e-9 * std::max(1.0, std::abs(expect[c])));
+  for (int c = 0; c < 6; ++c)
+    EXPECT_NEAR(got[c], expect[c], 1e-9 * std::max(1.0, std::abs(expect[c])));
 }
 
 TEST(Terms, PeriodicSheetTranslatedAcrossItsSeamKeepsItsEnergy) {
@@ -243,11 +259,14 @@ TEST(Terms, PeriodicSheetTranslatedAcrossItsSeamKeepsItsEnergy) {
   const double e0 = internal(sys.state.x);
   std::vector<Vec3> moved;
   for (const Vec3& p : sys.state.x)
-    moved.push_back(sys.model.box.wrap(p + Vec3{0.37 * sys.model.box.lx(), 0.61 * sys.model.box.ly(), 0}));
+    moved.push_back(
+        sys.model.box.wrap(p + Vec3{0.37 * sys.model.box.lx(), 0.61 * sys.model.box.ly(), 0}));
   EXPECT_NEAR(internal(moved), e0, 1e-10 * e0);
   // The whole model too, with the spheres moved along.
   const double total0 = total_energy(sys);
-  for (auto& s : sys.model.indenters) s.center = sys.model.box.wrap(s.center + Vec3{0.37 * sys.model.box.lx(), 0.61 * sys.model.box.ly(), 0});
+  for (auto& s : sys.model.indenters)
+    s.center = sys.model.box.wrap(s.center +
+                                  Vec3{0.37 * sys.model.box.lx(), 0.61 * sys.model.box.ly(), 0});
   for (std::size_t i = 0; i < moved.size(); ++i) sys.state.x[i] = moved[i];
   EXPECT_NEAR(total_energy(sys), total0, 1e-9 * std::abs(total0));
 }

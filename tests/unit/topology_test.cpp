@@ -1,4 +1,6 @@
 // Sheet topology: counts against Euler's formula, quadruplet structure, periodic wrapping.
+#include "delam/coarse/topology.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -6,7 +8,6 @@
 #include <set>
 
 #include "delam/coarse/terms/improper_harmonic.hpp"
-#include "delam/coarse/topology.hpp"
 
 namespace delam::coarse {
 namespace {

@@ -56,8 +56,8 @@ class CoarseParity : public ::testing::TestWithParam<Case> {};
 /// Perturbed sheet of the case, written as a LAMMPS data file; returns the scenario.
 /// `smooth`: a flat state in gentle contact (for dynamics), else a rough drape over the spheres
 /// with large forces and deep contacts (for run 0).
-scenario::Scenario make_perturbed(const Case& c, const std::filesystem::path& data, std::uint64_t seed,
-                                  bool smooth) {
+scenario::Scenario make_perturbed(const Case& c, const std::filesystem::path& data,
+                                  std::uint64_t seed, bool smooth) {
   scenario::Scenario s = scenario::parse_scenario(case_scenario(c), "xval-" + c.name);
   coarse::System sys = coarse::build_flat_sheet(s);
   if (smooth)
@@ -157,7 +157,8 @@ TEST_P(CoarseParity, DampedTrajectoryMatchesExportedDeck) {
   const Case c = GetParam();
   TempDir dir("delam-xval-traj");
   const scenario::Scenario s = make_perturbed(c, dir / "start.data", 101 + c.layers, true);
-  coarse::System sys = coarse::system_from_data(s, io::read_lammps_data(dir / "start.data"), "start.data");
+  coarse::System sys =
+      coarse::system_from_data(s, io::read_lammps_data(dir / "start.data"), "start.data");
   coarse::write_lammps_deck(s, sys, dir.path(), dir.path().string());
 
   // Two criterion chunks of 1000 steps, as the deck's protocol loop runs them.
@@ -178,7 +179,8 @@ TEST_P(CoarseParity, DampedTrajectoryMatchesExportedDeck) {
              zu = dump_column(frames.back(), "zu");
   ASSERT_EQ(xu.size(), sys.state.x.size());
   double err = 0, moved = 0;
-  coarse::System start = coarse::system_from_data(s, io::read_lammps_data(dir / "start.data"), "start.data");
+  coarse::System start =
+      coarse::system_from_data(s, io::read_lammps_data(dir / "start.data"), "start.data");
   for (std::size_t i = 0; i < xu.size(); ++i) {
     const Vec3& x = sys.state.x[i];
     err = std::max({err, std::abs(x.x - xu[i]), std::abs(x.y - yu[i]), std::abs(x.z - zu[i])});
@@ -186,8 +188,8 @@ TEST_P(CoarseParity, DampedTrajectoryMatchesExportedDeck) {
   }
   EXPECT_GT(moved, 0.1);  // the run did something
   EXPECT_LT(err, 1e-6) << "max coordinate difference " << err << " A after 2000 steps";
-  std::fprintf(stderr, "[%s] 2000 steps: max move %.3g A, max |dx| vs LAMMPS %.2e A\n", c.name.c_str(),
-               moved, err);
+  std::fprintf(stderr, "[%s] 2000 steps: max move %.3g A, max |dx| vs LAMMPS %.2e A\n",
+               c.name.c_str(), moved, err);
 }
 
 TEST_P(CoarseParity, FastLatticePathTrajectoryMatchesExportedDeck) {
@@ -222,13 +224,15 @@ TEST_P(CoarseParity, FastLatticePathTrajectoryMatchesExportedDeck) {
   }
   EXPECT_GT(moved, 0.1);
   EXPECT_LT(err, 1e-6) << "max coordinate difference " << err << " A after 2000 steps";
-  std::fprintf(stderr, "[%s] fast path, 2000 steps: max move %.3g A, max |dx| vs LAMMPS %.2e A\n", c.name.c_str(),
-               moved, err);
+  std::fprintf(stderr, "[%s] fast path, 2000 steps: max move %.3g A, max |dx| vs LAMMPS %.2e A\n",
+               c.name.c_str(), moved, err);
 }
 
 INSTANTIATE_TEST_SUITE_P(Sheets, CoarseParity,
-                         ::testing::Values(Case{"open_n1", "open", 1, 0.0}, Case{"periodic_n1", "periodic", 1, 0.0},
-                                           Case{"open_n5", "open", 5, 0.5}, Case{"periodic_n5", "periodic", 5, 0.5}),
+                         ::testing::Values(Case{"open_n1", "open", 1, 0.0},
+                                           Case{"periodic_n1", "periodic", 1, 0.0},
+                                           Case{"open_n5", "open", 5, 0.5},
+                                           Case{"periodic_n5", "periodic", 5, 0.5}),
                          [](const auto& p) { return p.param.name; });
 
 }  // namespace

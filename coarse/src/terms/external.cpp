@@ -13,7 +13,8 @@ double compute_wall(const SubstrateWall& p, std::span<const Vec3> x, std::span<V
   for (std::size_t i = 0; i < x.size(); ++i) {
     const double z = x[i].z;
     if (!(z > 0))
-      throw Error(fmt::format("particle {} is at or below the substrate plane (z = {:.6g} A)", i + 1, z));
+      throw Error(
+          fmt::format("particle {} is at or below the substrate plane (z = {:.6g} A)", i + 1, z));
     if (z >= p.cutoff) continue;
     const double dr = p.cutoff - z;
     f[i].z += 2 * p.epsilon * dr;

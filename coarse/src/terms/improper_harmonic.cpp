@@ -100,13 +100,12 @@ double compute_impropers(const ImproperHarmonic& p, std::span<const Quad> quads,
     acc.force[q.l] += r.fl;
     if (virial) {
       const Vec3 tw = t + w;
-      const Virial v{
-          0.25 * (u.x * r.fi.x + w.x * r.fk.x + tw.x * r.fl.x),
-          0.25 * (u.y * r.fi.y + w.y * r.fk.y + tw.y * r.fl.y),
-          0.25 * (u.z * r.fi.z + w.z * r.fk.z + tw.z * r.fl.z),
-          0.25 * (u.x * r.fi.y + w.x * r.fk.y + tw.x * r.fl.y),
-          0.25 * (u.x * r.fi.z + w.x * r.fk.z + tw.x * r.fl.z),
-          0.25 * (u.y * r.fi.z + w.y * r.fk.z + tw.y * r.fl.z)};
+      const Virial v{0.25 * (u.x * r.fi.x + w.x * r.fk.x + tw.x * r.fl.x),
+                     0.25 * (u.y * r.fi.y + w.y * r.fk.y + tw.y * r.fl.y),
+                     0.25 * (u.z * r.fi.z + w.z * r.fk.z + tw.z * r.fl.z),
+                     0.25 * (u.x * r.fi.y + w.x * r.fk.y + tw.x * r.fl.y),
+                     0.25 * (u.x * r.fi.z + w.x * r.fk.z + tw.x * r.fl.z),
+                     0.25 * (u.y * r.fi.z + w.y * r.fk.z + tw.y * r.fl.z)};
       for (int idx : {q.i, q.j, q.k, q.l})
         for (int c = 0; c < 6; ++c) acc.virial[idx][c] += v[c];
     }

@@ -34,20 +34,20 @@ GenerateReport generate(const scenario::Scenario& s, const std::filesystem::path
 std::filesystem::path potential_directory(const std::filesystem::path& requested);
 
 struct RunOptions {
-  int np = 1;                       ///< MPI ranks; > 1 runs `mpirun -np N lmp ...`
-  std::string lmp = "lmp";          ///< LAMMPS executable (name on PATH or path)
-  std::string mpirun = "mpirun";    ///< MPI launcher for np > 1
+  int np = 1;                     ///< MPI ranks; > 1 runs `mpirun -np N lmp ...`
+  std::string lmp = "lmp";        ///< LAMMPS executable (name on PATH or path)
+  std::string mpirun = "mpirun";  ///< MPI launcher for np > 1
   std::vector<std::pair<std::string, std::string>> vars;  ///< extra `-var NAME VALUE`
   bool quiet = false;
-  bool force = false;               ///< run again although run.json says "complete"
+  bool force = false;  ///< run again although run.json says "complete"
 };
 
 struct RunResult {
   std::int64_t final_step = 0;
   bool contact_reached = false, relax_met = false;
-  double contacted = 0;             ///< contacted fraction away from the particles, final state
+  double contacted = 0;  ///< contacted fraction away from the particles, final state
   std::int64_t away_atoms = 0;
-  double max_displacement = 0;      ///< A over the last motion interval
+  double max_displacement = 0;  ///< A over the last motion interval
   double seconds = 0;
 };
 
@@ -59,17 +59,18 @@ RunResult run(const std::filesystem::path& dir, const RunOptions& options, std::
 
 struct SlurmOptions {
   int nodes = 1;
-  int ntasks = 1;                   ///< MPI ranks in all
-  std::string time = "24:00:00";    ///< sbatch --time
-  std::string partition;            ///< empty: the cluster default
-  std::string account;              ///< empty: none
-  std::string launcher = "srun";    ///< "srun" or "mpirun"
-  std::string lmp = "lmp";          ///< the LAMMPS executable on the cluster
-  std::vector<std::string> modules; ///< `module load` lines
+  int ntasks = 1;                    ///< MPI ranks in all
+  std::string time = "24:00:00";     ///< sbatch --time
+  std::string partition;             ///< empty: the cluster default
+  std::string account;               ///< empty: none
+  std::string launcher = "srun";     ///< "srun" or "mpirun"
+  std::string lmp = "lmp";           ///< the LAMMPS executable on the cluster
+  std::vector<std::string> modules;  ///< `module load` lines
 };
 
 /// `delam atomistic run --emit slurm`: write dir/job.slurm, an sbatch script that runs the deck
 /// unmodified (srun|mpirun lmp -in in.atomistic.lmp), and list it in run.json.
-void emit_slurm(const std::filesystem::path& dir, const SlurmOptions& options, std::ostream& report);
+void emit_slurm(const std::filesystem::path& dir, const SlurmOptions& options,
+                std::ostream& report);
 
 }  // namespace delam::atomistic

@@ -10,8 +10,8 @@ namespace delam::atomistic {
 /// File names inside an atomistic run directory.
 struct RunFiles {
   static constexpr const char* input = "in.atomistic.lmp";  ///< the protocol; run this
-  static constexpr const char* system = "system.lmp";       ///< units, styles, data, groups, computes
-  static constexpr const char* substrate = "substrate.lmp"; ///< model A wall / model B bookkeeping
+  static constexpr const char* system = "system.lmp";  ///< units, styles, data, groups, computes
+  static constexpr const char* substrate = "substrate.lmp";  ///< model A wall / model B bookkeeping
   static constexpr const char* start_data = "start.data";
   static constexpr const char* setup = "setup.json";
   static constexpr const char* airebo = "CH.airebo";
@@ -30,9 +30,11 @@ std::string scenario_origin(const scenario::Scenario& s);
 /// The command that runs the deck, as written into every header.
 std::string run_command(const std::string& dir_name);
 
-/// Write the data file (atom_style atomic; types 1 = C, 2 = Si; box of AtomisticSetup) in large formatted
-/// chunks, atomically. The title line carries scenario, delam version and the run command.
-void write_data_file(const std::filesystem::path& file, const AtomisticSetup& setup, const std::string& title);
+/// Write the data file (atom_style atomic; types 1 = C, 2 = Si; box of AtomisticSetup) in large
+/// formatted chunks, atomically. The title line carries scenario, delam version and the run
+/// command.
+void write_data_file(const std::filesystem::path& file, const AtomisticSetup& setup,
+                     const std::string& title);
 
 /// The Tersoff file of model B: the entries of `stock` (Debian's SiC.tersoff, Tersoff 1989) with
 /// the C-C-C entry's A = B = 0, so that tersoff adds nothing to C-C (AIREBO's job) but keeps C
@@ -46,7 +48,8 @@ std::string format_system_lmp(const scenario::Scenario& s, const AtomisticSetup&
                               const std::string& dir_name = "DIR");
 std::string format_substrate_lmp(const scenario::Scenario& s, const AtomisticSetup& setup,
                                  const std::string& dir_name = "DIR");
-std::string format_protocol_lmp(const scenario::Scenario& s, const AtomisticSetup& setup, const std::string& dir_name);
+std::string format_protocol_lmp(const scenario::Scenario& s, const AtomisticSetup& setup,
+                                const std::string& dir_name);
 
 /// setup.json: format "delam-atomistic-setup" version 1 (frame, lattice, box, spheres, counts,
 /// protocol criteria), for the comparison layer and for people.

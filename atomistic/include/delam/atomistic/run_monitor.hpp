@@ -14,15 +14,16 @@ namespace delam::atomistic {
 class RunMonitor {
  public:
   /// progress: called with a ready progress line (at most every interval_s, and at stage changes).
-  explicit RunMonitor(std::function<void(const std::string&)> progress = {}, double interval_s = 2.0);
+  explicit RunMonitor(std::function<void(const std::string&)> progress = {},
+                      double interval_s = 2.0);
 
   void line(std::string_view text);
 
-  int stage() const { return stage_; }                  ///< 0 before "delam-stage 1"
+  int stage() const { return stage_; }  ///< 0 before "delam-stage 1"
   std::int64_t step() const { return step_; }
   const std::optional<std::string>& error() const { return error_; }  ///< first failure line
-  bool finished() const { return total_wall_time_; }    ///< saw "Total wall time"
-  bool complete() const { return complete_; }           ///< saw "delam-complete"
+  bool finished() const { return total_wall_time_; }                  ///< saw "Total wall time"
+  bool complete() const { return complete_; }                         ///< saw "delam-complete"
 
   // results, from the deck's delam-* lines
   bool contact_reached = false, relax_met = false;

@@ -15,8 +15,8 @@
 
 namespace delam::atomistic {
 
-inline constexpr int kCarbonType = 1;   ///< LAMMPS atom type of the sheet
-inline constexpr int kSiliconType = 2;  ///< LAMMPS atom type of the substrate (model B)
+inline constexpr int kCarbonType = 1;            ///< LAMMPS atom type of the sheet
+inline constexpr int kSiliconType = 2;           ///< LAMMPS atom type of the substrate (model B)
 inline constexpr double kCarbonMass = 12.011;    ///< g/mol
 inline constexpr double kSiliconMass = 28.0855;  ///< g/mol
 /// Range of the C-Si Tersoff interaction of the derived SiC file (R + D of the C-Si entries), A.
@@ -53,11 +53,11 @@ struct Sphere {
 
 /// Model B crystal: diamond cubic, conventional cell a (periodic: strained to fit the box).
 struct SiliconSlab {
-  double a = 5.431;                 ///< unstrained lattice constant, A
-  double ax = 0, ay = 0;            ///< in-plane cell lengths used, A
-  int cells_x = 0, cells_y = 0;     ///< periodic: cells across the box
-  double strain_x = 0, strain_y = 0;  ///< ax / a - 1, ay / a - 1
-  double bottom = 0;                ///< lowest atom, A (top layer at z = 0)
+  double a = 5.431;                           ///< unstrained lattice constant, A
+  double ax = 0, ay = 0;                      ///< in-plane cell lengths used, A
+  int cells_x = 0, cells_y = 0;               ///< periodic: cells across the box
+  double strain_x = 0, strain_y = 0;          ///< ax / a - 1, ay / a - 1
+  double bottom = 0;                          ///< lowest atom, A (top layer at z = 0)
   double xlo = 0, xhi = 0, ylo = 0, yhi = 0;  ///< in-plane extent of the slab atoms, A
 };
 
@@ -65,15 +65,15 @@ struct AtomisticSetup {
   scenario::AtomisticModel model = scenario::AtomisticModel::lj_wall;
   GrapheneLattice lattice;
   bool periodic = false;
-  Vec3 box_lo, box_hi;           ///< data-file box, A (open: the minimum of the shrink-wrapped box)
-  std::vector<Vec3> x;           ///< sheet atoms first (ids 1..sheet_atoms), then the Si
+  Vec3 box_lo, box_hi;  ///< data-file box, A (open: the minimum of the shrink-wrapped box)
+  std::vector<Vec3> x;  ///< sheet atoms first (ids 1..sheet_atoms), then the Si
   std::vector<int> type;
   std::int64_t sheet_atoms = 0, slab_atoms = 0, particle_atoms = 0;
   std::vector<Sphere> spheres;   ///< primary spheres, then (periodic) images
   double substrate_top = 0;      ///< highest substrate point, A
   double interaction_range = 0;  ///< model A: LJ cutoff; model B: C-Si Tersoff range, A
   double start_height = 0;       ///< stage (ii): lowest sheet atom at this z, A
-  std::int64_t away_atoms = 0;   ///< sheet atoms the contact criterion measures (in-plane, at start)
+  std::int64_t away_atoms = 0;  ///< sheet atoms the contact criterion measures (in-plane, at start)
   SiliconSlab silicon;
 
   std::int64_t atom_count() const { return static_cast<std::int64_t>(x.size()); }

@@ -12,16 +12,16 @@ namespace delam::coarse {
 
 struct Checkpoint {
   static constexpr std::uint32_t kVersion = 1;
-  std::uint64_t scenario_hash = 0;   ///< the scenario file's fnv1a64: resume refuses another
-  std::string integrator;            ///< "damped", "fast" or "fire"
-  std::string phase;                 ///< integrator-specific stage ("damped", "minimize", ...)
-  std::int64_t step = 0;             ///< LAMMPS-style timestep counter
-  std::int64_t chunks = 0;           ///< criterion chunks done
-  double last_max_displacement = 0;  ///< A
-  double elapsed_seconds = 0;        ///< wall time spent before this checkpoint
-  std::vector<double> scalars;       ///< integrator state (e.g. FIRE dt, alpha, counters)
-  std::vector<Vec3> x, v;            ///< positions (A, unwrapped), velocities (A/ps)
-  std::int64_t trajectory_bytes = 0; ///< length of the run's trajectory record at this point
+  std::uint64_t scenario_hash = 0;    ///< the scenario file's fnv1a64: resume refuses another
+  std::string integrator;             ///< "damped", "fast" or "fire"
+  std::string phase;                  ///< integrator-specific stage ("damped", "minimize", ...)
+  std::int64_t step = 0;              ///< LAMMPS-style timestep counter
+  std::int64_t chunks = 0;            ///< criterion chunks done
+  double last_max_displacement = 0;   ///< A
+  double elapsed_seconds = 0;         ///< wall time spent before this checkpoint
+  std::vector<double> scalars;        ///< integrator state (e.g. FIRE dt, alpha, counters)
+  std::vector<Vec3> x, v;             ///< positions (A, unwrapped), velocities (A/ps)
+  std::int64_t trajectory_bytes = 0;  ///< length of the run's trajectory record at this point
 };
 
 /// Write atomically (temporary name, fsync, rename): a kill leaves the previous checkpoint whole.

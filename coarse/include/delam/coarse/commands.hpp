@@ -18,7 +18,8 @@ void eval_data_file(const scenario::Scenario& s, const std::filesystem::path& da
 
 struct RunOptions {
   Integrator integrator = Integrator::damped;
-  std::optional<std::int64_t> steps;  ///< fixed number of steps (fire: iterations) instead of the criterion
+  std::optional<std::int64_t>
+      steps;  ///< fixed number of steps (fire: iterations) instead of the criterion
   bool quiet = false;
   int threads = 1;                    ///< threads of the force kernel (results do not depend on it)
   bool resume = false;                ///< continue DIR.partial from its checkpoint
@@ -36,6 +37,7 @@ void run_scenario(const scenario::Scenario& s, const std::filesystem::path& dir,
                   const RunOptions& options, std::ostream& report);
 
 /// `delam coarse export-lammps`: the model as a LAMMPS deck in `dir`.
-void export_lammps(const scenario::Scenario& s, const std::filesystem::path& dir, std::ostream& report);
+void export_lammps(const scenario::Scenario& s, const std::filesystem::path& dir,
+                   std::ostream& report);
 
 }  // namespace delam::coarse

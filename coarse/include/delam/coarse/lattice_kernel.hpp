@@ -14,7 +14,11 @@ namespace delam::coarse {
 /// Positions or forces as three arrays of N doubles (x, y, z), A or eV/A.
 struct SoA {
   std::vector<double> x, y, z;
-  void resize(std::size_t n) { x.resize(n); y.resize(n); z.resize(n); }
+  void resize(std::size_t n) {
+    x.resize(n);
+    y.resize(n);
+    z.resize(n);
+  }
   std::size_t size() const { return x.size(); }
   void fill(double v);
 };
@@ -42,18 +46,18 @@ class LatticeForces {
   struct Block {
     int row_begin, row_end;
   };
-  void rows_internal(const SoA& x, SoA& f, int row_begin, int row_end, double& e_bond, double& e_quad,
-                     std::vector<double>& scratch) const;
+  void rows_internal(const SoA& x, SoA& f, int row_begin, int row_end, double& e_bond,
+                     double& e_quad, std::vector<double>& scratch) const;
   void update_indenter_candidates(const SoA& x);
 
   scenario::SheetLattice lat_;
   Model model_;
   int threads_;
-  std::vector<std::vector<Block>> colours_;  // blocks grouped by colour
-  std::vector<std::vector<int>> candidates_; // per indenter: particles within reach
-  std::vector<double> cand_x_, cand_y_;      // in-plane positions when candidates were built
-  double skin_ = 10.0;                       // A
-  std::vector<std::vector<double>> scratch_; // per thread: 15 x nx row buffers
+  std::vector<std::vector<Block>> colours_;   // blocks grouped by colour
+  std::vector<std::vector<int>> candidates_;  // per indenter: particles within reach
+  std::vector<double> cand_x_, cand_y_;       // in-plane positions when candidates were built
+  double skin_ = 10.0;                        // A
+  std::vector<std::vector<double>> scratch_;  // per thread: 15 x nx row buffers
   std::vector<double> block_bond_, block_quad_;
 };
 

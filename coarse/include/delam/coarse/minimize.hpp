@@ -19,15 +19,15 @@ struct FireState {
 };
 
 struct FireOptions {
-  double force_tolerance = 1e-6;      ///< stop when max |F| < this, eV/A
+  double force_tolerance = 1e-6;  ///< stop when max |F| < this, eV/A
   std::int64_t max_iterations = 2000000;
-  double dt_start = 0;                ///< ps; 0: the model's timestep
-  double dt_max_factor = 10;          ///< dt_max = factor * dt_start (LAMMPS tmax)
-  double dt_min_factor = 0.02;        ///< dt_min = factor * dt_start (LAMMPS tmin)
-  int delay_steps = 20;               ///< N_delay
+  double dt_start = 0;          ///< ps; 0: the model's timestep
+  double dt_max_factor = 10;    ///< dt_max = factor * dt_start (LAMMPS tmax)
+  double dt_min_factor = 0.02;  ///< dt_min = factor * dt_start (LAMMPS tmin)
+  int delay_steps = 20;         ///< N_delay
   double dt_grow = 1.1, dt_shrink = 0.5;
   double alpha_start = 0.25, alpha_shrink = 0.99;
-  int max_uphill = 2000;              ///< stop after this many consecutive P < 0 steps
+  int max_uphill = 2000;  ///< stop after this many consecutive P < 0 steps
   int threads = 1;
   bool quiet = false;
   /// Called every checkpoint_every iterations with the state (0: never).
@@ -39,7 +39,7 @@ struct FireOptions {
 struct FireResult {
   std::int64_t iterations = 0;
   bool converged = false;
-  double max_force = 0;   ///< eV/A
+  double max_force = 0;  ///< eV/A
   double wall_seconds = 0;
   Energies energy;
 };

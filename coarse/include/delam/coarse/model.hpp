@@ -22,12 +22,12 @@ struct Model {
   ImproperHarmonic improper;
   SubstrateWall wall;
   std::vector<SphereIndenter> indenters;  ///< scenario particle order
-  ConstantForce adhesion;                  ///< all particles, F_z = -adhesion_force
-  EdgeSprings edge;                        ///< open sheets only
-  std::vector<ConstantForce> nuclei;       ///< scenario nucleus order
-  double damping = 0;    ///< gamma, eV ps/A^2
-  double mass = 1;       ///< g/mol
-  double timestep = 0;   ///< ps
+  ConstantForce adhesion;                 ///< all particles, F_z = -adhesion_force
+  EdgeSprings edge;                       ///< open sheets only
+  std::vector<ConstantForce> nuclei;      ///< scenario nucleus order
+  double damping = 0;                     ///< gamma, eV ps/A^2
+  double mass = 1;                        ///< g/mol
+  double timestep = 0;                    ///< ps
   SimBox box;
   double stress_volume = 0;  ///< per-particle volume for the GPa conversion, A^3 (area x 3n)
   /// Interior rectangle (A) whose outside is the edge band; meaningless for periodic sheets.
@@ -37,7 +37,11 @@ struct Model {
 /// State arrays of N particles: positions (A, unwrapped), velocities (A/ps), forces (eV/A).
 struct State {
   std::vector<Vec3> x, v, f;
-  void resize(std::size_t n) { x.resize(n); v.resize(n); f.resize(n); }
+  void resize(std::size_t n) {
+    x.resize(n);
+    v.resize(n);
+    f.resize(n);
+  }
 };
 
 struct System {
@@ -54,7 +58,9 @@ struct System {
 /// Energy of every term, eV.
 struct Energies {
   double bond = 0, improper = 0, wall = 0, indent = 0, adhesion = 0, edge_springs = 0, nuclei = 0;
-  double potential() const { return bond + improper + wall + indent + adhesion + edge_springs + nuclei; }
+  double potential() const {
+    return bond + improper + wall + indent + adhesion + edge_springs + nuclei;
+  }
 };
 
 /// Build the model of a scenario. Group membership (edge band, nuclei) and spring anchors come
@@ -69,15 +75,15 @@ System build_flat_sheet(const scenario::Scenario& s);
 double start_height(const scenario::Scenario& s);
 
 struct EvalOptions {
-  bool virial = false;       ///< accumulate the per-particle virial of bonds and impropers
+  bool virial = false;  ///< accumulate the per-particle virial of bonds and impropers
   bool per_atom_energy = false;
-  bool damping = true;       ///< include -gamma v (as LAMMPS' fix viscous does in setup)
+  bool damping = true;  ///< include -gamma v (as LAMMPS' fix viscous does in setup)
 };
 
 struct Evaluation {
   Energies energy;
-  std::vector<Virial> virial;     ///< empty unless requested, eV
-  std::vector<double> pe;         ///< bond/2 + improper/4 shares, eV; empty unless requested
+  std::vector<Virial> virial;  ///< empty unless requested, eV
+  std::vector<double> pe;      ///< bond/2 + improper/4 shares, eV; empty unless requested
 };
 
 /// Reference evaluation (the oracle for any faster path): clears and fills state.f with every

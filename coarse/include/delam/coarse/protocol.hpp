@@ -12,29 +12,29 @@ namespace delam::coarse {
 
 /// After each criterion chunk: where the run is.
 struct ChunkStatus {
-  std::int64_t step = 0;             ///< timestep counter after the chunk
-  std::int64_t chunks = 0;           ///< chunks done (all runs)
-  double max_displacement = 0;       ///< A, over the chunk
-  double max_force = 0;              ///< eV/A, potential terms
+  std::int64_t step = 0;        ///< timestep counter after the chunk
+  std::int64_t chunks = 0;      ///< chunks done (all runs)
+  double max_displacement = 0;  ///< A, over the chunk
+  double max_force = 0;         ///< eV/A, potential terms
   Energies energy;
 };
 
 struct ProtocolOptions {
   std::int64_t snapshot_interval = 10000;  ///< steps between snapshots
-  double tolerance = 0.01;                  ///< A
-  std::int64_t max_steps = 2000000;         ///< stop at this timestep counter (absolute)
-  bool quiet = false;                       ///< no progress lines
-  int threads = 1;                          ///< threads of the lattice kernel
+  double tolerance = 0.01;                 ///< A
+  std::int64_t max_steps = 2000000;        ///< stop at this timestep counter (absolute)
+  bool quiet = false;                      ///< no progress lines
+  int threads = 1;                         ///< threads of the lattice kernel
   /// Also stop (criterion not met) once a full chunk moved less than this, A (0: never). The
   /// fast integrator uses it to hand over to its minimizer.
   double stop_below = 0;
   /// Called after every chunk (outputs, checkpoints).
   std::function<void(const System&, const ChunkStatus&)> on_chunk;
-  std::int64_t chunks_done = 0;             ///< when resuming
+  std::int64_t chunks_done = 0;  ///< when resuming
 };
 
 struct ProtocolResult {
-  std::int64_t steps = 0;            ///< timestep counter at the end
+  std::int64_t steps = 0;  ///< timestep counter at the end
   std::int64_t chunks = 0;
   bool criterion_met = false;
   bool stopped_below = false;        ///< ended by stop_below

@@ -21,7 +21,7 @@ const char* to_string(Integrator i);
 
 struct RunSettings {
   Integrator integrator = Integrator::damped;
-  std::optional<std::int64_t> steps;   ///< damped/fast: exact step budget; fire: iteration budget
+  std::optional<std::int64_t> steps;  ///< damped/fast: exact step budget; fire: iteration budget
   int threads = 1;
   bool quiet = false;
   /// fast: start extrapolating once a criterion chunk moved less than this, A.
@@ -30,24 +30,24 @@ struct RunSettings {
   double fast_min_cosine = 0.95;
   /// fast: largest particle move of one extrapolation, A.
   double fast_max_jump = 2.0;
-  double fire_tolerance = 1e-6;        ///< eV/A (see README: the damped criterion's residual)
+  double fire_tolerance = 1e-6;  ///< eV/A (see README: the damped criterion's residual)
   /// Flushes the caller's trajectory record and returns its length (stored in checkpoints).
   std::function<std::int64_t()> trajectory_sync;
-  std::int64_t checkpoint_steps = 0;   ///< checkpoint at the first chunk end after this many steps
-  double checkpoint_minutes = 5.0;     ///< ... or after this much wall time (0: off)
+  std::int64_t checkpoint_steps = 0;  ///< checkpoint at the first chunk end after this many steps
+  double checkpoint_minutes = 5.0;    ///< ... or after this much wall time (0: off)
 };
 
 /// What a run did, for summary.json and the report.
 struct RunOutcome {
   Integrator integrator = Integrator::damped;
-  std::int64_t steps = 0;              ///< damped timesteps (fast: head + verification)
-  std::int64_t fire_iterations = 0;    ///< fire: FIRE iterations; fast: extrapolations
+  std::int64_t steps = 0;            ///< damped timesteps (fast: head + verification)
+  std::int64_t fire_iterations = 0;  ///< fire: FIRE iterations; fast: extrapolations
   std::int64_t chunks = 0;
-  bool criterion_met = false;          ///< damped/fast: the paper's criterion held at the end
+  bool criterion_met = false;  ///< damped/fast: the paper's criterion held at the end
   bool fire_converged = false;
-  double last_max_displacement = 0;    ///< A
-  double max_force = 0;                ///< eV/A
-  double wall_seconds = 0;             ///< including time before a resume
+  double last_max_displacement = 0;  ///< A
+  double max_force = 0;              ///< eV/A
+  double wall_seconds = 0;           ///< including time before a resume
   bool resumed = false;
   Energies energy;
 };
@@ -58,8 +58,9 @@ using FrameSink = std::function<void(const System&, const ChunkStatus&)>;
 /// Run `sys` (a flat start, or the state of `checkpoint_file` when it exists and resume is set)
 /// to a state. Checkpoints go to `checkpoint_file` (atomically). Throws delam::Error on
 /// explosions (with the step and particle) and InputError on a checkpoint of another scenario.
-RunOutcome run_to_state(System& sys, std::uint64_t scenario_hash, const scenario::CoarseParams& params,
-                        const RunSettings& settings, const std::filesystem::path& checkpoint_file, bool resume,
+RunOutcome run_to_state(System& sys, std::uint64_t scenario_hash,
+                        const scenario::CoarseParams& params, const RunSettings& settings,
+                        const std::filesystem::path& checkpoint_file, bool resume,
                         const FrameSink& frames);
 
 }  // namespace delam::coarse

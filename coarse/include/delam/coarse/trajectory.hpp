@@ -37,8 +37,9 @@ class TrajectoryRecorder {
 
 /// Write the H5MD file of a finished run: every recorded frame (positions and observables), then
 /// the final state with its per-particle stress as the last frame.
-void write_run_h5md(const std::filesystem::path& h5md, const std::filesystem::path& record, const System& sys,
-                    const scenario::Scenario& s, const std::vector<Vec3>& final_force,
-                    const std::vector<Virial>& final_stress, const ChunkStatus& final_status);
+void write_run_h5md(const std::filesystem::path& h5md, const std::filesystem::path& record,
+                    const System& sys, const scenario::Scenario& s,
+                    const std::vector<Vec3>& final_force, const std::vector<Virial>& final_stress,
+                    const ChunkStatus& final_status);
 
 }  // namespace delam::coarse

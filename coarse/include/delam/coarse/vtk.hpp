@@ -15,7 +15,8 @@ std::vector<std::array<int, 3>> sheet_triangles(const scenario::SheetLattice& la
 
 /// Write the mesh (points: positions in A; polygons: triangles) with point data `height_A`
 /// (z, A) and `stress_trace_GPa` (one value per particle), atomically.
-void write_vtk(const std::filesystem::path& file, const System& sys, std::span<const std::array<int, 3>> triangles,
+void write_vtk(const std::filesystem::path& file, const System& sys,
+               std::span<const std::array<int, 3>> triangles,
                std::span<const double> stress_trace_GPa, const std::string& title);
 
 }  // namespace delam::coarse

@@ -11,8 +11,8 @@
 namespace delam {
 
 struct ProcessResult {
-  int exit_code = -1;    ///< exit status when the child exited normally, else -1
-  int term_signal = 0;   ///< the signal that killed the child, else 0
+  int exit_code = -1;   ///< exit status when the child exited normally, else -1
+  int term_signal = 0;  ///< the signal that killed the child, else 0
   bool ok() const { return exit_code == 0 && term_signal == 0; }
   std::string describe() const;  ///< "exit code 1" / "killed by signal 9 (Killed)"
 };

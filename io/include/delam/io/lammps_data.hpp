@@ -17,8 +17,8 @@ enum class AtomStyle { atomic, molecular, full };
 const char* to_string(AtomStyle style);
 
 struct DataBox {
-  Vec3 lo, hi;                   ///< A
-  double xy = 0, xz = 0, yz = 0; ///< tilt factors, A
+  Vec3 lo, hi;                    ///< A
+  double xy = 0, xz = 0, yz = 0;  ///< tilt factors, A
   bool triclinic = false;
 };
 
@@ -26,10 +26,10 @@ struct DataAtom {
   std::int64_t id = 0;
   std::int64_t molecule = 0;  ///< 0 for atomic
   int type = 1;
-  double charge = 0;          ///< full only
-  Vec3 x;                     ///< A, as written (wrapped when the box is periodic)
-  std::array<int, 3> image{}; ///< image flags (0 when absent)
-  int line = 0;               ///< line of the atom in the file (reader only, for messages)
+  double charge = 0;           ///< full only
+  Vec3 x;                      ///< A, as written (wrapped when the box is periodic)
+  std::array<int, 3> image{};  ///< image flags (0 when absent)
+  int line = 0;                ///< line of the atom in the file (reader only, for messages)
 };
 
 struct DataBond {
@@ -46,8 +46,8 @@ struct LammpsData {
   AtomStyle style = AtomStyle::molecular;
   DataBox box;
   int atom_types = 1, bond_types = 0, angle_types = 0, dihedral_types = 0, improper_types = 0;
-  std::vector<double> masses;  ///< per type (index type-1), g/mol; 0 when not given
-  std::vector<DataAtom> atoms; ///< file order
+  std::vector<double> masses;   ///< per type (index type-1), g/mol; 0 when not given
+  std::vector<DataAtom> atoms;  ///< file order
   std::vector<std::pair<std::int64_t, Vec3>> velocities;  ///< (id, v), A/ps; empty if absent
   std::vector<DataBond> bonds;
   std::vector<DataImproper> impropers;

@@ -24,8 +24,8 @@ enum class BendingKernel {
 };
 
 struct Sheet {
-  Vec2 size_nm;           ///< requested in-plane size [Lx, Ly], nm
-  int layers = 1;         ///< n: number of graphene layers
+  Vec2 size_nm;    ///< requested in-plane size [Lx, Ly], nm
+  int layers = 1;  ///< n: number of graphene layers
   Boundary boundary = Boundary::open;
 };
 
@@ -37,11 +37,11 @@ struct Particle {
 
 /// Random particle field: Poisson-disc-like random sequential placement.
 struct ParticleField {
-  double density_per_um2 = 0;   ///< number density, particles per um^2 of sheet
+  double density_per_um2 = 0;  ///< number density, particles per um^2 of sheet
   double diameter_nm = 0;
   std::uint64_t seed = 1;
-  double min_separation_nm = 0; ///< minimum centre-to-centre distance (>= diameter)
-  double margin_nm = 0;         ///< extra distance of every footprint from the sheet edge
+  double min_separation_nm = 0;  ///< minimum centre-to-centre distance (>= diameter)
+  double margin_nm = 0;          ///< extra distance of every footprint from the sheet edge
 };
 
 /// Rectangle around the centre line from_nm -> to_nm, width_nm wide; the sheet particles
@@ -54,25 +54,25 @@ struct Nucleus {
 
 /// Every Appendix A parameter of the coarse-grained model. Defaults are the paper's values.
 struct CoarseParams {
-  double lattice = 5.0;             ///< a: lattice spacing = bond rest length, A
-  double mass = 1.0;                ///< particle mass, g/mol (not given by the paper; README)
-  double k_stretch = 20.0;          ///< k_s* per layer, eV/A^2: k_s = n k_stretch
-  double k_bend = 1.0;              ///< k_b* per layer^3, eV/rad^2: k_b = n^3 k_bend
+  double lattice = 5.0;     ///< a: lattice spacing = bond rest length, A
+  double mass = 1.0;        ///< particle mass, g/mol (not given by the paper; README)
+  double k_stretch = 20.0;  ///< k_s* per layer, eV/A^2: k_s = n k_stretch
+  double k_bend = 1.0;      ///< k_b* per layer^3, eV/rad^2: k_b = n^3 k_bend
   BendingKernel bending_kernel = BendingKernel::lammps;
-  double adhesion_force = 0.001;    ///< downward force on every particle, eV/A
-  double wall_epsilon = 1.0;        ///< substrate wall stiffness eps, eV/A^2
-  double wall_cutoff = 1.0;         ///< substrate wall range r_c, A
-  double indent_k = 1.0;            ///< nanoparticle indenter K, eV/A^3
-  double edge_spring_k = 0.001;     ///< in-plane edge friction springs, eV/A^2 (open sheets)
-  double edge_band_nm = 5.0;        ///< particles outside a rectangle this far in from every edge
-  double damping = 5e-4;            ///< viscous gamma, eV ps/A^2
-  double timestep = 0.0005;         ///< ps
-  double start_gap = 2.0;           ///< flat start this far above the tallest particle, A
+  double adhesion_force = 0.001;  ///< downward force on every particle, eV/A
+  double wall_epsilon = 1.0;      ///< substrate wall stiffness eps, eV/A^2
+  double wall_cutoff = 1.0;       ///< substrate wall range r_c, A
+  double indent_k = 1.0;          ///< nanoparticle indenter K, eV/A^3
+  double edge_spring_k = 0.001;   ///< in-plane edge friction springs, eV/A^2 (open sheets)
+  double edge_band_nm = 5.0;      ///< particles outside a rectangle this far in from every edge
+  double damping = 5e-4;          ///< viscous gamma, eV ps/A^2
+  double timestep = 0.0005;       ///< ps
+  double start_gap = 2.0;         ///< flat start this far above the tallest particle, A
   std::int64_t snapshot_interval = 10000;  ///< steps between the criterion's snapshots
   double displacement_tolerance = 0.01;    ///< criterion: max displacement per snapshot, A
   std::int64_t max_steps = 2000000;        ///< damped runs stop here at the latest
-  double stress_area = 12.5;        ///< per-particle area for the stress conversion, A^2
-  double layer_thickness = 3.0;     ///< per-layer thickness for the stress conversion, A
+  double stress_area = 12.5;               ///< per-particle area for the stress conversion, A^2
+  double layer_thickness = 3.0;            ///< per-layer thickness for the stress conversion, A
 };
 
 /// Atomistic models of the substrate (paper, Appendix C).
@@ -92,46 +92,50 @@ struct LjWallParams {
 /// Model B: diamond-cubic Si with its (001) top atomic layer at z = 0; the particles are the atoms
 /// of the same crystal inside each sphere. Frozen (never integrated).
 struct SiliconParams {
-  double lattice = 5.431;        ///< cubic lattice constant, A
-  double thickness_nm = 3.0;     ///< slab depth below z = 0 (paper: ~3 million Si atoms at 140 nm)
-  double margin_nm = 2.0;        ///< open sheets: the slab extends this far beyond the sheet
-  double max_strain = 0.01;      ///< periodic sheets: largest allowed strain of the Si to fit the box
+  double lattice = 5.431;     ///< cubic lattice constant, A
+  double thickness_nm = 3.0;  ///< slab depth below z = 0 (paper: ~3 million Si atoms at 140 nm)
+  double margin_nm = 2.0;     ///< open sheets: the slab extends this far beyond the sheet
+  double max_strain = 0.01;   ///< periodic sheets: largest allowed strain of the Si to fit the box
 };
 
 /// The four-stage protocol of Appendix C, run entirely inside the generated deck.
 struct AtomisticProtocol {
   // (i) CG minimisation of the sheet alone
-  double minimize_energy_tolerance = 1e-10; ///< minimize etol (relative energy change)
-  double minimize_force_tolerance = 1e-6;  ///< eV/A, minimize ftol (norm of the global force vector)
+  double minimize_energy_tolerance = 1e-10;  ///< minimize etol (relative energy change)
+  double minimize_force_tolerance =
+      1e-6;  ///< eV/A, minimize ftol (norm of the global force vector)
   std::int64_t minimize_max_iterations = 10000;
   // (ii) placement and approach
-  double start_gap = 1.0;                  ///< A beyond the interaction range above the highest substrate point
-  double approach_velocity = 1.0;          ///< A/ps toward the substrate
+  double start_gap = 1.0;  ///< A beyond the interaction range above the highest substrate point
+  double approach_velocity = 1.0;  ///< A/ps toward the substrate
   // (iii) NVE + Berendsen until in contact
-  double temperature = 300.0;              ///< K
-  double thermostat_tau = 0.1;             ///< ps
-  double timestep = 0.001;                 ///< ps
-  std::int64_t seed = 4928459;             ///< velocity seed
-  double press_force = 1e-3;               ///< eV/A on sheet atoms not in contact while the sheet approaches slower than approach_velocity (0 = paper verbatim)
-  double contact_distance = 2.0;           ///< A above the substrate plane; default A: 2 sigma, B: 3 A
-  double contact_fraction = 0.9;           ///< of the sheet atoms away from the particles
-  double particle_clearance = 5.0;         ///< "away from the particles": in-plane distance > this x R from every particle centre (tents reach ~4 R)
-  std::int64_t check_interval = 100;       ///< steps between contact / motion checks
-  std::int64_t contact_max_steps = 200000; ///< stage (iii) ends here at the latest
+  double temperature = 300.0;     ///< K
+  double thermostat_tau = 0.1;    ///< ps
+  double timestep = 0.001;        ///< ps
+  std::int64_t seed = 4928459;    ///< velocity seed
+  double press_force = 1e-3;      ///< eV/A on sheet atoms not in contact while the sheet approaches
+                                  ///< slower than approach_velocity (0 = paper verbatim)
+  double contact_distance = 2.0;  ///< A above the substrate plane; default A: 2 sigma, B: 3 A
+  double contact_fraction = 0.9;  ///< of the sheet atoms away from the particles
+  double particle_clearance = 5.0;    ///< "away from the particles": in-plane distance > this x R
+                                      ///< from every particle centre (tents reach ~4 R)
+  std::int64_t check_interval = 100;  ///< steps between contact / motion checks
+  std::int64_t contact_max_steps = 200000;  ///< stage (iii) ends here at the latest
   // (iv) damped relaxation
-  double damping = 0.01;                   ///< fix viscous gamma, eV ps/A^2
-  std::int64_t motion_interval = 1000;     ///< steps between the stop criterion's snapshots
-  double motion_tolerance = 0.01;          ///< stop: largest atom displacement per motion_interval, A
-  std::int64_t relax_max_steps = 500000;   ///< stage (iv) ends here at the latest
+  double damping = 0.01;                ///< fix viscous gamma, eV ps/A^2
+  std::int64_t motion_interval = 1000;  ///< steps between the stop criterion's snapshots
+  double motion_tolerance = 0.01;       ///< stop: largest atom displacement per motion_interval, A
+  std::int64_t relax_max_steps = 500000;  ///< stage (iv) ends here at the latest
   // outputs
-  std::int64_t dump_interval = 10000;      ///< steps between trajectory frames
+  std::int64_t dump_interval = 10000;  ///< steps between trajectory frames
 };
 
 /// Everything the atomistic setups read from [atomistic]. Defaults are the paper's values.
 struct AtomisticParams {
   AtomisticModel model = AtomisticModel::lj_wall;
-  double bond_length = 1.39675;         ///< initial C-C distance d, A (AIREBO minimum, this LAMMPS)
-  double particle_rotation_deg = 10.0;  ///< particle layout rotated about the sheet centre (paper: 10)
+  double bond_length = 1.39675;  ///< initial C-C distance d, A (AIREBO minimum, this LAMMPS)
+  double particle_rotation_deg =
+      10.0;  ///< particle layout rotated about the sheet centre (paper: 10)
   LjWallParams lj;
   SiliconParams silicon;
   AtomisticProtocol protocol;
@@ -144,15 +148,15 @@ struct Scenario {
   std::string name;
   std::string description;
   Sheet sheet;
-  std::vector<Particle> particles;           ///< listed plus generated (field), in that order
+  std::vector<Particle> particles;  ///< listed plus generated (field), in that order
   std::optional<ParticleField> particle_field;
   std::vector<Nucleus> nuclei;
   CoarseParams coarse;
   AtomisticParams atomistic;
 
-  std::filesystem::path source;  ///< the file it was read from ("<built-in>" for defaults)
-  std::string text;              ///< the file's text (copied into run directories)
-  std::uint64_t source_hash = 0; ///< FNV-1a 64 of the file's bytes
+  std::filesystem::path source;   ///< the file it was read from ("<built-in>" for defaults)
+  std::string text;               ///< the file's text (copied into run directories)
+  std::uint64_t source_hash = 0;  ///< FNV-1a 64 of the file's bytes
 };
 
 /// Read and validate a scenario file. Throws delam::InputError naming file, line, key and value

@@ -27,7 +27,7 @@ class TomlTable {
 
   bool has(std::string_view key) const;
 
-  double number(std::string_view key);                       ///< required float/integer
+  double number(std::string_view key);  ///< required float/integer
   double number(std::string_view key, double fallback);
   std::int64_t integer(std::string_view key);
   std::int64_t integer(std::string_view key, std::int64_t fallback);

@@ -12,8 +12,8 @@ using Virial = std::array<double, 6>;
 
 struct Accumulators {
   std::span<Vec3> force;
-  std::span<Virial> virial;     ///< empty: not accumulated
-  std::span<double> energy;     ///< empty: not accumulated
+  std::span<Virial> virial;  ///< empty: not accumulated
+  std::span<double> energy;  ///< empty: not accumulated
 };
 
 }  // namespace delam::coarse
