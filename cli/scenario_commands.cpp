@@ -38,6 +38,8 @@ void add_scenario_commands(CLI::App& app) {
         "{}\n",
         s.source.string(), s.name, s.schema, scenario::describe_lattice(s, lat), s.sheet.layers,
         s.particles.size(), s.nuclei.size());
+    for (const std::string& note : scenario::coarse_resolution_notes(s, lat))
+      fmt::print("  note: {}\n", note);
   });
   auto* show = cmd->add_subcommand("builtin", "Print the built-in default scenario (TOML)");
   show->callback([] { fmt::print("{}", scenario::builtin_two_particles_toml()); });

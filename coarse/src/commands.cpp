@@ -111,6 +111,8 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
   System sys = build_flat_sheet(s);
   const auto lattice = scenario::coarse_lattice(s);
   fmt::print(report, "scenario {}: sheet {}\n", s.name, scenario::describe_lattice(s, lattice));
+  const auto resolution_notes = scenario::coarse_resolution_notes(s, lattice);
+  for (const std::string& note : resolution_notes) fmt::print(report, "  note: {}\n", note);
 
   // Trajectory frames go to an append-only record (cut back to the checkpoint on --resume) and
   // become trajectory.h5 (H5MD) when the run is complete.
@@ -197,6 +199,7 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
       {"fire",
        {{"converged", res.fire_converged}, {"force_tolerance_eV_per_A", settings.fire_tolerance}}},
       {"resumed", res.resumed},
+      {"notes", resolution_notes},
       {"omega_max_dt", max_angular_frequency(s) * s.coarse.timestep},
       {"wall_seconds", res.wall_seconds},
       {"max_force_eV_per_A", res.max_force},

@@ -75,4 +75,27 @@ std::string describe_lattice(const Scenario& s, const SheetLattice& lat) {
   return text;
 }
 
+std::vector<std::string> coarse_resolution_notes(const Scenario& s, const SheetLattice& lattice) {
+  std::vector<std::string> notes;
+  const double min_nm = kResolvedDiameterSpacings * lattice.a / 10;
+  std::size_t narrow = 0;
+  double smallest = 1e300;
+  for (const Particle& p : s.particles) {
+    smallest = std::min(smallest, p.diameter_nm);
+    if (p.diameter_nm < min_nm) ++narrow;
+  }
+  if (narrow)
+    notes.push_back(fmt::format(
+        "{} of {} particles (the smallest {} nm across) are narrower than {} lattice spacings "
+        "({} nm): the coarse model does not resolve them and its sheet may sag past them",
+        narrow, s.particles.size(), smallest, kResolvedDiameterSpacings, min_nm));
+  for (std::size_t k = 0; k < s.nuclei.size(); ++k)
+    if (s.nuclei[k].width_nm * 10 < lattice.a)
+      notes.push_back(fmt::format(
+          "nucleus {} is {} nm wide, less than one lattice spacing ({} nm): it may hold no or few "
+          "particles",
+          k + 1, s.nuclei[k].width_nm, lattice.a / 10));
+  return notes;
+}
+
 }  // namespace delam::scenario

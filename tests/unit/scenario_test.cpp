@@ -88,6 +88,21 @@ TEST(Scenario, PeriodicSheetsHaveAnEvenNumberOfRows) {
   EXPECT_EQ(lat.ny, 24);  // 100 / 4.330 = 23.09 -> nearest even
 }
 
+TEST(Scenario, ParticlesBelowTheCoarseResolutionAreNoted) {
+  const Scenario resolved = parse_scenario(kBase, "t");
+  EXPECT_TRUE(coarse_resolution_notes(resolved, coarse_lattice(resolved)).empty());
+  std::string text = kBase;
+  text.replace(text.find("diameter_nm = 8.0"), 17, "diameter_nm = 0.6");  // 1.2 a: below 2 a
+  const Scenario narrow = parse_scenario(text, "t");
+  const auto notes = coarse_resolution_notes(narrow, coarse_lattice(narrow));
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_NE(notes[0].find("1 of 1 particles (the smallest 0.6 nm across)"), std::string::npos)
+      << notes[0];
+  text.replace(text.find("diameter_nm = 0.6"), 17, "diameter_nm = 1.0");  // exactly 2 a: resolved
+  const Scenario edge = parse_scenario(text, "t");
+  EXPECT_TRUE(coarse_resolution_notes(edge, coarse_lattice(edge)).empty());
+}
+
 struct BadCase {
   const char* name;
   const char* replace;  // text in kBase to replace

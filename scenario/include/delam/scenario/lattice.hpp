@@ -46,4 +46,11 @@ SheetLattice coarse_lattice(const Scenario& s);
 /// "40.00 x 39.84 nm (80 x 92 particles)", with a note when it differs from the request.
 std::string describe_lattice(const Scenario& s, const SheetLattice& lattice);
 
+/// Notes on features the coarse lattice (spacing a) cannot resolve: particles whose diameter is
+/// below kResolvedDiameterSpacings * a (a sphere of radius below one spacing fits between lattice
+/// points, so the coarse sheet can sag past it) and nuclei narrower than one spacing. Empty when
+/// all resolve.
+inline constexpr double kResolvedDiameterSpacings = 2.0;
+std::vector<std::string> coarse_resolution_notes(const Scenario& s, const SheetLattice& lattice);
+
 }  // namespace delam::scenario
