@@ -147,6 +147,18 @@ HeightFn gaussian_ridge(double ax, double ay, double bx, double by, double H, do
   };
 }
 
+HeightFn nucleus_pair_field(bool joined) {
+  return [joined](double x, double y) {
+    const double n1 = gaussian_ridge(-300, -40, -100, -40, 15, 9)(x, y),
+                 n2 = gaussian_ridge(300, 40, 100, 40, 15, 9)(x, y);
+    const double w1 = joined ? gaussian_ridge(-100, -40, 0, 0, 10, 9)(x, y)
+                             : gaussian_ridge(-100, -40, 60, -25, 10, 9)(x, y);
+    const double w2 = joined ? gaussian_ridge(100, 40, 0, 0, 10, 9)(x, y)
+                             : gaussian_ridge(100, 40, -60, 25, 10, 9)(x, y);
+    return std::max({n1, n2, w1, w2});
+  };
+}
+
 double tent(double x, double y, double cx, double cy, double R, double w) {
   const double r = std::hypot(x - cx, y - cy);
   return r < R ? R + std::sqrt(R * R - r * r) : 2 * R * std::exp(-(r - R) * (r - R) / (2 * w * w));

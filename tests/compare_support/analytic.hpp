@@ -41,6 +41,11 @@ double segment_distance(double x, double y, double ax, double ay, double bx, dou
 /// Gaussian ridge of height H and width sigma around a segment: H exp(-d^2 / (2 sigma^2)).
 HeightFn gaussian_ridge(double ax, double ay, double bx, double by, double H, double sigma);
 
+/// Two nuclei pointing at each other, offset in y, with the wrinkles grown from their ends:
+/// passing each other (avoiding) or meeting at the origin (joined). Nucleus k: from (-+30, -+4)
+/// to (-+10, -+4) nm.
+HeightFn nucleus_pair_field(bool joined);
+
 /// Tent of a particle of radius R centred at (cx, cy): the spherical cap inside R, then a
 /// Gaussian fall-off of width w, A.
 double tent(double x, double y, double cx, double cy, double R, double w);

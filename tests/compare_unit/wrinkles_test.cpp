@@ -143,20 +143,6 @@ TEST(ParticlePairs, ChainThroughAJunctionJoinsEveryPairOnIt) {
   EXPECT_EQ(m.wrinkles.ridges.size(), 3u) << "three ridges split at the junction";
 }
 
-/// Two nuclei pointing at each other, offset in y; their wrinkles either pass each other
-/// (avoiding) or meet (joined). Nucleus k: from (-+30, -+4) to (-+10, -+4) nm.
-auto nucleus_pair_field(bool joined) {
-  return [joined](double x, double y) {
-    const double n1 = gaussian_ridge(-300, -40, -100, -40, 15, 9)(x, y),
-                 n2 = gaussian_ridge(300, 40, 100, 40, 15, 9)(x, y);
-    const double w1 = joined ? gaussian_ridge(-100, -40, 0, 0, 10, 9)(x, y)
-                             : gaussian_ridge(-100, -40, 60, -25, 10, 9)(x, y);
-    const double w2 = joined ? gaussian_ridge(100, 40, 0, 0, 10, 9)(x, y)
-                             : gaussian_ridge(100, 40, -60, 25, 10, 9)(x, y);
-    return std::max({n1, n2, w1, w2});
-  };
-}
-
 TEST(Nuclei, OffsetWrinklesAreAnAvoidingPairWithMuNuXi) {
   const auto s =
       parse(scenario_text("nuclei", 80, 40, false,

@@ -70,17 +70,7 @@ class AnalyticDumps : public ::testing::Test {
         true, "id type xs ys zs ix iy iz");
     // 4./5. offset (avoiding) and merged (joined) wrinkles from two nuclei, LAMMPS' default %g
     // format.
-    auto nuclei = [](bool joined) {
-      return [joined](double x, double y) {
-        const double n1 = gaussian_ridge(-300, -40, -100, -40, 15, 9)(x, y),
-                     n2 = gaussian_ridge(300, 40, 100, 40, 15, 9)(x, y);
-        const double w1 = joined ? gaussian_ridge(-100, -40, 0, 0, 10, 9)(x, y)
-                                 : gaussian_ridge(-100, -40, 60, -25, 10, 9)(x, y);
-        const double w2 = joined ? gaussian_ridge(100, 40, 0, 0, 10, 9)(x, y)
-                                 : gaussian_ridge(100, 40, -60, 25, 10, 9)(x, y);
-        return std::max({n1, n2, w1, w2});
-      };
-    };
+    const auto nuclei = nucleus_pair_field;
     const std::string nt = nucleus_table(-30, -4, -10, -4, 1.5) + nucleus_table(30, 4, 10, 4, 1.5);
     add("avoiding", scenario_text("avoiding", 80, 40, false, nt), nuclei(false), false, "id x y z");
     add("joined", scenario_text("joined", 80, 40, false, nt), nuclei(true), false, "id x y z");
