@@ -32,7 +32,9 @@ std::string run_command(const std::string& dir_name);
 
 /// Write the data file (atom_style atomic; types 1 = C, 2 = Si; box of AtomisticSetup) in large
 /// formatted chunks, atomically. The title line carries scenario, delam version and the run
-/// command.
+/// command. Streamed rather than io::format_lammps_data, which needs an io::LammpsData copy and
+/// the whole text in memory: for the paper's 4 M-atom model B that is ~0.5 GB more (72-byte
+/// DataAtom records plus ~0.2 GB of text). Coordinates use fmt's shortest round-trip form.
 void write_data_file(const std::filesystem::path& file, const AtomisticSetup& setup,
                      const std::string& title);
 
