@@ -11,6 +11,7 @@
 #include "delam/common/error.hpp"
 #include "delam/common/format.hpp"
 #include "delam/common/version.hpp"
+#include "delam/scenario/identity.hpp"
 
 namespace delam::atomistic {
 namespace fs = std::filesystem;
@@ -600,10 +601,7 @@ std::string format_setup_json(const scenario::Scenario& s, const AtomisticSetup&
       {"format", "delam-atomistic-setup"},
       {"version", 1},
       {"delam_version", std::string(version())},
-      {"scenario",
-       {{"name", s.name},
-        {"file", s.source.string()},
-        {"fnv1a64", fmt::format("{:016x}", s.source_hash)}}},
+      {"scenario", scenario::identity_json(s)},
       {"model", fmt::format("atomistic-{}", to_string(set.model))},
       {"frame",
        {{"units", "A"},

@@ -19,6 +19,7 @@
 #include "delam/common/run_manifest.hpp"
 #include "delam/common/version.hpp"
 #include "delam/io/lammps_data.hpp"
+#include "delam/scenario/identity.hpp"
 
 namespace delam::coarse {
 namespace fs = std::filesystem;
@@ -171,10 +172,7 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
       {"format", "delam-coarse-summary"},
       {"version", 1},
       {"delam_version", std::string(version())},
-      {"scenario",
-       {{"name", s.name},
-        {"file", s.source.string()},
-        {"fnv1a64", fmt::format("{:016x}", s.source_hash)}}},
+      {"scenario", scenario::identity_json(s)},
       {"integrator", to_string(res.integrator)},
       {"question", paper_protocol
                        ? "the paper's damped protocol (its stop criterion)"

@@ -16,6 +16,7 @@
 #include "delam/common/process.hpp"
 #include "delam/common/version.hpp"
 #include "delam/io/hdf5.hpp"
+#include "delam/scenario/identity.hpp"
 
 #ifndef DELAM_COMPARE_PYTHON_DIR
 #define DELAM_COMPARE_PYTHON_DIR ""
@@ -154,10 +155,7 @@ json metrics_object(const MeasuredRun& r) {
         {"atoms", sh.ids.size()},
         {"triangulation", r.triangulation},
         {"notes", sh.notes}}},
-      {"scenario",
-       {{"name", s.name},
-        {"file", s.source.string()},
-        {"fnv1a64", fmt::format("{:016x}", s.source_hash)}}},
+      {"scenario", scenario::identity_json(s)},
       {"grid",
        {{"x0_A", g.x0},
         {"y0_A", g.y0},
