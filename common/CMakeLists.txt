@@ -1,6 +1,7 @@
 configure_file(src/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp @ONLY)
 add_library(delam_common
   src/error.cpp
+  src/input_file.cpp
   src/atomic_output.cpp
   src/process.cpp
   src/progress.cpp

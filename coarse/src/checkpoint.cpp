@@ -8,6 +8,7 @@
 
 #include "delam/common/atomic_output.hpp"
 #include "delam/common/error.hpp"
+#include "delam/common/input_file.hpp"
 #include "delam/scenario/scenario.hpp"
 
 namespace delam::coarse {
@@ -88,11 +89,7 @@ void write_checkpoint(const std::filesystem::path& file, const Checkpoint& c) {
 }
 
 Checkpoint read_checkpoint(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string(), 0, "cannot open checkpoint");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  const std::string data = buffer.str();
+  const std::string data = read_input_file(file, "delam checkpoint", kMaxCheckpointBytes);
   Reader r{data, 0, file.string()};
   if (data.size() < sizeof kMagic + 12 || std::memcmp(data.data(), kMagic, sizeof kMagic) != 0)
     r.fail("not a delam checkpoint (bad magic)");

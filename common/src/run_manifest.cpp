@@ -2,13 +2,23 @@
 
 #include <fmt/format.h>
 
-#include <fstream>
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include "delam/common/atomic_output.hpp"
 #include "delam/common/error.hpp"
+#include "delam/common/input_file.hpp"
 
 namespace delam {
+namespace {
+
+/// 1-based line of byte offset `byte` (nlohmann counts bytes from 1, past the error).
+int line_of_byte(std::string_view text, std::size_t byte) {
+  const std::size_t end = std::min(byte > 0 ? byte - 1 : 0, text.size());
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(end), '\n'));
+}
+
+}  // namespace
 
 void write_run_manifest(const std::filesystem::path& dir, const RunManifest& m) {
   nlohmann::json j = {{"format", "delam-run"}, {"version", RunManifest::kVersion},
@@ -20,27 +30,53 @@ void write_run_manifest(const std::filesystem::path& dir, const RunManifest& m) 
 
 RunManifest read_run_manifest(const std::filesystem::path& dir) {
   const auto file = dir / "run.json";
-  std::ifstream in(file);
-  if (!in) throw InputError(file.string(), 0, "not a delam run directory (no run.json)");
+  if (!std::filesystem::exists(file))
+    throw InputError(file.string(), 0, "not a delam run directory (no run.json)");
+  const std::string text = read_input_file(file, "run.json", kMaxJsonBytes);
   nlohmann::json j;
   try {
-    in >> j;
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(file.string(), 0, fmt::format("malformed JSON: {}", e.what()));
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    // e.what() is the library's "[json.exception.parse_error.101] parse error at line ..." text;
+    // the byte offset is all a user needs besides the file.
+    throw InputError(file.string(), line_of_byte(text, e.byte),
+                     fmt::format("malformed JSON (at byte {}): not a delam run.json", e.byte));
   }
-  if (j.value("format", "") != "delam-run")
-    throw InputError(file.string(), 0, "format", j.value("format", "(missing)"),
-                     "expected \"delam-run\"");
-  if (j.value("version", 0) != RunManifest::kVersion)
+  if (!j.is_object())
+    throw InputError(file.string(), 0,
+                     fmt::format("expected a JSON object, found a JSON {}", j.type_name()));
+  auto text_field = [&](const char* key, std::string fallback) {
+    if (!j.contains(key)) return fallback;
+    if (!j[key].is_string())
+      throw InputError(file.string(), 0, key, one_line(j[key].dump()).substr(0, 80),
+                       "expected a string");
+    return j[key].get<std::string>();
+  };
+  const std::string format = text_field("format", "(missing)");
+  if (format != "delam-run")
+    throw InputError(file.string(), 0, "format", format, "expected \"delam-run\"");
+  if (!j.contains("version") || !j["version"].is_number_integer() ||
+      j["version"].get<std::int64_t>() != RunManifest::kVersion)
     throw InputError(
-        file.string(), 0, "version", std::to_string(j.value("version", 0)),
+        file.string(), 0, "version", j.contains("version") ? one_line(j["version"].dump()) : "(missing)",
         fmt::format("unsupported run.json version (this delam reads {})", RunManifest::kVersion));
   RunManifest m;
-  m.model = j.value("model", "");
-  m.scenario = j.value("scenario", "scenario.toml");
-  m.outputs = j.value("outputs", std::map<std::string, std::string>{});
-  m.status = j.value("status", "");
-  m.message = j.value("message", "");
+  m.model = text_field("model", "");
+  m.scenario = text_field("scenario", "scenario.toml");
+  m.status = text_field("status", "");
+  m.message = text_field("message", "");
+  if (j.contains("outputs")) {
+    const auto& outputs = j["outputs"];
+    if (!outputs.is_object())
+      throw InputError(file.string(), 0, "outputs", one_line(outputs.dump()).substr(0, 80),
+                       "expected an object of names to file names");
+    for (const auto& [name, value] : outputs.items()) {
+      if (!value.is_string())
+        throw InputError(file.string(), 0, "outputs." + name, one_line(value.dump()).substr(0, 80),
+                         "expected a string (a file name)");
+      m.outputs[name] = value.get<std::string>();
+    }
+  }
   return m;
 }
 

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "delam/common/error.hpp"
+#include "delam/common/input_file.hpp"
 #include "delam/scenario/toml_reader.hpp"
 
 namespace delam::compare {
@@ -53,11 +54,8 @@ Tolerances default_tolerances() {
 }
 
 Tolerances read_tolerances(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string(), 0, "cannot open tolerance file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  scenario::TomlDocument doc(text.str(), file.string());
+  const std::string text = read_input_file(file, "tolerance file", kMaxScenarioBytes);
+  scenario::TomlDocument doc(text, file.string());
   scenario::TomlTable root = doc.root();
   const std::string format = root.string("format");
   if (format != "delam-tolerances") root.fail("format", "expected \"delam-tolerances\"");

@@ -15,6 +15,7 @@
 #include "delam/io/hdf5.hpp"
 #include "delam/io/lammps_data.hpp"
 #include "delam/io/lammps_dump.hpp"
+#include "delam/io/mapped_file.hpp"
 #include "delam/scenario/lattice.hpp"
 
 namespace delam::compare {
@@ -31,15 +32,13 @@ enum class FileKind { dump, data, h5md };
 FileKind detect(const fs::path& file) {
   if (!fs::exists(file)) throw InputError(file.string(), 0, "no such file");
   if (fs::is_directory(file)) throw InputError(file.string(), 0, "is a directory without run.json");
+  // Mapped through delam::open_input_file: a FIFO or device is refused at once, not read.
+  const io::MappedFile map(file, "data, dump or H5MD file");
   if (io::h5::is_hdf5_file(file)) return FileKind::h5md;
-  std::ifstream in(file);
-  std::string line;
-  while (std::getline(in, line)) {
-    const auto p = line.find_first_not_of(" \t\r");
-    if (p == std::string::npos) continue;
-    return line.compare(p, 5, "ITEM:") == 0 ? FileKind::dump : FileKind::data;
-  }
-  throw InputError(file.string(), 0, "empty file");
+  const std::string_view text = map.text();
+  const auto p = text.find_first_not_of(" \t\r\n");
+  if (p == std::string_view::npos) throw InputError(file.string(), 0, "empty file");
+  return text.compare(p, 5, "ITEM:") == 0 ? FileKind::dump : FileKind::data;
 }
 
 /// Raw per-atom data of one frame before sheet selection.
