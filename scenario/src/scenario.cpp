@@ -4,11 +4,11 @@
 
 #include <cctype>
 #include <cmath>
-#include <fstream>
 #include <numbers>
 #include <sstream>
 
 #include "delam/common/error.hpp"
+#include "delam/common/input_file.hpp"
 #include "delam/scenario/lattice.hpp"
 #include "delam/scenario/toml_reader.hpp"
 #include "particle_field.hpp"
@@ -67,7 +67,7 @@ void read_sheet(TomlTable t, Scenario& s) {
   t.finish();
 }
 
-void read_coarse(TomlTable t, CoarseParams& c) {
+void read_coarse(TomlTable& t, CoarseParams& c) {
   auto pos = [&](std::string_view key, double& field) {
     field = t.number(key, field);
     positive(t, key, field);
@@ -205,6 +205,41 @@ void check_particle(TomlTable& t, const Particle& p, const SheetLattice& lat) {
                                     p.diameter_nm, 2 * hx, 2 * hy));
 }
 
+/// A sphere must fit on the sheet: on a periodic sheet one wider than the box would overlap its
+/// own images (open sheets also check the footprint against the edges, check_particle).
+void check_diameter(TomlTable& t, std::string_view key, double diameter_nm,
+                    const SheetLattice& lat) {
+  const double lx = lat.size_x() / 10, ly = lat.size_y() / 10;
+  if (diameter_nm >= std::min(lx, ly))
+    t.fail(key, fmt::format("a particle {} nm across does not fit on the {:.2f} x {:.2f} nm sheet "
+                            "({})",
+                            diameter_nm, lx, ly,
+                            lat.periodic ? "on a periodic sheet it would overlap its own images"
+                                         : "its footprint would cross the edges"));
+}
+
+/// The coarse lattice the sheet and coarse.lattice define, counted in floating point before any
+/// integer is formed: refused beyond kMaxCoarseParticles, naming the key that sets it, the count
+/// and the memory it would take.
+void check_lattice_size(const Scenario& s, TomlTable& sheet, std::optional<TomlTable>& coarse) {
+  const double a = s.coarse.lattice;
+  auto count_at = [&](double spacing) {
+    return (s.sheet.size_nm.x * 10 / spacing) * (s.sheet.size_nm.y * 10 / (spacing * std::sqrt(3.0) / 2));
+  };
+  const double count = count_at(a);
+  if (!(count <= static_cast<double>(kMaxCoarseParticles))) {
+    const std::string why = fmt::format(
+        "the coarse lattice (a = {} A) would have {:.3g} particles (~{} at ~{} bytes each), more "
+        "than the limit of {} particles (~{})",
+        a, count, format_bytes(count * kCoarseBytesPerParticle), kCoarseBytesPerParticle,
+        kMaxCoarseParticles, format_bytes(kMaxCoarseParticles * kCoarseBytesPerParticle));
+    const bool lattice_given = coarse && coarse->has("lattice");
+    if (lattice_given && count_at(CoarseParams{}.lattice) <= static_cast<double>(kMaxCoarseParticles))
+      coarse->fail("lattice", why);
+    sheet.fail("size_nm", why);
+  }
+}
+
 void check_nucleus(TomlTable& t, const Nucleus& n, const SheetLattice& lat) {
   double dx = n.to_nm.x - n.from_nm.x, dy = n.to_nm.y - n.from_nm.y;
   double len = std::hypot(dx, dy);
@@ -249,7 +284,8 @@ Scenario parse_scenario(std::string_view text, const std::string& origin) {
   auto sheet = root.table("sheet");
   if (!sheet) throw InputError(origin, 0, "sheet: required table [sheet] is missing");
   read_sheet(*sheet, s);
-  if (auto coarse = root.table("coarse")) read_coarse(*coarse, s.coarse);
+  std::optional<TomlTable> coarse = root.table("coarse");
+  if (coarse) read_coarse(*coarse, s.coarse);
   std::optional<TomlTable> atomistic = root.table("atomistic");
   if (atomistic) {
     read_atomistic(*atomistic, s.atomistic);
@@ -257,6 +293,7 @@ Scenario parse_scenario(std::string_view text, const std::string& origin) {
     s.atomistic.protocol.contact_distance = 2.0 * s.atomistic.lj.sigma;
   }
 
+  check_lattice_size(s, *sheet, coarse);
   SheetLattice lat = coarse_lattice(s);
   if (lat.nx < 4 || lat.ny < 4)
     sheet->fail("size_nm", fmt::format("sheet is too small for the {} A lattice (needs at least "
@@ -264,19 +301,29 @@ Scenario parse_scenario(std::string_view text, const std::string& origin) {
                                        s.coarse.lattice, lat.nx, lat.ny));
   if (!lat.periodic) {
     double band = s.coarse.edge_band_nm * 10;  // A
-    if (2 * band >= lat.xmax() - lat.xmin() || 2 * band >= lat.ymax() - lat.ymin())
-      throw InputError(origin, sheet->line(),
-                       fmt::format("coarse.edge_band_nm = {}: the edge band leaves no interior on "
-                                   "the {:.2f} x {:.2f} nm sheet",
-                                   s.coarse.edge_band_nm, lat.size_x() / 10, lat.size_y() / 10));
+    if (2 * band >= lat.xmax() - lat.xmin() || 2 * band >= lat.ymax() - lat.ymin()) {
+      const std::string why = fmt::format("the edge band leaves no interior on the {:.2f} x {:.2f} "
+                                          "nm sheet",
+                                          lat.size_x() / 10, lat.size_y() / 10);
+      // Cite the key that was written: edge_band_nm in [coarse], else the sheet size that is too
+      // small for the default band.
+      if (coarse && coarse->has("edge_band_nm")) coarse->fail("edge_band_nm", why);
+      sheet->fail("size_nm", fmt::format("with the default coarse.edge_band_nm = {} nm {}",
+                                         s.coarse.edge_band_nm, why));
+    }
   }
 
   std::vector<TomlTable> particle_tables = root.tables("particles");
+  if (particle_tables.size() > static_cast<std::size_t>(kMaxListedParticles))
+    particle_tables[kMaxListedParticles].fail_table(fmt::format(
+        "{} [[particles]] tables: more than the {} a scenario may list (use [particle_field])",
+        particle_tables.size(), kMaxListedParticles));
   for (TomlTable& t : particle_tables) {
     Particle p;
     p.center_nm = read_vec2(t, "center_nm");
     p.diameter_nm = t.number("diameter_nm");
     positive(t, "diameter_nm", p.diameter_nm);
+    check_diameter(t, "diameter_nm", p.diameter_nm, lat);
     t.finish();
     check_particle(t, p, lat);
     if (atomistic && !lat.periodic && s.atomistic.particle_rotation_deg != 0) {
@@ -304,6 +351,7 @@ Scenario parse_scenario(std::string_view text, const std::string& origin) {
     positive(*field, "density_per_um2", f.density_per_um2);
     f.diameter_nm = field->number("diameter_nm");
     positive(*field, "diameter_nm", f.diameter_nm);
+    check_diameter(*field, "diameter_nm", f.diameter_nm, lat);
     std::int64_t seed = field->integer("seed", 1);
     if (seed < 0) field->fail("seed", "must not be negative");
     f.seed = static_cast<std::uint64_t>(seed);
@@ -333,11 +381,7 @@ Scenario parse_scenario(std::string_view text, const std::string& origin) {
 }
 
 Scenario read_scenario(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string(), 0, "cannot open scenario file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_scenario(text.str(), file.string());
+  return parse_scenario(read_input_file(file, "scenario file", kMaxScenarioBytes), file.string());
 }
 
 }  // namespace delam::scenario

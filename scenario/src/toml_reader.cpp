@@ -49,6 +49,13 @@ std::string TomlTable::value_text(std::string_view key) const {
   const toml::node* n = table_->get(key);
   if (!n) return "(missing)";
   if (auto str = n->as_string()) return fmt::format("\"{}\"", str->get());
+  if (auto f = n->as_floating_point()) {
+    // Shortest round-trip form (toml++ prints 17 digits: 1e300 as 1.0000000000000001e+300),
+    // with ".0" kept on whole numbers as TOML writes them.
+    std::string text = fmt::format("{}", f->get());
+    if (text.find_first_of(".eEn") == std::string::npos) text += ".0";
+    return text;
+  }
   std::ostringstream out;
   n->visit([&](const auto& v) { out << v; });
   return one_line(out.str());

@@ -212,8 +212,79 @@ TEST(Scenario, ParticleFieldIsDeterministicAndRespectsSeparation) {
   }
   EXPECT_NE(
       error_of(std::string(kBase) + "[particle_field]\ndensity_per_um2 = 1e6\ndiameter_nm = 4.0\n")
-          .find("could place only"),
+          .find("densest packing"),
       std::string::npos);
+}
+
+// Issue 9 section 2: a field denser than what can fit is refused up front (it used to run until
+// killed: attempts grew with the request, each checked against every placed particle).
+TEST(Scenario, OverDenseParticleFieldIsRefusedUpFrontWithThePackingLimit) {
+  const std::string msg = error_of(
+      "schema = 1\nname = \"t\"\n[sheet]\nsize_nm = [6.0, 6.0]\nboundary = \"periodic\"\n"
+      "[particle_field]\ndensity_per_um2 = 1e11\ndiameter_nm = 1.0\n");
+  EXPECT_NE(msg.find("case.toml:7: particle_field.density_per_um2 = 100000000000.0: asks for"),
+            std::string::npos)
+      << msg;
+  EXPECT_NE(msg.find("densest packing"), std::string::npos) << msg;
+}
+
+// A request below the packing limit but beyond what random placement reaches (it jams near 55 %)
+// ends after a bounded number of attempts with the count it reached.
+TEST(Scenario, JammedParticleFieldStopsAfterBoundedAttempts) {
+  const std::string msg =
+      error_of(std::string(kBase) + "[particle_field]\ndensity_per_um2 = 56476\ndiameter_nm = 4.0\n");
+  EXPECT_NE(msg.find("could place only"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("of 90 particles"), std::string::npos) << msg;
+}
+
+// Issue 9 section 3: counts are formed in floating point and checked against the documented limit
+// before any integer or allocation (the count printed by `scenario check` used to be negative).
+TEST(Scenario, SheetBeyondTheCoarseParticleLimitIsRefusedWithCountAndBytes) {
+  const std::string msg =
+      error_of("schema = 1\nname = \"t\"\n[sheet]\nsize_nm = [1e7, 1e7]\n");
+  EXPECT_NE(msg.find("case.toml:4: sheet.size_nm = [ 10000000.0, 10000000.0 ]: the coarse lattice "
+                     "(a = 5 A) would have 4.62e+14 particles"),
+            std::string::npos)
+      << msg;
+  EXPECT_NE(msg.find("more than the limit of 50000000 particles"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("PiB at ~"), std::string::npos) << msg;
+  const std::string lattice = error_of(std::string(kBase) + "[coarse]\nlattice = 1e-6\n");
+  EXPECT_NE(lattice.find("case.toml:11: coarse.lattice = 1e-06: the coarse lattice"),
+            std::string::npos)
+      << lattice;
+}
+
+// Issue 9 section 5: magnitudes are checked against the sheet: a 1e300 nm sphere on a periodic
+// sheet used to be accepted (and "adhere" with 1.68e300 eV).
+TEST(Scenario, ParticleLargerThanTheSheetIsRefusedWithKeyLineAndValue) {
+  const std::string periodic =
+      "schema = 1\nname = \"t\"\n[sheet]\nsize_nm = [40.0, 40.0]\nboundary = \"periodic\"\n";
+  std::string msg =
+      error_of(periodic + "[[particles]]\ncenter_nm = [0.0, 0.0]\ndiameter_nm = 1e300\n");
+  EXPECT_NE(msg.find("case.toml:8: particles[0].diameter_nm = 1e+300: a particle 1e+300 nm across "
+                     "does not fit on the 40.00 x 39.84 nm sheet"),
+            std::string::npos)
+      << msg;
+  msg = error_of(periodic + "[particle_field]\ndensity_per_um2 = 1.0\ndiameter_nm = 50.0\n");
+  EXPECT_NE(msg.find("case.toml:8: particle_field.diameter_nm = 50.0: a particle 50 nm across"),
+            std::string::npos)
+      << msg;
+}
+
+// Issue 9 section 6: the edge band error cites the edge_band_nm line, not the [sheet] header.
+TEST(Scenario, EdgeBandErrorCitesTheKeysLine) {
+  const std::string msg = error_of(
+      "schema = 1\nname = \"t\"\n[sheet]\nsize_nm = [4.0, 4.0]\n[coarse]\nlattice = 5.0\n\n"
+      "edge_band_nm = 3.0\n");
+  EXPECT_NE(msg.find("case.toml:8: coarse.edge_band_nm = 3.0: the edge band leaves no interior"),
+            std::string::npos)
+      << msg;
+  const std::string by_default =
+      error_of("schema = 1\nname = \"t\"\n[sheet]\n\nsize_nm = [4.0, 4.0]\n");
+  EXPECT_NE(by_default.find("case.toml:5: sheet.size_nm = [ 4.0, 4.0 ]: with the default "
+                            "coarse.edge_band_nm = 5 nm the edge band leaves no interior"),
+            std::string::npos)
+      << by_default;
 }
 
 }  // namespace

@@ -13,6 +13,19 @@ namespace delam::scenario {
 
 inline constexpr int kSchemaVersion = 1;
 
+/// Size limits of a scenario (README "Input limits"); a scenario beyond them is refused by the
+/// reader, naming the key, the count and the memory it would take, before any model allocates.
+/// The coarse lattice: at most 50 million particles (30 x the 1.66 M-particle paper sheet; the
+/// lattice indexes particles with int).
+inline constexpr std::int64_t kMaxCoarseParticles = 50'000'000;
+/// Memory of a coarse run per lattice particle, bytes (measured peak RSS slope of `delam coarse
+/// run`, README "Input limits"); used for the estimate in the refusal message.
+inline constexpr double kCoarseBytesPerParticle = 1500;
+/// [[particles]] tables a scenario may list (their overlap check is pairwise).
+inline constexpr std::int64_t kMaxListedParticles = 20'000;
+/// Listed plus generated substrate particles.
+inline constexpr std::int64_t kMaxSubstrateParticles = 1'000'000;
+
 struct Vec2 {
   double x = 0, y = 0;
 };
