@@ -22,6 +22,7 @@ struct Series {
   hsize_t frames = 0;
   std::int64_t last_step = 0;
   bool started = false;
+  bool shared_clock = false;  ///< step and time are hard links to another element's (box/edges)
 
   void close() {
     for (hid_t* h : {&step, &time, &value})
@@ -91,9 +92,12 @@ struct H5mdWriter::Impl {
   H5mdBox box_info;
   std::map<std::string, Series, std::less<>> series;  ///< by path relative to the file root
 
+  /// The element `key` (created at first use). With `clock_of`, its step and time are hard links
+  /// to that element's datasets (H5MD 1.1: box/edges "must" share the position's step and time,
+  /// as hard links, when both are stored), and append() writes only its value.
   Series& element(const std::string& key, hid_t parent, const std::string& name,
                   const std::vector<hsize_t>& inner, const char* unit,
-                  std::string_view time_unit = "ps") {
+                  std::string_view time_unit = "ps", const Series* clock_of = nullptr) {
     auto it = series.find(key);
     if (it != series.end()) return it->second;
     Series s;
@@ -104,12 +108,21 @@ struct H5mdWriter::Impl {
     for (hsize_t d : inner) per_frame *= d;
     const hsize_t chunk = std::max<hsize_t>(
         1, std::min<hsize_t>(1024, (1u << 20) / 8 / std::max<hsize_t>(per_frame, 1)));
-    s.step = extendible(s.group, "step", H5T_STD_I64LE, {}, 1024);
-    s.time = extendible(s.group, "time", H5T_IEEE_F64LE, {}, 1024);
+    if (clock_of) {
+      if (H5Lcreate_hard(clock_of->group, "step", s.group, "step", H5P_DEFAULT, H5P_DEFAULT) < 0 ||
+          H5Lcreate_hard(clock_of->group, "time", s.group, "time", H5P_DEFAULT, H5P_DEFAULT) < 0)
+        throw Error(fmt::format("H5MD: cannot link the step and time of {}", key));
+      s.step = H5Dopen2(s.group, "step", H5P_DEFAULT);
+      s.time = H5Dopen2(s.group, "time", H5P_DEFAULT);
+      s.shared_clock = true;
+    } else {
+      s.step = extendible(s.group, "step", H5T_STD_I64LE, {}, 1024);
+      s.time = extendible(s.group, "time", H5T_IEEE_F64LE, {}, 1024);
+    }
     s.value = extendible(s.group, "value", H5T_IEEE_F64LE, inner, chunk);
     if (s.step < 0 || s.time < 0 || s.value < 0)
       throw Error(fmt::format("H5MD: cannot create datasets of {}", key));
-    set_string_attr(s.time, "unit", time_unit);
+    if (!clock_of) set_string_attr(s.time, "unit", time_unit);
     if (unit && *unit) set_string_attr(s.value, "unit", unit);
     return series.emplace(key, s).first->second;
   }
@@ -119,8 +132,10 @@ struct H5mdWriter::Impl {
     if (s.started && step < s.last_step)
       throw Error(fmt::format("H5MD: {} frames must have non-decreasing steps ({} after {})", key,
                               step, s.last_step));
-    append_rows(s.step, H5T_NATIVE_INT64, {}, s.frames, &step);
-    append_rows(s.time, H5T_NATIVE_DOUBLE, {}, s.frames, &time);
+    if (!s.shared_clock) {
+      append_rows(s.step, H5T_NATIVE_INT64, {}, s.frames, &step);
+      append_rows(s.time, H5T_NATIVE_DOUBLE, {}, s.frames, &time);
+    }
     append_rows(s.value, H5T_NATIVE_DOUBLE, s.inner, s.frames, values);
     ++s.frames;
     s.last_step = step;
@@ -222,7 +237,7 @@ void H5mdWriter::append_position(std::int64_t step, double time_ps, const Vec3* 
   if (m.box_info.periodic_xy) {
     // The box matrix (rows = edge vectors): H5MD allows a D-vector or a DxD matrix, and
     // MDAnalysis' H5MDReader understands only the matrix.
-    Series& e = m.element("box/edges", m.box, "edges", {3, 3}, "angstrom");
+    Series& e = m.element("box/edges", m.box, "edges", {3, 3}, "angstrom", "ps", &s);
     const double edges[9] = {m.box_info.lx, 0, 0, 0, m.box_info.ly, 0, 0, 0, m.box_info.lz_vacuum};
     m.append(e, step, time_ps, edges, "box/edges");
   }
@@ -296,6 +311,12 @@ std::vector<double> read_frame_rows(const h5::Node& g, const std::string& name, 
   hid_t d = H5Dopen2(g.id(), name.c_str(), H5P_DEFAULT);
   if (d < 0)
     throw InputError(g.file(), 0, fmt::format("HDF5 dataset {} is missing", g.child_path(name)));
+  try {
+    h5::require_stored(d, g.file(), g.child_path(name));
+  } catch (...) {
+    H5Dclose(d);
+    throw;
+  }
   hid_t fspace = H5Dget_space(d);
   const int rank = H5Sget_simple_extent_ndims(fspace);
   std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(rank, 0)));

@@ -3,11 +3,15 @@
 #include <fmt/format.h>
 #include <hdf5.h>
 
+#include <unistd.h>
+
 #include <cstring>
-#include <fstream>
+#include <limits>
+#include <optional>
 #include <type_traits>
 
 #include "delam/common/error.hpp"
+#include "delam/common/input_file.hpp"
 
 namespace delam::io::h5 {
 
@@ -115,6 +119,12 @@ std::vector<T> read_dataset(const Node& n, std::string_view name, hid_t memtype,
     read_fail(n.file(), fmt::format("HDF5 dataset {} is missing", n.child_path(name)));
   hid_t d = H5Dopen2(n.id(), nm.c_str(), H5P_DEFAULT);
   if (d < 0) read_fail(n.file(), fmt::format("{} is not a dataset", n.child_path(name)));
+  try {
+    require_stored(d, n.file(), n.child_path(name));
+  } catch (...) {
+    H5Dclose(d);
+    throw;
+  }
   hid_t space = H5Dget_space(d);
   const int rank = H5Sget_simple_extent_ndims(space);
   std::vector<hsize_t> hd(static_cast<std::size_t>(std::max(rank, 0)));
@@ -133,6 +143,27 @@ std::vector<T> read_dataset(const Node& n, std::string_view name, hid_t memtype,
 }
 
 }  // namespace
+
+void require_stored(std::int64_t dataset, std::string_view file, std::string_view path) {
+  const hid_t d = dataset;
+  hid_t space = H5Dget_space(d), type = H5Dget_type(d), dcpl = H5Dget_create_plist(d);
+  const hssize_t points = space < 0 ? -1 : H5Sget_simple_extent_npoints(space);
+  const std::size_t element = type < 0 ? 0 : H5Tget_size(type);
+  const int filters = dcpl < 0 ? 0 : H5Pget_nfilters(dcpl);
+  const hsize_t stored = H5Dget_storage_size(d);
+  if (dcpl >= 0) H5Pclose(dcpl);
+  if (type >= 0) H5Tclose(type);
+  if (space >= 0) H5Sclose(space);
+  if (points < 0 || element == 0)
+    throw InputError(file, 0, fmt::format("cannot inspect HDF5 dataset {}", path));
+  const long double declared = static_cast<long double>(points) * element;
+  const long double allowed = static_cast<long double>(stored) * (filters > 0 ? 1100 : 1);
+  if (declared > allowed)
+    throw InputError(file, 0,
+                     fmt::format("HDF5 dataset {} declares {} elements ({} bytes) but the file "
+                                 "stores {} bytes of it (damaged or truncated file?)",
+                                 path, points, static_cast<double>(declared), stored));
+}
 
 Object::Object(Object&& o) noexcept
     : id_(o.id_), file_(std::move(o.file_)), path_(std::move(o.path_)) {
@@ -187,6 +218,15 @@ Node Node::group(std::string_view name) const {
   hid_t g = H5Gopen2(id(), std::string(name).c_str(), H5P_DEFAULT);
   if (g < 0) read_fail(file(), fmt::format("{} is not an HDF5 group", child_path(name)));
   return Node(g, file(), child_path(name));
+}
+
+bool Node::same_object(std::string_view a, std::string_view b) const {
+  H5O_info_t ia{}, ib{};
+  if (!exists(a) || !exists(b)) return false;
+  if (H5Oget_info_by_name2(id(), std::string(a).c_str(), &ia, H5O_INFO_BASIC, H5P_DEFAULT) < 0 ||
+      H5Oget_info_by_name2(id(), std::string(b).c_str(), &ib, H5O_INFO_BASIC, H5P_DEFAULT) < 0)
+    return false;
+  return ia.fileno == ib.fileno && ia.addr == ib.addr;
 }
 
 bool Node::exists(std::string_view name) const {
@@ -425,15 +465,22 @@ Node create_file(const std::filesystem::path& path) {
 }
 
 bool is_hdf5_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
+  // Through open_input_file: a FIFO or device is "not HDF5" at once instead of a blocking read.
+  std::optional<InputFile> in;
+  try {
+    in.emplace(open_input_file(path, "HDF5 file", std::numeric_limits<std::uint64_t>::max()));
+  } catch (const InputError&) {
+    return false;
+  }
   char sig[8] = {};
-  in.read(sig, 8);
-  return in.gcount() == 8 && std::memcmp(sig, "\x89HDF\r\n\x1a\n", 8) == 0;
+  return ::pread(in->fd(), sig, 8, 0) == 8 && std::memcmp(sig, "\x89HDF\r\n\x1a\n", 8) == 0;
 }
 
 Node open_file(const std::filesystem::path& path) {
   quiet_hdf5_errors();
   if (!std::filesystem::exists(path)) throw InputError(path.string(), 0, "no such file");
+  // Directories, FIFOs and devices get their own message (and no blocking read).
+  open_input_file(path, "HDF5 file", std::numeric_limits<std::uint64_t>::max());
   if (!is_hdf5_file(path)) throw InputError(path.string(), 0, "not an HDF5 file");
   hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0) throw InputError(path.string(), 0, "cannot open HDF5 file (damaged or truncated?)");

@@ -4,12 +4,11 @@
 
 #include <cctype>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <unordered_set>
 
 #include "delam/common/error.hpp"
 #include "delam/common/format.hpp"
+#include "delam/io/mapped_file.hpp"
 #include "delam/io/text_scan.hpp"
 
 namespace delam::io {
@@ -50,6 +49,13 @@ struct Parser {
       fail(fmt::format("expected an integer {} in \"{}\"", what, trim(line)));
     return v;
   }
+  /// "N <kind> types": 0..kMaxAtomTypes (per-type arrays are sized by it).
+  int type_count() const {
+    const std::int64_t n = integer(0, "type count");
+    if (n < 0 || n > kMaxAtomTypes)
+      fail(fmt::format("type count {} is outside 0..{} (\"{}\")", n, kMaxAtomTypes, trim(line)));
+    return static_cast<int>(n);
+  }
   double number(std::size_t i, std::string_view what) const {
     double v;
     if (i >= fields.size() || !parse_double(fields[i], v) || !std::isfinite(v))
@@ -89,11 +95,8 @@ Vec3 unwrapped_position(const DataBox& box, const DataAtom& a) {
 }
 
 LammpsData read_lammps_data(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string(), 0, "cannot open LAMMPS data file");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
+  const MappedFile map(path, "LAMMPS data file", kMaxDataFileBytes);
+  const std::string_view text = map.text();
 
   Parser p{path.string(), LineCursor(text), {}, {}};
   LammpsData d;
@@ -102,12 +105,15 @@ LammpsData read_lammps_data(const std::filesystem::path& path) {
 
   std::int64_t natoms = -1, nbonds = 0, nimpropers = 0;
   bool have_x = false, have_y = false, have_z = false, found_section = false;
+  int box_line[3] = {0, 0, 0};
+  int count_line = 0, types_line = 0;
   // Header: until the first line that is not "<numbers> keyword".
   while (p.next_nonblank()) {
     const auto& f = p.fields;
-    if (ends_with_words(f, {"atoms"}))
+    if (ends_with_words(f, {"atoms"})) {
       natoms = p.integer(0, "atom count");
-    else if (ends_with_words(f, {"bonds"}))
+      count_line = p.cursor.line_number();
+    } else if (ends_with_words(f, {"bonds"}))
       nbonds = p.integer(0, "bond count");
     else if (ends_with_words(f, {"angles"}))
       d.angles = p.integer(0, "angle count");
@@ -115,30 +121,34 @@ LammpsData read_lammps_data(const std::filesystem::path& path) {
       d.dihedrals = p.integer(0, "dihedral count");
     else if (ends_with_words(f, {"impropers"}))
       nimpropers = p.integer(0, "improper count");
-    else if (ends_with_words(f, {"atom", "types"}))
-      d.atom_types = static_cast<int>(p.integer(0, "type count"));
-    else if (ends_with_words(f, {"bond", "types"}))
-      d.bond_types = static_cast<int>(p.integer(0, "type count"));
+    else if (ends_with_words(f, {"atom", "types"})) {
+      d.atom_types = p.type_count();
+      types_line = p.cursor.line_number();
+    } else if (ends_with_words(f, {"bond", "types"}))
+      d.bond_types = p.type_count();
     else if (ends_with_words(f, {"angle", "types"}))
-      d.angle_types = static_cast<int>(p.integer(0, "type count"));
+      d.angle_types = p.type_count();
     else if (ends_with_words(f, {"dihedral", "types"}))
-      d.dihedral_types = static_cast<int>(p.integer(0, "type count"));
+      d.dihedral_types = p.type_count();
     else if (ends_with_words(f, {"improper", "types"}))
-      d.improper_types = static_cast<int>(p.integer(0, "type count"));
+      d.improper_types = p.type_count();
     else if (f.size() >= 3 && f[1] == "extra")
       continue;  // "N extra bond per atom" etc.
     else if (f.size() == 4 && f[2] == "xlo" && f[3] == "xhi") {
       d.box.lo.x = p.number(0, "xlo");
       d.box.hi.x = p.number(1, "xhi");
       have_x = true;
+      box_line[0] = p.cursor.line_number();
     } else if (f.size() == 4 && f[2] == "ylo" && f[3] == "yhi") {
       d.box.lo.y = p.number(0, "ylo");
       d.box.hi.y = p.number(1, "yhi");
       have_y = true;
+      box_line[1] = p.cursor.line_number();
     } else if (f.size() == 4 && f[2] == "zlo" && f[3] == "zhi") {
       d.box.lo.z = p.number(0, "zlo");
       d.box.hi.z = p.number(1, "zhi");
       have_z = true;
+      box_line[2] = p.cursor.line_number();
     } else if (f.size() == 6 && f[3] == "xy" && f[4] == "xz" && f[5] == "yz") {
       d.box.xy = p.number(0, "xy");
       d.box.xz = p.number(1, "xz");
@@ -152,7 +162,35 @@ LammpsData read_lammps_data(const std::filesystem::path& path) {
   if (natoms < 0) p.fail("header has no \"N atoms\" line (not a LAMMPS data file?)");
   if (!(have_x && have_y && have_z))
     p.fail("header lacks the xlo xhi / ylo yhi / zlo zhi box lines");
-  if (d.atom_types < 1) p.fail("header: atom types must be at least 1");
+  if (d.atom_types < 1)
+    throw InputError(p.file, types_line, "header: atom types must be at least 1");
+  // A box of zero or negative extent has no volume to hold atoms (LAMMPS refuses it too).
+  const double lo[3] = {d.box.lo.x, d.box.lo.y, d.box.lo.z}, hi[3] = {d.box.hi.x, d.box.hi.y,
+                                                                      d.box.hi.z};
+  for (int k = 0; k < 3; ++k)
+    if (!(hi[k] > lo[k]))
+      throw InputError(p.file, box_line[k], fmt::format("{0}lo {0}hi", "xyz"[k]),
+                       fmt::format("{} {}", lo[k], hi[k]),
+                       fmt::format("the box has {} extent along {} ({}hi must exceed {}lo)",
+                                   hi[k] == lo[k] ? "zero" : "negative", "xyz"[k], "xyz"[k],
+                                   "xyz"[k]));
+  // Every declared row takes at least two bytes per column (a digit and a separator): a count
+  // the file cannot hold is refused before anything is allocated for it.
+  auto fits = [&](std::int64_t count, int columns, const char* what, int line) {
+    const auto room = static_cast<std::int64_t>(text.size() / (2 * static_cast<std::size_t>(columns)));
+    if (count < 0)
+      throw InputError(p.file, line, fmt::format("header: negative {} count {}", what, count));
+    if (count > room)
+      throw InputError(p.file, line,
+                       fmt::format("header declares {} {}, but the {}-byte file can hold at most {} "
+                                   "such lines (truncated or damaged file?)",
+                                   count, what, text.size(), room));
+  };
+  fits(natoms, 5, "atoms", count_line);
+  fits(nbonds, 4, "bonds", 0);
+  fits(nimpropers, 6, "impropers", 0);
+  fits(d.angles, 5, "angles", 0);
+  fits(d.dihedrals, 6, "dihedrals", 0);
   d.masses.assign(static_cast<std::size_t>(d.atom_types), 0.0);
 
   std::unordered_set<std::int64_t> ids;

@@ -239,8 +239,10 @@ bool parse_header(const std::string& file, Cursor& cur, Header& h) {
   for (std::size_t d = 0; d < 3; ++d)
     if (flag0 + d < f.size()) h.box.flags[d] = std::string(f[flag0 + d]);
   double lo[3], hi[3], tilt[3] = {0, 0, 0};
+  int bounds_line[3] = {0, 0, 0};
   for (int d = 0; d < 3; ++d) {
     need("the box bounds");
+    bounds_line[d] = cur.line;
     split_fields(line, f);
     const std::size_t want = h.box.triclinic ? 3 : 2;
     if (f.size() != want || !parse_double(f[0], lo[d]) || !parse_double(f[1], hi[d]) ||
@@ -262,7 +264,7 @@ bool parse_header(const std::string& file, Cursor& cur, Header& h) {
   }
   for (int d = 0; d < 3; ++d)
     if (!(hi[d] >= lo[d]))
-      fail(file, cur.line, fmt::format("box dimension {} has hi < lo", "xyz"[d]));
+      fail(file, bounds_line[d], fmt::format("box dimension {} has hi < lo", "xyz"[d]));
   h.box.lo = {lo[0], lo[1], lo[2]};
   h.box.hi = {hi[0], hi[1], hi[2]};
 
@@ -284,7 +286,8 @@ bool parse_header(const std::string& file, Cursor& cur, Header& h) {
   return true;
 }
 
-/// Skip the atom rows of a frame, failing if the file ends inside them.
+/// Skip the atom rows of a frame, failing if the file ends inside them. This is what bounds every
+/// allocation by the file: a frame's arrays are sized only after its declared rows were found.
 void skip_atoms(const std::string& file, Cursor& cur, Header& h) {
   const std::int64_t got = cur.skip(h.info.atoms);
   if (got < h.info.atoms)
@@ -455,7 +458,7 @@ DumpFrame parse_frame(const std::string& file, std::string_view text, const Head
 }  // namespace
 
 std::vector<DumpFrameInfo> scan_dump(const std::string& file) {
-  MappedFile map(file);
+  MappedFile map(file, "LAMMPS dump file");
   Cursor cur{map.text(), 0, 0};
   std::vector<DumpFrameInfo> frames;
   Header h;
@@ -468,7 +471,7 @@ std::vector<DumpFrameInfo> scan_dump(const std::string& file) {
 }
 
 DumpFrame read_dump_frame(const std::string& file, const DumpReadOptions& options) {
-  MappedFile map(file);
+  MappedFile map(file, "LAMMPS dump file");
   Cursor cur{map.text(), 0, 0};
   std::vector<Header> headers;
   Header h;
@@ -487,7 +490,7 @@ DumpFrame read_dump_frame(const std::string& file, const DumpReadOptions& option
 }
 
 std::vector<DumpFrame> read_dump(const std::string& file) {
-  MappedFile map(file);
+  MappedFile map(file, "LAMMPS dump file");
   Cursor cur{map.text(), 0, 0};
   std::vector<DumpFrame> frames;
   Header h;
@@ -548,9 +551,13 @@ DumpPositions dump_positions(const DumpFrame& fr) {
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t r = out.rows[k];
     out.ids[k] = fr.ids[r];
-    if (k > 0 && out.ids[k] == out.ids[k - 1])
-      throw InputError(fr.file, fr.first_atom_line + static_cast<int>(r),
-                       fmt::format("duplicate atom id {}", out.ids[k]));
+    if (k > 0 && out.ids[k] == out.ids[k - 1]) {
+      // The sort is not stable: cite the later row in the file, and the earlier one.
+      const std::size_t first = std::min(r, out.rows[k - 1]), again = std::max(r, out.rows[k - 1]);
+      throw InputError(fr.file, fr.first_atom_line + static_cast<int>(again),
+                       fmt::format("duplicate atom id {} (first at line {})", out.ids[k],
+                                   fr.first_atom_line + static_cast<int>(first)));
+    }
     const double* v = &fr.values[r * nc];
     Vec3 p{v[c[0]], v[c[1]], v[c[2]]};
     if (scaled) p = fr.box.lo + p.x * A + p.y * B + p.z * C;

@@ -256,6 +256,26 @@ TEST(DumpReader, BadInputNamesFileAndLine) {
         "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 z\n0 1\n",
         {"box.dump:7", "bad box bounds"});
   check("blank.dump", good + "\n" + good, {"blank.dump:13", "blank line"});
+  // Issue 9 section 6: hi < lo was reported at the z bounds line whichever dimension it was.
+  check("inverted.dump",
+        "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp pp\n5 1\n0 10\n0 10\n"
+        "ITEM: ATOMS id x y z\n1 0 0 0\n",
+        {"inverted.dump:6: box dimension x has hi < lo"});
+  check("inverted_y.dump",
+        "ITEM: TIMESTEP\n0\nITEM: UNITS\nmetal\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp pp\n"
+        "0 1\n10 0\n0 10\nITEM: ATOMS id x y z\n1 0 0 0\n",
+        {"inverted_y.dump:9: box dimension y has hi < lo"});
+  // Unsorted ids: the duplicate is cited at its second row, with the first.
+  check("dup_unsorted.dump", frame(0, "id x y z", {"5 0 0 0", "2 1 1 1", "5 2 2 2", "1 0 0 1"}),
+        {"dup_unsorted.dump:12: duplicate atom id 5 (first at line 10)"}, true);
+  // A header declaring 1e12 atoms in a small file fails at the end of the file, before the rows
+  // are allocated.
+  check("huge.dump",
+        "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1000000000000\nITEM: BOX BOUNDS pp pp pp\n0 1\n"
+        "0 1\n0 1\nITEM: ATOMS id x y z\n1 0 0 0\n",
+        {"huge.dump:10", "1 of 1000000000000 atom lines", "truncated"});
+  expect_error([&] { io::read_dump_frame("/dev/zero"); },
+               {"/dev/zero: is a device, not a regular file (expected a LAMMPS dump file)"});
   check("empty.dump", "", {"no frames"});
   check("garbage.dump", "hello\n", {"garbage.dump:1", "expected \"ITEM: TIMESTEP\""});
   io::DumpReadOptions opt;

@@ -3,6 +3,7 @@
 #include "delam/io/h5md.hpp"
 
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
 #include <filesystem>
 
@@ -98,6 +99,13 @@ TEST(H5md, RoundTripFramesStressObservablesAndLayout) {
   const auto edges = f.read_doubles("particles/sheet/box/edges/value", &dims);
   EXPECT_EQ(dims, (std::vector<std::uint64_t>{3, 3, 3}));
   EXPECT_EQ(edges[9 + 4], 43.3);
+  // H5MD 1.1 (box): time-dependent edges' step and time "must" be hard links to the position's.
+  EXPECT_TRUE(f.same_object("particles/sheet/box/edges/step", "particles/sheet/position/step"));
+  EXPECT_TRUE(f.same_object("particles/sheet/box/edges/time", "particles/sheet/position/time"));
+  EXPECT_FALSE(f.same_object("particles/sheet/velocity/step", "particles/sheet/position/step"));
+  EXPECT_EQ(f.read_ints("particles/sheet/box/edges/step"),
+            (std::vector<std::int64_t>{0, 10000, 20000}));
+  EXPECT_EQ(f.attr_string("unit", "particles/sheet/box/edges/value"), "angstrom");
   f.read_doubles("particles/sheet/stress/value", &dims);
   EXPECT_EQ(dims, (std::vector<std::uint64_t>{1, n, 6}));
   EXPECT_EQ(f.attr_string("unit", "particles/sheet/position/value"), "angstrom");
@@ -111,6 +119,35 @@ TEST(H5md, RoundTripFramesStressObservablesAndLayout) {
   EXPECT_EQ(f.attr_string("format", "parameters/delam"), "delam-h5md");
   EXPECT_EQ(f.attr_ints("format_version", "parameters/delam"), (std::vector<std::int64_t>{1}));
   EXPECT_EQ(f.attr_string("integrator", "parameters/delam"), "damped");
+}
+
+// Issue 9 section 3: a dataset whose header declares more than the file stores is refused
+// before a buffer is allocated for it (1e12 ids used to end in std::bad_alloc).
+TEST(H5md, DeclaredSizesBeyondTheStoredBytesAreRefused) {
+  TempDir dir("delam-h5md");
+  // An extendible dataset declared with 1e12 elements, none written: nothing of it is stored.
+  {
+    const hid_t file = H5Fcreate((dir / "huge.h5").c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    const hsize_t dims[1] = {1000000000000ull}, maxdims[1] = {H5S_UNLIMITED}, chunk[1] = {1024};
+    const hid_t space = H5Screate_simple(1, dims, maxdims);
+    const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(dcpl, 1, chunk);
+    const hid_t d = H5Dcreate2(file, "ids", H5T_STD_I64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    ASSERT_GE(d, 0);
+    H5Dclose(d);
+    H5Pclose(dcpl);
+    H5Sclose(space);
+    H5Fclose(file);
+  }
+  io::h5::Node r = io::h5::open_file(dir / "huge.h5");
+  try {
+    r.read_ints("ids");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/ids declares 1000000000000 elements"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(H5md, OpenSheetHasNoEdges) {

@@ -142,6 +142,30 @@ TEST(LammpsData, ErrorsNameTheFileAndLine) {
   EXPECT_NE(error_of("hello\nworld\n").find("no \"N atoms\" line"), std::string::npos);
 }
 
+// Issue 9 section 5: a zero-size (or inverted) box used to be accepted (and evaluated).
+TEST(LammpsData, ZeroOrInvertedBoxIsRefusedAtItsLine) {
+  EXPECT_NE(error_of(edit(kSmall, "0 10 ylo yhi", "3 3 ylo yhi"))
+                .find("bad.data:11: ylo yhi = 3 3: the box has zero extent along y"),
+            std::string::npos)
+      << error_of(edit(kSmall, "0 10 ylo yhi", "3 3 ylo yhi"));
+  EXPECT_NE(error_of(edit(kSmall, "-1 5 zlo zhi", "5 -1 zlo zhi"))
+                .find("bad.data:12: zlo zhi = 5 -1: the box has negative extent along z"),
+            std::string::npos);
+}
+
+// Issue 9 section 3: a header declaring more rows than the file can hold is refused before the
+// arrays are allocated (4e8 atoms in a small file used to end in std::bad_alloc).
+TEST(LammpsData, DeclaredCountsAreCheckedAgainstTheFileSize) {
+  const std::string msg = error_of(edit(kSmall, "4 atoms", "400000000 atoms"));
+  EXPECT_NE(msg.find("bad.data:3: header declares 400000000 atoms, but the"), std::string::npos)
+      << msg;
+  EXPECT_NE(error_of(edit(kSmall, "2 bonds", "1000000000000 bonds")).find("header declares"),
+            std::string::npos);
+  EXPECT_NE(error_of(edit(kSmall, "1 atom types", "2000000000 atom types"))
+                .find("type count 2000000000 is outside 0..1000000"),
+            std::string::npos);
+}
+
 TEST(LammpsData, CoarseModelRejectsFilesThatCannotCarryIt) {
   test::TempDir dir;
   test::write_text(dir / "a.data",

@@ -5,7 +5,8 @@
 //   /particles/sheet/box        dimension = 3, boundary = {"none" x3} (open sheets) or
 //                               {"periodic" x3} + edges (in-plane periodic sheets, z gets a
 //                               vacuum period); delam_boundary = the true boundary
-//   /particles/sheet/box/edges  time-dependent element: step, time, value float64[F][3][3]
+//   /particles/sheet/box/edges  time-dependent element: step, time (hard links to the position's,
+//                               as H5MD 1.1 requires), value float64[F][3][3]
 //                               (box matrix diag(Lx, Ly, Lz_vacuum), A; periodic sheets only)
 //   /particles/sheet/id         int64[N]
 //   /particles/sheet/position   step int64[F], time float64[F] (ps), value float64[F][N][3] (A)

@@ -43,6 +43,8 @@ class Node : public Object {
   /// Open an existing child group; throws delam::InputError if absent.
   Node group(std::string_view name) const;
   bool exists(std::string_view name) const;
+  /// True if the paths `a` and `b` (relative to this node) are hard links to one object.
+  bool same_object(std::string_view a, std::string_view b) const;
   /// Names of the direct children (groups and datasets), in creation/alphabetical order.
   std::vector<std::string> children() const;
 
@@ -88,6 +90,14 @@ Node create_file(const std::filesystem::path& path);
 Node open_file(const std::filesystem::path& path);
 /// True if the file starts with the HDF5 signature.
 bool is_hdf5_file(const std::filesystem::path& path);
+
+/// Refuse to read a dataset whose declared size is not in the file: its logical size
+/// (elements x file type size, bytes) must not exceed the bytes it stores, or 1100 x those for a
+/// filtered (compressed) dataset (deflate, the densest HDF5 filter, compresses at most ~1032:1).
+/// Throws delam::InputError naming `file` and `path` with the declared and stored sizes. Call it
+/// before allocating a buffer for any part of the dataset: a damaged or hostile header can declare
+/// 1e12 elements in a small file.
+void require_stored(std::int64_t dataset, std::string_view file, std::string_view path);
 
 /// Silence the HDF5 library's own error printing (errors are reported by delam instead).
 void quiet_hdf5_errors();

@@ -54,12 +54,18 @@ struct LammpsData {
   std::int64_t angles = 0, dihedrals = 0;  ///< counted and checked, not kept
 };
 
+/// Most atom types a data file may declare (a header is refused before its per-type arrays are
+/// allocated); LAMMPS inputs use a handful.
+inline constexpr std::int64_t kMaxAtomTypes = 1000000;
+
 /// Unwrapped position of an atom, A: x + ix a + iy b + iz c with the box edge vectors
 /// a = (Lx, 0, 0), b = (xy, Ly, 0), c = (xz, yz, Lz).
 Vec3 unwrapped_position(const DataBox& box, const DataAtom& atom);
 
 /// Read a data file. Throws delam::InputError (file:line) on malformed content, duplicate atom
-/// ids, counts that do not match the header, and topology naming a missing atom.
+/// ids, counts that do not match the header or that the file is too small to hold, a box of zero
+/// or negative extent, and topology naming a missing atom. The file must be a regular file of at
+/// most delam::kMaxDataFileBytes.
 LammpsData read_lammps_data(const std::filesystem::path& file);
 
 /// Format a data file (write_data layout, "Atoms # style" comment, %.17g coordinates so that
