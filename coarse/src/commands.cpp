@@ -16,6 +16,7 @@
 #include "delam/coarse/vtk.hpp"
 #include "delam/common/atomic_output.hpp"
 #include "delam/common/error.hpp"
+#include "delam/common/input_file.hpp"
 #include "delam/common/run_manifest.hpp"
 #include "delam/common/version.hpp"
 #include "delam/io/lammps_data.hpp"
@@ -89,10 +90,7 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
     if (!staged.resumed())
       throw Error(fmt::format("{}: nothing to resume (no {} from an interrupted run)", dir.string(),
                               tmp.string()));
-    std::ifstream in(tmp / "scenario.toml", std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (text.str() != s.text)
+    if (read_input_file(tmp / "scenario.toml", "scenario file", kMaxScenarioBytes) != s.text)
       throw InputError(
           s.source.string(), 0,
           fmt::format("differs from the scenario of the interrupted run in {}", tmp.string()));
@@ -118,6 +116,17 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
   // Trajectory frames go to an append-only record (cut back to the checkpoint on --resume) and
   // become trajectory.h5 (H5MD) when the run is complete.
   TrajectoryRecorder recorder(tmp / "trajectory.record", sys.state.x.size(), keep_bytes);
+  if (keep_bytes == 0 && options.trajectory_every > 0) {
+    // The start state (the flat sheet, step 0) is the trajectory's first frame.
+    std::vector<Vec3> start_force(sys.state.x.size());
+    EvalOptions eval_options;
+    eval_options.damping = false;  // potential terms only, as ChunkStatus::max_force
+    ChunkStatus start;
+    start.step = sys.step;
+    start.energy = evaluate_reference(sys, start_force, eval_options).energy;
+    for (const Vec3& f : start_force) start.max_force = std::max(start.max_force, norm(f));
+    recorder.record(sys, start);
+  }
   std::int64_t chunks_seen = 0;
   const FrameSink frames = [&](const System& now, const ChunkStatus& status) {
     if (options.trajectory_every > 0 && chunks_seen++ % options.trajectory_every == 0)
@@ -154,7 +163,7 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
   for (std::size_t i = 0; i < trace.size(); ++i)
     trace[i] =
         stress_to_GPa(sys.model, state.stress[i][0] + state.stress[i][1] + state.stress[i][2]);
-  write_vtk(tmp / "final.vtk", sys, sheet_triangles(lattice), trace,
+  write_vtu(tmp / "final.vtu", sys, sheet_triangles(lattice), trace,
             fmt::format("delam {} coarse final state, scenario {}", version(), s.name));
   recorder.sync();
   ChunkStatus final_status{sys.step, res.chunks, res.last_max_displacement, res.max_force,
@@ -208,7 +217,7 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
   write_file_atomically(tmp / "summary.json", summary.dump(2) + "\n");
   manifest.outputs = {{"final_data", "final.data"},
                       {"final_dump", "final.dump"},
-                      {"final_vtk", "final.vtk"},
+                      {"final_vtu", "final.vtu"},
                       {"trajectory_h5md", "trajectory.h5"},
                       {"summary", "summary.json"}};
   manifest.status = "complete";

@@ -30,7 +30,8 @@ void observables_of(const ChunkStatus& st, double out[kObservableCount]) {
   std::memcpy(out, values, sizeof values);
 }
 
-const char* unit_of(int k) { return k < 8 ? "eV" : k == 8 ? "eV Angstrom-1" : "Angstrom"; }
+// Exactly the unit strings of docs/h5md.md.
+const char* unit_of(int k) { return k < 8 ? "eV" : k == 8 ? "eV angstrom-1" : "angstrom"; }
 
 }  // namespace
 

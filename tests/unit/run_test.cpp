@@ -166,16 +166,18 @@ TEST(Run, ExplodingRunsAreStoppedWithTheStepAndParticle) {
   }
 }
 
-double big_endian_double(const char* p) {
-  unsigned char b[8];
-  std::memcpy(b, p, 8);
-  if constexpr (std::endian::native == std::endian::little) std::reverse(b, b + 8);
-  double v;
-  std::memcpy(&v, b, 8);
+template <class T>
+T little_endian(const char* p) {
+  unsigned char b[sizeof(T)];
+  std::memcpy(b, p, sizeof(T));
+  if constexpr (std::endian::native == std::endian::big) std::reverse(b, b + sizeof(T));
+  T v;
+  std::memcpy(&v, b, sizeof(T));
   return v;
 }
 
-TEST(Run, VtkMeshParsesBackWithHeightAndStress) {
+// The byte layout of final.vtu; tests/python/check_vtu.py opens it with VTK and meshio.
+TEST(Run, VtuMeshParsesBackWithHeightStressAndIds) {
   const auto s = small(5.0);
   System sys = build_flat_sheet(s);
   for (std::size_t i = 0; i < sys.state.x.size(); ++i)
@@ -185,28 +187,25 @@ TEST(Run, VtkMeshParsesBackWithHeightAndStress) {
             static_cast<std::size_t>(2 * (sys.lattice->nx - 1) * (sys.lattice->ny - 1)));
   std::vector<double> trace(sys.state.x.size(), 1.5);
   test::TempDir dir;
-  write_vtk(dir / "m.vtk", sys, tris, trace, "test mesh");
-  const std::string text = test::read_text(dir / "m.vtk");
-  ASSERT_EQ(text.rfind("# vtk DataFile Version 3.0\ntest mesh\nBINARY\nDATASET POLYDATA\n", 0), 0u);
-  const std::string points = fmt::format("POINTS {} double\n", sys.state.x.size());
-  const auto at = text.find(points);
-  ASSERT_NE(at, std::string::npos);
-  const char* p = text.data() + at + points.size();
-  EXPECT_DOUBLE_EQ(big_endian_double(p + 8 * (3 * 5 + 2)), sys.state.x[5].z);
-  EXPECT_NE(text.find(fmt::format("POLYGONS {} {}\n", tris.size(), 4 * tris.size())),
+  write_vtu(dir / "m.vtu", sys, tris, trace, "test mesh -- with dashes");
+  const std::string text = test::read_text(dir / "m.vtu");
+  ASSERT_EQ(text.rfind("<?xml version=\"1.0\"?>\n<!-- test mesh - with dashes -->\n", 0), 0u);
+  const std::size_t n = sys.state.x.size();
+  EXPECT_NE(text.find(fmt::format("<Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">", n,
+                                  tris.size())),
             std::string::npos);
-  const auto h = text.find("SCALARS height_A double 1\nLOOKUP_TABLE default\n");
-  ASSERT_NE(h, std::string::npos);
-  EXPECT_DOUBLE_EQ(
-      big_endian_double(text.data() + h +
-                        std::strlen("SCALARS height_A double 1\nLOOKUP_TABLE default\n") + 8 * 7),
-      sys.state.x[7].z);
-  const auto st = text.find("SCALARS stress_trace_GPa double 1\nLOOKUP_TABLE default\n");
-  ASSERT_NE(st, std::string::npos);
-  EXPECT_DOUBLE_EQ(
-      big_endian_double(text.data() + st +
-                        std::strlen("SCALARS stress_trace_GPa double 1\nLOOKUP_TABLE default\n")),
-      1.5);
+  const auto blob = text.find("<AppendedData encoding=\"raw\">\n_");
+  ASSERT_NE(blob, std::string::npos);
+  const char* p = text.data() + blob + std::strlen("<AppendedData encoding=\"raw\">\n_");
+  ASSERT_EQ(little_endian<std::uint64_t>(p), 8 * n);  // height_A block
+  EXPECT_DOUBLE_EQ(little_endian<double>(p + 8 + 8 * 7), sys.state.x[7].z);
+  p += 8 + 8 * n;
+  ASSERT_EQ(little_endian<std::uint64_t>(p), 8 * n);  // stress_trace_GPa block
+  EXPECT_DOUBLE_EQ(little_endian<double>(p + 8), 1.5);
+  p += 8 + 8 * n;
+  ASSERT_EQ(little_endian<std::uint64_t>(p), 8 * n);  // id block
+  EXPECT_EQ(little_endian<std::int64_t>(p + 8 + 8 * 3), sys.ids[3]);
+  EXPECT_NE(text.rfind("\n</AppendedData>\n</VTKFile>\n"), std::string::npos);
 }
 
 }  // namespace

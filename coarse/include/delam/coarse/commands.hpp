@@ -31,7 +31,7 @@ struct RunOptions {
 
 /// `delam coarse run`: from the flat start to a state (integrator: damped = the paper's protocol,
 /// fast = the same state sooner, fire = nearest equilibrium). Writes into `dir` (built as
-/// dir.partial with checkpoints, renamed when complete): final.data, final.dump, final.vtk,
+/// dir.partial with checkpoints, renamed when complete): final.data, final.dump, final.vtu,
 /// trajectory.h5 (H5MD), summary.json, scenario.toml, run.json.
 void run_scenario(const scenario::Scenario& s, const std::filesystem::path& dir,
                   const RunOptions& options, std::ostream& report);

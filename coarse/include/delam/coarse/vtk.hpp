@@ -1,8 +1,12 @@
 #pragma once
-// The sheet as a triangle mesh for ParaView: legacy VTK (version 3.0), binary, POLYDATA.
+// The sheet as a triangle mesh for ParaView, VTK and meshio: VTK XML UnstructuredGrid (.vtu,
+// file version 1.0, raw little-endian appended data, UInt64 block headers). Not PolyData (.vtp):
+// Debian 12's meshio 5.0 reads .vtu but has no .vtp reader; not legacy .vtk: VTK's legacy reader
+// returns only the first of several SCALARS and meshio refuses legacy POLYDATA.
 #include <array>
 #include <filesystem>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "delam/coarse/model.hpp"
@@ -13,9 +17,10 @@ namespace delam::coarse {
 /// cross a seam (their unwrapped corners are a box length apart).
 std::vector<std::array<int, 3>> sheet_triangles(const scenario::SheetLattice& lattice);
 
-/// Write the mesh (points: positions in A; polygons: triangles) with point data `height_A`
-/// (z, A) and `stress_trace_GPa` (one value per particle), atomically.
-void write_vtk(const std::filesystem::path& file, const System& sys,
+/// Write the mesh, atomically: N points (positions, A), T triangle cells (VTK_TRIANGLE), and point
+/// data `height_A` (z, A, N), `stress_trace_GPa` (N, one value per particle) and `id` (the LAMMPS
+/// atom id of each point, Int64, N). `title` goes into an XML comment.
+void write_vtu(const std::filesystem::path& file, const System& sys,
                std::span<const std::array<int, 3>> triangles,
                std::span<const double> stress_trace_GPa, const std::string& title);
 
