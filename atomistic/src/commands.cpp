@@ -85,6 +85,9 @@ GenerateReport generate(const scenario::Scenario& s, const fs::path& dir,
       throw Error(fmt::format(
           "{}: potential file not found (set --potentials DIR or LAMMPS_POTENTIALS)", f.string()));
   }
+  // Checked before anything is written, so a setup is never marked "generated" with a potential
+  // file LAMMPS cannot read.
+  check_airebo_file(airebo);
   const std::string tersoff = b ? derived_tersoff_file(stock_tersoff) : std::string();
   const AtomisticSetup set = build_setup(s);
 

@@ -3,12 +3,14 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <charconv>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "delam/common/atomic_output.hpp"
 #include "delam/common/error.hpp"
+#include "delam/common/input_file.hpp"
 #include "delam/common/format.hpp"
 #include "delam/common/version.hpp"
 #include "delam/scenario/identity.hpp"
@@ -88,8 +90,10 @@ void write_data_file(const fs::path& file, const AtomisticSetup& set, const std:
   append(b, "{}\n\n{} atoms\n{} atom types\n\n", title, set.x.size(), b_model ? 2 : 1);
   append(b, "{} {} xlo xhi\n{} {} ylo yhi\n{} {} zlo zhi\n\n", set.box_lo.x, set.box_hi.x,
          set.box_lo.y, set.box_hi.y, set.box_lo.z, set.box_hi.z);
-  append(b, "Masses\n\n{} {}\n", kCarbonType, kCarbonMass);
-  if (b_model) append(b, "{} {}\n", kSiliconType, kSiliconMass);
+  // The element comments name the types for readers that map types to elements (ase's
+  // read_lammps_data with Z_of_type, OVITO, VMD's topotools); LAMMPS ignores them.
+  append(b, "Masses\n\n{} {} # C\n", kCarbonType, kCarbonMass);
+  if (b_model) append(b, "{} {} # Si\n", kSiliconType, kSiliconMass);
   append(b, "\nAtoms # atomic\n\n");
   constexpr std::size_t kChunk = 1 << 22;
   for (std::size_t n = 0; n < set.x.size(); ++n) {
@@ -104,12 +108,38 @@ void write_data_file(const fs::path& file, const AtomisticSetup& set, const std:
   out.commit();
 }
 
+void check_airebo_file(const fs::path& file) {
+  const std::string text = read_input_file(file, "CH.airebo potential file", kMaxPotentialFileBytes);
+  if (text.empty())
+    throw InputError(file.string(), 0, "AIREBO potential file is empty (0 bytes)");
+  std::istringstream in(text);
+  std::string line;
+  int line_number = 0;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+    std::istringstream words(line);
+    std::string first;
+    if (!(words >> first)) continue;
+    // CH.airebo's content starts with its first parameter (rcmin_CC), a number.
+    double value = 0;
+    const auto [ptr, ec] = std::from_chars(first.data(), first.data() + first.size(), value);
+    if (ec != std::errc() || ptr != first.data() + first.size())
+      throw InputError(file.string(), line_number,
+                       fmt::format("not an AIREBO potential file: expected its first parameter "
+                                   "(a number), found \"{}\"",
+                                   first.substr(0, 40)));
+    return;
+  }
+  throw InputError(file.string(), 0,
+                   "AIREBO potential file has only comments and blank lines (no parameters)");
+}
+
 std::string derived_tersoff_file(const fs::path& stock) {
-  std::ifstream in(stock);
-  if (!in)
-    throw InputError(
-        stock.string(), 0,
-        "cannot read the stock Tersoff file (model B derives its C-Si potential from it)");
+  const std::string text =
+      read_input_file(stock, "stock Tersoff file (model B derives its C-Si potential from it)",
+                      kMaxPotentialFileBytes);
+  std::istringstream in(text);
   std::vector<std::string> tokens;
   std::string line;
   while (std::getline(in, line)) {

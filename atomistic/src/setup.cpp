@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "delam/common/error.hpp"
+#include "delam/common/input_file.hpp"
 
 namespace delam::atomistic {
 namespace {
@@ -63,6 +64,22 @@ GrapheneLattice graphene_lattice(const scenario::Scenario& s) {
   lat.d = s.atomistic.bond_length;
   lat.periodic = s.sheet.boundary == scenario::Boundary::periodic;
   const double lx = s.sheet.size_nm.x * 10, ly = s.sheet.size_nm.y * 10;
+  // Counted in floating point before any integer is formed (4 atoms per 3d x sqrt3 d cell; the
+  // model-B slab: 8 atoms per a^3 under the sheet and its margin).
+  double atoms = 4 * (lx / lat.cell_x()) * (ly / lat.cell_y());
+  if (s.atomistic.model == AtomisticModel::silicon) {
+    const auto& si = s.atomistic.silicon;
+    const double margin = lat.periodic ? 0.0 : 2 * si.margin_nm * 10;
+    atoms += 8 * (lx + margin) * (ly + margin) * (si.thickness_nm * 10) /
+             (si.lattice * si.lattice * si.lattice);
+  }
+  if (!(atoms <= static_cast<double>(kMaxAtomisticAtoms)))
+    fail(s, "sheet.size_nm", fmt::format("[{}, {}]", s.sheet.size_nm.x, s.sheet.size_nm.y),
+         fmt::format("the atomistic model {} would have {:.3g} atoms (~{} at ~{} bytes each), more "
+                     "than the limit of {} atoms",
+                     scenario::to_string(s.atomistic.model), atoms,
+                     format_bytes(atoms * kAtomisticBytesPerAtom), kAtomisticBytesPerAtom,
+                     kMaxAtomisticAtoms));
   if (lat.periodic && s.atomistic.model == AtomisticModel::silicon) {
     const auto& si = s.atomistic.silicon;
     const auto [nx, mx] = commensurate(lx, lat.cell_x(), si.lattice);

@@ -19,6 +19,7 @@ import warnings
 import numpy as np
 
 warnings.filterwarnings("ignore")  # MDAnalysis warns about missing masses/elements
+import ase.data  # noqa: E402
 import ase.io  # noqa: E402
 import MDAnalysis as mda  # noqa: E402
 
@@ -82,6 +83,33 @@ def lattice_positions(setup):
                      for j in range(ny) for i in range(nx) for k in range(4) if not dropped(i, j, k)])
 
 
+def masses_elements(path):
+    """{type: element} from the `Masses` comments delam writes ("1 12.011 # C")."""
+    elements, in_masses = {}, False
+    for line in open(path):
+        text = line.strip()
+        if text.startswith("Masses"):
+            in_masses = True
+            continue
+        if in_masses and text and text[0].isalpha():
+            break
+        if in_masses and text:
+            fields, _, comment = text.partition("#")
+            elements[int(fields.split()[0])] = comment.strip()
+    return elements
+
+
+def check_element_names(path, model_b, label):
+    """start.data names its elements; ase's Z_of_type built from them gives C and Si (README)."""
+    elements = masses_elements(path)
+    expected = {1: "C", 2: "Si"} if model_b else {1: "C"}
+    check(elements == expected, f"{label}: Masses comments name the elements {elements} (expected {expected})")
+    z_of_type = {t: ase.data.atomic_numbers[e] for t, e in elements.items() if e in ase.data.atomic_numbers}
+    atoms = ase.io.read(path, format="lammps-data", style="atomic", Z_of_type=z_of_type, units="metal")
+    symbols = set(atoms.get_chemical_symbols())
+    check(symbols == set(expected.values()), f"{label}: ase with Z_of_type from the comments reads {sorted(symbols)}")
+
+
 def check_data_file(path, setup, expect_total, label):
     ids, types, x = raw_data(path)
     check(len(ids) == expect_total, f"{label}: {len(ids)} atoms in the Atoms section (expected {expect_total})")
@@ -132,6 +160,27 @@ def check_dump_file(path, expect_atoms, label, min_frames=1):
               f"{np.abs(pos - rows[:, 2:5]).max():.2e} A)")
 
 
+def readme_snippet(source):
+    """The README's python block on reading delam's atomistic files with ase and MDAnalysis."""
+    text = open(os.path.join(source, "README.md")).read()
+    start = text.index("```python", text.index("Reading them with ase and MDAnalysis")) + len("```python")
+    return text[start:text.index("```", start)]
+
+
+def check_readme_snippet(source, run, setup, name):
+    """Run the README's snippet on this run directory: it must give the file's elements and
+    coordinates (the dump origin shift undone)."""
+    scope = {}
+    exec(readme_snippet(source).replace("DIR/", run + "/"), scope)
+    _, types, _ = raw_data(os.path.join(run, "start.data"))
+    check((scope["atoms"].numbers == np.where(types == 1, 6, 14)).all(),
+          f"{name}: README snippet: ase elements C / Si")
+    step, lo, cols, rows = raw_dump(os.path.join(run, "traj.dump"))[-1]
+    check(np.allclose(scope["x"], rows[:, 2:5], atol=2e-4),
+          f"{name}: README snippet: MDAnalysis + box_lo gives the dump's coordinates (max diff "
+          f"{np.abs(scope['x'] - rows[:, 2:5]).max():.2e} A)")
+
+
 def run_case(delam, source, work, name):
     scenario = os.path.join(source, "inputs", f"atomistic-{name}.toml")
     run = os.path.join(work, name)
@@ -146,6 +195,7 @@ def run_case(delam, source, work, name):
     check(manifest["status"] == "complete", f"{name}: run.json status {manifest['status']}")
     total, sheet = setup["atoms"]["total"], setup["atoms"]["sheet"]
     ids, types, x = check_data_file(os.path.join(run, manifest["outputs"]["start_data"]), setup, total, f"{name} start.data")
+    check_element_names(os.path.join(run, manifest["outputs"]["start_data"]), name.startswith("B"), f"{name} start.data")
     lattice = lattice_positions(setup)
     check(np.allclose(x[:sheet], lattice, atol=1e-9),
           f"{name} start.data: sheet atoms are the armchair lattice of setup.json (max diff "
@@ -154,6 +204,7 @@ def run_case(delam, source, work, name):
     check_data_file(os.path.join(run, manifest["outputs"]["final_data"]), setup, total, f"{name} final.data")
     check_dump_file(os.path.join(run, manifest["outputs"]["final_dump"]), sheet, f"{name} final.dump")
     check_dump_file(os.path.join(run, manifest["outputs"]["trajectory_dump"]), sheet, f"{name} traj.dump", min_frames=2)
+    check_readme_snippet(source, run, setup, name)
 
 
 def main():

@@ -10,6 +10,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "delam/atomistic/commands.hpp"
 #include "delam/atomistic/deck.hpp"
 #include "delam/atomistic/run_monitor.hpp"
 #include "delam/atomistic/setup.hpp"
@@ -337,6 +338,58 @@ TEST(Tersoff, DerivedFileZeroesOnlyTheCCCEntrysAandB) {
     }
   }
   EXPECT_NE(derived.find("CHANGED: the C C C entry has A = B = 0"), std::string::npos);
+}
+
+// Issue 9 section 5: a 0-byte (or unreadable, or not-a-potential) CH.airebo used to be copied in
+// and the setup marked "generated"; it is refused before anything is written.
+TEST(Potentials, EmptyOrBogusAireboFileIsRefusedBeforeGenerating) {
+  TempDir dir("delam-potentials");
+  const std::string stock = "/usr/share/lammps/potentials/CH.airebo";
+  EXPECT_NO_THROW(atomistic::check_airebo_file(stock));
+  auto error = [](const std::filesystem::path& f) {
+    try {
+      atomistic::check_airebo_file(f);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  write_text(dir / "empty.airebo", "");
+  EXPECT_EQ(error(dir / "empty.airebo"),
+            (dir / "empty.airebo").string() + ": AIREBO potential file is empty (0 bytes)");
+  write_text(dir / "comments.airebo", "# nothing\n\n# here\n");
+  EXPECT_NE(error(dir / "comments.airebo").find("only comments and blank lines"), std::string::npos);
+  write_text(dir / "html.airebo", "# saved from a browser\n<html>\n");
+  EXPECT_EQ(error(dir / "html.airebo"),
+            (dir / "html.airebo").string() +
+                ":2: not an AIREBO potential file: expected its first parameter (a number), found "
+                "\"<html>\"");
+  EXPECT_NE(error(dir.path()).find("is a directory, not a CH.airebo potential file"),
+            std::string::npos);
+
+  // Through generate: nothing appears at -o and nothing is marked generated.
+  std::filesystem::create_directories(dir / "pots");
+  write_text(dir / "pots" / "CH.airebo", "");
+  const auto s = parse(scenario_text("open", ""));
+  atomistic::GenerateOptions options;
+  options.potentials = dir / "pots";
+  std::ostringstream report;
+  EXPECT_THROW(atomistic::generate(s, dir / "setup", options, report), InputError);
+  EXPECT_FALSE(std::filesystem::exists(dir / "setup"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "setup.partial"));
+}
+
+// Issue 9 section 10: the data file names its elements in Masses (ase Z_of_type, OVITO, VMD).
+TEST(Deck, DataFileMassesNameTheElements) {
+  TempDir dir("delam-masses");
+  const auto a = parse(scenario_text("open", ""));
+  atomistic::write_data_file(dir / "a.data", atomistic::build_setup(a), "t");
+  EXPECT_NE(read_text(dir / "a.data").find("\nMasses\n\n1 12.011 # C\n\nAtoms # atomic\n"),
+            std::string::npos);
+  const auto b = parse(scenario_text("open", "[atomistic]\nmodel = \"B\"\n"));
+  atomistic::write_data_file(dir / "b.data", atomistic::build_setup(b), "t");
+  EXPECT_NE(read_text(dir / "b.data").find("\nMasses\n\n1 12.011 # C\n2 28.0855 # Si\n"),
+            std::string::npos);
 }
 
 TEST(Deck, HeadersNameScenarioVersionAndCommand) {

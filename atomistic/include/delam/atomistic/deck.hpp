@@ -38,6 +38,12 @@ std::string run_command(const std::string& dir_name);
 void write_data_file(const std::filesystem::path& file, const AtomisticSetup& setup,
                      const std::string& title);
 
+/// Refuse an AIREBO potential file that cannot be what LAMMPS' pair airebo reads: not a readable
+/// regular file of at most kMaxPotentialFileBytes, empty, or whose first non-comment token is not
+/// a number (its first parameter). Throws delam::InputError naming the file (and line). LAMMPS
+/// checks the rest when it reads it.
+void check_airebo_file(const std::filesystem::path& file);
+
 /// The Tersoff file of model B: the entries of `stock` (Debian's SiC.tersoff, Tersoff 1989) with
 /// the C-C-C entry's A = B = 0, so that tersoff adds nothing to C-C (AIREBO's job) but keeps C
 /// neighbours in the C-Si bond order under hybrid/overlay. Throws delam::InputError naming the

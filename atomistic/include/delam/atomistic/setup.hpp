@@ -19,6 +19,12 @@ inline constexpr int kCarbonType = 1;            ///< LAMMPS atom type of the sh
 inline constexpr int kSiliconType = 2;           ///< LAMMPS atom type of the substrate (model B)
 inline constexpr double kCarbonMass = 12.011;    ///< g/mol
 inline constexpr double kSiliconMass = 28.0855;  ///< g/mol
+/// Most atoms an atomistic setup may have (sheet + slab + particles; 25 x the paper's ~4 M-atom
+/// model B), checked on the scenario before anything is allocated (README "Input limits").
+inline constexpr std::int64_t kMaxAtomisticAtoms = 100'000'000;
+/// Memory of `atomistic generate` per atom, bytes (positions, types, the data-file text buffer),
+/// for the estimate in the refusal message.
+inline constexpr double kAtomisticBytesPerAtom = 100;
 /// Range of the C-Si Tersoff interaction of the derived SiC file (R + D of the C-Si entries), A.
 inline constexpr double kCSiTersoffRange = 2.36 + 0.15;
 
