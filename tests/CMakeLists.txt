@@ -17,7 +17,8 @@ add_executable(delam_unit_tests
   unit/dynamics_test.cpp
   unit/lammps_data_test.cpp
   unit/lattice_kernel_test.cpp
-  unit/run_test.cpp)
+  unit/run_test.cpp
+  unit/input_file_test.cpp)
 target_link_libraries(delam_unit_tests PRIVATE delam_test_support GTest::gtest_main)
 delam_set_target_options(delam_unit_tests)
 gtest_discover_tests(delam_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
@@ -51,7 +52,9 @@ add_executable(delam_compare_unit_tests
   compare_unit/wrinkles_test.cpp
   compare_unit/scores_test.cpp
   compare_unit/load_test.cpp)
-target_link_libraries(delam_compare_unit_tests PRIVATE delam_compare_test_support delam_test_support GTest::gtest_main)
+find_package(HDF5 REQUIRED COMPONENTS C)  # h5md_test builds a hostile file with the C API
+target_link_libraries(delam_compare_unit_tests PRIVATE delam_compare_test_support delam_test_support
+                      HDF5::HDF5 GTest::gtest_main)
 delam_set_target_options(delam_compare_unit_tests)
 gtest_discover_tests(delam_compare_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
@@ -105,6 +108,12 @@ add_test(NAME atomistic_python_readers
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/atomistic/check_files.py $<TARGET_FILE:delam>
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/atomistic-python)
 set_tests_properties(atomistic_python_readers PROPERTIES LABELS "smoke;python" TIMEOUT 300)
+
+# final.vtu of a coarse run read by Debian's VTK (python3-vtk9) and meshio (python3-meshio)
+add_test(NAME coarse_vtu_readers
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/check_vtu.py $<TARGET_FILE:delam>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/vtu-python)
+set_tests_properties(coarse_vtu_readers PROPERTIES LABELS "smoke;python" TIMEOUT 300)
 
 # Coarse vs atomistic end to end: the CG model on the model-A smoke scenario, measured and
 # compared with the atomistic run kept by the model-A open smoke test.

@@ -36,6 +36,20 @@ def report(path):
         out["time_unit"] = attr(sheet["position/time"], "unit")
         out["id_shape"] = list(sheet["id"].shape)
         out["has_edges"] = "edges" in sheet["box"]
+        out["first_step"] = int(sheet["position/step"][0])
+        out["steps"] = [int(x) for x in sheet["position/step"][()]]
+        out["observable_units"] = {k: attr(f["observables"][k]["value"], "unit")
+                                   for k in f.get("observables", {}) if "unit" in f["observables"][k]["value"].attrs}
+        if out["has_edges"]:
+            edges = sheet["box/edges"]
+            out["edges_unit"] = attr(edges["value"], "unit")
+
+            def address(ds):
+                info = h5py.h5o.get_info(ds.id)
+                return (info.fileno, info.addr)
+            # H5MD 1.1: box/edges step and time are hard links to the position's.
+            out["edges_step_is_position_step"] = address(edges["step"]) == address(sheet["position/step"])
+            out["edges_time_is_position_time"] = address(edges["time"]) == address(sheet["position/time"])
         out["observables"] = {k: list(f["observables"][k]["value"].shape) for k in f.get("observables", {})}
         out["model"] = attr(f["parameters/delam"], "model")
         positions_h5py = sheet["position/value"][-1]
@@ -48,6 +62,8 @@ def report(path):
         r = H5MDReader(path, convert_units=False)
     out["mda_n_atoms"] = r.n_atoms
     out["mda_n_frames"] = r.n_frames
+    r[0]
+    out["mda_first_step"] = int(r.ts.data["step"])
     r[r.n_frames - 1]
     ts = r.ts
     out["mda_dimensions"] = None if ts.dimensions is None else [float(x) for x in ts.dimensions]

@@ -52,14 +52,20 @@ TEST(CoarseRunOutputs, H5mdOpensInH5pyAndMdanalysisForOpenAndPeriodicSheets) {
     ASSERT_TRUE(r.result.ok()) << r.output;
     const auto rep = h5md_report(out / "trajectory.h5");
     EXPECT_EQ(rep["h5md_version"], nlohmann::json::array({1, 1}));
-    EXPECT_EQ(rep["shapes"]["position"], nlohmann::json::array({3, 672, 3}))
-        << rep.dump();  // 3 chunks
+    // The start state (step 0) and the 3 chunks (issue 9 section 10: the start was missing).
+    EXPECT_EQ(rep["shapes"]["position"], nlohmann::json::array({4, 672, 3})) << rep.dump();
+    EXPECT_EQ(rep["steps"], nlohmann::json::array({0, 10000, 20000, 30000}));
+    EXPECT_EQ(rep["mda_first_step"], 0);
+    // Unit strings exactly as docs/h5md.md gives them.
+    EXPECT_EQ(rep["observable_units"]["energy_bond"], "eV");
+    EXPECT_EQ(rep["observable_units"]["max_force"], "eV angstrom-1");
+    EXPECT_EQ(rep["observable_units"]["max_displacement"], "angstrom");
     EXPECT_EQ(rep["shapes"]["stress"], nlohmann::json::array({1, 672, 6}));
     EXPECT_EQ(rep["units"]["position"], "angstrom");
     EXPECT_EQ(rep["units"]["stress"], "bar angstrom3");
     EXPECT_EQ(rep["time_unit"], "ps");
     EXPECT_EQ(rep["mda_n_atoms"], 672);
-    EXPECT_EQ(rep["mda_n_frames"], 3);
+    EXPECT_EQ(rep["mda_n_frames"], 4);
     EXPECT_EQ(rep["mda_step"], 30000);
     EXPECT_LT(rep["mda_max_position_error"].get<double>(), 1e-4);  // MDAnalysis keeps float32
     for (const char* o :
@@ -69,6 +75,9 @@ TEST(CoarseRunOutputs, H5mdOpensInH5pyAndMdanalysisForOpenAndPeriodicSheets) {
       EXPECT_EQ(rep["boundary"], nlohmann::json::array({"periodic", "periodic", "periodic"}));
       EXPECT_EQ(rep["delam_boundary"], nlohmann::json::array({"periodic", "periodic", "none"}));
       EXPECT_TRUE(rep["has_edges"]);
+      EXPECT_EQ(rep["edges_unit"], "angstrom");
+      EXPECT_EQ(rep["edges_step_is_position_step"], true) << "H5MD: must be a hard link";
+      EXPECT_EQ(rep["edges_time_is_position_time"], true) << "H5MD: must be a hard link";
     } else {
       EXPECT_EQ(rep["boundary"], nlohmann::json::array({"none", "none", "none"}));
       EXPECT_TRUE(rep["mda_dimensions"].is_null());
