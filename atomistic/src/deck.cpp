@@ -2,16 +2,16 @@
 
 #include <fmt/format.h>
 
-#include <cmath>
 #include <charconv>
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "delam/common/atomic_output.hpp"
 #include "delam/common/error.hpp"
-#include "delam/common/input_file.hpp"
 #include "delam/common/format.hpp"
+#include "delam/common/input_file.hpp"
 #include "delam/common/version.hpp"
 #include "delam/scenario/identity.hpp"
 
@@ -109,9 +109,9 @@ void write_data_file(const fs::path& file, const AtomisticSetup& set, const std:
 }
 
 void check_airebo_file(const fs::path& file) {
-  const std::string text = read_input_file(file, "CH.airebo potential file", kMaxPotentialFileBytes);
-  if (text.empty())
-    throw InputError(file.string(), 0, "AIREBO potential file is empty (0 bytes)");
+  const std::string text =
+      read_input_file(file, "CH.airebo potential file", kMaxPotentialFileBytes);
+  if (text.empty()) throw InputError(file.string(), 0, "AIREBO potential file is empty (0 bytes)");
   std::istringstream in(text);
   std::string line;
   int line_number = 0;

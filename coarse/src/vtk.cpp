@@ -100,7 +100,8 @@ void write_vtu(const std::filesystem::path& file, const System& sys,
   for (const auto& tri : tris)
     for (int v : tri) put_little_endian<std::int64_t>(out, v);
   put_little_endian<std::uint64_t>(out, blocks[5].bytes);
-  for (std::size_t k = 0; k < t; ++k) put_little_endian<std::int64_t>(out, static_cast<std::int64_t>(3 * (k + 1)));
+  for (std::size_t k = 0; k < t; ++k)
+    put_little_endian<std::int64_t>(out, static_cast<std::int64_t>(3 * (k + 1)));
   put_little_endian<std::uint64_t>(out, blocks[6].bytes);
   out.append(t, static_cast<char>(5));  // VTK_TRIANGLE
   out += "\n</AppendedData>\n</VTKFile>\n";

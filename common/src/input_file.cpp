@@ -37,15 +37,17 @@ InputFile open_input_file(const std::filesystem::path& file, std::string_view wh
   // O_NONBLOCK: opening a FIFO for reading would otherwise wait for a writer.
   const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK | O_NOCTTY);
   if (fd < 0)
-    throw InputError(file.string(), 0, fmt::format("cannot open {}: {}", what, std::strerror(errno)));
+    throw InputError(file.string(), 0,
+                     fmt::format("cannot open {}: {}", what, std::strerror(errno)));
   InputFile guard(fd, 0);
   struct stat st {};
   if (::fstat(fd, &st) != 0)
-    throw InputError(file.string(), 0, fmt::format("cannot stat {}: {}", what, std::strerror(errno)));
+    throw InputError(file.string(), 0,
+                     fmt::format("cannot stat {}: {}", what, std::strerror(errno)));
   if (S_ISDIR(st.st_mode))
     throw InputError(file.string(), 0, fmt::format("is a directory, not a {}", what));
   if (!S_ISREG(st.st_mode)) {
-    const char* kind = S_ISFIFO(st.st_mode)                        ? "a FIFO"
+    const char* kind = S_ISFIFO(st.st_mode)                         ? "a FIFO"
                        : S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode) ? "a device"
                        : S_ISSOCK(st.st_mode)                       ? "a socket"
                                                                     : "not a regular file";
@@ -54,12 +56,11 @@ InputFile open_input_file(const std::filesystem::path& file, std::string_view wh
   }
   const auto size = static_cast<std::uint64_t>(st.st_size);
   if (size > max_bytes)
-    throw InputError(
-        file.string(), 0,
-        fmt::format("is {}{}, more than the {} limit for a {}",
-                    format_bytes(static_cast<double>(size)),
-                    size >= 1024 ? fmt::format(" ({} bytes)", size) : std::string(),
-                    format_bytes(static_cast<double>(max_bytes)), what));
+    throw InputError(file.string(), 0,
+                     fmt::format("is {}{}, more than the {} limit for a {}",
+                                 format_bytes(static_cast<double>(size)),
+                                 size >= 1024 ? fmt::format(" ({} bytes)", size) : std::string(),
+                                 format_bytes(static_cast<double>(max_bytes)), what));
   // Back to blocking reads for a regular file (O_NONBLOCK has no effect on them anyway).
   ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
   InputFile out(guard.fd_, size);

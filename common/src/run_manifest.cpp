@@ -15,7 +15,8 @@ namespace {
 /// 1-based line of byte offset `byte` (nlohmann counts bytes from 1, past the error).
 int line_of_byte(std::string_view text, std::size_t byte) {
   const std::size_t end = std::min(byte > 0 ? byte - 1 : 0, text.size());
-  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(end), '\n'));
+  return 1 + static_cast<int>(
+                 std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(end), '\n'));
 }
 
 }  // namespace
@@ -58,7 +59,8 @@ RunManifest read_run_manifest(const std::filesystem::path& dir) {
   if (!j.contains("version") || !j["version"].is_number_integer() ||
       j["version"].get<std::int64_t>() != RunManifest::kVersion)
     throw InputError(
-        file.string(), 0, "version", j.contains("version") ? one_line(j["version"].dump()) : "(missing)",
+        file.string(), 0, "version",
+        j.contains("version") ? one_line(j["version"].dump()) : "(missing)",
         fmt::format("unsupported run.json version (this delam reads {})", RunManifest::kVersion));
   RunManifest m;
   m.model = text_field("model", "");

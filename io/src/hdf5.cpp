@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 #include <hdf5.h>
-
 #include <unistd.h>
 
 #include <cstring>

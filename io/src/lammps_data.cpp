@@ -165,26 +165,28 @@ LammpsData read_lammps_data(const std::filesystem::path& path) {
   if (d.atom_types < 1)
     throw InputError(p.file, types_line, "header: atom types must be at least 1");
   // A box of zero or negative extent has no volume to hold atoms (LAMMPS refuses it too).
-  const double lo[3] = {d.box.lo.x, d.box.lo.y, d.box.lo.z}, hi[3] = {d.box.hi.x, d.box.hi.y,
-                                                                      d.box.hi.z};
+  const double lo[3] = {d.box.lo.x, d.box.lo.y, d.box.lo.z},
+               hi[3] = {d.box.hi.x, d.box.hi.y, d.box.hi.z};
   for (int k = 0; k < 3; ++k)
     if (!(hi[k] > lo[k]))
-      throw InputError(p.file, box_line[k], fmt::format("{0}lo {0}hi", "xyz"[k]),
-                       fmt::format("{} {}", lo[k], hi[k]),
-                       fmt::format("the box has {} extent along {} ({}hi must exceed {}lo)",
-                                   hi[k] == lo[k] ? "zero" : "negative", "xyz"[k], "xyz"[k],
-                                   "xyz"[k]));
+      throw InputError(
+          p.file, box_line[k], fmt::format("{0}lo {0}hi", "xyz"[k]),
+          fmt::format("{} {}", lo[k], hi[k]),
+          fmt::format("the box has {} extent along {} ({}hi must exceed {}lo)",
+                      hi[k] == lo[k] ? "zero" : "negative", "xyz"[k], "xyz"[k], "xyz"[k]));
   // Every declared row takes at least two bytes per column (a digit and a separator): a count
   // the file cannot hold is refused before anything is allocated for it.
   auto fits = [&](std::int64_t count, int columns, const char* what, int line) {
-    const auto room = static_cast<std::int64_t>(text.size() / (2 * static_cast<std::size_t>(columns)));
+    const auto room =
+        static_cast<std::int64_t>(text.size() / (2 * static_cast<std::size_t>(columns)));
     if (count < 0)
       throw InputError(p.file, line, fmt::format("header: negative {} count {}", what, count));
     if (count > room)
-      throw InputError(p.file, line,
-                       fmt::format("header declares {} {}, but the {}-byte file can hold at most {} "
-                                   "such lines (truncated or damaged file?)",
-                                   count, what, text.size(), room));
+      throw InputError(
+          p.file, line,
+          fmt::format("header declares {} {}, but the {}-byte file can hold at most {} "
+                      "such lines (truncated or damaged file?)",
+                      count, what, text.size(), room));
   };
   fits(natoms, 5, "atoms", count_line);
   fits(nbonds, 4, "bonds", 0);

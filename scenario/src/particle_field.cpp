@@ -111,7 +111,8 @@ void place_particle_field(TomlTable& table, const ParticleField& field, const Sh
     Particle p{{-sx / 2 + inset + wx * rng.uniform(), -sy / 2 + inset + wy * rng.uniform()},
                field.diameter_nm};
     if (!fits(p)) continue;
-    const std::size_t c = cell_index(cell_of(p.center_nm.x, sx, cx), cell_of(p.center_nm.y, sy, cy));
+    const std::size_t c =
+        cell_index(cell_of(p.center_nm.x, sx, cx), cell_of(p.center_nm.y, sy, cy));
     next.push_back(head[c]);
     head[c] = placed;
     particles.push_back(p);

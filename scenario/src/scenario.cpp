@@ -224,7 +224,8 @@ void check_diameter(TomlTable& t, std::string_view key, double diameter_nm,
 void check_lattice_size(const Scenario& s, TomlTable& sheet, std::optional<TomlTable>& coarse) {
   const double a = s.coarse.lattice;
   auto count_at = [&](double spacing) {
-    return (s.sheet.size_nm.x * 10 / spacing) * (s.sheet.size_nm.y * 10 / (spacing * std::sqrt(3.0) / 2));
+    return (s.sheet.size_nm.x * 10 / spacing) *
+           (s.sheet.size_nm.y * 10 / (spacing * std::sqrt(3.0) / 2));
   };
   const double count = count_at(a);
   if (!(count <= static_cast<double>(kMaxCoarseParticles))) {
@@ -234,7 +235,8 @@ void check_lattice_size(const Scenario& s, TomlTable& sheet, std::optional<TomlT
         a, count, format_bytes(count * kCoarseBytesPerParticle), kCoarseBytesPerParticle,
         kMaxCoarseParticles, format_bytes(kMaxCoarseParticles * kCoarseBytesPerParticle));
     const bool lattice_given = coarse && coarse->has("lattice");
-    if (lattice_given && count_at(CoarseParams{}.lattice) <= static_cast<double>(kMaxCoarseParticles))
+    if (lattice_given &&
+        count_at(CoarseParams{}.lattice) <= static_cast<double>(kMaxCoarseParticles))
       coarse->fail("lattice", why);
     sheet.fail("size_nm", why);
   }
@@ -302,9 +304,10 @@ Scenario parse_scenario(std::string_view text, const std::string& origin) {
   if (!lat.periodic) {
     double band = s.coarse.edge_band_nm * 10;  // A
     if (2 * band >= lat.xmax() - lat.xmin() || 2 * band >= lat.ymax() - lat.ymin()) {
-      const std::string why = fmt::format("the edge band leaves no interior on the {:.2f} x {:.2f} "
-                                          "nm sheet",
-                                          lat.size_x() / 10, lat.size_y() / 10);
+      const std::string why = fmt::format(
+          "the edge band leaves no interior on the {:.2f} x {:.2f} "
+          "nm sheet",
+          lat.size_x() / 10, lat.size_y() / 10);
       // Cite the key that was written: edge_band_nm in [coarse], else the sheet size that is too
       // small for the default band.
       if (coarse && coarse->has("edge_band_nm")) coarse->fail("edge_band_nm", why);

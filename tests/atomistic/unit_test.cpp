@@ -358,7 +358,8 @@ TEST(Potentials, EmptyOrBogusAireboFileIsRefusedBeforeGenerating) {
   EXPECT_EQ(error(dir / "empty.airebo"),
             (dir / "empty.airebo").string() + ": AIREBO potential file is empty (0 bytes)");
   write_text(dir / "comments.airebo", "# nothing\n\n# here\n");
-  EXPECT_NE(error(dir / "comments.airebo").find("only comments and blank lines"), std::string::npos);
+  EXPECT_NE(error(dir / "comments.airebo").find("only comments and blank lines"),
+            std::string::npos);
   write_text(dir / "html.airebo", "# saved from a browser\n<html>\n");
   EXPECT_EQ(error(dir / "html.airebo"),
             (dir / "html.airebo").string() +

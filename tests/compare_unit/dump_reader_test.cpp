@@ -261,10 +261,11 @@ TEST(DumpReader, BadInputNamesFileAndLine) {
         "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp pp\n5 1\n0 10\n0 10\n"
         "ITEM: ATOMS id x y z\n1 0 0 0\n",
         {"inverted.dump:6: box dimension x has hi < lo"});
-  check("inverted_y.dump",
-        "ITEM: TIMESTEP\n0\nITEM: UNITS\nmetal\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp pp\n"
-        "0 1\n10 0\n0 10\nITEM: ATOMS id x y z\n1 0 0 0\n",
-        {"inverted_y.dump:9: box dimension y has hi < lo"});
+  check(
+      "inverted_y.dump",
+      "ITEM: TIMESTEP\n0\nITEM: UNITS\nmetal\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp pp\n"
+      "0 1\n10 0\n0 10\nITEM: ATOMS id x y z\n1 0 0 0\n",
+      {"inverted_y.dump:9: box dimension y has hi < lo"});
   // Unsorted ids: the duplicate is cited at its second row, with the first.
   check("dup_unsorted.dump", frame(0, "id x y z", {"5 0 0 0", "2 1 1 1", "5 2 2 2", "1 0 0 1"}),
         {"dup_unsorted.dump:12: duplicate atom id 5 (first at line 10)"}, true);

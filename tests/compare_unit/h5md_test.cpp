@@ -127,7 +127,8 @@ TEST(H5md, DeclaredSizesBeyondTheStoredBytesAreRefused) {
   TempDir dir("delam-h5md");
   // An extendible dataset declared with 1e12 elements, none written: nothing of it is stored.
   {
-    const hid_t file = H5Fcreate((dir / "huge.h5").c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    const hid_t file =
+        H5Fcreate((dir / "huge.h5").c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     const hsize_t dims[1] = {1000000000000ull}, maxdims[1] = {H5S_UNLIMITED}, chunk[1] = {1024};
     const hid_t space = H5Screate_simple(1, dims, maxdims);
     const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
@@ -144,8 +145,7 @@ TEST(H5md, DeclaredSizesBeyondTheStoredBytesAreRefused) {
     r.read_ints("ids");
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("/ids declares 1000000000000 elements"),
-              std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("/ids declares 1000000000000 elements"), std::string::npos)
         << e.what();
   }
 }

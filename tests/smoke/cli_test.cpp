@@ -279,12 +279,12 @@ INSTANTIATE_TEST_SUITE_P(
                  smoke_with("[12.0, 12.0]", "[1e7, 1e7]"),
                  "",
                  "would have 4.62e+14 particles"},
-        BadInput{"over_dense_field",
-                 {"scenario", "check", "{scenario}"},
-                 read_text(kSmoke) +
-                     "\n[particle_field]\ndensity_per_um2 = 1e11\ndiameter_nm = 1.0\n",
-                 "",
-                 "particle_field.density_per_um2 = 100000000000.0: asks for"},
+        BadInput{
+            "over_dense_field",
+            {"scenario", "check", "{scenario}"},
+            read_text(kSmoke) + "\n[particle_field]\ndensity_per_um2 = 1e11\ndiameter_nm = 1.0\n",
+            "",
+            "particle_field.density_per_um2 = 100000000000.0: asks for"},
         BadInput{"absurd_diameter",
                  {"coarse", "run", "{scenario}", "-o", "{out}"},
                  smoke_with("diameter_nm = 2.0", "diameter_nm = 1e300"),

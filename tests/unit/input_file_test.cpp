@@ -45,11 +45,12 @@ TEST(InputFile, RefusesDirectoriesFifosDevicesAndOversizeFiles) {
   EXPECT_EQ(error_of([&] { read_input_file("/dev/zero", "LAMMPS data file", 100); }),
             "/dev/zero: is a device, not a regular file (expected a LAMMPS data file)");
   test::write_text(dir / "big.txt", std::string(101, 'x'));
-  EXPECT_EQ(error_of([&] { read_input_file(dir / "big.txt", "run.json", 100); }),
-            (dir / "big.txt").string() +
-                ": is 101 bytes, more than the 100 bytes limit for a run.json");
-  EXPECT_NE(error_of([&] { read_input_file(dir / "missing", "run.json", 100); })
-                .find("missing: cannot open run.json: No such file or directory"),
+  EXPECT_EQ(
+      error_of([&] { read_input_file(dir / "big.txt", "run.json", 100); }),
+      (dir / "big.txt").string() + ": is 101 bytes, more than the 100 bytes limit for a run.json");
+  EXPECT_NE(error_of([&] {
+              read_input_file(dir / "missing", "run.json", 100);
+            }).find("missing: cannot open run.json: No such file or directory"),
             std::string::npos);
 }
 
@@ -70,7 +71,8 @@ TEST(InputFile, ScenarioReaderSaysWhatThePathIs) {
 TEST(InputFile, MalformedRunJsonIsOneLineNamingTheFile) {
   test::TempDir dir;
   const std::string file = (dir / "run.json").string();
-  test::write_text(dir / "run.json", "{\n  \"format\": \"delam-run\",\n  \"version\": 1,\n  oops\n}\n");
+  test::write_text(dir / "run.json",
+                   "{\n  \"format\": \"delam-run\",\n  \"version\": 1,\n  oops\n}\n");
   std::string msg = error_of([&] { read_run_manifest(dir.path()); });
   EXPECT_EQ(msg.rfind(file + ":4: malformed JSON", 0), 0u) << msg;
   EXPECT_EQ(msg.find("json.exception"), std::string::npos) << msg;

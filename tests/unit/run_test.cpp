@@ -191,9 +191,9 @@ TEST(Run, VtuMeshParsesBackWithHeightStressAndIds) {
   const std::string text = test::read_text(dir / "m.vtu");
   ASSERT_EQ(text.rfind("<?xml version=\"1.0\"?>\n<!-- test mesh - with dashes -->\n", 0), 0u);
   const std::size_t n = sys.state.x.size();
-  EXPECT_NE(text.find(fmt::format("<Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">", n,
-                                  tris.size())),
-            std::string::npos);
+  EXPECT_NE(
+      text.find(fmt::format("<Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">", n, tris.size())),
+      std::string::npos);
   const auto blob = text.find("<AppendedData encoding=\"raw\">\n_");
   ASSERT_NE(blob, std::string::npos);
   const char* p = text.data() + blob + std::strlen("<AppendedData encoding=\"raw\">\n_");

@@ -231,8 +231,8 @@ TEST(Scenario, OverDenseParticleFieldIsRefusedUpFrontWithThePackingLimit) {
 // A request below the packing limit but beyond what random placement reaches (it jams near 55 %)
 // ends after a bounded number of attempts with the count it reached.
 TEST(Scenario, JammedParticleFieldStopsAfterBoundedAttempts) {
-  const std::string msg =
-      error_of(std::string(kBase) + "[particle_field]\ndensity_per_um2 = 56476\ndiameter_nm = 4.0\n");
+  const std::string msg = error_of(
+      std::string(kBase) + "[particle_field]\ndensity_per_um2 = 56476\ndiameter_nm = 4.0\n");
   EXPECT_NE(msg.find("could place only"), std::string::npos) << msg;
   EXPECT_NE(msg.find("of 90 particles"), std::string::npos) << msg;
 }
@@ -240,8 +240,7 @@ TEST(Scenario, JammedParticleFieldStopsAfterBoundedAttempts) {
 // Issue 9 section 3: counts are formed in floating point and checked against the documented limit
 // before any integer or allocation (the count printed by `scenario check` used to be negative).
 TEST(Scenario, SheetBeyondTheCoarseParticleLimitIsRefusedWithCountAndBytes) {
-  const std::string msg =
-      error_of("schema = 1\nname = \"t\"\n[sheet]\nsize_nm = [1e7, 1e7]\n");
+  const std::string msg = error_of("schema = 1\nname = \"t\"\n[sheet]\nsize_nm = [1e7, 1e7]\n");
   EXPECT_NE(msg.find("case.toml:4: sheet.size_nm = [ 10000000.0, 10000000.0 ]: the coarse lattice "
                      "(a = 5 A) would have 4.62e+14 particles"),
             std::string::npos)

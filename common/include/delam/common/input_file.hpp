@@ -14,11 +14,11 @@ namespace delam {
 
 /// Size limits of inputs, bytes. A scenario TOML, a tolerance file and run.json / setup.json
 /// are small text files; data and dump files are mapped, not copied, and may be large.
-inline constexpr std::uint64_t kMaxScenarioBytes = std::uint64_t{16} << 20;      ///< 16 MiB
-inline constexpr std::uint64_t kMaxJsonBytes = std::uint64_t{16} << 20;          ///< 16 MiB
-inline constexpr std::uint64_t kMaxDataFileBytes = std::uint64_t{32} << 30;      ///< 32 GiB
-inline constexpr std::uint64_t kMaxCheckpointBytes = std::uint64_t{32} << 30;    ///< 32 GiB
-inline constexpr std::uint64_t kMaxPotentialFileBytes = std::uint64_t{64} << 20; ///< 64 MiB
+inline constexpr std::uint64_t kMaxScenarioBytes = std::uint64_t{16} << 20;       ///< 16 MiB
+inline constexpr std::uint64_t kMaxJsonBytes = std::uint64_t{16} << 20;           ///< 16 MiB
+inline constexpr std::uint64_t kMaxDataFileBytes = std::uint64_t{32} << 30;       ///< 32 GiB
+inline constexpr std::uint64_t kMaxCheckpointBytes = std::uint64_t{32} << 30;     ///< 32 GiB
+inline constexpr std::uint64_t kMaxPotentialFileBytes = std::uint64_t{64} << 20;  ///< 64 MiB
 
 /// An open regular file: its descriptor (owned, closed on destruction) and size in bytes.
 class InputFile {
