@@ -1,5 +1,6 @@
 add_executable(delam
   main.cpp
+  options.cpp
   atomistic_commands.cpp
   coarse_commands.cpp
   compare_commands.cpp

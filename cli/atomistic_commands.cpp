@@ -5,6 +5,8 @@
 #include "commands.hpp"
 #include "delam/atomistic/commands.hpp"
 #include "delam/common/error.hpp"
+#include "delam/common/output_path.hpp"
+#include "options.hpp"
 
 namespace delam::cli {
 
@@ -30,13 +32,15 @@ void add_atomistic_commands(CLI::App& app) {
       ->required();
   gen->add_option("-o,--output", args->out, "run directory to create (must not exist or be empty)")
       ->required();
-  gen->add_option("--potentials", args->potentials,
-                  "directory with CH.airebo and SiC.tersoff (default: $LAMMPS_POTENTIALS, else "
-                  "/usr/share/lammps/potentials)");
+  gen->add_option("--potentials", args->potentials, "directory with CH.airebo and SiC.tersoff")
+      ->default_str("$LAMMPS_POTENTIALS, else /usr/share/lammps/potentials");
   gen->callback([args] {
+    const auto out =
+        normalize_output_path(args->out, OutputKind::new_directory,
+                              {{"SCENARIO", args->scenario}, {"--potentials", args->potentials}});
     atomistic::GenerateOptions opt;
     opt.potentials = args->potentials;
-    atomistic::generate(load_scenario(args->scenario), args->out, opt, std::cout);
+    atomistic::generate(load_scenario(args->scenario), out, opt, std::cout);
   });
 
   auto* run = cmd->add_subcommand(
@@ -44,10 +48,10 @@ void add_atomistic_commands(CLI::App& app) {
   run->add_option("DIR", args->dir, "run directory written by `delam atomistic generate`")
       ->required();
   run->add_option("--np", args->run.np, "MPI ranks (> 1: mpirun -np N lmp ...)")
-      ->check(CLI::PositiveNumber);
-  run->add_option("--lmp", args->run.lmp, "LAMMPS executable (default: lmp on PATH)");
+      ->check(integer_in(1, 100000, "ranks"));
+  run->add_option("--lmp", args->run.lmp, "LAMMPS executable (a name on PATH, or a path)");
   run->add_option("--mpirun", args->run.mpirun,
-                  "MPI launcher for --np > 1 (default: mpirun on PATH)");
+                  "MPI launcher for --np > 1 (a name on PATH, or a path)");
   run->add_option("--var", args->vars, "override a deck variable: --var NAME VALUE (repeatable)")
       ->expected(2)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
@@ -55,15 +59,17 @@ void add_atomistic_commands(CLI::App& app) {
   run->add_flag("--force", args->run.force,
                 "run again although the directory is complete (replaces its results)");
   run->add_option("--emit", args->emit, "write a batch script instead of running: slurm")
-      ->check(CLI::IsMember({"slurm"}));
-  run->add_option("--nodes", args->slurm.nodes, "--emit slurm: nodes")->check(CLI::PositiveNumber);
+      ->check(one_of({"slurm"}))
+      ->default_str("none: run now");
+  run->add_option("--nodes", args->slurm.nodes, "--emit slurm: nodes")
+      ->check(integer_in(1, 100000, "nodes"));
   run->add_option("--ntasks", args->slurm.ntasks, "--emit slurm: MPI tasks in all")
-      ->check(CLI::PositiveNumber);
+      ->check(integer_in(1, 10000000, "tasks"));
   run->add_option("--time", args->slurm.time, "--emit slurm: wall-time limit (sbatch --time)");
   run->add_option("--partition", args->slurm.partition, "--emit slurm: partition");
   run->add_option("--account", args->slurm.account, "--emit slurm: account");
   run->add_option("--launcher", args->slurm.launcher, "--emit slurm: srun or mpirun")
-      ->check(CLI::IsMember({"srun", "mpirun"}));
+      ->check(one_of({"srun", "mpirun"}));
   run->add_option("--module", args->slurm.modules,
                   "--emit slurm: `module load` this first (repeatable)");
   run->callback([args, run] {

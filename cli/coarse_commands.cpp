@@ -5,6 +5,8 @@
 
 #include "commands.hpp"
 #include "delam/coarse/commands.hpp"
+#include "delam/common/output_path.hpp"
+#include "options.hpp"
 
 namespace delam::cli {
 
@@ -18,11 +20,11 @@ void add_coarse_commands(CLI::App& app) {
     std::int64_t steps = -1;
     bool quiet = false;
     int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    coarse::Integrator integrator = coarse::Integrator::damped;
+    std::string integrator = "damped";
     bool resume = false;
     std::int64_t checkpoint_steps = 0;
     double checkpoint_minutes = 5.0;
-    double fire_tolerance = 0;
+    double fire_tolerance = 1e-6;
     std::int64_t trajectory_every = 1;
   };
   auto args = std::make_shared<Args>();
@@ -33,59 +35,74 @@ void add_coarse_commands(CLI::App& app) {
   eval->add_option("--data", args->data,
                    "LAMMPS data file (atom_style molecular, Bonds, Impropers)")
       ->required();
-  eval->add_option("-o,--output", args->out, "output LAMMPS text dump")->required();
+  eval->add_option("-o,--output", args->out,
+                   "output LAMMPS text dump (replaced if it exists; never one of the inputs)")
+      ->required();
   eval->callback([args] {
-    coarse::eval_data_file(load_scenario(args->scenario), args->data, args->out, std::cout);
+    const auto out = normalize_output_path(args->out, OutputKind::file,
+                                           {{"SCENARIO", args->scenario}, {"--data", args->data}});
+    coarse::eval_data_file(load_scenario(args->scenario), args->data, out, std::cout);
   });
 
   auto* run = coarse->add_subcommand("run", "Damped dynamics from the flat start (paper protocol)");
-  run->add_option("SCENARIO", args->scenario,
-                  "scenario TOML file (default: the built-in two-particle scenario)");
+  run->add_option("SCENARIO", args->scenario, "scenario TOML file")
+      ->default_str("the built-in two-particle scenario");
   run->add_option(
-      "-o,--output", args->out,
-      "output directory (must not exist or be empty; default runs/<scenario>-<date>-<time>)");
+         "-o,--output", args->out,
+         "output directory (must not exist or be empty; built as DIR.partial until complete)")
+      ->default_str("runs/<scenario>-<date>-<time>");
   run->add_option("--steps", args->steps,
-                  "run exactly this many steps instead of the stop criterion")
-      ->check(CLI::NonNegativeNumber);
+                  "run exactly this many timesteps (fire: iterations) instead of the stop "
+                  "criterion")
+      ->check(integer_in(0, kMaxStepCount, "steps"))
+      ->default_str("none: the criterion");
   run->add_flag("-q,--quiet", args->quiet, "no progress lines");
   run->add_option("--integrator", args->integrator,
                   "damped: the paper's protocol; fast: the same state sooner; fire: nearest "
                   "low-energy equilibrium")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, coarse::Integrator>{{"damped", coarse::Integrator::damped},
-                                                    {"fast", coarse::Integrator::fast},
-                                                    {"fire", coarse::Integrator::fire}}));
+      ->check(one_of({"damped", "fast", "fire"}))
+      ->type_name("damped|fast|fire");
   run->add_flag("--resume", args->resume,
                 "continue an interrupted run from DIR.partial/checkpoint.bin");
   run->add_option("--checkpoint-steps", args->checkpoint_steps,
-                  "checkpoint every N steps (at criterion chunk ends)")
-      ->check(CLI::NonNegativeNumber);
+                  "checkpoint every N timesteps, at criterion chunk ends (0: by time only)")
+      ->check(integer_in(0, kMaxStepCount, "steps"));
   run->add_option("--checkpoint-minutes", args->checkpoint_minutes,
-                  "checkpoint every M minutes (default 5; 0: off)")
-      ->check(CLI::NonNegativeNumber);
+                  "checkpoint every M minutes of wall time (0: by steps only)")
+      ->check(number_in(0, 1e6, "minutes"));
   run->add_option("--fire-tolerance", args->fire_tolerance,
-                  "FIRE stops when max |F| is below this, eV/A (default 1e-6)")
-      ->check(CLI::PositiveNumber);
-  run->add_option(
-         "--trajectory-every", args->trajectory_every,
-         "record every k-th criterion chunk in trajectory.h5 (default 1; 0: final state only)")
-      ->check(CLI::NonNegativeNumber);
+                  "fire: stop when max |F| is below this, eV/A")
+      ->check(number_in(0, 1e3, "eV/A", /*exclude_lo=*/true));
+  run->add_option("--trajectory-every", args->trajectory_every,
+                  "record every k-th criterion chunk in trajectory.h5 (0: final state only)")
+      ->check(integer_in(0, kMaxStepCount, "chunks"));
   run->add_option("--threads", args->threads,
-                  "threads for the force kernel (default: all cores; results do not depend on it)")
-      ->check(CLI::Range(1, 1024));
-  run->callback([args] {
+                  "threads of the force kernel (results do not depend on it)")
+      ->check(integer_in(1, 1024, "threads"))
+      ->default_str("all cores");
+  run->callback([args, run] {
+    // The output path is settled (or refused) before the scenario is even read.
+    std::filesystem::path out;
+    if (run->count("--output"))
+      out = normalize_output_path(
+          args->out, args->resume ? OutputKind::resumable_directory : OutputKind::new_directory,
+          {{"SCENARIO", args->scenario}});
     coarse::RunOptions opt;
     if (args->steps >= 0) opt.steps = args->steps;
     opt.quiet = args->quiet;
     opt.threads = args->threads;
-    opt.integrator = args->integrator;
+    static const std::map<std::string, coarse::Integrator> integrators{
+        {"damped", coarse::Integrator::damped},
+        {"fast", coarse::Integrator::fast},
+        {"fire", coarse::Integrator::fire}};
+    opt.integrator = integrators.at(args->integrator);
     opt.resume = args->resume;
     opt.checkpoint_steps = args->checkpoint_steps;
     opt.checkpoint_minutes = args->checkpoint_minutes;
     opt.fire_tolerance = args->fire_tolerance;
     opt.trajectory_every = args->trajectory_every;
     const auto s = load_scenario(args->scenario);
-    coarse::run_scenario(s, args->out.empty() ? default_run_dir(s.name) : args->out, opt,
+    coarse::run_scenario(s, out.empty() ? std::filesystem::path(default_run_dir(s.name)) : out, opt,
                          std::cout);
   });
 
@@ -94,8 +111,11 @@ void add_coarse_commands(CLI::App& app) {
   exp->add_option("SCENARIO", args->scenario, "scenario TOML file")->required();
   exp->add_option("-o,--output", args->out, "output directory (must not exist or be empty)")
       ->required();
-  exp->callback(
-      [args] { coarse::export_lammps(load_scenario(args->scenario), args->out, std::cout); });
+  exp->callback([args] {
+    const auto out =
+        normalize_output_path(args->out, OutputKind::new_directory, {{"SCENARIO", args->scenario}});
+    coarse::export_lammps(load_scenario(args->scenario), out, std::cout);
+  });
 }
 
 }  // namespace delam::cli

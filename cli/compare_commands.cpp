@@ -6,7 +6,9 @@
 
 #include "commands.hpp"
 #include "delam/common/error.hpp"
+#include "delam/common/output_path.hpp"
 #include "delam/compare/report.hpp"
+#include "options.hpp"
 
 namespace delam::cli {
 namespace {
@@ -26,27 +28,32 @@ void add_measure_options(CLI::App* cmd, MeasureArgs& a) {
       ->required();
   cmd->add_option("--scenario", a.scenario,
                   "scenario TOML (required for raw dump/data files; overrides a run directory's)");
-  cmd->add_option("--frame", a.frame, "dump / H5MD frame: 0 = first, -1 = last (default)");
-  cmd->add_option(
-      "--model", a.model,
-      "model of a raw file: coarse, coarse-lammps, atomistic-A, atomistic-B (default: guessed)");
+  cmd->add_option("--frame", a.frame, "dump / H5MD frame: 0 = first, -1 = last")
+      ->check(integer_in(-1, kMaxStepCount, "(frame index)"));
+  cmd->add_option("--model", a.model,
+                  "model of a raw file: coarse, coarse-lammps, atomistic-A, atomistic-B")
+      ->default_str("guessed");
   cmd->add_option("--label", a.label, "name of the run in reports");
-  cmd->add_option("--sheet-types", a.sheet_types,
-                  "atom types forming the sheet, e.g. 1 or 1,2 (default: carbon / type 1)");
+  cmd->add_option("--sheet-types", a.sheet_types, "atom types forming the sheet, e.g. 1 or 1,2")
+      ->default_str("carbon / type 1");
   cmd->add_option("--grid-spacing", a.spacing, "height-field grid spacing, A")
-      ->check(CLI::PositiveNumber);
+      ->check(number_in(0, 1e4, "A", /*exclude_lo=*/true));
   cmd->add_option("--threshold", a.threshold, "delamination threshold h_thr, A")
-      ->check(CLI::PositiveNumber);
+      ->check(number_in(0, 1e4, "A", /*exclude_lo=*/true));
   cmd->add_option("--min-ridge-length", a.min_ridge, "drop skeleton spurs shorter than this, nm")
-      ->check(CLI::NonNegativeNumber);
+      ->check(number_in(0, 1e6, "nm"));
   cmd->add_option("--z-conformed", a.z_conformed,
-                  "use this conformed level (A) instead of measuring it");
-  cmd->add_option("--pair", a.pair,
-                  "particle pair i,j of the parallel/perpendicular profiles (default 0,1)");
+                  "use this conformed level (A) instead of measuring it")
+      ->check(number_in(-1e4, 1e4, "A"))
+      ->default_str("measured");
+  cmd->add_option("--pair", a.pair, "particle pair i,j of the parallel/perpendicular profiles")
+      ->default_str("0,1");
   cmd->add_option("--line", a.lines, "extra profile x0,y0,x1,y1 (nm); repeatable");
   cmd->add_option("--profile-step", a.profile_step,
-                  "profile sampling step, A (default: half the grid spacing)");
-  cmd->add_option("--threads", a.threads, "threads for parsing dumps")->check(CLI::PositiveNumber);
+                  "profile sampling step, A (0: half the grid spacing)")
+      ->check(number_in(0, 1e4, "A"));
+  cmd->add_option("--threads", a.threads, "threads for parsing dumps")
+      ->check(integer_in(1, 1024, "threads"));
   cmd->add_flag("--no-plots", a.no_plots, "do not make PNG figures");
   cmd->add_flag("-q,--quiet", a.quiet, "only the summary");
 }
@@ -128,8 +135,11 @@ void add_compare_commands(CLI::App& app) {
            "a delam run directory (run.json), or a LAMMPS dump / data file / delam H5MD file")
         ->required();
     add_measure_options(cmd, *args);
-    cmd->callback(
-        [args, run] { compare::run_measure(*run, args->out, measure_options(*args), std::cout); });
+    cmd->callback([args, run] {
+      const auto out = normalize_output_path(args->out, OutputKind::new_directory,
+                                             {{"RUN", *run}, {"--scenario", args->scenario}});
+      compare::run_measure(*run, out, measure_options(*args), std::cout);
+    });
   }
   {
     auto* cmd = app.add_subcommand(
@@ -166,7 +176,10 @@ void add_compare_commands(CLI::App& app) {
       o.registration = *reg;
       o.registration.max_shift_A = *shift_nm * 10;
       std::vector<std::filesystem::path> paths(runs->begin(), runs->end());
-      const compare::CompareResult r = compare::run_compare(paths, args->out, o, std::cout);
+      std::vector<NamedInput> inputs{{"--scenario", args->scenario}, {"--tolerances", *tolerances}};
+      for (const auto& p : paths) inputs.push_back({"RUN", p});
+      const auto out = normalize_output_path(args->out, OutputKind::new_directory, inputs);
+      const compare::CompareResult r = compare::run_compare(paths, out, o, std::cout);
       if (!r.pass) throw CLI::RuntimeError(2);
     });
   }

@@ -17,7 +17,8 @@ add_executable(delam_unit_tests
   unit/dynamics_test.cpp
   unit/lammps_data_test.cpp
   unit/lattice_kernel_test.cpp
-  unit/run_test.cpp)
+  unit/run_test.cpp
+  unit/outputs_test.cpp)
 target_link_libraries(delam_unit_tests PRIVATE delam_test_support GTest::gtest_main)
 delam_set_target_options(delam_unit_tests)
 gtest_discover_tests(delam_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
@@ -32,7 +33,8 @@ gtest_discover_tests(delam_xval_tests PROPERTIES LABELS xval DISCOVERY_TIMEOUT 6
 # smoke: the delam CLI end to end on reduced inputs, including every bad-input path
 add_executable(delam_smoke_tests
   smoke/cli_test.cpp
-  smoke/run_outputs_test.cpp)
+  smoke/run_outputs_test.cpp
+  smoke/reliability_test.cpp)
 target_link_libraries(delam_smoke_tests PRIVATE delam_test_support GTest::gtest_main)
 add_dependencies(delam_smoke_tests delam)
 delam_set_target_options(delam_smoke_tests)

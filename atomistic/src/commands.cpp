@@ -254,110 +254,116 @@ RunResult run(const fs::path& dir, const RunOptions& opt, std::ostream& report) 
   std::string command;
   for (const auto& a : argv) command += (command.empty() ? "" : " ") + a;
   rd.mark("running", fmt::format("running: {} (in {})", command, dir.string()));
-  const InterruptGuard guard(dir, rd.manifest);
-  if (!opt.quiet) fmt::print(report, "running: {}\n  in {}\n", command, dir.string());
-
-  RunMonitor monitor([&](const std::string& line) {
-    if (!opt.quiet) std::fprintf(stderr, "%s\n", line.c_str());
-  });
-  monitor.contact_target = rd.scenario.atomistic.protocol.contact_fraction;
-  monitor.motion_target = rd.scenario.atomistic.protocol.motion_tolerance;
-  ProcessOptions popt;
-  popt.working_dir = dir;
-  ProcessResult result;
-  try {
-    result = run_process(argv, popt, [&](std::string_view line) { monitor.line(line); });
-  } catch (const Error& e) {
-    rd.fail(e.what());
-  }
-
-  auto failed = [&](const std::string& why) {
-    remove_quietly(dir / partial_dump);
-    remove_quietly(dir / partial_data);
-    rd.fail(fmt::format("{} (log: {})", why, log.string()));
-  };
-  const std::string where =
-      monitor.stage() == 0 ? std::string("before stage 1 (reading the setup)")
-                           : fmt::format("at stage {}, step {}", monitor.stage(), monitor.step());
-  if (monitor.error()) failed(fmt::format("LAMMPS failed {}: {}", where, *monitor.error()));
-  if (!result.ok()) failed(fmt::format("LAMMPS {} {}", result.describe(), where));
-  if (!monitor.finished() || !monitor.complete())
-    failed(fmt::format("LAMMPS output ends without {} (truncated run) {}",
-                       monitor.finished() ? "\"delam-complete\"" : "\"Total wall time\"", where));
-  // the final dump must be whole: one frame with every sheet atom
-  std::int64_t sheet_atoms = 0;
-  try {
-    const auto frames = io::read_dump((dir / partial_dump).string());
-    sheet_atoms = static_cast<std::int64_t>(frames.back().ids.size());
-    if (frames.size() != 1 || sheet_atoms == 0)
-      failed(fmt::format("{}: expected one non-empty frame", partial_dump));
-  } catch (const InputError& e) {
-    failed(fmt::format("final dump unreadable: {}", e.what()));
-  }
-  std::error_code ec;
-  if (!fs::is_regular_file(dir / partial_data, ec))
-    failed(fmt::format("{}: not written", partial_data));
-  fs::rename(dir / partial_dump, dir / RunFiles::final_dump, ec);
-  if (!ec) fs::rename(dir / partial_data, dir / RunFiles::final_data, ec);
-  if (ec) failed(fmt::format("cannot move the final outputs into place: {}", ec.message()));
-
+  // From here any exception (LAMMPS failing, an unreadable dump, std::bad_alloc, ...) leaves
+  // run.json "failed" with the reason.
   RunResult r;
-  r.final_step = monitor.final_step;
-  r.contact_reached = monitor.contact_reached;
-  r.relax_met = monitor.relax_met;
-  r.contacted = monitor.contacted;
-  r.away_atoms = monitor.away_atoms;
-  r.max_displacement = monitor.max_displacement;
-  r.seconds = seconds_since(t0);
-  const auto& p = rd.scenario.atomistic.protocol;
-  nlohmann::json summary = {{"format", "delam-atomistic-summary"},
-                            {"version", 1},
-                            {"delam_version", std::string(version())},
-                            {"model", rd.manifest.model},
-                            {"command", argv},
-                            {"ranks", opt.np},
-                            {"wall_seconds", r.seconds},
-                            {"final_step", r.final_step},
-                            {"sheet_atoms_in_final_dump", sheet_atoms},
-                            {"minimized",
-                             {{"sheet_energy_per_atom_eV", monitor.minimized_energy_per_atom},
-                              {"lx_A", monitor.minimized_lx},
-                              {"ly_A", monitor.minimized_ly}}},
-                            {"contact",
-                             {{"reached", r.contact_reached},
-                              {"step", monitor.contact_step},
-                              {"target_fraction", p.contact_fraction},
-                              {"contact_distance_A", p.contact_distance},
-                              {"particle_clearance_radii", p.particle_clearance}}},
-                            {"relax",
-                             {{"met", r.relax_met},
-                              {"step", monitor.relax_step},
-                              {"max_displacement_A", r.max_displacement},
-                              {"sheet_drift_A_per_ps", monitor.drift},
-                              {"displacement_relative_to", "sheet centre of mass"},
-                              {"motion_interval_steps", p.motion_interval},
-                              {"motion_tolerance_A", p.motion_tolerance}}},
-                            {"final",
-                             {{"contacted_fraction", r.contacted},
-                              {"away_atoms", r.away_atoms},
-                              {"substrate_energy_eV", monitor.e_substrate},
-                              {"potential_energy_eV", monitor.potential_energy}}}};
-  write_file_atomically(dir / RunFiles::summary, summary.dump(2) + "\n");
-  const std::string partial =
-      monitor.stage() < 4 ? fmt::format(
-                                " (stopped after stage {} by the deck variable last_stage: not the "
-                                "protocol's final state)",
-                                monitor.stage())
-                          : std::string();
-  const std::string message = fmt::format(
-      "complete at step {}{}: contact {} (step {}), relaxation {} (max displacement {:.3g} A per "
-      "{} steps, "
-      "tolerance {}; sheet sliding at {:.2g} A/ps); contacted fraction {:.4f} of {} sheet atoms "
-      "away from the particles (below z = {} A); {}",
-      r.final_step, partial, r.contact_reached ? "reached" : "NOT reached", monitor.contact_step,
-      r.relax_met ? "met" : "NOT met", r.max_displacement, p.motion_interval, p.motion_tolerance,
-      monitor.drift, r.contacted, r.away_atoms, p.contact_distance, frame_note(rd.scenario));
-  rd.mark("complete", message);
+  std::string message;
+  run_with_failure_status(dir, rd.manifest, [&] {
+    const InterruptGuard guard(dir, rd.manifest);
+    if (!opt.quiet) fmt::print(report, "running: {}\n  in {}\n", command, dir.string());
+
+    RunMonitor monitor([&](const std::string& line) {
+      if (!opt.quiet) std::fprintf(stderr, "%s\n", line.c_str());
+    });
+    monitor.contact_target = rd.scenario.atomistic.protocol.contact_fraction;
+    monitor.motion_target = rd.scenario.atomistic.protocol.motion_tolerance;
+    ProcessOptions popt;
+    popt.working_dir = dir;
+    ProcessResult result;
+    try {
+      result = run_process(argv, popt, [&](std::string_view line) { monitor.line(line); });
+    } catch (const Error& e) {
+      rd.fail(e.what());
+    }
+
+    auto failed = [&](const std::string& why) {
+      remove_quietly(dir / partial_dump);
+      remove_quietly(dir / partial_data);
+      rd.fail(fmt::format("{} (log: {})", why, log.string()));
+    };
+    const std::string where =
+        monitor.stage() == 0 ? std::string("before stage 1 (reading the setup)")
+                             : fmt::format("at stage {}, step {}", monitor.stage(), monitor.step());
+    if (monitor.error()) failed(fmt::format("LAMMPS failed {}: {}", where, *monitor.error()));
+    if (!result.ok()) failed(fmt::format("LAMMPS {} {}", result.describe(), where));
+    if (!monitor.finished() || !monitor.complete())
+      failed(fmt::format("LAMMPS output ends without {} (truncated run) {}",
+                         monitor.finished() ? "\"delam-complete\"" : "\"Total wall time\"", where));
+    // the final dump must be whole: one frame with every sheet atom
+    std::int64_t sheet_atoms = 0;
+    try {
+      const auto frames = io::read_dump((dir / partial_dump).string());
+      sheet_atoms = static_cast<std::int64_t>(frames.back().ids.size());
+      if (frames.size() != 1 || sheet_atoms == 0)
+        failed(fmt::format("{}: expected one non-empty frame", partial_dump));
+    } catch (const InputError& e) {
+      failed(fmt::format("final dump unreadable: {}", e.what()));
+    }
+    std::error_code ec;
+    if (!fs::is_regular_file(dir / partial_data, ec))
+      failed(fmt::format("{}: not written", partial_data));
+    fs::rename(dir / partial_dump, dir / RunFiles::final_dump, ec);
+    if (!ec) fs::rename(dir / partial_data, dir / RunFiles::final_data, ec);
+    if (ec) failed(fmt::format("cannot move the final outputs into place: {}", ec.message()));
+
+    r.final_step = monitor.final_step;
+    r.contact_reached = monitor.contact_reached;
+    r.relax_met = monitor.relax_met;
+    r.contacted = monitor.contacted;
+    r.away_atoms = monitor.away_atoms;
+    r.max_displacement = monitor.max_displacement;
+    r.seconds = seconds_since(t0);
+    const auto& p = rd.scenario.atomistic.protocol;
+    nlohmann::json summary = {{"format", "delam-atomistic-summary"},
+                              {"version", 1},
+                              {"delam_version", std::string(version())},
+                              {"model", rd.manifest.model},
+                              {"command", argv},
+                              {"ranks", opt.np},
+                              {"wall_seconds", r.seconds},
+                              {"final_step", r.final_step},
+                              {"sheet_atoms_in_final_dump", sheet_atoms},
+                              {"minimized",
+                               {{"sheet_energy_per_atom_eV", monitor.minimized_energy_per_atom},
+                                {"lx_A", monitor.minimized_lx},
+                                {"ly_A", monitor.minimized_ly}}},
+                              {"contact",
+                               {{"reached", r.contact_reached},
+                                {"step", monitor.contact_step},
+                                {"target_fraction", p.contact_fraction},
+                                {"contact_distance_A", p.contact_distance},
+                                {"particle_clearance_radii", p.particle_clearance}}},
+                              {"relax",
+                               {{"met", r.relax_met},
+                                {"step", monitor.relax_step},
+                                {"max_displacement_A", r.max_displacement},
+                                {"sheet_drift_A_per_ps", monitor.drift},
+                                {"displacement_relative_to", "sheet centre of mass"},
+                                {"motion_interval_steps", p.motion_interval},
+                                {"motion_tolerance_A", p.motion_tolerance}}},
+                              {"final",
+                               {{"contacted_fraction", r.contacted},
+                                {"away_atoms", r.away_atoms},
+                                {"substrate_energy_eV", monitor.e_substrate},
+                                {"potential_energy_eV", monitor.potential_energy}}}};
+    write_file_atomically(dir / RunFiles::summary, summary.dump(2) + "\n");
+    const std::string partial =
+        monitor.stage() < 4
+            ? fmt::format(
+                  " (stopped after stage {} by the deck variable last_stage: not the "
+                  "protocol's final state)",
+                  monitor.stage())
+            : std::string();
+    message = fmt::format(
+        "complete at step {}{}: contact {} (step {}), relaxation {} (max displacement {:.3g} A per "
+        "{} steps, "
+        "tolerance {}; sheet sliding at {:.2g} A/ps); contacted fraction {:.4f} of {} sheet atoms "
+        "away from the particles (below z = {} A); {}",
+        r.final_step, partial, r.contact_reached ? "reached" : "NOT reached", monitor.contact_step,
+        r.relax_met ? "met" : "NOT met", r.max_displacement, p.motion_interval, p.motion_tolerance,
+        monitor.drift, r.contacted, r.away_atoms, p.contact_distance, frame_note(rd.scenario));
+    rd.mark("complete", message);
+  });
   fmt::print(report, "{}\nresults in {} ({:.1f} s)\n", message, dir.string(), r.seconds);
   return r;
 }

@@ -16,6 +16,7 @@
 #include "delam/coarse/vtk.hpp"
 #include "delam/common/atomic_output.hpp"
 #include "delam/common/error.hpp"
+#include "delam/common/output_path.hpp"
 #include "delam/common/run_manifest.hpp"
 #include "delam/common/version.hpp"
 #include "delam/io/lammps_data.hpp"
@@ -68,8 +69,11 @@ json parameters_json(const scenario::Scenario& s) {
 
 }  // namespace
 
-void eval_data_file(const scenario::Scenario& s, const fs::path& data, const fs::path& out,
+void eval_data_file(const scenario::Scenario& s, const fs::path& data, const fs::path& out_path,
                     std::ostream& report) {
+  // Refused before reading: an output that is one of the inputs (or a directory, a dangling link).
+  const fs::path out = normalize_output_path(out_path.string(), OutputKind::file,
+                                             {{"--data", data}, {"SCENARIO", s.source}});
   const io::LammpsData file = io::read_lammps_data(data);
   System sys = system_from_data(s, file, data.string());
   const StateReport r = report_state(sys);
@@ -80,11 +84,47 @@ void eval_data_file(const scenario::Scenario& s, const fs::path& data, const fs:
   fmt::print(report, "wrote {}\n", out.string());
 }
 
+namespace {
+
+/// How the run ended, in the words of summary.json ("stopped_by") and of run.json / the last line.
+struct Ending {
+  std::string stopped_by;  ///< "criterion", "--steps", "coarse.max_steps", "fire_tolerance", ...
+  std::string message;     ///< one line for run.json and the report
+};
+
+Ending ending_of(const RunOutcome& res, const RunOptions& options, const scenario::Scenario& s,
+                 double fire_tolerance) {
+  const std::string steps = options.steps ? fmt::format("--steps {}", *options.steps) : "";
+  if (res.integrator == Integrator::fire) {
+    if (res.fire_converged)
+      return {"fire_tolerance", fmt::format("FIRE converged (max |F| {:.3g} < {:.3g} eV/A)",
+                                            res.max_force, fire_tolerance)};
+    if (res.stopped_by_steps)
+      return {"--steps", fmt::format("stopped by {} before FIRE converged (max |F| {:.3g} eV/A)",
+                                     steps, res.max_force)};
+    return {"fire_iterations",
+            fmt::format("FIRE did NOT converge after {} iterations (max |F| {:.3g} eV/A)",
+                        res.fire_iterations, res.max_force)};
+  }
+  if (res.criterion_met) return {"criterion", "criterion met"};
+  if (res.stopped_by_steps)
+    return {"--steps",
+            fmt::format("stopped by {} before the criterion (criterion NOT met)", steps)};
+  return {"coarse.max_steps",
+          fmt::format("criterion NOT met: stopped at coarse.max_steps = {}", s.coarse.max_steps)};
+}
+
+}  // namespace
+
 void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOptions& options,
                   std::ostream& report) {
   check_timestep_stability(s);
   StagedDirectory staged(dir, options.resume ? ExistingOutput::resume : ExistingOutput::refuse);
   const fs::path tmp = staged.path();
+  // Everything --resume needs is checked before anything is written: a refused resume leaves
+  // DIR.partial exactly as it was (StagedDirectory never removes a resumed directory).
+  std::int64_t keep_bytes = 0;  // of the trajectory record, at the checkpoint
+  System sys = build_flat_sheet(s);
   if (options.resume) {
     if (!staged.resumed())
       throw Error(fmt::format("{}: nothing to resume (no {} from an interrupted run)", dir.string(),
@@ -96,12 +136,25 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
       throw InputError(
           s.source.string(), 0,
           fmt::format("differs from the scenario of the interrupted run in {}", tmp.string()));
+    if (fs::exists(tmp / "checkpoint.bin")) {
+      const Checkpoint ck = read_checkpoint(tmp / "checkpoint.bin");
+      const std::string file = (tmp / "checkpoint.bin").string();
+      if (ck.scenario_hash != s.source_hash)
+        throw InputError(file, 0,
+                         "the checkpoint belongs to another scenario (its input hash differs)");
+      if (ck.integrator != to_string(options.integrator))
+        throw InputError(file, 0,
+                         fmt::format("the checkpoint is of a --integrator {} run, not {}",
+                                     ck.integrator, to_string(options.integrator)));
+      if (ck.x.size() != sys.state.x.size())
+        throw InputError(file, 0,
+                         fmt::format("corrupted checkpoint: {} particles, the scenario has {}",
+                                     ck.x.size(), sys.state.x.size()));
+      keep_bytes = ck.trajectory_bytes;
+    }
   }
-  std::int64_t keep_bytes = 0;  // of the trajectory record, at the checkpoint
-  if (options.resume && fs::exists(tmp / "checkpoint.bin"))
-    keep_bytes = read_checkpoint(tmp / "checkpoint.bin").trajectory_bytes;
-  // From here a failure keeps DIR.partial (checkpoint, run.json "failed") for --resume; DIR
-  // itself appears only when the run is complete.
+  // From here a failure keeps DIR.partial (checkpoint, run.json "failed" with the reason, whatever
+  // the exception) for --resume; DIR itself appears only when the run is complete.
   staged.keep_on_failure();
   write_file_atomically(tmp / "scenario.toml", s.text);
   RunManifest manifest;
@@ -109,135 +162,133 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
   manifest.status = "running";
   write_run_manifest(tmp, manifest);
 
-  System sys = build_flat_sheet(s);
-  const auto lattice = scenario::coarse_lattice(s);
-  fmt::print(report, "scenario {}: sheet {}\n", s.name, scenario::describe_lattice(s, lattice));
-  const auto resolution_notes = scenario::coarse_resolution_notes(s, lattice);
-  for (const std::string& note : resolution_notes) fmt::print(report, "  note: {}\n", note);
-
-  // Trajectory frames go to an append-only record (cut back to the checkpoint on --resume) and
-  // become trajectory.h5 (H5MD) when the run is complete.
-  TrajectoryRecorder recorder(tmp / "trajectory.record", sys.state.x.size(), keep_bytes);
-  std::int64_t chunks_seen = 0;
-  const FrameSink frames = [&](const System& now, const ChunkStatus& status) {
-    if (options.trajectory_every > 0 && chunks_seen++ % options.trajectory_every == 0)
-      recorder.record(now, status);
-  };
-
-  RunSettings settings;
-  settings.trajectory_sync = [&] { return recorder.sync(); };
-  settings.integrator = options.integrator;
-  settings.steps = options.steps;
-  settings.threads = options.threads;
-  settings.quiet = options.quiet;
-  settings.checkpoint_steps = options.checkpoint_steps;
-  settings.checkpoint_minutes = options.checkpoint_minutes;
-  if (options.fire_tolerance > 0) settings.fire_tolerance = options.fire_tolerance;
   RunOutcome res;
-  try {
+  double fire_tolerance = 0;
+  std::vector<std::string> resolution_notes;
+  StateReport state;
+  run_with_failure_status(tmp, manifest, [&] {
+    const auto lattice = scenario::coarse_lattice(s);
+    fmt::print(report, "scenario {}: sheet {}\n", s.name, scenario::describe_lattice(s, lattice));
+    resolution_notes = scenario::coarse_resolution_notes(s, lattice);
+    for (const std::string& note : resolution_notes) fmt::print(report, "  note: {}\n", note);
+
+    // Trajectory frames go to an append-only record (cut back to the checkpoint on --resume) and
+    // become trajectory.h5 (H5MD) when the run is complete.
+    TrajectoryRecorder recorder(tmp / "trajectory.record", sys.state.x.size(), keep_bytes);
+    std::int64_t chunks_seen = 0;
+    const FrameSink frames = [&](const System& now, const ChunkStatus& status) {
+      if (options.trajectory_every > 0 && chunks_seen++ % options.trajectory_every == 0)
+        recorder.record(now, status);
+    };
+
+    RunSettings settings;
+    settings.trajectory_sync = [&] { return recorder.sync(); };
+    settings.integrator = options.integrator;
+    settings.steps = options.steps;
+    settings.threads = options.threads;
+    settings.quiet = options.quiet;
+    settings.checkpoint_steps = options.checkpoint_steps;
+    settings.checkpoint_minutes = options.checkpoint_minutes;
+    if (options.fire_tolerance > 0) settings.fire_tolerance = options.fire_tolerance;
+    fire_tolerance = settings.fire_tolerance;
     res = run_to_state(sys, s.source_hash, s.coarse, settings, tmp / "checkpoint.bin",
                        options.resume, frames);
-  } catch (const std::exception& e) {
-    manifest.status = "failed";
-    manifest.message = one_line(e.what());
+
+    state = report_state(sys);
+    write_file_atomically(tmp / "final.data",
+                          io::format_lammps_data(to_lammps_data(
+                              sys, fmt::format("delam {} coarse final state, scenario {}, step {}",
+                                               version(), s.name, sys.step))));
+    write_file_atomically(tmp / "final.dump", format_state_dump(sys, state));
+    std::vector<double> trace(sys.state.x.size());
+    for (std::size_t i = 0; i < trace.size(); ++i)
+      trace[i] =
+          stress_to_GPa(sys.model, state.stress[i][0] + state.stress[i][1] + state.stress[i][2]);
+    write_vtk(tmp / "final.vtk", sys, sheet_triangles(lattice), trace,
+              fmt::format("delam {} coarse final state, scenario {}", version(), s.name));
+    recorder.sync();
+    ChunkStatus final_status{sys.step, res.chunks, res.last_max_displacement, res.max_force,
+                             res.energy};
+    write_run_h5md(tmp / "trajectory.h5", recorder.file(), sys, s, state.force, state.stress,
+                   final_status);
+
+    double zmin = sys.state.x.empty() ? 0 : sys.state.x[0].z, zmax = zmin;
+    for (const Vec3& p : sys.state.x) {
+      zmin = std::min(zmin, p.z);
+      zmax = std::max(zmax, p.z);
+    }
+    const bool paper_protocol = res.integrator != Integrator::fire;
+    const Ending ending = ending_of(res, options, s, fire_tolerance);
+    json summary = {
+        {"format", "delam-coarse-summary"},
+        {"version", 1},
+        {"delam_version", std::string(version())},
+        {"scenario", scenario::identity_json(s)},
+        {"integrator", to_string(res.integrator)},
+        {"question", paper_protocol
+                         ? "the paper's damped protocol (its stop criterion)"
+                         : "nearest low-energy equilibrium (FIRE 2.0), not the paper's protocol"},
+        {"lattice",
+         {{"nx", lattice.nx},
+          {"ny", lattice.ny},
+          {"particles", lattice.count()},
+          {"size_nm", {lattice.size_x() / 10, lattice.size_y() / 10}}}},
+        {"parameters", parameters_json(s)},
+        {"threads", options.threads},
+        {"steps", res.steps},
+        {"steps_requested", options.steps ? json(*options.steps) : json(nullptr)},
+        {"stopped_by", ending.stopped_by},
+        {"status_message", ending.message},
+        {"simulated_time_ps", static_cast<double>(res.steps) * s.coarse.timestep},
+        {res.integrator == Integrator::fast ? "fast_extrapolations" : "fire_iterations",
+         res.fire_iterations},
+        {"criterion",
+         {{"met", paper_protocol && res.criterion_met},
+          {"snapshot_interval_steps", s.coarse.snapshot_interval},
+          {"tolerance_A", s.coarse.displacement_tolerance},
+          {"last_max_displacement_A", res.last_max_displacement},
+          {"chunks", res.chunks}}},
+        {"fire", {{"converged", res.fire_converged}, {"force_tolerance_eV_per_A", fire_tolerance}}},
+        {"resumed", res.resumed},
+        {"notes", resolution_notes},
+        {"omega_max_dt", max_angular_frequency(s) * s.coarse.timestep},
+        {"wall_seconds", res.wall_seconds},
+        {"max_force_eV_per_A", res.max_force},
+        {"energy_eV", energies_json(res.energy)},
+        {"kinetic_eV", state.kinetic},
+        {"z_range_A", {zmin, zmax}},
+    };
+    write_file_atomically(tmp / "summary.json", summary.dump(2) + "\n");
+    manifest.outputs = {{"final_data", "final.data"},
+                        {"final_dump", "final.dump"},
+                        {"final_vtk", "final.vtk"},
+                        {"trajectory_h5md", "trajectory.h5"},
+                        {"summary", "summary.json"}};
+    manifest.status = "complete";
+    manifest.message = ending.message;
     write_run_manifest(tmp, manifest);
-    throw;
-  }
-
-  const StateReport state = report_state(sys);
-  write_file_atomically(tmp / "final.data",
-                        io::format_lammps_data(to_lammps_data(
-                            sys, fmt::format("delam {} coarse final state, scenario {}, step {}",
-                                             version(), s.name, sys.step))));
-  write_file_atomically(tmp / "final.dump", format_state_dump(sys, state));
-  std::vector<double> trace(sys.state.x.size());
-  for (std::size_t i = 0; i < trace.size(); ++i)
-    trace[i] =
-        stress_to_GPa(sys.model, state.stress[i][0] + state.stress[i][1] + state.stress[i][2]);
-  write_vtk(tmp / "final.vtk", sys, sheet_triangles(lattice), trace,
-            fmt::format("delam {} coarse final state, scenario {}", version(), s.name));
-  recorder.sync();
-  ChunkStatus final_status{sys.step, res.chunks, res.last_max_displacement, res.max_force,
-                           res.energy};
-  write_run_h5md(tmp / "trajectory.h5", recorder.file(), sys, s, state.force, state.stress,
-                 final_status);
-
-  double zmin = sys.state.x.empty() ? 0 : sys.state.x[0].z, zmax = zmin;
-  for (const Vec3& p : sys.state.x) {
-    zmin = std::min(zmin, p.z);
-    zmax = std::max(zmax, p.z);
-  }
+    std::error_code ec;
+    fs::remove(tmp / "checkpoint.bin", ec);
+    fs::remove(recorder.file(), ec);
+    staged.commit();
+  });
   const bool paper_protocol = res.integrator != Integrator::fire;
-  json summary = {
-      {"format", "delam-coarse-summary"},
-      {"version", 1},
-      {"delam_version", std::string(version())},
-      {"scenario", scenario::identity_json(s)},
-      {"integrator", to_string(res.integrator)},
-      {"question", paper_protocol
-                       ? "the paper's damped protocol (its stop criterion)"
-                       : "nearest low-energy equilibrium (FIRE 2.0), not the paper's protocol"},
-      {"lattice",
-       {{"nx", lattice.nx},
-        {"ny", lattice.ny},
-        {"particles", lattice.count()},
-        {"size_nm", {lattice.size_x() / 10, lattice.size_y() / 10}}}},
-      {"parameters", parameters_json(s)},
-      {"threads", options.threads},
-      {"steps", res.steps},
-      {"simulated_time_ps", static_cast<double>(res.steps) * s.coarse.timestep},
-      {res.integrator == Integrator::fast ? "fast_extrapolations" : "fire_iterations",
-       res.fire_iterations},
-      {"criterion",
-       {{"met", paper_protocol && res.criterion_met},
-        {"snapshot_interval_steps", s.coarse.snapshot_interval},
-        {"tolerance_A", s.coarse.displacement_tolerance},
-        {"last_max_displacement_A", res.last_max_displacement},
-        {"chunks", res.chunks}}},
-      {"fire",
-       {{"converged", res.fire_converged}, {"force_tolerance_eV_per_A", settings.fire_tolerance}}},
-      {"resumed", res.resumed},
-      {"notes", resolution_notes},
-      {"omega_max_dt", max_angular_frequency(s) * s.coarse.timestep},
-      {"wall_seconds", res.wall_seconds},
-      {"max_force_eV_per_A", res.max_force},
-      {"energy_eV", energies_json(res.energy)},
-      {"kinetic_eV", state.kinetic},
-      {"z_range_A", {zmin, zmax}},
-  };
-  write_file_atomically(tmp / "summary.json", summary.dump(2) + "\n");
-  manifest.outputs = {{"final_data", "final.data"},
-                      {"final_dump", "final.dump"},
-                      {"final_vtk", "final.vtk"},
-                      {"trajectory_h5md", "trajectory.h5"},
-                      {"summary", "summary.json"}};
-  manifest.status = "complete";
-  manifest.message = paper_protocol
-                         ? (res.criterion_met ? "criterion met" : "criterion NOT met")
-                         : (res.fire_converged ? "FIRE converged" : "FIRE did NOT converge");
-  write_run_manifest(tmp, manifest);
-  std::error_code ec;
-  fs::remove(tmp / "checkpoint.bin", ec);
-  fs::remove(recorder.file(), ec);
-  staged.commit();
-  if (paper_protocol)
-    fmt::print(
-        report,
-        "{}: {} steps{} in {:.1f} s; criterion {} (last max displacement {:.3g} A per {} steps); "
-        "max |F| {:.3g} eV/A\n",
-        to_string(res.integrator), res.steps,
-        res.integrator == Integrator::fast
-            ? fmt::format(" ({} extrapolations)", res.fire_iterations)
-            : "",
-        res.wall_seconds, res.criterion_met ? "met" : "NOT met", res.last_max_displacement,
-        s.coarse.snapshot_interval, res.max_force);
-  else
-    fmt::print(
-        report, "fire: {} iterations in {:.1f} s; {} (max |F| {:.3g} eV/A, tolerance {:.3g})\n",
-        res.fire_iterations, res.wall_seconds, res.fire_converged ? "converged" : "NOT converged",
-        res.max_force, settings.fire_tolerance);
   print_energies(report, res.energy, state.kinetic);
   fmt::print(report, "results written to {}\n", fs::absolute(dir).string());
+  // The last line says how the run ended (a run that did not meet its criterion says so).
+  if (paper_protocol)
+    fmt::print(report,
+               "{}: {} steps{} in {:.1f} s; {} (last max displacement {:.3g} A per {} steps); "
+               "max |F| {:.3g} eV/A\n",
+               to_string(res.integrator), res.steps,
+               res.integrator == Integrator::fast
+                   ? fmt::format(" ({} extrapolations)", res.fire_iterations)
+                   : "",
+               res.wall_seconds, manifest.message, res.last_max_displacement,
+               s.coarse.snapshot_interval, res.max_force);
+  else
+    fmt::print(report, "fire: {} iterations in {:.1f} s; {} (tolerance {:.3g} eV/A)\n",
+               res.fire_iterations, res.wall_seconds, manifest.message, fire_tolerance);
 }
 
 void export_lammps(const scenario::Scenario& s, const fs::path& dir, std::ostream& report) {

@@ -75,6 +75,7 @@ void DampedDynamics::run_lattice(std::int64_t n) {
         vs[d][i] += dtfm * fs[d][i];
       }
     if ((sys_.step & 1023) == 0) {
+      if (on_block) on_block(sys_.step);
       from_soa(x, st.x);
       if (auto bad = first_non_finite(st.x); bad >= 0)
         throw Error(fmt::format("step {}: particle {} has a non-finite position (the run exploded)",
@@ -111,6 +112,7 @@ void DampedDynamics::run_reference(std::int64_t n) {
     compute_forces();
     for (std::size_t i = 0; i < count; ++i) s.v[i] += dtfm * s.f[i];
     if ((sys_.step & 1023) == 0) {
+      if (on_block) on_block(sys_.step);
       if (auto bad = first_non_finite(s.x); bad >= 0)
         throw Error(fmt::format("step {}: particle {} has a non-finite position (the run exploded)",
                                 sys_.step, sys_.ids[static_cast<std::size_t>(bad)]));

@@ -53,7 +53,7 @@ FireResult minimize_fire(System& sys, const FireOptions& o) {
     x = to_soa(o.resume->x);
     v = to_soa(o.resume->v);
   }
-  Progress progress("coarse fire", 0, 2.0, o.quiet);
+  Progress progress("coarse fire", o.progress_total, 2.0, o.quiet, it);
 
   FireResult r;
   Energies e;

@@ -16,7 +16,12 @@ ProtocolResult run_damped_protocol(System& sys, const ProtocolOptions& opt) {
   ProtocolResult result;
   result.chunks = opt.chunks_done;
   DampedDynamics md(sys, opt.threads);
-  Progress progress("coarse damped", 0, 2.0, opt.quiet, sys.step);
+  Progress progress(opt.label, opt.target_steps, 2.0, opt.quiet, sys.step);
+  // A line at least every 30 s inside long chunks (a chunk of the 1.66 M-particle sheet takes
+  // many minutes).
+  md.on_block = [&](std::int64_t step) {
+    progress.heartbeat(step, fmt::format("inside criterion chunk {}", result.chunks + 1));
+  };
   std::vector<Vec3> snapshot;
   double previous = 0;
   while (sys.step < opt.max_steps) {
@@ -30,16 +35,23 @@ ProtocolResult run_damped_protocol(System& sys, const ProtocolOptions& opt) {
     // Geometric decay of the displacement gives an estimate of the chunks left.
     std::string eta;
     const double d = result.last_max_displacement;
-    if (previous > d && d > opt.tolerance) {
-      const double left = std::log(d / opt.tolerance) / std::log(previous / d);
-      eta = fmt::format(", ~{:.0f} chunks to the criterion", std::ceil(left));
+    const double rate = progress.rate(sys.step);
+    if (opt.target_steps > 0) {
+      eta = " (--steps: " + progress.toward_total(sys.step) + ")";
+    } else if (opt.tolerance > 0 && previous > d && d > opt.tolerance) {
+      const double left = std::ceil(std::log(d / opt.tolerance) / std::log(previous / d));
+      eta = fmt::format(", ~{:.0f} chunks to the criterion", left);
+      if (rate > 0) {
+        const std::string when = eta_text(left * static_cast<double>(opt.snapshot_interval) / rate);
+        if (!when.empty()) eta += ", " + when;
+      }
     }
     previous = d;
     progress.message(fmt::format(
         "step {}, {:.0f} steps/s, max displacement {:.3e} A per {} steps, max |F| {:.3e} eV/A, "
         "E {:.6g} eV{}",
-        sys.step, progress.rate(sys.step), d, opt.snapshot_interval, status.max_force,
-        status.energy.potential(), eta));
+        sys.step, rate, d, opt.snapshot_interval, status.max_force, status.energy.potential(),
+        eta));
     if (opt.on_chunk) opt.on_chunk(sys, status);
     if (chunk == opt.snapshot_interval && d < opt.tolerance) {
       result.criterion_met = true;

@@ -128,14 +128,20 @@ RunOutcome run_to_state(System& sys, std::uint64_t scenario_hash,
   popt.tolerance = params.displacement_tolerance;
   popt.max_steps = settings.steps ? *settings.steps : params.max_steps;
   popt.quiet = settings.quiet;
+  popt.label = settings.integrator == Integrator::fast ? "coarse fast" : "coarse damped";
+  if (settings.steps) popt.target_steps = *settings.steps;
   popt.threads = settings.threads;
   popt.chunks_done = ck ? ck->chunks : 0;
   if (settings.steps)
     popt.tolerance = 0;  // exactly N steps; the criterion is reported, not applied
 
+  std::int64_t last_chunk_steps = 0;  // the criterion is judged on whole chunks only
   auto damped_phase = [&](const std::string& phase, double stop_below) {
     popt.stop_below = stop_below;
+    std::int64_t chunk_start = sys.step;
     popt.on_chunk = [&](const System& s, const ChunkStatus& st) {
+      last_chunk_steps = s.step - chunk_start;
+      chunk_start = s.step;
       if (frames) frames(s, st);
       if (saver.due(s.step)) saver.write(s, phase, st.chunks, st.max_displacement);
     };
@@ -146,8 +152,10 @@ RunOutcome run_to_state(System& sys, std::uint64_t scenario_hash,
     out.last_max_displacement = r.last_max_displacement;
     out.max_force = r.max_force;
     out.energy = r.energy;
-    out.criterion_met =
-        settings.steps ? r.last_max_displacement < params.displacement_tolerance : r.criterion_met;
+    out.criterion_met = settings.steps
+                            ? r.chunks > 0 && last_chunk_steps == params.snapshot_interval &&
+                                  r.last_max_displacement < params.displacement_tolerance
+                            : r.criterion_met;
     return r;
   };
 
@@ -157,6 +165,7 @@ RunOutcome run_to_state(System& sys, std::uint64_t scenario_hash,
     fo.max_iterations = max_iterations;
     fo.threads = settings.threads;
     fo.quiet = settings.quiet;
+    if (settings.steps) fo.progress_total = *settings.steps;
     fo.checkpoint_every = 1000;
     fo.on_checkpoint = [&](const FireState& st) {
       if (!saver.due(sys.step)) return;
@@ -200,7 +209,11 @@ RunOutcome run_to_state(System& sys, std::uint64_t scenario_hash,
       //    point the same way. The criterion is only ever judged on damped dynamics.
       DampedDynamics md(sys, settings.threads);
       const std::int64_t half = std::max<std::int64_t>(1, params.snapshot_interval / 2);
-      Progress progress("coarse fast tail", 0, 2.0, settings.quiet, sys.step);
+      Progress progress("coarse fast", settings.steps ? *settings.steps : 0, 2.0, settings.quiet,
+                        sys.step);
+      md.on_block = [&](std::int64_t step) {
+        progress.heartbeat(step, fmt::format("inside criterion chunk {}", popt.chunks_done + 1));
+      };
       while (sys.step + 2 * half <= popt.max_steps) {
         const std::vector<Vec3> x0 = sys.state.x;
         md.run(half);
@@ -250,16 +263,22 @@ RunOutcome run_to_state(System& sys, std::uint64_t scenario_hash,
           ++out.fire_iterations;  // extrapolations
         }
         progress.message(fmt::format(
-            "step {}, max displacement {:.3e} A per {} steps, max |F| {:.3e} eV/A; "
+            "tail: {}, max displacement {:.3e} A per {} steps, max |F| {:.3e} eV/A; "
             "extrapolated {:.3g} A, {:.0f} chunks ahead (decay ratio {:.4f} per {} steps, "
             "cosine {:.3f})",
-            sys.step, d, params.snapshot_interval, status.max_force, jump_max,
-            std::max(0.0, chunks_ahead), ratio, half, cosine));
+            progress.total() > 0 ? progress.toward_total(sys.step)
+                                 : fmt::format("step {}", sys.step),
+            d, params.snapshot_interval, status.max_force, jump_max, std::max(0.0, chunks_ahead),
+            ratio, half, cosine));
         if (saver.due(sys.step)) saver.write(sys, "tail", popt.chunks_done, d);
       }
       break;
     }
   }
+  if (settings.steps)
+    out.stopped_by_steps = settings.integrator == Integrator::fire
+                               ? !out.fire_converged && out.fire_iterations >= *settings.steps
+                               : !out.criterion_met;
   out.wall_seconds = saver.elapsed();
   return out;
 }

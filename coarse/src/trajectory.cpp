@@ -38,6 +38,22 @@ TrajectoryRecorder::TrajectoryRecorder(fs::path file, std::size_t particles,
                                        std::int64_t keep_bytes)
     : file_(std::move(file)), n_(particles) {
   std::error_code ec;
+  if (keep_bytes > 0) {
+    // The checkpoint says how much of the record it covers: that much must be there, in whole
+    // frames (step, time, observables, positions), or the trajectory before it is lost.
+    const auto frame_bytes = static_cast<std::int64_t>(
+        2 * sizeof(double) + kObservableCount * sizeof(double) + particles * sizeof(Vec3));
+    const auto size = fs::exists(file_, ec) ? static_cast<std::int64_t>(fs::file_size(file_, ec))
+                                            : std::int64_t{-1};
+    if (size < 0)
+      throw Error(fmt::format("{}: trajectory record missing; the checkpoint needs {} bytes of it",
+                              file_.string(), keep_bytes));
+    if (size < keep_bytes || keep_bytes % frame_bytes != 0)
+      throw Error(fmt::format(
+          "{}: truncated or corrupted trajectory record: {} bytes, the checkpoint needs {} ({} "
+          "frames of {} bytes); cannot resume",
+          file_.string(), size, keep_bytes, keep_bytes / frame_bytes, frame_bytes));
+  }
   if (fs::exists(file_, ec)) fs::resize_file(file_, static_cast<std::uintmax_t>(keep_bytes), ec);
   out_ = std::fopen(file_.c_str(), keep_bytes > 0 ? "ab" : "wb");
   if (!out_)

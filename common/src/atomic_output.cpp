@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "delam/common/error.hpp"
+#include "delam/common/output_path.hpp"
 
 namespace delam {
 namespace fs = std::filesystem;
@@ -53,33 +54,32 @@ void write_file_atomically(const fs::path& target, std::string_view text) {
   file.commit();
 }
 
-StagedDirectory::StagedDirectory(fs::path target, ExistingOutput mode)
-    : target_(std::move(target)) {
-  if (target_.empty()) throw Error("output directory: empty path");
+StagedDirectory::StagedDirectory(fs::path target, ExistingOutput mode) {
+  // The same checks as every command's -o (trailing slash, dangling link, non-empty target,
+  // leftover staging directory), so that library callers get them too.
+  target_ = normalize_output_path(target.string(), mode == ExistingOutput::resume
+                                                       ? OutputKind::resumable_directory
+                                                       : OutputKind::new_directory);
   staging_ = target_;
   staging_ += ".partial";
   std::error_code ec;
-  if (fs::exists(target_, ec) && !(fs::is_directory(target_) && fs::is_empty(target_)))
-    throw Error(fmt::format("{}: output exists and is not empty (remove it or choose another -o)",
-                            target_.string()));
-  if (fs::exists(staging_, ec)) {
-    if (mode == ExistingOutput::resume) {
-      resumed_ = true;
-      return;
-    }
-    fs::remove_all(staging_, ec);
-    if (ec)
-      throw Error(fmt::format("{}: cannot remove stale staging directory: {}", staging_.string(),
-                              ec.message()));
+  if (mode == ExistingOutput::resume && fs::exists(staging_, ec)) {
+    if (!fs::is_directory(staging_, ec))
+      throw Error(fmt::format("{}: exists and is not a directory", staging_.string()));
+    resumed_ = true;  // from here on it is never removed: it holds the interrupted run
+    return;
   }
   fs::create_directories(staging_, ec);
   if (ec)
     throw Error(
         fmt::format("{}: cannot create output directory: {}", staging_.string(), ec.message()));
+  created_ = true;
 }
 
 StagedDirectory::~StagedDirectory() {
-  if (!committed_ && !keep_) {
+  // Only a staging directory this object created is removed; an earlier one (resumed, or kept
+  // for --resume) stays exactly as it is.
+  if (created_ && !committed_ && !keep_) {
     std::error_code ec;
     fs::remove_all(staging_, ec);
   }

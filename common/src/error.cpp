@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <new>
+
 namespace delam {
 
 std::string one_line(std::string_view text) {
@@ -30,5 +32,20 @@ InputError::InputError(std::string_view file, int line, std::string_view key,
 
 InputError::InputError(std::string_view file, int line, std::string_view reason)
     : Error(fmt::format("{}: {}", location(file, line), reason)) {}
+
+std::string failure_reason(std::exception_ptr error) {
+  try {
+    if (error) std::rethrow_exception(error);
+  } catch (const std::bad_array_new_length& e) {
+    return fmt::format("out of memory: an array too large to allocate ({})", e.what());
+  } catch (const std::bad_alloc& e) {
+    return fmt::format("out of memory ({})", e.what());
+  } catch (const std::exception& e) {
+    return one_line(e.what());
+  } catch (...) {
+    return "unknown exception";
+  }
+  return "unknown failure";
+}
 
 }  // namespace delam

@@ -18,6 +18,16 @@ void write_run_manifest(const std::filesystem::path& dir, const RunManifest& m) 
   write_file_atomically(dir / "run.json", j.dump(2) + "\n");
 }
 
+void mark_run_failed(const std::filesystem::path& dir, RunManifest manifest,
+                     const std::string& reason) noexcept {
+  try {
+    manifest.status = "failed";
+    manifest.message = reason.empty() ? "failed (no reason given)" : reason;
+    write_run_manifest(dir, manifest);
+  } catch (...) {
+  }
+}
+
 RunManifest read_run_manifest(const std::filesystem::path& dir) {
   const auto file = dir / "run.json";
   std::ifstream in(file);

@@ -33,6 +33,10 @@ class DampedDynamics {
 
   bool uses_lattice_kernel() const { return fast_ != nullptr; }
 
+  /// Called with the step counter every 1024 steps inside run() (progress lines during long
+  /// chunks); it must not touch the system.
+  std::function<void(std::int64_t step)> on_block;
+
  private:
   void run_reference(std::int64_t n);
   void run_lattice(std::int64_t n);

@@ -30,6 +30,7 @@ struct FireOptions {
   int max_uphill = 2000;  ///< stop after this many consecutive P < 0 steps
   int threads = 1;
   bool quiet = false;
+  std::int64_t progress_total = 0;  ///< --steps N: progress lines count toward N (0: open-ended)
   /// Called every checkpoint_every iterations with the state (0: never).
   std::int64_t checkpoint_every = 0;
   std::function<void(const FireState&)> on_checkpoint;

@@ -24,7 +24,9 @@ struct ProtocolOptions {
   double tolerance = 0.01;                 ///< A
   std::int64_t max_steps = 2000000;        ///< stop at this timestep counter (absolute)
   bool quiet = false;                      ///< no progress lines
-  int threads = 1;                         ///< threads of the lattice kernel
+  std::string label = "coarse damped";     ///< what the progress lines say is running
+  std::int64_t target_steps = 0;  ///< --steps N: progress lines count toward N (0: the criterion)
+  int threads = 1;                ///< threads of the lattice kernel
   /// Also stop (criterion not met) once a full chunk moved less than this, A (0: never). The
   /// fast integrator uses it to hand over to its minimizer.
   double stop_below = 0;

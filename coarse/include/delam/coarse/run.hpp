@@ -43,7 +43,11 @@ struct RunOutcome {
   std::int64_t steps = 0;            ///< damped timesteps (fast: head + verification)
   std::int64_t fire_iterations = 0;  ///< fire: FIRE iterations; fast: extrapolations
   std::int64_t chunks = 0;
-  bool criterion_met = false;  ///< damped/fast: the paper's criterion held at the end
+  /// damped/fast: the paper's criterion held at the end, on a whole criterion chunk (a run cut
+  /// short by --steps in the middle of a chunk has not met it, whatever that chunk moved)
+  bool criterion_met = false;
+  /// the run ended because it used up --steps (fire: iterations) before its criterion
+  bool stopped_by_steps = false;
   bool fire_converged = false;
   double last_max_displacement = 0;  ///< A
   double max_force = 0;              ///< eV/A

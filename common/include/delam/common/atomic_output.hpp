@@ -32,13 +32,14 @@ void write_file_atomically(const std::filesystem::path& target, std::string_view
 
 /// How a StagedDirectory treats an existing target.
 enum class ExistingOutput {
-  refuse,  ///< error if the target exists and is not empty
+  refuse,  ///< error if the target exists and is not empty, or "<target>.partial" exists
   resume,  ///< reuse "<target>.partial" if present (for --resume)
 };
 
 /// An output directory built as "<target>.partial" and renamed to <target> by commit().
-/// On destruction without commit the staging directory is removed, unless keep_on_failure()
-/// was called (runs keep their checkpoints there for --resume).
+/// The target is checked by normalize_output_path (output_path.hpp). On destruction without
+/// commit a staging directory this object created is removed, unless keep_on_failure() was
+/// called (runs keep their checkpoints there for --resume); a resumed one is never removed.
 class StagedDirectory {
  public:
   StagedDirectory(std::filesystem::path target, ExistingOutput mode);
@@ -55,7 +56,7 @@ class StagedDirectory {
 
  private:
   std::filesystem::path target_, staging_;
-  bool committed_ = false, keep_ = false, resumed_ = false;
+  bool committed_ = false, keep_ = false, resumed_ = false, created_ = false;
 };
 
 }  // namespace delam

@@ -1,6 +1,7 @@
 #pragma once
 // Errors delam reports to users. Every message is a single line that names what is wrong
 // (file, line, key, value) so that the CLI can print it verbatim and exit non-zero.
+#include <exception>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -20,6 +21,10 @@ class InputError : public Error {
              std::string_view reason);
   InputError(std::string_view file, int line, std::string_view reason);
 };
+
+/// One line saying why `error` ended a command or run: its what(), with std::bad_alloc and
+/// std::bad_array_new_length said as running out of memory, anything else "unknown exception".
+std::string failure_reason(std::exception_ptr error);
 
 /// Collapse newlines/tabs so that any text fits on one message line.
 std::string one_line(std::string_view text);

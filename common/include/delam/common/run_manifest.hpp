@@ -2,9 +2,12 @@
 // Every run directory delam writes (coarse runs, exported decks, atomistic setups) carries
 // run.json: which model produced it, its scenario (a copy, scenario.toml) and its outputs, so
 // that `delam measure DIR` / `delam compare` need nothing else. Format "delam-run", version 1.
+#include <exception>
 #include <filesystem>
 #include <map>
 #include <string>
+
+#include "delam/common/error.hpp"
 
 namespace delam {
 
@@ -22,6 +25,25 @@ struct RunManifest {
 
 /// Write DIR/run.json atomically.
 void write_run_manifest(const std::filesystem::path& dir, const RunManifest& manifest);
+/// Write DIR/run.json as `manifest` with status "failed" and message `reason`. Never throws: the
+/// caller is already failing (a run.json that cannot be written is left as it was).
+void mark_run_failed(const std::filesystem::path& dir, RunManifest manifest,
+                     const std::string& reason) noexcept;
+
+/// Run `work()`, the part of a command during which DIR/run.json says "running". If it throws
+/// anything (delam::Error, std::bad_alloc, ...), run.json becomes "failed" with the reason
+/// (failure_reason) and the exception propagates: a run that dies always says so.
+template <class Work>
+void run_with_failure_status(const std::filesystem::path& dir, const RunManifest& manifest,
+                             Work&& work) {
+  try {
+    work();
+  } catch (...) {
+    mark_run_failed(dir, manifest, failure_reason(std::current_exception()));
+    throw;
+  }
+}
+
 /// Read DIR/run.json; throws delam::InputError for a missing file, unknown format or version.
 RunManifest read_run_manifest(const std::filesystem::path& dir);
 
