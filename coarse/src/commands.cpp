@@ -167,14 +167,14 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
   std::vector<std::string> resolution_notes;
   StateReport state;
   run_with_failure_status(tmp, manifest, [&] {
+    // Trajectory frames go to an append-only record (cut back to the checkpoint on --resume, which
+    // must cover it) and become trajectory.h5 (H5MD) when the run is complete.
+    TrajectoryRecorder recorder(tmp / "trajectory.record", sys.state.x.size(), keep_bytes);
     const auto lattice = scenario::coarse_lattice(s);
     fmt::print(report, "scenario {}: sheet {}\n", s.name, scenario::describe_lattice(s, lattice));
     resolution_notes = scenario::coarse_resolution_notes(s, lattice);
     for (const std::string& note : resolution_notes) fmt::print(report, "  note: {}\n", note);
 
-    // Trajectory frames go to an append-only record (cut back to the checkpoint on --resume) and
-    // become trajectory.h5 (H5MD) when the run is complete.
-    TrajectoryRecorder recorder(tmp / "trajectory.record", sys.state.x.size(), keep_bytes);
     std::int64_t chunks_seen = 0;
     const FrameSink frames = [&](const System& now, const ChunkStatus& status) {
       if (options.trajectory_every > 0 && chunks_seen++ % options.trajectory_every == 0)

@@ -50,8 +50,8 @@ TrajectoryRecorder::TrajectoryRecorder(fs::path file, std::size_t particles,
                               file_.string(), keep_bytes));
     if (size < keep_bytes || keep_bytes % frame_bytes != 0)
       throw Error(fmt::format(
-          "{}: truncated or corrupted trajectory record: {} bytes, the checkpoint needs {} ({} "
-          "frames of {} bytes); cannot resume",
+          "{}: truncated or corrupted trajectory record: {} bytes, the checkpoint needs {} ({} x "
+          "{}-byte frame); cannot resume",
           file_.string(), size, keep_bytes, keep_bytes / frame_bytes, frame_bytes));
   }
   if (fs::exists(file_, ec)) fs::resize_file(file_, static_cast<std::uintmax_t>(keep_bytes), ec);
