@@ -168,43 +168,6 @@ void remove_quietly(const fs::path& p) {
   fs::remove(p, ec);
 }
 
-/// Interrupted runs (SIGINT, SIGTERM, SIGHUP to delam) leave run.json "failed": the failed
-/// manifest is written beforehand into a side directory and the handler only renames it into place
-/// (rename is async-signal-safe), then dies of the same signal. A Ctrl-C also reaches LAMMPS
-/// (same foreground process group); a signal sent to delam alone does not stop it.
-class InterruptGuard {
- public:
-  InterruptGuard(const fs::path& dir, RunManifest failed) {
-    side_ = dir / ".delam-interrupted";
-    std::error_code ec;
-    fs::create_directories(side_, ec);
-    failed.status = "failed";
-    failed.message =
-        fmt::format("interrupted: delam was stopped by a signal while LAMMPS ran (log: {})",
-                    (dir / RunFiles::log).string());
-    write_run_manifest(side_, failed);
-    std::snprintf(from_, sizeof from_, "%s", (side_ / "run.json").c_str());
-    std::snprintf(to_, sizeof to_, "%s", (dir / "run.json").c_str());
-    for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, &InterruptGuard::handle);
-  }
-  ~InterruptGuard() {
-    for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, SIG_DFL);
-    std::error_code ec;
-    fs::remove_all(side_, ec);
-  }
-  InterruptGuard(const InterruptGuard&) = delete;
-  InterruptGuard& operator=(const InterruptGuard&) = delete;
-
- private:
-  static void handle(int sig) {
-    ::rename(from_, to_);
-    std::signal(sig, SIG_DFL);
-    ::raise(sig);
-  }
-  fs::path side_;
-  static inline char from_[4096], to_[4096];
-};
-
 }  // namespace
 
 RunResult run(const fs::path& dir, const RunOptions& opt, std::ostream& report) {
@@ -259,7 +222,13 @@ RunResult run(const fs::path& dir, const RunOptions& opt, std::ostream& report) 
   RunResult r;
   std::string message;
   run_with_failure_status(dir, rd.manifest, [&] {
-    const InterruptGuard guard(dir, rd.manifest);
+    // A Ctrl-C also reaches LAMMPS (same foreground process group); a signal sent to delam alone
+    // does not stop it.
+    RunManifest interrupted = rd.manifest;
+    interrupted.message =
+        fmt::format("interrupted: delam was stopped by a signal while LAMMPS ran (log: {})",
+                    (dir / RunFiles::log).string());
+    const InterruptedRunGuard guard(dir, interrupted);
     if (!opt.quiet) fmt::print(report, "running: {}\n  in {}\n", command, dir.string());
 
     RunMonitor monitor([&](const std::string& line) {

@@ -5,6 +5,7 @@
 
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "delam/coarse/checkpoint.hpp"
@@ -167,6 +168,13 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
   std::vector<std::string> resolution_notes;
   StateReport state;
   run_with_failure_status(tmp, manifest, [&] {
+    // Ctrl-C / kill: run.json says so (kill -9 cannot be caught: run.json then stays "running").
+    RunManifest interrupted = manifest;
+    interrupted.message = fmt::format(
+        "interrupted by a signal; {} keeps the last checkpoint: run again with --resume",
+        tmp.string());
+    std::optional<InterruptedRunGuard> interrupt_guard;
+    interrupt_guard.emplace(tmp, interrupted);
     // Trajectory frames go to an append-only record (cut back to the checkpoint on --resume, which
     // must cover it) and become trajectory.h5 (H5MD) when the run is complete.
     TrajectoryRecorder recorder(tmp / "trajectory.record", sys.state.x.size(), keep_bytes);
@@ -270,6 +278,7 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
     std::error_code ec;
     fs::remove(tmp / "checkpoint.bin", ec);
     fs::remove(recorder.file(), ec);
+    interrupt_guard.reset();  // its side directory must not move with DIR
     staged.commit();
   });
   const bool paper_protocol = res.integrator != Integrator::fire;

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <csignal>
+#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -26,6 +28,34 @@ void mark_run_failed(const std::filesystem::path& dir, RunManifest manifest,
     write_run_manifest(dir, manifest);
   } catch (...) {
   }
+}
+
+namespace {
+char interrupted_from[4096], interrupted_to[4096];
+
+void rename_interrupted_manifest(int sig) {
+  ::rename(interrupted_from, interrupted_to);
+  std::signal(sig, SIG_DFL);
+  ::raise(sig);
+}
+}  // namespace
+
+InterruptedRunGuard::InterruptedRunGuard(const std::filesystem::path& dir,
+                                         RunManifest interrupted) {
+  side_ = dir / ".delam-interrupted";
+  std::error_code ec;
+  std::filesystem::create_directories(side_, ec);
+  interrupted.status = "failed";
+  write_run_manifest(side_, interrupted);
+  std::snprintf(interrupted_from, sizeof interrupted_from, "%s", (side_ / "run.json").c_str());
+  std::snprintf(interrupted_to, sizeof interrupted_to, "%s", (dir / "run.json").c_str());
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, &rename_interrupted_manifest);
+}
+
+InterruptedRunGuard::~InterruptedRunGuard() {
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, SIG_DFL);
+  std::error_code ec;
+  std::filesystem::remove_all(side_, ec);
 }
 
 RunManifest read_run_manifest(const std::filesystem::path& dir) {

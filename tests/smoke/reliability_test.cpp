@@ -52,7 +52,7 @@ std::map<std::string, std::string> snapshot(const fs::path& dir) {
 
 /// A real interrupted run: DIR.partial with scenario.toml, run.json "running", checkpoint.bin
 /// and trajectory.record, as `kill -9` leaves it.
-fs::path interrupted_run(const TempDir& dir, const std::string& name) {
+fs::path interrupted_run(const TempDir& dir, const std::string& name, int signal = SIGKILL) {
   const fs::path out = dir / name, partial = dir / (name + ".partial");
   std::vector<std::string> args{
       DELAM_BINARY,         "coarse", "run", kSmoke, "-o", out.string(), "--steps", "2000000",
@@ -70,7 +70,7 @@ fs::path interrupted_run(const TempDir& dir, const std::string& name) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   while (!fs::exists(partial / "checkpoint.bin") && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  ::kill(pid, SIGKILL);
+  ::kill(pid, signal);
   int status = 0;
   ::waitpid(pid, &status, 0);
   EXPECT_TRUE(fs::exists(partial / "checkpoint.bin"));
@@ -161,6 +161,22 @@ TEST(Reliability, ARunThatDiesInItsOutputsLeavesRunJsonFailedWithTheReason) {
   EXPECT_NE(manifest["message"].get<std::string>().find("final.vtk"), std::string::npos)
       << manifest.dump();
   EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Reliability, ARunStoppedByASignalSaysSoInRunJson) {
+  TempDir dir("delam-smoke-sigterm");
+  const fs::path out = interrupted_run(dir, "run", SIGTERM);
+  const auto manifest = read_json(dir / "run.partial" / "run.json");
+  EXPECT_EQ(manifest["status"], "failed") << manifest.dump();
+  EXPECT_NE(manifest["message"].get<std::string>().find("interrupted by a signal"),
+            std::string::npos)
+      << manifest.dump();
+  EXPECT_TRUE(fs::exists(dir / "run.partial" / "checkpoint.bin"));
+  const CommandOutput r = run_delam(
+      {"coarse", "run", kSmoke, "-o", out.string(), "--resume", "--steps", "20000", "-q"});
+  ASSERT_TRUE(r.result.ok()) << r.output;
+  EXPECT_EQ(read_json(out / "run.json")["status"], "complete");
+  EXPECT_FALSE(fs::exists(out / ".delam-interrupted"));
 }
 
 TEST(Reliability, NoCommandWritesOverOneOfItsInputs) {

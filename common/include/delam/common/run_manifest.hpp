@@ -44,6 +44,21 @@ void run_with_failure_status(const std::filesystem::path& dir, const RunManifest
   }
 }
 
+/// While alive, SIGINT, SIGTERM and SIGHUP leave DIR/run.json as `interrupted` with status
+/// "failed" before the process dies of the same signal: that manifest is written beforehand to
+/// DIR/.delam-interrupted/ and the handler only renames it into place (rename is
+/// async-signal-safe). One guard at a time; destroy it before DIR is moved.
+class InterruptedRunGuard {
+ public:
+  InterruptedRunGuard(const std::filesystem::path& dir, RunManifest interrupted);
+  ~InterruptedRunGuard();
+  InterruptedRunGuard(const InterruptedRunGuard&) = delete;
+  InterruptedRunGuard& operator=(const InterruptedRunGuard&) = delete;
+
+ private:
+  std::filesystem::path side_;
+};
+
 /// Read DIR/run.json; throws delam::InputError for a missing file, unknown format or version.
 RunManifest read_run_manifest(const std::filesystem::path& dir);
 
