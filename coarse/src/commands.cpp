@@ -5,6 +5,7 @@
 
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "delam/coarse/checkpoint.hpp"
@@ -165,14 +166,21 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
   std::vector<std::string> resolution_notes;
   StateReport state;
   run_with_failure_status(tmp, manifest, [&] {
+    // Ctrl-C / kill: run.json says so (kill -9 cannot be caught: run.json then stays "running").
+    RunManifest interrupted = manifest;
+    interrupted.message = fmt::format(
+        "interrupted by a signal; {} keeps the last checkpoint: run again with --resume",
+        tmp.string());
+    std::optional<InterruptedRunGuard> interrupt_guard;
+    interrupt_guard.emplace(tmp, interrupted);
+    // Trajectory frames go to an append-only record (cut back to the checkpoint on --resume, which
+    // must cover it) and become trajectory.h5 (H5MD) when the run is complete.
+    TrajectoryRecorder recorder(tmp / "trajectory.record", sys.state.x.size(), keep_bytes);
     const auto lattice = scenario::coarse_lattice(s);
     fmt::print(report, "scenario {}: sheet {}\n", s.name, scenario::describe_lattice(s, lattice));
     resolution_notes = scenario::coarse_resolution_notes(s, lattice);
     for (const std::string& note : resolution_notes) fmt::print(report, "  note: {}\n", note);
 
-    // Trajectory frames go to an append-only record (cut back to the checkpoint on --resume) and
-    // become trajectory.h5 (H5MD) when the run is complete.
-    TrajectoryRecorder recorder(tmp / "trajectory.record", sys.state.x.size(), keep_bytes);
     if (keep_bytes == 0 && options.trajectory_every > 0) {
       // The start state (the flat sheet, step 0) is the trajectory's first frame.
       std::vector<Vec3> start_force(sys.state.x.size());
@@ -279,6 +287,7 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
     std::error_code ec;
     fs::remove(tmp / "checkpoint.bin", ec);
     fs::remove(recorder.file(), ec);
+    interrupt_guard.reset();  // its side directory must not move with DIR
     staged.commit();
   });
   const bool paper_protocol = res.integrator != Integrator::fire;
