@@ -3,9 +3,8 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 add_library(delam_coarse
   src/topology.cpp
   src/model.cpp
-  src/terms/bond_harmonic.cpp
-  src/terms/improper_harmonic.cpp
-  src/terms/external.cpp
+  src/reference_driver.cpp
+  src/force_field.cpp
   src/dynamics.cpp
   src/protocol.cpp
   src/lammps_files.cpp

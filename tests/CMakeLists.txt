@@ -17,6 +17,7 @@ add_executable(delam_unit_tests
   unit/dynamics_test.cpp
   unit/lammps_data_test.cpp
   unit/lattice_kernel_test.cpp
+  unit/force_field_test.cpp
   unit/run_test.cpp)
 target_link_libraries(delam_unit_tests PRIVATE delam_test_support GTest::gtest_main)
 delam_set_target_options(delam_unit_tests)

@@ -28,23 +28,31 @@ using nlohmann::json;
 namespace {
 
 void print_energies(std::ostream& out, const Energies& e, double kinetic) {
-  fmt::print(out,
-             "energy (eV): bond {:.10g}  improper {:.10g}  wall {:.10g}  indent {:.10g}  "
-             "adhesion {:.10g}  edge_springs {:.10g}  nuclei {:.10g}  potential {:.10g}  kinetic "
-             "{:.10g}\n",
-             e.bond, e.improper, e.wall, e.indent, e.adhesion, e.edge_springs, e.nuclei,
-             e.potential(), kinetic);
+  std::string line = "energy (eV):";
+  for (const TermInfo& t : kTerms) line += fmt::format(" {} {:.10g} ", t.name, e.*t.energy);
+  fmt::print(out, "{} potential {:.10g}  kinetic {:.10g}\n", line, e.potential(), kinetic);
 }
 
 json energies_json(const Energies& e) {
-  return {{"bond", e.bond},     {"improper", e.improper},    {"wall", e.wall},
-          {"indent", e.indent}, {"adhesion", e.adhesion},    {"edge_springs", e.edge_springs},
-          {"nuclei", e.nuclei}, {"potential", e.potential()}};
+  json j;
+  for (const TermInfo& t : kTerms) j[std::string(t.name)] = e.*t.energy;
+  j["potential"] = e.potential();
+  return j;
+}
+
+/// The lj adhesion's resolved parameters (constant-adhesion summaries stay as they were).
+json lj_adhesion_json(const scenario::Scenario& s) {
+  const auto& c = s.coarse;
+  return {{"adhesion", "lj"},
+          {"adhesion_lj_epsilon_eV", c.adhesion_lj_epsilon},
+          {"adhesion_lj_sigma_A", c.adhesion_lj_sigma},
+          {"adhesion_lj_cutoff_A", c.adhesion_lj_cutoff},
+          {"adhesion_lj_carbons_per_particle", scenario::lj_carbons_per_particle(s)}};
 }
 
 json parameters_json(const scenario::Scenario& s) {
   const auto& c = s.coarse;
-  return {
+  json j = {
       {"layers", s.sheet.layers},
       {"boundary", s.sheet.boundary == scenario::Boundary::open ? "open" : "periodic"},
       {"lattice_A", c.lattice},
@@ -64,6 +72,8 @@ json parameters_json(const scenario::Scenario& s) {
       {"displacement_tolerance_A", c.displacement_tolerance},
       {"max_steps", c.max_steps},
       {"stress_volume_A3", c.stress_area * c.layer_thickness * s.sheet.layers}};
+  if (c.adhesion == scenario::AdhesionKind::lj) j.update(lj_adhesion_json(s));
+  return j;
 }
 
 }  // namespace

@@ -4,36 +4,17 @@
 
 #include <cmath>
 
-#include "delam/coarse/lattice_kernel.hpp"
 #include "delam/common/error.hpp"
 #include "delam/common/units.hpp"
 
 namespace delam::coarse {
 
-namespace {
-// Below this size thread start-up costs more than it saves.
-constexpr std::size_t kMinParticlesPerThread = 10000;
-}  // namespace
-
 DampedDynamics::DampedDynamics(System& sys, int threads)
-    : sys_(sys), threads_(std::max(1, threads)) {
-  if (sys_.lattice) {
-    const int usable =
-        static_cast<int>(std::max<std::size_t>(1, sys_.state.x.size() / kMinParticlesPerThread));
-    fast_ = std::make_unique<LatticeForces>(*sys_.lattice, sys_.model, std::min(threads_, usable));
-  }
-}
+    : sys_(sys), forces_(make_force_field(sys, threads)) {}
 
 DampedDynamics::~DampedDynamics() = default;
 
 void DampedDynamics::run(std::int64_t n) {
-  if (fast_)
-    run_lattice(n);
-  else
-    run_reference(n);
-}
-
-void DampedDynamics::run_lattice(std::int64_t n) {
   State& st = sys_.state;
   const std::size_t count = st.x.size();
   const auto ncount = static_cast<std::int64_t>(count);
@@ -44,14 +25,19 @@ void DampedDynamics::run_lattice(std::int64_t n) {
   double* xs[3] = {x.x.data(), x.y.data(), x.z.data()};
   double* vs[3] = {v.x.data(), v.y.data(), v.z.data()};
   double* fs[3] = {f.x.data(), f.y.data(), f.z.data()};
-  const int threads = fast_->threads();
+  const int threads = forces_->threads();
   // f = F(x) (eV/A); LAMMPS adds -gamma v in post_force, fused below into the kick loops.
   auto forces = [&] {
     try {
-      fast_->compute(x, f);
+      forces_->compute(x, f);
     } catch (const Error& e) {
       throw Error(fmt::format("step {}: {}", sys_.step, e.what()));
     }
+  };
+  auto check_finite = [&] {
+    if (auto bad = first_non_finite(st.x); bad >= 0)
+      throw Error(fmt::format("step {}: particle {} has a non-finite position (the run exploded)",
+                              sys_.step, sys_.ids[static_cast<std::size_t>(bad)]));
   };
   // Setup (LAMMPS `run`): f = F(x) - gamma v at the current velocity.
   forces();
@@ -76,72 +62,24 @@ void DampedDynamics::run_lattice(std::int64_t n) {
       }
     if ((sys_.step & 1023) == 0) {
       from_soa(x, st.x);
-      if (auto bad = first_non_finite(st.x); bad >= 0)
-        throw Error(fmt::format("step {}: particle {} has a non-finite position (the run exploded)",
-                                sys_.step, sys_.ids[static_cast<std::size_t>(bad)]));
+      check_finite();
     }
   }
   from_soa(x, st.x);
   from_soa(v, st.v);
   from_soa(f, st.f);
-  if (auto bad = first_non_finite(st.x); bad >= 0)
-    throw Error(fmt::format("step {}: particle {} has a non-finite position (the run exploded)",
-                            sys_.step, sys_.ids[static_cast<std::size_t>(bad)]));
-}
-
-void DampedDynamics::run_reference(std::int64_t n) {
-  State& s = sys_.state;
-  const std::size_t count = s.x.size();
-  const double dt = sys_.model.timestep;
-  const double dtfm = 0.5 * dt * metal::ftm2v / sys_.model.mass;
-  auto compute_forces = [&] {
-    try {
-      evaluate_reference(sys_, sys_.state.f, EvalOptions{});
-    } catch (const Error& e) {
-      throw Error(fmt::format("step {}: {}", sys_.step, e.what()));
-    }
-  };
-  compute_forces();
-  for (std::int64_t k = 0; k < n; ++k) {
-    for (std::size_t i = 0; i < count; ++i) {
-      s.v[i] += dtfm * s.f[i];
-      s.x[i] += dt * s.v[i];
-    }
-    ++sys_.step;
-    compute_forces();
-    for (std::size_t i = 0; i < count; ++i) s.v[i] += dtfm * s.f[i];
-    if ((sys_.step & 1023) == 0) {
-      if (auto bad = first_non_finite(s.x); bad >= 0)
-        throw Error(fmt::format("step {}: particle {} has a non-finite position (the run exploded)",
-                                sys_.step, sys_.ids[static_cast<std::size_t>(bad)]));
-    }
-  }
-  if (auto bad = first_non_finite(s.x); bad >= 0)
-    throw Error(fmt::format("step {}: particle {} has a non-finite position (the run exploded)",
-                            sys_.step, sys_.ids[static_cast<std::size_t>(bad)]));
+  check_finite();
 }
 
 Energies DampedDynamics::energies(double* max_force) const {
-  if (fast_) {
-    const SoA x = to_soa(sys_.state.x);
-    SoA f;
-    f.resize(x.size());
-    const Energies e = fast_->compute(x, f);
-    if (max_force) {
-      double m = 0;
-      for (std::size_t i = 0; i < x.size(); ++i)
-        m = std::max(m, f.x[i] * f.x[i] + f.y[i] * f.y[i] + f.z[i] * f.z[i]);
-      *max_force = std::sqrt(m);
-    }
-    return e;
-  }
-  std::vector<Vec3> f(sys_.state.x.size());
-  EvalOptions opt;
-  opt.damping = false;
-  Energies e = evaluate_reference(sys_, f, opt).energy;
+  const SoA x = to_soa(sys_.state.x);
+  SoA f;
+  f.resize(x.size());
+  const Energies e = forces_->compute(x, f);
   if (max_force) {
     double m = 0;
-    for (const Vec3& fi : f) m = std::max(m, dot(fi, fi));
+    for (std::size_t i = 0; i < x.size(); ++i)
+      m = std::max(m, f.x[i] * f.x[i] + f.y[i] * f.y[i] + f.z[i] * f.z[i]);
     *max_force = std::sqrt(m);
   }
   return e;

@@ -201,8 +201,18 @@ std::string format_model_lmp(const scenario::Scenario& s, const System& sys) {
   append(b,
          "\n# ---- integration and the model's fixes (this order is delam's force order) ----\n");
   append(b, "fix             integrate all nve\n");
-  append(b, "fix             adhesion all addforce 0.0 0.0 {}   # eV/A, on every particle\n",
-         -c.adhesion_force);
+  if (m.adhesion.kind == scenario::AdhesionKind::lj) {
+    const LjWall126& lj = m.adhesion.lj;
+    append(b,
+           "# adhesion = \"lj\": E = 4 eps [(sigma/z)^12 - (sigma/z)^6] - E(r_c) per particle, "
+           "eps = {} eV\n# (model A's wall x {:.10g} carbon atoms per particle)\n",
+           lj.epsilon, scenario::lj_carbons_per_particle(s));
+    append(b, "fix             adhesion all wall/lj126 zlo 0.0 {} {} {} units box\n", lj.epsilon,
+           lj.sigma, lj.cutoff);
+  } else {
+    append(b, "fix             adhesion all addforce 0.0 0.0 {}   # eV/A, on every particle\n",
+           -c.adhesion_force);
+  }
   append(b, "region          substrate plane 0 0 0 0 0 1 units box\n");
   append(
       b,
@@ -282,9 +292,9 @@ void write_lammps_deck(const scenario::Scenario& s, const System& sys,
          "f_snapshot[3])^2)\"\n");
   append(b, "compute         max_moved all reduce max v_moved\n");
   append(b, "thermo          ${{thermo_every}}\n");
-  append(b,
-         "thermo_style    custom step pe v_e_bond v_e_improper v_e_wall v_e_indent v_e_adhesion "
-         "v_e_edge v_e_nuclei fmax c_max_moved\n");
+  std::string energy_columns;
+  for (const TermInfo& t : kTerms) energy_columns += fmt::format(" v_{}", t.lammps_variable);
+  append(b, "thermo_style    custom step pe{} fmax c_max_moved\n", energy_columns);
   append(b, "thermo_modify   norm no format float %.10g\n");
   append(b,
          "dump            trajectory all custom ${{chunk}} traj.dump id x y z xu yu zu fx fy fz "

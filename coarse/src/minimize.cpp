@@ -6,7 +6,7 @@
 #include <deque>
 #include <vector>
 
-#include "delam/coarse/lattice_kernel.hpp"
+#include "delam/coarse/force_field.hpp"
 #include "delam/common/error.hpp"
 #include "delam/common/progress.hpp"
 #include "delam/common/units.hpp"
@@ -15,22 +15,12 @@ namespace delam::coarse {
 
 FireResult minimize_fire(System& sys, const FireOptions& o) {
   const std::size_t n = sys.state.x.size();
-  std::unique_ptr<LatticeForces> fast;
-  if (sys.lattice) fast = std::make_unique<LatticeForces>(*sys.lattice, sys.model, o.threads);
+  const std::unique_ptr<ForceField> field = make_force_field(sys, o.threads);
   SoA x = to_soa(sys.state.x), v, f;
   v.resize(n);
   v.fill(0.0);
   f.resize(n);
-  std::vector<Vec3> fa(n);
-  auto forces = [&]() -> Energies {
-    if (fast) return fast->compute(x, f);
-    from_soa(x, sys.state.x);
-    EvalOptions opt;
-    opt.damping = false;
-    const Energies e = evaluate_reference(sys, fa, opt).energy;
-    f = to_soa(fa);
-    return e;
-  };
+  auto forces = [&]() -> Energies { return field->compute(x, f); };
   auto max_force = [&] {
     double m = 0;
     for (std::size_t i = 0; i < n; ++i)

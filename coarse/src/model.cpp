@@ -27,8 +27,11 @@ Model build_model(const scenario::Scenario& s, const scenario::SheetLattice& lat
     const double r = p.diameter_nm * 5;  // radius in A
     m.indenters.push_back({{p.center_nm.x * 10, p.center_nm.y * 10, r}, r, c.indent_k});
   }
-  m.adhesion.force = {0, 0, -c.adhesion_force};
-  m.adhesion.all_particles = true;
+  m.adhesion.kind = c.adhesion;
+  m.adhesion.constant.force_z = -c.adhesion_force;
+  if (c.adhesion == scenario::AdhesionKind::lj)
+    m.adhesion.lj =
+        LjWall126::make(c.adhesion_lj_epsilon, c.adhesion_lj_sigma, c.adhesion_lj_cutoff);
   m.damping = c.damping;
   m.mass = c.mass;
   m.timestep = c.timestep;
@@ -95,9 +98,13 @@ System build_flat_sheet(const scenario::Scenario& s) {
 }
 
 Evaluation evaluate_reference(const System& sys, std::span<Vec3> f, const EvalOptions& opt) {
+  return evaluate_reference(sys, sys.state.x, f, opt);
+}
+
+Evaluation evaluate_reference(const System& sys, std::span<const Vec3> x, std::span<Vec3> f,
+                              const EvalOptions& opt) {
   const Model& m = sys.model;
-  const std::size_t n = sys.state.x.size();
-  std::span<const Vec3> x = sys.state.x;
+  const std::size_t n = x.size();
   std::fill(f.begin(), f.end(), Vec3{});
   Evaluation ev;
   if (opt.virial) ev.virial.assign(n, Virial{});
@@ -105,12 +112,13 @@ Evaluation evaluate_reference(const System& sys, std::span<Vec3> f, const EvalOp
   const Accumulators acc{f, ev.virial, ev.pe};
   ev.energy.bond = compute_bonds(m.bond, sys.topology.bonds, m.box, x, acc);
   ev.energy.improper = compute_impropers(m.improper, sys.topology.quads, m.box, x, acc);
-  ev.energy.adhesion = compute_constant_force(m.adhesion, x, f);
+  ev.energy.adhesion = compute_adhesion(m.adhesion, x, f);
   ev.energy.wall = compute_wall(m.wall, x, f);
   ev.energy.indent = compute_indenters(m.indenters, m.box, x, f);
   ev.energy.edge_springs = compute_edge_springs(m.edge, x, f);
   for (const auto& nu : m.nuclei) ev.energy.nuclei += compute_constant_force(nu, x, f);
-  if (opt.damping && m.damping > 0) apply_viscous_damping(m.damping, sys.state.v, f);
+  if (opt.damping && m.damping > 0)  // fix viscous: F = -gamma v
+    for (std::size_t i = 0; i < n; ++i) f[i] -= m.damping * sys.state.v[i];
   return ev;
 }
 

@@ -67,6 +67,9 @@ double max_angular_frequency(const scenario::Scenario& s) {
     v = hv;
   }
   lambda += 2 * s.coarse.wall_epsilon;  // the wall's stiffness adds to the z diagonal
+  if (s.coarse.adhesion == scenario::AdhesionKind::lj)  // and the lj wall's at its minimum:
+    lambda += 36 * std::pow(2.0, -1.0 / 3.0) * 2 * s.coarse.adhesion_lj_epsilon /  // 57.1 eps
+              (s.coarse.adhesion_lj_sigma * s.coarse.adhesion_lj_sigma);           // / sigma^2
   return std::sqrt(std::max(lambda, 0.0) * metal::ftm2v / s.coarse.mass);
 }
 

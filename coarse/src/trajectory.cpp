@@ -16,21 +16,28 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kObservables[] = {
-    "energy_bond",     "energy_improper",     "energy_wall",   "energy_indent",
-    "energy_adhesion", "energy_edge_springs", "energy_nuclei", "energy_potential",
-    "max_force",       "max_displacement"};
-constexpr int kObservableCount = 10;
+// The term table's energies, then the potential, max |F| and max displacement.
+constexpr int kObservableCount = static_cast<int>(kTerms.size()) + 3;
+
+std::string observable_name(int k) {
+  const int terms = static_cast<int>(kTerms.size());
+  if (k < terms) return std::string(kTerms[static_cast<std::size_t>(k)].observable);
+  return k == terms ? "energy_potential" : k == terms + 1 ? "max_force" : "max_displacement";
+}
 
 void observables_of(const ChunkStatus& st, double out[kObservableCount]) {
   const Energies& e = st.energy;
-  const double values[kObservableCount] = {
-      e.bond,         e.improper, e.wall,        e.indent,     e.adhesion,
-      e.edge_springs, e.nuclei,   e.potential(), st.max_force, st.max_displacement};
-  std::memcpy(out, values, sizeof values);
+  int k = 0;
+  for (const TermInfo& t : kTerms) out[k++] = e.*t.energy;
+  out[k++] = e.potential();
+  out[k++] = st.max_force;
+  out[k++] = st.max_displacement;
 }
 
-const char* unit_of(int k) { return k < 8 ? "eV" : k == 8 ? "eV Angstrom-1" : "Angstrom"; }
+const char* unit_of(int k) {
+  const int terms = static_cast<int>(kTerms.size());
+  return k <= terms ? "eV" : k == terms + 1 ? "eV Angstrom-1" : "Angstrom";
+}
 
 }  // namespace
 
@@ -90,7 +97,7 @@ void write_run_h5md(const fs::path& h5md, const fs::path& record, const System& 
   auto frame = [&](std::int64_t step, double time, const double* obs, const Vec3* pos) {
     writer.append_position(step, time, pos);
     for (int k = 0; k < kObservableCount; ++k)
-      writer.append_observable(kObservables[k], step, time, obs[k], unit_of(k));
+      writer.append_observable(observable_name(k), step, time, obs[k], unit_of(k));
   };
   std::int64_t step = -1;
   double time = 0, obs[kObservableCount];

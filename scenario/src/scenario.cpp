@@ -5,8 +5,10 @@
 #include <cctype>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <sstream>
+#include <utility>
 
 #include "delam/common/error.hpp"
 #include "delam/scenario/lattice.hpp"
@@ -45,6 +47,17 @@ diameter_nm = 8.0
 )";
 }
 
+double lj_carbons_per_particle(const Scenario& s) {
+  const double d = s.atomistic.bond_length, a = s.coarse.lattice;
+  const double rho = 4 / (3 * std::sqrt(3.0) * d * d);  // graphene atoms per A^2
+  return s.sheet.layers * rho * (std::sqrt(3.0) / 2) * a * a;
+}
+
+LjAdhesion lj_adhesion_defaults(const Scenario& s) {
+  const LjWallParams& lj = s.atomistic.lj;
+  return {lj.epsilon * lj_carbons_per_particle(s), lj.sigma, lj.cutoff};
+}
+
 namespace {
 
 Vec2 read_vec2(TomlTable& t, std::string_view key) {
@@ -81,7 +94,26 @@ void read_coarse(TomlTable t, CoarseParams& c) {
   pos("k_stretch", c.k_stretch);
   nonneg("k_bend", c.k_bend);
   c.bending_kernel = static_cast<BendingKernel>(t.choice("bending_kernel", {"lammps", "exact"}, 0));
+  c.adhesion = static_cast<AdhesionKind>(t.choice("adhesion", {"constant", "lj"}, 0));
+  if (c.adhesion == AdhesionKind::lj) {
+    if (t.has("adhesion_force"))
+      t.fail("adhesion_force", "applies to adhesion = \"constant\" only (adhesion = \"lj\")");
+    // NaN: not given; resolved from [atomistic.lj] once that table is read.
+    for (auto [key, field] : {std::pair{"adhesion_lj_epsilon", &c.adhesion_lj_epsilon},
+                              std::pair{"adhesion_lj_sigma", &c.adhesion_lj_sigma},
+                              std::pair{"adhesion_lj_cutoff", &c.adhesion_lj_cutoff}}) {
+      *field = t.number(key, std::numeric_limits<double>::quiet_NaN());
+      if (!std::isnan(*field)) positive(t, key, *field);
+    }
+    if (!std::isnan(c.adhesion_lj_sigma) && !std::isnan(c.adhesion_lj_cutoff) &&
+        c.adhesion_lj_cutoff <= std::pow(2.0, 1.0 / 6.0) * c.adhesion_lj_sigma)
+      t.fail("adhesion_lj_cutoff", "must exceed the LJ minimum 2^(1/6) adhesion_lj_sigma");
+  } else {
+    for (const char* key : {"adhesion_lj_epsilon", "adhesion_lj_sigma", "adhesion_lj_cutoff"})
+      if (t.has(key)) t.fail(key, "applies to adhesion = \"lj\" only (adhesion = \"constant\")");
+  }
   nonneg("adhesion_force", c.adhesion_force);
+  if (c.adhesion == AdhesionKind::lj) c.adhesion_force = 0;  // switched off
   pos("wall_epsilon", c.wall_epsilon);
   pos("wall_cutoff", c.wall_cutoff);
   pos("indent_k", c.indent_k);
@@ -255,6 +287,23 @@ Scenario parse_scenario(std::string_view text, const std::string& origin) {
     read_atomistic(*atomistic, s.atomistic);
   } else {
     s.atomistic.protocol.contact_distance = 2.0 * s.atomistic.lj.sigma;
+  }
+
+  if (s.coarse.adhesion == AdhesionKind::lj) {
+    // Omitted lj keys take model A's wall, resolved here so every model reads the same values.
+    const LjAdhesion d = lj_adhesion_defaults(s);
+    CoarseParams& c = s.coarse;
+    if (std::isnan(c.adhesion_lj_epsilon)) c.adhesion_lj_epsilon = d.epsilon;
+    if (std::isnan(c.adhesion_lj_sigma)) c.adhesion_lj_sigma = d.sigma;
+    if (std::isnan(c.adhesion_lj_cutoff)) c.adhesion_lj_cutoff = d.cutoff;
+    if (c.adhesion_lj_cutoff <= std::pow(2.0, 1.0 / 6.0) * c.adhesion_lj_sigma) {
+      const auto coarse = root.table("coarse");
+      throw InputError(
+          origin, coarse ? coarse->line() : 0,
+          fmt::format("coarse.adhesion = \"lj\": cutoff {} A must exceed the LJ "
+                      "minimum 2^(1/6) sigma = {:.6g} A",
+                      c.adhesion_lj_cutoff, std::pow(2.0, 1.0 / 6.0) * c.adhesion_lj_sigma));
+    }
   }
 
   SheetLattice lat = coarse_lattice(s);

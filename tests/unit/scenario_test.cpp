@@ -187,11 +187,64 @@ INSTANTIATE_TEST_SUITE_P(
                 "",
                 "[coarse]\nbending_kernel = \"fast\"\n",
                 {"case.toml:11", "coarse.bending_kernel", "\"fast\""}},
+        BadCase{"adhesion_kind",
+                "",
+                "[coarse]\nadhesion = \"morse\"\n",
+                {"case.toml:11", "coarse.adhesion", "\"morse\"", "\"constant\" | \"lj\""}},
+        BadCase{"adhesion_lj_key_with_constant",
+                "",
+                "[coarse]\nadhesion_lj_sigma = 2.0\n",
+                {"case.toml:11", "coarse.adhesion_lj_sigma", "2.0", "adhesion = \"lj\" only"}},
+        BadCase{"adhesion_force_with_lj",
+                "",
+                "[coarse]\nadhesion = \"lj\"\nadhesion_force = 0.002\n",
+                {"case.toml:12", "coarse.adhesion_force", "0.002", "\"constant\" only"}},
+        BadCase{"adhesion_lj_negative",
+                "",
+                "[coarse]\nadhesion = \"lj\"\nadhesion_lj_epsilon = -0.3\n",
+                {"case.toml:12", "coarse.adhesion_lj_epsilon", "-0.3", "positive"}},
+        BadCase{"adhesion_lj_cutoff_inside_minimum",
+                "",
+                "[coarse]\nadhesion = \"lj\"\nadhesion_lj_sigma = 3.0\nadhesion_lj_cutoff = 3.0\n",
+                {"case.toml:13", "coarse.adhesion_lj_cutoff", "3.0", "2^(1/6)"}},
+        BadCase{"adhesion_lj_unknown_key",
+                "",
+                "[coarse]\nadhesion = \"lj\"\nadhesion_lj_eps = 0.3\n",
+                {"case.toml:12", "coarse.adhesion_lj_eps", "unknown key"}},
         BadCase{"tiny_sheet",
                 "[40.0, 40.0]",
                 "[1.0, 1.0]",
                 {"case.toml:4", "sheet.size_nm", "too small"}}),
     [](const auto& p) { return std::string(p.param.name); });
+
+TEST(Scenario, LjAdhesionDefaultsToModelAsWallPerCgParticle) {
+  // Omitted keys: model A's wall (eps 0.04 eV, sigma 1 A, cutoff 25 A) with eps x N_C, N_C =
+  // n rho (sqrt 3 / 2) a^2, rho = 4 / (3 sqrt 3 d^2) (0.3946 /A^2 at d = 1.39675 A).
+  const Scenario constant = parse_scenario(std::string(kBase), "t");
+  EXPECT_EQ(constant.coarse.adhesion, AdhesionKind::constant);
+  EXPECT_EQ(constant.coarse.adhesion_lj_epsilon, 0.0);
+
+  std::string text = std::string(kBase) + "[coarse]\nadhesion = \"lj\"\n";
+  const Scenario s = parse_scenario(text, "t");
+  ASSERT_EQ(s.coarse.adhesion, AdhesionKind::lj);
+  const double d = 1.39675, rho = 4 / (3 * std::sqrt(3.0) * d * d);
+  EXPECT_NEAR(rho, 0.3946, 1e-4);
+  const double carbons = rho * std::sqrt(3.0) / 2 * 25.0;
+  EXPECT_NEAR(lj_carbons_per_particle(s), carbons, 1e-12);
+  EXPECT_NEAR(s.coarse.adhesion_lj_epsilon, 0.04 * carbons, 1e-12);
+  EXPECT_EQ(s.coarse.adhesion_lj_sigma, 1.0);
+  EXPECT_EQ(s.coarse.adhesion_lj_cutoff, 25.0);
+  EXPECT_EQ(s.coarse.adhesion_force, 0.0);  // the constant force is switched off
+
+  // Layers and [atomistic.lj] enter the defaults; given keys win.
+  std::string two = text;
+  two.replace(two.find("layers = 1"), 10, "layers = 2");
+  two += "adhesion_lj_sigma = 2.5\n[atomistic.lj]\nepsilon = 0.01\ncutoff = 12.0\n";
+  const Scenario t = parse_scenario(two, "t");
+  EXPECT_NEAR(t.coarse.adhesion_lj_epsilon, 0.01 * 2 * carbons, 1e-12);
+  EXPECT_EQ(t.coarse.adhesion_lj_sigma, 2.5);
+  EXPECT_EQ(t.coarse.adhesion_lj_cutoff, 12.0);
+}
 
 TEST(Scenario, ParticleFieldIsDeterministicAndRespectsSeparation) {
   const std::string text =

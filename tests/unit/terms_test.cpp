@@ -293,10 +293,17 @@ TEST(Terms, ExternalTermsAnalytic) {
   EXPECT_NEAR(f[0].y, -0.4, 1e-14);
   EXPECT_EQ(f[0].z, 0);
 
-  ConstantForce c{{0, 0, -0.001}, true, {}};
+  ConstantForce c{{0, 0, 0.01}, {0}};
   x = {{2, 3, 9}};
   f = {Vec3{}};
-  EXPECT_NEAR(compute_constant_force(c, x, f), 0.009, 1e-15);
+  EXPECT_NEAR(compute_constant_force(c, x, f), -0.09, 1e-15);
+  EXPECT_EQ(f[0].z, 0.01);
+
+  Adhesion adhesion;  // the paper's: constant F_z = -0.001 eV/A on every particle
+  adhesion.constant.force_z = -0.001;
+  f = {Vec3{}};
+  EXPECT_NEAR(compute_adhesion(adhesion, x, f), 0.009, 1e-15);
+  EXPECT_EQ(f[0].z, -0.001);
 }
 
 TEST(Terms, StressConversionFollowsThePaper) {

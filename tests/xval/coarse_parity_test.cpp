@@ -21,12 +21,14 @@ struct Case {
   std::string boundary;
   int layers;
   double velocity;  // A/ps noise (exercises ke stress and the viscous force in run 0)
+  std::string adhesion = "constant";  // "lj": the 12-6 wall, exported as fix wall/lj126
 };
 
 std::string case_scenario(const Case& c) {
   // 12 x 12 nm sheet, two 3 nm particles (one across the seam when periodic), one nucleus.
   const bool periodic = c.boundary == "periodic";
-  return fmt::format(R"(schema = 1
+  return fmt::format(
+      R"(schema = 1
 name = "xval-{0}"
 [sheet]
 size_nm = [12.0, 12.0]
@@ -45,8 +47,11 @@ width_nm = 1.0
 force = 0.01
 [coarse]
 edge_band_nm = 2.0
-)",
-                     c.name, c.layers, c.boundary, periodic ? 5.6 : 2.5);
+adhesion = "{4}"
+{5})",
+      c.name, c.layers, c.boundary, periodic ? 5.6 : 2.5, c.adhesion,
+      // sigma below the rough drape's lowest heights: large but finite forces
+      c.adhesion == "lj" ? "adhesion_lj_sigma = 0.4\nadhesion_lj_cutoff = 6.0\n" : "");
 }
 
 void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
@@ -80,18 +85,25 @@ TEST_P(CoarseParity, Run0ForcesEnergiesAndStressMatchLammps) {
   }
 
   write_text(dir / "model.lmp", coarse::format_model_lmp(s, sys));
-  write_text(dir / "in.run0", R"LMP(variable data index perturbed.data
+  // The energy of every term of the table, as the exported deck names it.
+  std::string columns, printed;
+  for (const coarse::TermInfo& t : coarse::kTerms) {
+    columns += fmt::format(" v_{}", t.lammps_variable);
+    printed += fmt::format(" $(v_{}:%.17g)", t.lammps_variable);
+  }
+  write_text(dir / "in.run0", fmt::format(R"LMP(variable data index perturbed.data
 include model.lmp
-thermo_style custom step pe v_e_bond v_e_improper v_e_wall v_e_indent v_e_adhesion v_e_edge v_e_nuclei
+thermo_style custom step pe{}
 dump d all custom 1 run0.dump id x y z fx fy fz c_pe_atom c_stress[*]
 dump_modify d sort id format float %.17g
 run 0
-print "DELAM_ENERGY $(v_e_bond:%.17g) $(v_e_improper:%.17g) $(v_e_wall:%.17g) $(v_e_indent:%.17g) $(v_e_adhesion:%.17g) $(v_e_edge:%.17g) $(v_e_nuclei:%.17g)"
-)LMP");
+print "DELAM_ENERGY{}"
+)LMP",
+                                          columns, printed));
   const CommandOutput out = run_lammps(dir.path(), "in.run0");
   ASSERT_TRUE(out.result.ok());
   const std::vector<double> lmp_e = tagged_values(out.output, "DELAM_ENERGY");
-  ASSERT_EQ(lmp_e.size(), 7u);
+  ASSERT_EQ(lmp_e.size(), coarse::kTerms.size());
 
   const coarse::StateReport mine = coarse::report_state(sys);
   const coarse::Energies& e = mine.eval.energy;
@@ -99,16 +111,17 @@ print "DELAM_ENERGY $(v_e_bond:%.17g) $(v_e_improper:%.17g) $(v_e_wall:%.17g) $(
   EXPECT_GT(e.wall, 0);
   EXPECT_GT(e.indent, 0);
   EXPECT_NE(e.nuclei, 0);
+  EXPECT_NE(e.adhesion, 0);
+  // The lj wall's bar is 1e-8 (issue 11); the paper's terms keep theirs.
+  const bool lj = c.adhesion == "lj";
+  const double energy_tol = lj ? 1e-8 : 1e-10, force_tol = lj ? 1e-8 : 1e-9;
   auto rel = [](double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); };
-  EXPECT_LT(rel(e.bond, lmp_e[0]), 1e-10) << e.bond << " vs " << lmp_e[0];
-  EXPECT_LT(rel(e.improper, lmp_e[1]), 1e-10) << e.improper << " vs " << lmp_e[1];
-  EXPECT_LT(rel(e.wall, lmp_e[2]), 1e-10);
-  EXPECT_LT(rel(e.indent, lmp_e[3]), 1e-10);
-  EXPECT_LT(rel(e.adhesion, lmp_e[4]), 1e-10);
-  if (c.boundary == "open") {
-    EXPECT_LT(rel(e.edge_springs, lmp_e[5]), 1e-10);
+  for (std::size_t k = 0; k < coarse::kTerms.size(); ++k) {
+    const coarse::TermInfo& t = coarse::kTerms[k];
+    if (t.energy == &coarse::Energies::edge_springs && c.boundary != "open") continue;
+    const double mine_k = e.*t.energy;
+    EXPECT_LT(rel(mine_k, lmp_e[k]), energy_tol) << t.name << ": " << mine_k << " vs " << lmp_e[k];
   }
-  EXPECT_LT(rel(e.nuclei, lmp_e[6]), 1e-10);
 
   const auto frames = io::read_dump((dir / "run0.dump").string());
   ASSERT_EQ(frames.size(), 1u);
@@ -129,7 +142,7 @@ print "DELAM_ENERGY $(v_e_bond:%.17g) $(v_e_improper:%.17g) $(v_e_wall:%.17g) $(
     }
   }
   EXPECT_GT(fmax, 1.0);
-  EXPECT_LT(ferr, 1e-9 * fmax) << "max force error " << ferr << " of " << fmax;
+  EXPECT_LT(ferr, force_tol * fmax) << "max force error " << ferr << " of " << fmax;
 
   double smax = 0, serr = 0;
   for (int k = 0; k < 6; ++k) {
@@ -140,7 +153,7 @@ print "DELAM_ENERGY $(v_e_bond:%.17g) $(v_e_improper:%.17g) $(v_e_wall:%.17g) $(
     }
   }
   EXPECT_GT(smax, 1.0);
-  EXPECT_LT(serr, 1e-9 * smax) << "max stress error " << serr << " of " << smax;
+  EXPECT_LT(serr, force_tol * smax) << "max stress error " << serr << " of " << smax;
 
   auto pe = dump_column(f, "c_pe_atom");
   double pmax = 0, perr = 0;
@@ -148,7 +161,7 @@ print "DELAM_ENERGY $(v_e_bond:%.17g) $(v_e_improper:%.17g) $(v_e_wall:%.17g) $(
     pmax = std::max(pmax, std::abs(pe[i]));
     perr = std::max(perr, std::abs(mine.eval.pe[i] - pe[i]));
   }
-  EXPECT_LT(perr, 1e-9 * pmax);
+  EXPECT_LT(perr, force_tol * pmax);
   std::fprintf(stderr, "[%s] max |F| %.3g eV/A err %.2e; max |S| %.3g bar*A^3 err %.2e\n",
                c.name.c_str(), fmax, ferr, smax, serr);
 }
@@ -232,7 +245,9 @@ INSTANTIATE_TEST_SUITE_P(Sheets, CoarseParity,
                          ::testing::Values(Case{"open_n1", "open", 1, 0.0},
                                            Case{"periodic_n1", "periodic", 1, 0.0},
                                            Case{"open_n5", "open", 5, 0.5},
-                                           Case{"periodic_n5", "periodic", 5, 0.5}),
+                                           Case{"periodic_n5", "periodic", 5, 0.5},
+                                           Case{"open_n1_lj", "open", 1, 0.0, "lj"},
+                                           Case{"periodic_n5_lj", "periodic", 5, 0.5, "lj"}),
                          [](const auto& p) { return p.param.name; });
 
 }  // namespace

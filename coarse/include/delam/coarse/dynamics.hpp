@@ -4,6 +4,7 @@
 #include <functional>
 #include <memory>
 
+#include "delam/coarse/force_field.hpp"
 #include "delam/coarse/model.hpp"
 
 namespace delam::coarse {
@@ -14,9 +15,9 @@ namespace delam::coarse {
 /// where the damping uses the half-step velocity, as LAMMPS' post_force does. Every `run` starts
 /// with LAMMPS' setup: f = F(x) - gamma v at the current (full-step) velocity.
 ///
-/// Sheets on their lattice (System::lattice) use the fast LatticeForces kernel on
-/// structure-of-arrays copies of the state, with `threads` threads (the trajectory is bitwise
-/// independent of the thread count); other systems use evaluate_reference().
+/// One loop for every system, on structure-of-arrays copies of the state; the forces come from
+/// make_force_field(sys, threads): the lattice kernel for sheets on their lattice (the trajectory
+/// is bitwise independent of the thread count), the reference driver otherwise.
 class DampedDynamics {
  public:
   explicit DampedDynamics(System& sys, int threads = 1);
@@ -31,14 +32,12 @@ class DampedDynamics {
   /// Potential-energy terms and the largest potential force |F| (no damping) at the current x.
   Energies energies(double* max_force = nullptr) const;
 
-  bool uses_lattice_kernel() const { return fast_ != nullptr; }
+  /// The force field of this run (chosen once, in the constructor).
+  ForceField& force_field() const { return *forces_; }
 
  private:
-  void run_reference(std::int64_t n);
-  void run_lattice(std::int64_t n);
   System& sys_;
-  int threads_;
-  std::unique_ptr<class LatticeForces> fast_;
+  std::unique_ptr<ForceField> forces_;
 };
 
 /// Largest |x_i - y_i| over particles, A.

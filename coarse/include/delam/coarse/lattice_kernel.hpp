@@ -1,48 +1,36 @@
 #pragma once
 // The fast force path for sheets on their own lattice: topology implicit in the lattice (no index
 // lists), structure-of-arrays state, SIMD loops over rows, threads over fixed row blocks.
-// evaluate_reference() is its oracle (tests/unit/lattice_kernel_test.cpp).
+// It calls the same evaluators (terms/*.hpp) as the reference driver, whose evaluate_reference()
+// is its oracle (tests/unit/lattice_kernel_test.cpp, tests/unit/force_field_test.cpp).
 #include <cstdint>
 #include <span>
 #include <vector>
 
+#include "delam/coarse/force_field.hpp"
 #include "delam/coarse/model.hpp"
 #include "delam/scenario/lattice.hpp"
 
 namespace delam::coarse {
-
-/// Positions or forces as three arrays of N doubles (x, y, z), A or eV/A.
-struct SoA {
-  std::vector<double> x, y, z;
-  void resize(std::size_t n) {
-    x.resize(n);
-    y.resize(n);
-    z.resize(n);
-  }
-  std::size_t size() const { return x.size(); }
-  void fill(double v);
-};
-
-SoA to_soa(std::span<const Vec3> v);
-void from_soa(const SoA& s, std::span<Vec3> v);
 
 /// Forces and energies of the full model (bonds, impropers, adhesion, wall, indenters, edge
 /// springs, nuclei; no damping) for a sheet whose particle (i, j) is index j nx + i and whose
 /// topology is build_sheet_topology(lattice). Results are bitwise independent of the thread
 /// count: rows are processed in fixed blocks of 8, blocks of one colour in parallel, colours in
 /// order, and energies are summed per block in block order.
-class LatticeForces {
+class LatticeForces final : public ForceField {
  public:
   LatticeForces(const scenario::SheetLattice& lattice, const Model& model, int threads = 1);
 
   /// F(x) into f (overwritten). Returns the energy of every term (eV). Throws delam::Error naming
   /// the first particle at or below the substrate.
-  Energies compute(const SoA& x, SoA& f);
+  Energies compute(const SoA& x, SoA& f) override;
 
-  int threads() const { return threads_; }
-  const Model& model() const { return model_; }
+  int threads() const override { return threads_; }
 
  private:
+  template <class AdhesionTerm>
+  Energies compute_with(const AdhesionTerm& adhesion, const SoA& x, SoA& f);
   struct Block {
     int row_begin, row_end;
   };

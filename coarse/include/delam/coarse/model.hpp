@@ -8,9 +8,8 @@
 #include <vector>
 
 #include "delam/coarse/box.hpp"
-#include "delam/coarse/terms/bond_harmonic.hpp"
-#include "delam/coarse/terms/external.hpp"
-#include "delam/coarse/terms/improper_harmonic.hpp"
+#include "delam/coarse/reference_driver.hpp"
+#include "delam/coarse/terms.hpp"
 #include "delam/coarse/topology.hpp"
 #include "delam/scenario/lattice.hpp"
 #include "delam/scenario/scenario.hpp"
@@ -22,7 +21,7 @@ struct Model {
   ImproperHarmonic improper;
   SubstrateWall wall;
   std::vector<SphereIndenter> indenters;  ///< scenario particle order
-  ConstantForce adhesion;                 ///< all particles, F_z = -adhesion_force
+  Adhesion adhesion;                      ///< all particles (constant force or lj wall)
   EdgeSprings edge;                       ///< open sheets only
   std::vector<ConstantForce> nuclei;      ///< scenario nucleus order
   double damping = 0;                     ///< gamma, eV ps/A^2
@@ -55,14 +54,6 @@ struct System {
   std::int64_t step = 0;          ///< timestep counter, as LAMMPS' ntimestep
 };
 
-/// Energy of every term, eV.
-struct Energies {
-  double bond = 0, improper = 0, wall = 0, indent = 0, adhesion = 0, edge_springs = 0, nuclei = 0;
-  double potential() const {
-    return bond + improper + wall + indent + adhesion + edge_springs + nuclei;
-  }
-};
-
 /// Build the model of a scenario. Group membership (edge band, nuclei) and spring anchors come
 /// from `x` as given, the way LAMMPS defines groups and fix spring/self when the deck runs.
 Model build_model(const scenario::Scenario& s, const scenario::SheetLattice& lattice,
@@ -86,9 +77,13 @@ struct Evaluation {
   std::vector<double> pe;      ///< bond/2 + improper/4 shares, eV; empty unless requested
 };
 
-/// Reference evaluation (the oracle for any faster path): clears and fills state.f with every
-/// term in the order of the exported deck (bonds, impropers, adhesion, wall, indenters, edge
-/// springs, nuclei, viscous). Throws delam::Error if a particle is at or below the substrate.
+/// Reference evaluation (the oracle for any faster path) at positions x (size N, A): clears and
+/// fills `force` (eV/A) with every term in the order of the exported deck (bonds, impropers,
+/// adhesion, wall, indenters, edge springs, nuclei, viscous with sys.state.v). Throws
+/// delam::Error if a particle is at or below the substrate.
+Evaluation evaluate_reference(const System& sys, std::span<const Vec3> x, std::span<Vec3> force,
+                              const EvalOptions& options);
+/// The same at the system's positions sys.state.x.
 Evaluation evaluate_reference(const System& sys, std::span<Vec3> force, const EvalOptions& options);
 
 /// Kinetic energy sum m v^2 / 2 (eV).

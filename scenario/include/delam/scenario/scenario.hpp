@@ -22,6 +22,11 @@ enum class BendingKernel {
   lammps,  ///< improper_style harmonic exactly, including its sin clamp at 0.001
   exact,   ///< E = k_b (chi - chi0)^2 with its true gradient
 };
+/// Adhesion of the CG sheet to the substrate plane.
+enum class AdhesionKind {
+  constant,  ///< the paper's: a constant downward force on every particle (fix addforce)
+  lj,        ///< a 12-6 wall per particle, model A's wall summed over the atoms it stands for
+};
 
 struct Sheet {
   Vec2 size_nm;    ///< requested in-plane size [Lx, Ly], nm
@@ -59,15 +64,22 @@ struct CoarseParams {
   double k_stretch = 20.0;  ///< k_s* per layer, eV/A^2: k_s = n k_stretch
   double k_bend = 1.0;      ///< k_b* per layer^3, eV/rad^2: k_b = n^3 k_bend
   BendingKernel bending_kernel = BendingKernel::lammps;
-  double adhesion_force = 0.001;  ///< downward force on every particle, eV/A
-  double wall_epsilon = 1.0;      ///< substrate wall stiffness eps, eV/A^2
-  double wall_cutoff = 1.0;       ///< substrate wall range r_c, A
-  double indent_k = 1.0;          ///< nanoparticle indenter K, eV/A^3
-  double edge_spring_k = 0.001;   ///< in-plane edge friction springs, eV/A^2 (open sheets)
-  double edge_band_nm = 5.0;      ///< particles outside a rectangle this far in from every edge
-  double damping = 5e-4;          ///< viscous gamma, eV ps/A^2
-  double timestep = 0.0005;       ///< ps
-  double start_gap = 2.0;         ///< flat start this far above the tallest particle, A
+  AdhesionKind adhesion = AdhesionKind::constant;
+  double adhesion_force = 0.001;  ///< constant: downward force on every particle, eV/A
+  /// lj: E(z) = 4 eps [(sigma/z)^12 - (sigma/z)^6] - E(cutoff) for z < cutoff, per particle.
+  /// Resolved when read: omitted keys take model A's wall ([atomistic.lj]) with eps multiplied
+  /// by lj_carbons_per_particle() (see lj_adhesion_defaults). 0 when adhesion = "constant".
+  double adhesion_lj_epsilon = 0;  ///< eV per CG particle
+  double adhesion_lj_sigma = 0;    ///< A
+  double adhesion_lj_cutoff = 0;   ///< A
+  double wall_epsilon = 1.0;       ///< substrate wall stiffness eps, eV/A^2
+  double wall_cutoff = 1.0;        ///< substrate wall range r_c, A
+  double indent_k = 1.0;           ///< nanoparticle indenter K, eV/A^3
+  double edge_spring_k = 0.001;    ///< in-plane edge friction springs, eV/A^2 (open sheets)
+  double edge_band_nm = 5.0;       ///< particles outside a rectangle this far in from every edge
+  double damping = 5e-4;           ///< viscous gamma, eV ps/A^2
+  double timestep = 0.0005;        ///< ps
+  double start_gap = 2.0;          ///< flat start this far above the tallest particle, A
   std::int64_t snapshot_interval = 10000;  ///< steps between the criterion's snapshots
   double displacement_tolerance = 0.01;    ///< criterion: max displacement per snapshot, A
   std::int64_t max_steps = 2000000;        ///< damped runs stop here at the latest
@@ -158,6 +170,18 @@ struct Scenario {
   std::string text;               ///< the file's text (copied into run directories)
   std::uint64_t source_hash = 0;  ///< FNV-1a 64 of the file's bytes
 };
+
+/// Carbon atoms one CG particle stands for: N_C = n rho (sqrt(3)/2) a^2, with graphene's areal
+/// density rho = 4 / (3 sqrt(3) d^2) (d = atomistic.bond_length, A; 0.3946 /A^2 at 1.39675 A),
+/// a = coarse.lattice (A) and n = sheet.layers. Dimensionless (8.54 for the paper's monolayer).
+double lj_carbons_per_particle(const Scenario& s);
+
+/// The lj adhesion that omitted keys take: model A's wall (atomistic.lj epsilon, sigma, cutoff)
+/// with epsilon x lj_carbons_per_particle(s). Returns {epsilon eV, sigma A, cutoff A}.
+struct LjAdhesion {
+  double epsilon = 0, sigma = 0, cutoff = 0;
+};
+LjAdhesion lj_adhesion_defaults(const Scenario& s);
 
 /// Read and validate a scenario file. Throws delam::InputError naming file, line, key and value
 /// for syntax errors, unknown keys, wrong types, missing keys and impossible geometry.
