@@ -67,8 +67,18 @@ std::unique_ptr<ForceField> field_for(System& sys, Field field) {
 
 class ForceFields : public ::testing::TestWithParam<FieldCase> {};
 
+void flat_sheet_case(const FieldCase& c);
+
 TEST_P(ForceFields, FlatSheetHasTheAnalyticPlaneEnergies) {
-  const FieldCase c = GetParam();
+  for (const char* bending : {"lammps", "exact"}) {
+    FieldCase c = GetParam();
+    c.bending = bending;
+    SCOPED_TRACE(bending);
+    flat_sheet_case(c);
+  }
+}
+
+void flat_sheet_case(const FieldCase& c) {
   const auto s = scenario_for(c, false);
   System sys = build_flat_sheet(s);
   const double z0 = 0.7;  // inside the substrate wall's range (r_c = 1 A)
@@ -140,17 +150,19 @@ TEST_P(ForceFields, ForcesAreMinusTheEnergyGradient) {
   EXPECT_LT(worst, 1e-5);
 }
 
+// F = -grad E needs the exact bending kernel (LAMMPS' clamps sin chi within 1 mrad of flat); the
+// lammps kernel runs in the flat-sheet cases, where the clamp does not matter.
 INSTANTIATE_TEST_SUITE_P(
     BothKernels, ForceFields,
     ::testing::Values(
         FieldCase{"reference_open_exact", Field::reference, "open", "exact", "constant"},
         FieldCase{"lattice_open_exact", Field::lattice, "open", "exact", "constant"},
-        FieldCase{"reference_periodic_lammps", Field::reference, "periodic", "lammps", "constant"},
-        FieldCase{"lattice_periodic_lammps", Field::lattice, "periodic", "lammps", "constant"},
+        FieldCase{"reference_periodic_exact", Field::reference, "periodic", "exact", "constant"},
+        FieldCase{"lattice_periodic_exact", Field::lattice, "periodic", "exact", "constant"},
         FieldCase{"reference_open_lj", Field::reference, "open", "exact", "lj"},
         FieldCase{"lattice_open_lj", Field::lattice, "open", "exact", "lj"},
-        FieldCase{"reference_periodic_lj", Field::reference, "periodic", "lammps", "lj"},
-        FieldCase{"lattice_periodic_lj", Field::lattice, "periodic", "lammps", "lj"}),
+        FieldCase{"reference_periodic_lj", Field::reference, "periodic", "exact", "lj"},
+        FieldCase{"lattice_periodic_lj", Field::lattice, "periodic", "exact", "lj"}),
     [](const auto& p) { return p.param.name; });
 
 TEST(AdhesionLj, MinimumAtTwoToTheSixthSigmaAndZeroAtTheCutoff) {

@@ -48,15 +48,24 @@ force = 0.01
 [coarse]
 edge_band_nm = 2.0
 adhesion = "{4}"
-{5})",
-      c.name, c.layers, c.boundary, periodic ? 5.6 : 2.5, c.adhesion,
-      // sigma below the rough drape's lowest heights: large but finite forces
-      c.adhesion == "lj" ? "adhesion_lj_sigma = 0.4\nadhesion_lj_cutoff = 6.0\n" : "");
+)",
+      c.name, c.layers, c.boundary, periodic ? 5.6 : 2.5, c.adhesion);
 }
 
 void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
 class CoarseParity : public ::testing::TestWithParam<Case> {};
+
+/// lj cases (model A's wall, sigma 1 A): the states above lie 0.1-1 A above the plane, deep in
+/// the wall's repulsive core; lift the particles on the plane 0.6 A, toward its minimum (1.12 A),
+/// keeping some inside the harmonic wall's range and the draped ones inside the spheres. (A 12-6
+/// wall with sigma 0.4 A made these 2000 steps chaotic at the paper's 0.5 fs timestep: a 1e-12 A
+/// perturbation grew to 8e-3 A.)
+void lift_for_lj(const Case& c, coarse::System& sys) {
+  if (c.adhesion != "lj") return;
+  for (Vec3& p : sys.state.x)
+    if (p.z < 1.5) p.z += 0.6;
+}
 
 /// Perturbed sheet of the case, written as a LAMMPS data file; returns the scenario.
 /// `smooth`: a flat state in gentle contact (for dynamics), else a rough drape over the spheres
@@ -69,6 +78,7 @@ scenario::Scenario make_perturbed(const Case& c, const std::filesystem::path& da
     flat_in_contact(sys, seed, 0.05, c.velocity);
   else
     perturb_into_contact(sys, seed, 0.3, 0.3, c.velocity);
+  lift_for_lj(c, sys);
   write_text(data, io::format_lammps_data(coarse::to_lammps_data(sys, "xval perturbed sheet")));
   return s;
 }
@@ -211,6 +221,7 @@ TEST_P(CoarseParity, FastLatticePathTrajectoryMatchesExportedDeck) {
   scenario::Scenario s = scenario::parse_scenario(case_scenario(c), "xval-" + c.name);
   coarse::System sys = coarse::build_flat_sheet(s);
   flat_in_contact(sys, 202 + c.layers, 0.05, c.velocity);
+  lift_for_lj(c, sys);
   sys.model = coarse::build_model(s, scenario::coarse_lattice(s), sys.state.x);
   coarse::write_lammps_deck(s, sys, dir.path(), dir.path().string());
   const CommandOutput out = run_lammps(dir.path(), coarse::DeckFiles::input,
