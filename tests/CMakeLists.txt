@@ -17,6 +17,7 @@ add_executable(delam_unit_tests
   unit/dynamics_test.cpp
   unit/lammps_data_test.cpp
   unit/lattice_kernel_test.cpp
+  unit/force_field_test.cpp
   unit/run_test.cpp
   unit/input_file_test.cpp
   unit/outputs_test.cpp)
