@@ -3,7 +3,8 @@ add_executable(delam
   atomistic_commands.cpp
   coarse_commands.cpp
   compare_commands.cpp
+  fvk_commands.cpp
   scenario_commands.cpp)
-target_link_libraries(delam PRIVATE delam::atomistic delam::compare delam::coarse delam::scenario delam::common
-                      CLI11::CLI11 fmt::fmt)
+target_link_libraries(delam PRIVATE delam::fvk delam::atomistic delam::compare delam::coarse delam::scenario delam::common
+                      CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 delam_set_target_options(delam)
