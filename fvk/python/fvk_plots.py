@@ -71,7 +71,7 @@ def main(h5, out):
 
     # Slices: |Tr| log-log, negative values open markers; fitted laws drawn over their range.
     fig, ax = plt.subplots(figsize=(6.4, 4.8), constrained_layout=True)
-    for name, r, v, a in slices:
+    for n, (name, r, v, a) in enumerate(slices):
         c = COLORS.get(name, "k")
         ok = np.isfinite(v) & (r > 0) & (v != 0)
         neg = ok & (v < 0)
@@ -85,7 +85,7 @@ def main(h5, out):
             ax.loglog(rr, a["fit_prefactor"] * rr ** (-a["fit_exponent"]), "k--", lw=1.2)
             ax.annotate(f"{name}: {a['fit_exponent']:.3f} ± {a['fit_stderr']:.3f}",
                         (rr[25], a["fit_prefactor"] * rr[25] ** (-a["fit_exponent"])),
-                        fontsize=7, xytext=(4, 4), textcoords="offset points")
+                        fontsize=7, xytext=(6, 6 - 14 * n), textcoords="offset points", color=c)
     ax.set_xlabel("distance from the tip r (nm)")
     ax.set_ylabel("|Tr(sigma)| (GPa)")
     ax.set_title(title + "\n(dashed: least-squares power laws over the fit ranges)", fontsize=8)

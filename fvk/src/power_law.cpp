@@ -69,6 +69,23 @@ PowerLawFit fit_power_law(std::span<const double> r, std::span<const double> v, 
     return fit;
   }
   fit.sign = negative == 0 ? 1 : (positive == 0 ? -1 : 0);
+  if (fit.sign == 0) {
+    const auto z = sign_changes(r, v);
+    double at = 0;
+    for (double x : z)
+      if (x >= r_min && x <= r_max) {
+        at = x;
+        break;
+      }
+    fit.reason =
+        fmt::format("the values change sign in [{}, {}] nm (at r = {:.3g} nm)", r_min, r_max, at);
+    return fit;
+  }
+  if (fit.r_last_nm < 2 * fit.r_first_nm) {
+    fit.reason = fmt::format("the usable points span [{:.3g}, {:.3g}] nm: less than a factor 2",
+                             fit.r_first_nm, fit.r_last_nm);
+    return fit;
+  }
   const Line l = least_squares(lx, ly);
   fit.valid = true;
   fit.exponent = -l.slope;
@@ -82,6 +99,18 @@ PowerLawFit fit_power_law(std::span<const double> r, std::span<const double> v, 
   fit.local_exponent_start = -least_squares(x0, y0).slope;
   fit.local_exponent_end = -least_squares(x1, y1).slope;
   return fit;
+}
+
+std::vector<double> sign_changes(std::span<const double> r, std::span<const double> v) {
+  std::vector<double> z;
+  std::size_t last = r.size();
+  for (std::size_t k = 0; k < r.size() && k < v.size(); ++k) {
+    if (!std::isfinite(v[k]) || v[k] == 0) continue;
+    if (last < r.size() && (v[last] > 0) != (v[k] > 0))
+      z.push_back(r[last] + (r[k] - r[last]) * v[last] / (v[last] - v[k]));
+    last = k;
+  }
+  return z;
 }
 
 std::vector<PowerLawFit> fit_slices(const std::vector<Slice>& slices, const FitRanges& ranges,

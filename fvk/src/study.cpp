@@ -50,11 +50,12 @@ std::vector<double> curvature_on_grid(const PeriodicGrid& g, const WrinkleShape&
 }
 
 // The three slices through the tip (0, 0), on grid nodes: x = 0 in front (y > 0) and behind
-// (y < 0, inside the wrinkle), and y = 0 across (x > 0; the field is even in x).
+// (y < 0, inside the wrinkle), and y = 0 across (x > 0; the field is even in x), out to L/4:
+// farther out the periodic images dominate (run_fvk refuses fit ranges beyond it).
 std::vector<Slice> grid_slices(const PeriodicGrid& g, const std::vector<double>& t) {
   const int c = g.n / 2;
   Slice front{"along_front", {}, {}}, behind{"along_behind", {}, {}}, across{"across", {}, {}};
-  for (int m = 1; m < g.n / 2; ++m) {
+  for (int m = 1; m <= g.n / 4; ++m) {
     const double r = m * g.spacing();
     front.r_nm.push_back(r);
     front.trace_GPa.push_back(t[g.index(c, c + m)]);
@@ -267,8 +268,10 @@ fs::path fvk_plots_script() {
 
 std::string fits_json(const std::vector<PowerLawFit>& fits, const std::vector<Slice>& slices) {
   json j = json::object();
-  for (std::size_t k = 0; k < fits.size() && k < slices.size(); ++k)
+  for (std::size_t k = 0; k < fits.size() && k < slices.size(); ++k) {
     j[slices[k].name] = fit_json(fits[k]);
+    j[slices[k].name]["sign_changes_at_r_nm"] = sign_changes(slices[k].r_nm, slices[k].trace_GPa);
+  }
   return j.dump();
 }
 

@@ -200,8 +200,16 @@ TEST(FvkPowerLaw, TooFewPointsAndSignChangesAreReported) {
   EXPECT_FALSE(few.valid);
   EXPECT_NE(few.reason.find("2 usable"), std::string::npos) << few.reason;
   const PowerLawFit mixed = fit_power_law(r, v, 1, 6);
-  ASSERT_TRUE(mixed.valid);
+  EXPECT_FALSE(mixed.valid);
   EXPECT_EQ(mixed.sign, 0);
+  EXPECT_NE(mixed.reason.find("change sign"), std::string::npos) << mixed.reason;
+  const std::vector<double> r2{1, 1.2, 1.4, 1.6, 1.8}, v2{1, 0.8, 0.7, 0.6, 0.5};
+  const PowerLawFit narrow = fit_power_law(r2, v2, 1, 2);
+  EXPECT_FALSE(narrow.valid);
+  EXPECT_NE(narrow.reason.find("factor 2"), std::string::npos) << narrow.reason;
+  const auto z = sign_changes(r, v);
+  ASSERT_EQ(z.size(), 5u);
+  EXPECT_NEAR(z[0], 1 + 1.0 / 1.5, 1e-12);  // between (1, 1) and (2, -0.5)
 }
 
 }  // namespace

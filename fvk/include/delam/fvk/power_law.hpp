@@ -12,7 +12,9 @@ namespace delam::fvk {
 /// standard error of the slope, sqrt(s^2 / S_rr) with s^2 = RSS / (n - 2), S_rr = sum (ln r -
 /// mean)^2. For a smooth deterministic field it measures curvature in log-log, not noise, so
 /// the local exponents at both ends of the range are reported too (slopes of the first and last
-/// quarter of the points). valid is false with fewer than 4 usable points (reason says why).
+/// quarter of the points). valid is false (reason says why) with fewer than 4 usable points,
+/// when they span less than a factor 2 in r, or when v changes sign in the range (|v| through a
+/// zero crossing is no power law).
 struct PowerLawFit {
   bool valid = false;
   std::string reason;
@@ -30,6 +32,10 @@ struct PowerLawFit {
 /// |v| <= abs_floor are left out (a field that is zero to round-off has no decay exponent).
 PowerLawFit fit_power_law(std::span<const double> r_nm, std::span<const double> v, double r_min_nm,
                           double r_max_nm, double abs_floor = 0);
+
+/// Distances (nm) where v changes sign between consecutive finite samples (linear
+/// interpolation), in order.
+std::vector<double> sign_changes(std::span<const double> r_nm, std::span<const double> v);
 
 /// A stress slice: distance from the wrinkle tip (nm, > 0) and Tr(sigma) there (GPa, NaN where
 /// not measured, e.g. inside a wrinkle or off the sheet).

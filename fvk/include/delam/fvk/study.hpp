@@ -19,7 +19,7 @@ struct FvkParameters {
   WrinkleShape shape;
   double youngs_modulus_GPa = 2400;  ///< the paper's E = 2.4 TPa
   int grid_points = 4096;            ///< n (even), per side
-  double extent_nm = 1000;           ///< L, periodic cell side
+  double extent_nm = 1024;           ///< L, periodic cell side (spacing 0.25 nm)
   Compatibility equation = Compatibility::biharmonic;
   FitRanges ranges;
   /// Add the leading (1/L^2) periodic-image term back, see image_correction(); false: the raw
