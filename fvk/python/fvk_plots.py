@@ -76,7 +76,8 @@ def main(h5, out):
         ok = np.isfinite(v) & (r > 0) & (v != 0)
         neg = ok & (v < 0)
         pos = ok & (v > 0)
-        ax.loglog(r[ok], np.abs(v[ok]), "-", color=c, lw=0.8, alpha=0.6)
+        line = np.where(ok, np.abs(v), np.nan)  # NaN breaks the line at masked points
+        ax.loglog(r, line, "-", color=c, lw=0.8, alpha=0.6)
         ax.loglog(r[pos], v[pos], ".", color=c, ms=2.5, label=f"{name} (Tr > 0)")
         ax.loglog(r[neg], -v[neg], "o", mfc="none", color=c, ms=2.5, mew=0.5, label=f"{name} (Tr < 0)")
         if int(a.get("fit_valid", 0)):

@@ -65,7 +65,8 @@ PowerLawFit fit_power_law(std::span<const double> r, std::span<const double> v, 
   }
   if (fit.points < 4) {
     fit.reason =
-        fmt::format("{} usable point(s) in [{}, {}] nm (needs 4)", fit.points, r_min, r_max);
+        fmt::format("{} usable point(s) in [{}, {}] nm (needs 4 finite ones with |v| > {:.3g})",
+                    fit.points, r_min, r_max, abs_floor);
     return fit;
   }
   fit.sign = negative == 0 ? 1 : (positive == 0 ? -1 : 0);
