@@ -230,12 +230,14 @@ void validate(const FvkParameters& p) {
   if (!(p.youngs_modulus_GPa > 0))
     bad("--youngs-modulus-gpa", p.youngs_modulus_GPa, "must be positive");
   const double dx = p.extent_nm / p.grid_points;
+  // Measured (README): at 0.25 nm the l = 1 nm tip is converged (0.125 nm agrees to 1e-4 GPa);
+  // at 0.5 nm the exponents are off by 0.2 and more.
   const double finest = std::min(p.shape.width_nm, p.shape.tip_length_nm);
-  if (dx > finest / 2)
+  if (dx > finest / 4 * (1 + 1e-12))
     bad("--grid", p.grid_points,
-        fmt::format("spacing {:.3g} nm does not resolve the wrinkle (needs <= {:.3g} nm: half of "
-                    "min(width, tip length))",
-                    dx, finest / 2));
+        fmt::format("spacing {:.3g} nm does not resolve the wrinkle (needs <= {:.3g} nm: a "
+                    "quarter of min(width, tip length))",
+                    dx, finest / 4));
   const FitRanges& r = p.ranges;
   if (!(r.along_min_nm > 0 && r.along_max_nm > r.along_min_nm))
     bad("--fit-along-nm", r.along_min_nm, "needs 0 < min < max");
