@@ -84,7 +84,7 @@ def main(h5, out):
             lo, hi = float(a["fit_r_min_nm"]), float(a["fit_r_max_nm"])
             rr = np.geomspace(lo, hi, 50)
             ax.loglog(rr, a["fit_prefactor"] * rr ** (-a["fit_exponent"]), "k--", lw=1.2)
-            ax.annotate(f"{name}: {a['fit_exponent']:.3f} ± {a['fit_stderr']:.3f}",
+            ax.annotate(f"{name}: {a['fit_exponent']:.4f} ± {a['fit_stderr']:.4f}",
                         (rr[25], a["fit_prefactor"] * rr[25] ** (-a["fit_exponent"])),
                         fontsize=7, xytext=(6, 6 - 14 * n), textcoords="offset points", color=c)
     ax.set_xlabel("distance from the tip r (nm)")
