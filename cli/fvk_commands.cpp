@@ -104,6 +104,7 @@ fvk::DecayReport coarse_decay(const compare::MeasuredRun& r, double step_A, int*
 
 void run_from_run(const FvkArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
+  fvk::validate_parameters(a.p);  // before the (slow) measurement
   StagedDirectory staged(a.out, ExistingOutput::refuse);
   compare::MeasureOptions mo;
   mo.plots = false;

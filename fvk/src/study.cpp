@@ -253,6 +253,8 @@ void validate(const FvkParameters& p) {
 
 }  // namespace
 
+void validate_parameters(const FvkParameters& p) { validate(p); }
+
 fs::path fvk_plots_script() {
   if (const char* env = std::getenv("DELAM_FVK_PLOTS_SCRIPT"); env && *env) return env;
   std::error_code ec;

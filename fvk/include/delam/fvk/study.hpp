@@ -66,6 +66,10 @@ void write_decay_outputs(const DecayReport& report, const std::filesystem::path&
 /// The fits as a JSON object text {name: {exponent, stderr, fit_range_nm, ...}}.
 std::string fits_json(const std::vector<PowerLawFit>& fits, const std::vector<Slice>& slices);
 
+/// Refuse impossible parameters (delam::Error naming the option): odd or tiny grids, a spacing
+/// above min(w, l)/4, fit ranges beyond L/4, non-positive sizes.
+void validate_parameters(const FvkParameters& p);
+
 /// `delam fvk ... -o DIR`: DIR built atomically (StagedDirectory), refused if it exists and is
 /// not empty. Writes the decay outputs and summary.json; progress lines go to `log`.
 void run_fvk(const FvkParameters& p, const std::filesystem::path& dir, std::ostream& log);
