@@ -1,0 +1,53 @@
+#include <fmt/format.h>
+
+#include <iostream>
+#include <sstream>
+
+#include "commands.hpp"
+#include "delam/common/error.hpp"
+#include "delam/properties/properties.hpp"
+
+namespace delam::cli {
+namespace {
+
+std::vector<std::string> split_models(const std::string& list) {
+  std::vector<std::string> out;
+  std::stringstream in(list);
+  for (std::string m; std::getline(in, m, ',');)
+    if (!m.empty()) out.push_back(m);
+  return out;
+}
+
+}  // namespace
+
+void add_properties_commands(CLI::App& app) {
+  struct Args {
+    std::string scenario, out, models = "coarse,coarse-lammps,A,B", target, from;
+    std::string lmp = "lmp";
+    bool no_plots = false, quiet = false;
+  };
+  auto args = std::make_shared<Args>();
+
+  auto* prop = app.add_subcommand(
+      "properties",
+      "Material properties of every model by the same virtual experiments (E2D, Poisson, kappa, "
+      "adhesion curve, derived lengths)");
+  prop->add_option("SCENARIO", args->scenario, "scenario TOML file")->required();
+  prop->add_option("-o,--output", args->out, "output directory (must not exist or be empty)")
+      ->required();
+  prop->add_option("--models", args->models,
+                   "comma-separated: coarse, coarse-lammps, A, B (default: all)");
+  prop->add_option("--lmp", args->lmp, "LAMMPS executable (default lmp)");
+  prop->add_flag("--no-plots", args->no_plots, "skip the PNG figures");
+  prop->add_flag("-q,--quiet", args->quiet, "no progress lines");
+  prop->callback([args] {
+    properties::PropertiesOptions o;
+    o.models = split_models(args->models);
+    o.experiments.lmp = args->lmp;
+    o.plots = !args->no_plots;
+    o.quiet = args->quiet;
+    properties::run_properties(load_scenario(args->scenario), args->out, o, std::cout);
+  });
+}
+
+}  // namespace delam::cli

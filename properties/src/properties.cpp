@@ -1,0 +1,483 @@
+#include "delam/properties/properties.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <set>
+
+#include "delam/common/atomic_output.hpp"
+#include "delam/common/error.hpp"
+#include "delam/common/process.hpp"
+#include "delam/common/version.hpp"
+#include "delam/scenario/identity.hpp"
+
+namespace delam::properties {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::vector<double> range(double from, double to, double step) {
+  std::vector<double> v;
+  for (int k = 0;; ++k) {
+    const double h = from + k * step;
+    if (h > to + 1e-9) break;
+    v.push_back(h);
+  }
+  return v;
+}
+
+std::vector<double> join(std::vector<double> a, const std::vector<double>& b) {
+  for (double x : b)
+    if (a.empty() || x > a.back() + 1e-9) a.push_back(x);
+  return a;
+}
+
+/// Model A: through the well finely, then out past the cutoff (the last two beyond it: flat).
+std::vector<double> heights_a(const scenario::Scenario& s) {
+  const double sg = s.atomistic.lj.sigma, rc = s.atomistic.lj.cutoff;
+  return join(join(range(0.85 * sg, 1.6 * sg, 0.01 * sg), range(1.6 * sg, 4 * sg, 0.05 * sg)),
+              join(range(4 * sg, rc, 0.5), {rc + 1, rc + 2}));
+}
+/// Model B: C-Si Tersoff reaches 2.51 A; the last heights are beyond it.
+std::vector<double> heights_b() { return join(range(1.0, 3.0, 0.02), {3.25, 3.5, 4.0, 4.5}); }
+/// The CG: its substrate wall (r_c) and whatever adhesion term, out to 40 A.
+std::vector<double> heights_cg(const scenario::Scenario& s) {
+  const double rc = s.coarse.wall_cutoff;
+  return join(join(range(0.5 * rc, 1.5 * rc, 0.005 * rc), range(1.5 * rc, 3 * rc, 0.05 * rc)),
+              range(3 * rc, 40.0, 0.5));
+}
+
+json elastic_json(const ElasticExperiment& e) {
+  const auto& c = e.constants;
+  json states = json::array();
+  for (const auto& p : e.points)
+    states.push_back({{"exx", p.exx}, {"eyy", p.eyy}, {"energy_per_area_eV_per_A2", p.energy_per_area}});
+  return {{"cell", e.cell},
+          {"atoms", e.atoms},
+          {"area_A2", e.area},
+          {"strain_step", e.strain},
+          {"C11_eV_per_A2", c.c11},
+          {"C22_eV_per_A2", c.c22},
+          {"C12_eV_per_A2", c.c12},
+          {"C11_N_per_m", c.c11 * kEvPerA2ToNPerM},
+          {"C22_N_per_m", c.c22 * kEvPerA2ToNPerM},
+          {"C12_N_per_m", c.c12 * kEvPerA2ToNPerM},
+          {"stencil_residual_stress_N_per_m", {c.sigma_xx * kEvPerA2ToNPerM, c.sigma_yy * kEvPerA2ToNPerM}},
+          {"lammps_residual_stress_N_per_m", {e.residual_stress_N_per_m[0], e.residual_stress_N_per_m[1]}},
+          {"states", states}};
+}
+
+double rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
+
+json summary_elastic(const std::vector<ElasticExperiment>& cells) {
+  const auto& c = cells.back().constants;
+  json j = {{"C11_eV_per_A2", c.c11},
+            {"C22_eV_per_A2", c.c22},
+            {"C12_eV_per_A2", c.c12},
+            {"C11_N_per_m", c.c11 * kEvPerA2ToNPerM},
+            {"C22_N_per_m", c.c22 * kEvPerA2ToNPerM},
+            {"C12_N_per_m", c.c12 * kEvPerA2ToNPerM},
+            {"E2D_x_eV_per_A2", c.young_x()},
+            {"E2D_y_eV_per_A2", c.young_y()},
+            {"E2D_eV_per_A2", c.young()},
+            {"E2D_N_per_m", c.young() * kEvPerA2ToNPerM},
+            {"poisson_xy", c.poisson_xy()},
+            {"poisson_yx", c.poisson_yx()},
+            {"x_direction", "armchair (graphene) / CG rows"}};
+  json list = json::array();
+  for (const auto& e : cells) list.push_back(elastic_json(e));
+  j["cells"] = list;
+  if (cells.size() > 1) {
+    const auto& a = cells.front().constants;
+    j["cell_size_agreement_relative"] = {{"C11", rel(a.c11, c.c11)},
+                                         {"C22", rel(a.c22, c.c22)},
+                                         {"C12", rel(a.c12, c.c12)},
+                                         {"E2D", rel(a.young(), c.young())}};
+  }
+  return j;
+}
+
+json bending_json(const BendingExperiment& b) {
+  json pts = json::array(), radii = json::array();
+  for (const auto& p : b.points) {
+    pts.push_back({{"label", p.label},
+                   {"radius_A", p.radius},
+                   {"atoms", p.atoms},
+                   {"energy_per_area_eV_per_A2", p.energy_per_area},
+                   {"inverse_2R2_per_A2", 1 / (2 * p.radius * p.radius)},
+                   {"local_kappa_eV", 2 * p.radius * p.radius * p.energy_per_area}});
+    radii.push_back(p.radius);
+  }
+  return {{"geometry", b.geometry},
+          {"fit", "E/A = kappa u + c u^2, u = 1/(2 R^2), least squares over all radii"},
+          {"kappa_eV", b.fit.kappa},
+          {"quartic_coefficient_eV_A2", b.fit.quartic},
+          {"rms_residual_eV_per_A2", b.fit.rms_residual},
+          {"kappa_linear_fit_eV", b.fit.kappa_linear},
+          {"rms_residual_linear_fit_eV_per_A2", b.fit.rms_residual_linear},
+          {"small_radius_deviation_relative", b.fit.small_radius_deviation},
+          {"radii_A", radii},
+          {"points", pts}};
+}
+
+json adhesion_json(const AdhesionExperiment& e) {
+  json h = json::array(), w = json::array();
+  for (const auto& p : e.curve) {
+    h.push_back(p.height);
+    w.push_back(p.energy_per_area);
+  }
+  const auto& a = e.analysis;
+  json j = {{"method", e.method},
+            {"curve", {{"height_A", h}, {"energy_per_area_eV_per_A2", w}}},
+            {"finite_work_of_adhesion", a.finite},
+            {"equilibrium_height_A", a.equilibrium_height},
+            {"minimum_energy_per_area_eV_per_A2", a.minimum},
+            {"tail_slope_eV_per_A3", a.tail_slope}};
+  if (a.finite) {
+    j["work_of_adhesion_eV_per_A2"] = a.work;
+    j["work_of_adhesion_J_per_m2"] = a.work * kEvPerA2ToNPerM;
+    j["range_A"] = a.range;
+    j["range_definition"] = "h - h0 where E climbs back to E_far - Gamma/10";
+  } else {
+    j["work_of_adhesion_J_per_m2"] = nullptr;
+    j["note"] = fmt::format(
+        "no finite work of adhesion: the energy keeps rising by {:.4g} eV/A^3 ({:.4g} J/m^2 per "
+        "A) without bound (a constant force)",
+        a.tail_slope, a.tail_slope * kEvPerA2ToNPerM);
+  }
+  if (!e.closed_form.empty()) {
+    json cf = json::array();
+    double dev = 0, scale = std::abs(a.minimum);
+    for (std::size_t k = 0; k < e.closed_form.size(); ++k) {
+      cf.push_back(e.closed_form[k]);
+      dev = std::max(dev, std::abs(e.curve[k].energy_per_area - e.closed_form[k]));
+    }
+    j["curve"]["closed_form_eV_per_A2"] = cf;
+    j["deck_vs_closed_form_max_abs_over_depth"] = dev / scale;
+  }
+  if (!e.fix_force_per_area.empty()) j["curve"]["fix_force_z_per_area_eV_per_A3"] = e.fix_force_per_area;
+  return j;
+}
+
+double particle_radius(const scenario::Scenario& s) {
+  if (!s.particles.empty()) return s.particles.front().diameter_nm * 5;
+  if (s.particle_field) return s.particle_field->diameter_nm * 5;
+  return 0;
+}
+
+}  // namespace
+
+const std::vector<std::string>& known_models() {
+  static const std::vector<std::string> names{"coarse", "coarse-lammps", "A", "B"};
+  return names;
+}
+
+std::vector<ModelProperties> compute_properties(const scenario::Scenario& s,
+                                                const PropertiesOptions& options,
+                                                const fs::path& work, std::ostream& log) {
+  const auto& o = options.experiments;
+  const auto t_start = std::chrono::steady_clock::now();
+  auto note = [&](const std::string& m) {
+    if (!options.quiet)
+      log << fmt::format("[{:6.1f} s] {}\n", seconds_since(t_start), m) << std::flush;
+  };
+  auto wants = [&](const char* m) {
+    return std::find(options.models.begin(), options.models.end(), m) != options.models.end();
+  };
+  std::vector<ModelProperties> out;
+  if (wants("coarse")) {
+    const auto t0 = std::chrono::steady_clock::now();
+    ModelProperties m;
+    m.model = "coarse";
+    m.elastic.push_back(coarse_elastic(s, o));
+    note("coarse: elastic constants");
+    m.bending = coarse_bending(s, o);
+    note("coarse: bending (cylinders)");
+    m.adhesion = coarse_adhesion(s, heights_cg(s));
+    note("coarse: adhesion curve");
+    m.seconds = seconds_since(t0);
+    out.push_back(std::move(m));
+  }
+  if (wants("coarse-lammps")) {
+    const auto t0 = std::chrono::steady_clock::now();
+    ModelProperties m;
+    m.model = "coarse-lammps";
+    m.elastic.push_back(coarse_lammps_elastic(s, o, work / "coarse-lammps" / "elastic"));
+    note("coarse-lammps: elastic constants");
+    m.bending = coarse_lammps_bending(s, o, work / "coarse-lammps" / "bending");
+    note("coarse-lammps: bending (cylinders)");
+    m.seconds = seconds_since(t0);
+    m.notes.push_back("adhesion: the deck's fixes are the native terms (xval parity); not rescanned");
+    out.push_back(std::move(m));
+  }
+  const bool a = wants("A"), b = wants("B");
+  if (a || b) {
+    if (s.sheet.layers != 1)
+      throw Error(fmt::format("{}: sheet.layers = {}: the atomistic models are monolayer graphene",
+                              s.source.string(), s.sheet.layers));
+    const auto t0 = std::chrono::steady_clock::now();
+    ModelProperties ma;
+    ma.model = "A";
+    AireboReference ref;
+    for (std::size_t k = 0; k < o.airebo_cells.size(); ++k) {
+      AireboReference r;
+      const auto& cells = o.airebo_cells[k];
+      ma.elastic.push_back(airebo_elastic(
+          s, o, cells, work / "airebo" / fmt::format("elastic-{}x{}", cells[0], cells[1]), &r));
+      if (k == 0) ref = r;
+      note(fmt::format("AIREBO: elastic constants, {} x {} cells", cells[0], cells[1]));
+    }
+    ma.bending = airebo_bending(s, o, ref, work / "airebo" / "nanotubes");
+    note("AIREBO: nanotubes");
+    const double sheet_seconds = seconds_since(t0);
+    if (a) {
+      const auto t1 = std::chrono::steady_clock::now();
+      ma.adhesion = model_a_adhesion(s, o, heights_a(s), work / "A" / "adhesion");
+      note("model A: adhesion curve");
+      ma.seconds = sheet_seconds + seconds_since(t1);
+      out.push_back(ma);
+    }
+    if (b) {
+      const auto t1 = std::chrono::steady_clock::now();
+      ModelProperties mb;
+    mb.model = "B";
+      mb.elastic = ma.elastic;
+      mb.bending = ma.bending;
+      mb.sheet_from = "A";
+      mb.adhesion = model_b_adhesion(s, o, heights_b(), work / "B" / "adhesion");
+      note("model B: adhesion curve");
+      mb.seconds = (a ? 0 : sheet_seconds) + seconds_since(t1);
+      mb.notes.push_back("elastic constants and bending are model A's: the same AIREBO sheet");
+      out.push_back(std::move(mb));
+    }
+  }
+  return out;
+}
+
+json properties_json(const scenario::Scenario& s, const std::vector<ModelProperties>& models,
+                     double seconds) {
+  json j = {{"format", "delam-properties"},
+            {"version", 1},
+            {"delam_version", std::string(version())},
+            {"scenario", scenario::identity_json(s)},
+            {"units", "A, eV; energy per area eV/A^2 (x 16.0218 = N/m = J/m^2)"},
+            {"wall_seconds", seconds}};
+  const double rho = graphene_density(s);
+  const auto& lj = s.atomistic.lj;
+  const double work_a_closed = rho * lj126_wall_depth(lj.epsilon, lj.sigma, lj.cutoff);
+  const double r = particle_radius(s);
+  json ms = json::object();
+  const ModelProperties* native = nullptr;
+  for (const auto& m : models)
+    if (m.model == "coarse") native = &m;
+  for (const auto& m : models) {
+    json mj = {{"wall_seconds", m.seconds}};
+    if (!m.sheet_from.empty()) mj["sheet_results_from_model"] = m.sheet_from;
+    if (!m.notes.empty()) mj["notes"] = m.notes;
+    if (!m.elastic.empty()) mj["elastic"] = summary_elastic(m.elastic);
+    if (m.bending) mj["bending"] = bending_json(*m.bending);
+    if (m.adhesion) mj["adhesion"] = adhesion_json(*m.adhesion);
+    const bool cg = m.model == "coarse" || m.model == "coarse-lammps";
+    if (cg) {
+      const int n = s.sheet.layers;
+      const double ks = n * s.coarse.k_stretch, kb = double(n) * n * n * s.coarse.k_bend;
+      const auto cf = triangular_spring_lattice(ks);
+      const double kappa_cf = triangular_dihedral_kappa(kb);
+      mj["closed_form"] = {
+          {"k_s_eV_per_A2", ks},
+          {"k_b_eV_per_rad2", kb},
+          {"C11_eV_per_A2", cf.c11},
+          {"C12_eV_per_A2", cf.c12},
+          {"E2D_eV_per_A2", cf.young()},
+          {"E2D_N_per_m", cf.young() * kEvPerA2ToNPerM},
+          {"poisson", cf.poisson_xy()},
+          {"kappa_eV", kappa_cf},
+          {"formulas", "C11 = C22 = 3 sqrt3 k_s / 2, C12 = sqrt3 k_s / 2, E2D = 4 k_s / sqrt3, "
+                       "nu = 1/3, kappa = sqrt3 k_b (README: Material properties)"}};
+      if (!m.elastic.empty() && m.bending) {
+        const auto& c = m.elastic.back().constants;
+        mj["deviation_from_closed_form_relative"] = {{"C11", rel(c.c11, cf.c11)},
+                                                     {"C22", rel(c.c22, cf.c22)},
+                                                     {"C12", rel(c.c12, cf.c12)},
+                                                     {"E2D", rel(c.young(), cf.young())},
+                                                     {"poisson", rel(c.poisson_xy(), 1.0 / 3)},
+                                                     {"kappa", rel(m.bending->fit.kappa, kappa_cf)}};
+      }
+      if (m.adhesion && !m.adhesion->analysis.finite) {
+        const double h = height_for_work(m.adhesion->curve, m.adhesion->analysis, work_a_closed);
+        mj["adhesion"]["height_for_model_A_work_A"] = h;
+        mj["adhesion"]["height_for_model_A_work_definition"] = fmt::format(
+            "E(h) - E(h0) = model A's closed-form work of adhesion {:.6g} J/m^2: the height the "
+            "constant force must lift the sheet to do that work",
+            work_a_closed * kEvPerA2ToNPerM);
+      }
+    }
+    if (m.model == "coarse-lammps" && native && !m.elastic.empty() && m.bending) {
+      const auto& c = m.elastic.back().constants;
+      const auto& cn = native->elastic.back().constants;
+      double tube = 0, radius = 0;
+      for (std::size_t k = 0; k < m.bending->points.size() && k < native->bending->points.size(); ++k) {
+        tube = std::max(tube, rel(m.bending->points[k].energy_per_area,
+                                  native->bending->points[k].energy_per_area));
+        radius = std::max(radius, rel(m.bending->points[k].radius, native->bending->points[k].radius));
+      }
+      mj["agreement_with_native_relative"] = {{"C11", rel(c.c11, cn.c11)},
+                                              {"C22", rel(c.c22, cn.c22)},
+                                              {"C12", rel(c.c12, cn.c12)},
+                                              {"kappa", rel(m.bending->fit.kappa, native->bending->fit.kappa)},
+                                              {"cylinder_energy_max", tube},
+                                              {"cylinder_radius_max", radius}};
+    }
+    if (m.model == "A" && m.adhesion) {
+      mj["adhesion"]["closed_form"] = {
+          {"graphene_density_per_A2", rho},
+          {"work_of_adhesion_eV_per_A2", work_a_closed},
+          {"work_of_adhesion_J_per_m2", work_a_closed * kEvPerA2ToNPerM},
+          {"equilibrium_height_A", std::pow(2.0, 1.0 / 6) * lj.sigma},
+          {"formula", "Gamma = rho eps (1 - 4 (s/rc)^6 + 4 (s/rc)^12), h0 = 2^(1/6) sigma"}};
+    }
+    // derived lengths
+    json d = {{"particle_radius_A", r}};
+    const json* el = mj.contains("elastic") ? &mj["elastic"] : nullptr;
+    const bool finite = m.adhesion && m.adhesion->analysis.finite;
+    if (el && finite && r > 0) {
+      d["delaminated_radius_A"] =
+          delaminated_radius(r, (*el)["E2D_eV_per_A2"].get<double>(), m.adhesion->analysis.work);
+    } else {
+      d["delaminated_radius_A"] = nullptr;
+    }
+    if (m.bending && finite)
+      d["elastocapillary_length_A"] =
+          elastocapillary_length(m.bending->fit.kappa, m.adhesion->analysis.work);
+    else
+      d["elastocapillary_length_A"] = nullptr;
+    d["formulas"] = "R = r (4 E2D / 3 Gamma)^(1/4) (E2D of the whole n-layer sheet), l = sqrt(kappa / Gamma)";
+    if (!finite && m.adhesion) d["note"] = "not defined: no finite work of adhesion";
+    if (!m.adhesion) d["note"] = "no adhesion curve for this model";
+    if (r <= 0) d["note"] = "the scenario has no particles";
+    mj["derived"] = d;
+    ms[m.model] = mj;
+  }
+  j["models"] = ms;
+  return j;
+}
+
+std::string format_table(const json& p) {
+  const auto& ms = p["models"];
+  std::vector<std::string> names;
+  for (auto it = ms.begin(); it != ms.end(); ++it) names.push_back(it.key());
+  // keep the canonical order
+  std::vector<std::string> order;
+  for (const auto& k : known_models())
+    if (std::find(names.begin(), names.end(), k) != names.end()) order.push_back(k);
+  auto get = [&](const std::string& m, std::vector<std::string> path, double scale = 1) -> std::string {
+    const json* j = &ms[m];
+    for (const auto& k : path) {
+      if (!j->is_object() || !j->contains(k)) return "-";
+      j = &(*j)[k];
+    }
+    if (!j->is_number()) return j->is_null() ? "n/a" : "-";
+    return fmt::format("{:.5g}", j->get<double>() * scale);
+  };
+  struct Row {
+    const char* label;
+    std::vector<std::string> path;
+    double scale;
+  };
+  const std::vector<Row> rows{
+      {"C11 (N/m)", {"elastic", "C11_N_per_m"}, 1},
+      {"C22 (N/m)", {"elastic", "C22_N_per_m"}, 1},
+      {"C12 (N/m)", {"elastic", "C12_N_per_m"}, 1},
+      {"E2D (N/m)", {"elastic", "E2D_N_per_m"}, 1},
+      {"E2D (eV/A^2)", {"elastic", "E2D_eV_per_A2"}, 1},
+      {"Poisson nu_xy", {"elastic", "poisson_xy"}, 1},
+      {"kappa (eV)", {"bending", "kappa_eV"}, 1},
+      {"kappa small-R dev", {"bending", "small_radius_deviation_relative"}, 1},
+      {"Gamma (J/m^2)", {"adhesion", "work_of_adhesion_J_per_m2"}, 1},
+      {"h0 (A)", {"adhesion", "equilibrium_height_A"}, 1},
+      {"range (A)", {"adhesion", "range_A"}, 1},
+      {"h for A's Gamma (A)", {"adhesion", "height_for_model_A_work_A"}, 1},
+      {"R_delam (nm)", {"derived", "delaminated_radius_A"}, 0.1},
+      {"l_ec = sqrt(k/G) (A)", {"derived", "elastocapillary_length_A"}, 1},
+      {"wall time (s)", {"wall_seconds"}, 1},
+  };
+  std::string t = fmt::format("{:<22}", "property");
+  for (const auto& m : order) t += fmt::format("{:>14}", m);
+  t += "\n";
+  for (const auto& r : rows) {
+    t += fmt::format("{:<22}", r.label);
+    for (const auto& m : order) t += fmt::format("{:>14}", get(m, r.path, r.scale));
+    t += "\n";
+  }
+  return t;
+}
+
+namespace {
+
+fs::path plots_script() {
+  if (const char* env = std::getenv("DELAM_PROPERTIES_PLOTS"); env && *env) return env;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed =
+        exe.parent_path().parent_path() / "share" / "delam" / "properties_plots.py";
+    if (fs::exists(installed)) return installed;
+  }
+  const fs::path source = fs::path(DELAM_PROPERTIES_PYTHON_DIR) / "properties_plots.py";
+  if (fs::exists(source)) return source;
+  throw Error("properties_plots.py not found (looked in $DELAM_PROPERTIES_PLOTS, "
+              "<delam>/../share/delam/, the source tree); use --no-plots");
+}
+
+void make_plots(const fs::path& json_file, const fs::path& dir) {
+  const char* py = std::getenv("DELAM_PYTHON");
+  const std::vector<std::string> argv{py && *py ? py : "/usr/bin/python3", plots_script().string(),
+                                      json_file.string(), dir.string()};
+  std::string output;
+  const ProcessResult r = run_process(argv, {}, [&](std::string_view line) {
+    output.append(line);
+    output.push_back('\n');
+  });
+  if (!r.ok()) {
+    const std::string tail = output.size() > 600 ? output.substr(output.size() - 600) : output;
+    throw Error(fmt::format("plotting failed ({}): {} (use --no-plots to skip figures)",
+                            r.describe(), one_line(tail)));
+  }
+}
+
+}  // namespace
+
+void run_properties(const scenario::Scenario& s, const fs::path& dir,
+                    const PropertiesOptions& options, std::ostream& out) {
+  for (const auto& m : options.models)
+    if (std::find(known_models().begin(), known_models().end(), m) == known_models().end())
+      throw Error(fmt::format("--models: unknown model '{}' (known: coarse, coarse-lammps, A, B)", m));
+  const bool atomistic = std::any_of(options.models.begin(), options.models.end(),
+                                     [](const std::string& m) { return m == "A" || m == "B"; });
+  if (atomistic && s.sheet.layers != 1)
+    throw InputError(s.source.string(), 0, "sheet.layers", std::to_string(s.sheet.layers),
+                     "models A and B are monolayer graphene (use --models coarse,coarse-lammps)");
+  StagedDirectory staged(dir, ExistingOutput::refuse);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto models = compute_properties(s, options, staged.path() / "lammps", out);
+  const json j = properties_json(s, models, seconds_since(t0));
+  write_file_atomically(staged.path() / "properties.json", j.dump(2) + "\n");
+  const std::string table = format_table(j);
+  write_file_atomically(staged.path() / "table.txt", table);
+  if (options.plots) make_plots(staged.path() / "properties.json", staged.path());
+  write_file_atomically(staged.path() / "scenario.toml", s.text);
+  staged.commit();
+  out << table;
+  out << fmt::format("wrote {} (properties.json, table.txt{}, lammps/) in {:.1f} s\n", dir.string(),
+                     options.plots ? ", elastic.png, bending.png, adhesion.png" : "",
+                     seconds_since(t0));
+}
+
+}  // namespace delam::properties
