@@ -33,15 +33,17 @@ def elastic(models, out):
         st = cell["states"]
         e = np.array([s["energy_per_area_eV_per_A2"] for s in st]) * EV_A2_TO_J_M2 * 1e3
         # paths through the stencil: uniaxial x (2,0,1), uniaxial y (4,0,3), equibiaxial (8,0,5)
-        paths = [("uniaxial x: C11/2 e^2", [2, 0, 1], el["C11_N_per_m"] / 2),
-                 ("uniaxial y: C22/2 e^2", [4, 0, 3], el["C22_N_per_m"] / 2),
-                 ("biaxial: (C11+C22+2C12)/2 e^2", [8, 0, 5],
-                  (el["C11_N_per_m"] + el["C22_N_per_m"] + 2 * el["C12_N_per_m"]) / 2)]
+        paths = [("uniaxial x: C11/2 e^2", [2, 0, 1], el["C11_N_per_m"] / 2, "o", "-"),
+                 ("uniaxial y: C22/2 e^2", [4, 0, 3], el["C22_N_per_m"] / 2, "s", "--"),
+                 ("biaxial e, e: (C11+C22+2C12)/2 e^2", [8, 0, 5],
+                  (el["C11_N_per_m"] + el["C22_N_per_m"] + 2 * el["C12_N_per_m"]) / 2, "^", "-"),
+                 ("e, -e: (C11+C22-2C12)/2 e^2", [7, 0, 6],
+                  (el["C11_N_per_m"] + el["C22_N_per_m"] - 2 * el["C12_N_per_m"]) / 2, "v", "-")]
         s = np.linspace(-d, d, 50)
-        for (lab, idx, c), col in zip(paths, ["tab:blue", "tab:orange", "tab:green"]):
-            ax.plot([-d, 0, d], e[idx], "o", color=col)
-            ax.plot(s, c * s * s * 1e3, "-", color=col, lw=1, label=lab)
-        ax.set_xlabel("engineering strain e")
+        for (lab, idx, c, mk, ls), col in zip(paths, ["tab:blue", "tab:orange", "tab:green", "tab:purple"]):
+            ax.plot(np.array([-d, 0, d]) * 1e3, e[idx], mk, color=col, mfc="none")
+            ax.plot(s * 1e3, c * s * s * 1e3, ls, color=col, lw=1, label=lab)
+        ax.set_xlabel("engineering strain e (10^-3; x = armchair / CG rows)")
         ax.set_ylabel("relaxed energy per area (mJ/m^2)")
         ax.set_title(f"{LABELS.get(name, name)}: {cell['cell']}\n"
                      f"E2D = {el['E2D_N_per_m']:.1f} N/m, nu = {el['poisson_xy']:.3f}", fontsize=9)
@@ -65,18 +67,21 @@ def bending(models, out):
         col = COLORS.get(name, "k")
         ax = axes[0]
         ax.plot(u, w * 1e3, "o", color=col, label=f"{LABELS.get(name, name)}: kappa = {b['kappa_eV']:.4g} eV")
-        uu = np.linspace(0, u.max() * 1.05, 100)
+        uu = np.geomspace(u.min() / 1.5, u.max() * 1.5, 100)
         ax.plot(uu, (b["kappa_eV"] * uu + b["quartic_coefficient_eV_A2"] * uu * uu) * 1e3, "-", color=col, lw=1)
         ax.plot(uu, b["kappa_linear_fit_eV"] * uu * 1e3, ":", color=col, lw=1)
-        axes[1].plot(r, [p["local_kappa_eV"] for p in pts], "o-", color=col, label=LABELS.get(name, name))
-        axes[1].axhline(b["kappa_eV"], color=col, lw=0.8, ls="--")
+        axes[1].plot(r, 100 * (np.array([p["local_kappa_eV"] for p in pts]) / b["kappa_eV"] - 1), "o-",
+                     color=col, label=LABELS.get(name, name))
     axes[0].set_xlabel("1 / (2 R^2)  (1/A^2)")
     axes[0].set_ylabel("energy per area relative to flat (meV/A^2)")
+    axes[0].set_xscale("log")
+    axes[0].set_yscale("log")
     axes[0].set_title("rolled sheets: fit kappa u + c u^2 (line), kappa u (dotted)", fontsize=9)
     axes[0].legend(fontsize=7)
     axes[1].set_xlabel("relaxed radius R (A)")
-    axes[1].set_ylabel("local 2 R^2 E/A (eV)")
-    axes[1].set_title("small-radius deviation (dashed: fitted kappa)", fontsize=9)
+    axes[1].axhline(0, color="0.6", lw=0.6)
+    axes[1].set_ylabel("2 R^2 E/A relative to the fitted kappa (%)")
+    axes[1].set_title("small-radius deviation of the local 2 R^2 E/A", fontsize=9)
     axes[1].legend(fontsize=7)
     fig.savefig(out, dpi=110)
     plt.close(fig)
@@ -86,34 +91,60 @@ def adhesion(models, out):
     names = [m for m in models if "adhesion" in models[m]]
     if not names:
         return
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.4), constrained_layout=True)
-    lo = 0.0
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.6), constrained_layout=True)
+    wells = {}
     for name in names:
         a = models[name]["adhesion"]
         h = np.array(a["curve"]["height_A"])
         w = np.array(a["curve"]["energy_per_area_eV_per_A2"]) * EV_A2_TO_J_M2
         col = COLORS.get(name, "k")
         if a["finite_work_of_adhesion"]:
+            wells[name] = a["work_of_adhesion_J_per_m2"]
             lab = (f"{LABELS.get(name, name)}: Gamma = {a['work_of_adhesion_J_per_m2']:.4g} J/m^2, "
                    f"h0 = {a['equilibrium_height_A']:.3f} A")
-            lo = min(lo, w.min())
         else:
             lab = f"{LABELS.get(name, name)}: constant force, no finite Gamma"
-        for ax in axes:
+        for ax in axes[:2]:
             ax.plot(h, w, "-", color=col, lw=1.4, label=lab)
         if "closed_form_eV_per_A2" in a["curve"]:
             cf = np.array(a["curve"]["closed_form_eV_per_A2"]) * EV_A2_TO_J_M2
             axes[0].plot(h[::4], cf[::4], "x", color="k", ms=4, label="model A closed form rho E_lj(h)")
+        if not a["finite_work_of_adhesion"]:
+            hstar = a.get("height_for_model_A_work_A")
+            e0 = a["minimum_energy_per_area_eV_per_A2"] * EV_A2_TO_J_M2
+            axes[2].plot(h, w - e0, "-", color=col, lw=1.6, label=f"{LABELS.get(name, name)} (sampled)")
+            if hstar:
+                slope = a["tail_slope_eV_per_A3"] * EV_A2_TO_J_M2
+                hh = np.linspace(h[-1], 1.15 * hstar, 50)
+                axes[2].plot(hh, w[-1] - e0 + slope * (hh - h[-1]), "--", color=col, lw=1.2,
+                             label="its straight line continued")
+                axes[2].axvline(hstar, color=col, lw=0.8, ls=":")
+                axes[2].annotate(f"h* = {hstar:.0f} A", (hstar, 0.02), rotation=90, fontsize=8,
+                                 ha="right", color=col)
+    for name, g in wells.items():
+        if name != "A":
+            continue  # h* is defined against model A's work of adhesion
+        axes[2].axhline(g, color=COLORS.get(name, "k"), lw=1, ls="-.",
+                        label=f"Gamma of {LABELS.get(name, name)}")
+    ga = wells.get("A", 0.3)
     axes[0].set_xlim(0.5, 5)
-    axes[0].set_ylim(lo * 1.15 - 0.02, max(0.1, -lo * 0.6))
-    axes[0].set_title("near the substrate", fontsize=9)
-    axes[1].set_title("full scan (the CG line keeps rising)", fontsize=9)
-    for ax in axes:
+    axes[0].set_ylim(-1.4 * ga, 1.2 * ga)
+    axes[0].set_title("near the substrate, model A's scale (B's well is off scale: next panel)", fontsize=9)
+    gb = max(wells.values()) if wells else 1
+    axes[1].set_xlim(0.5, 5)
+    axes[1].set_ylim(-1.2 * gb, 1.0 * gb)
+    axes[1].set_title("near the substrate, the deepest well's scale", fontsize=9)
+    axes[2].set_title("work done lifting the CG sheet from h0: E(h) - E(h0)", fontsize=9)
+    axes[2].set_ylim(0, 1.3 * max([wells.get("A", 0.3)] + [0.01]))
+    for ax in axes[:2]:
         ax.axhline(0, color="0.6", lw=0.6)
         ax.set_xlabel("height h of the flat sheet above the substrate (A)")
         ax.set_ylabel("energy per area (J/m^2)")
-    axes[0].legend(fontsize=7)
-    fig.suptitle("adhesion: energy per area of a flat sheet at height h")
+    axes[2].set_xlabel("height h (A)")
+    axes[2].set_ylabel("energy per area above the minimum (J/m^2)")
+    for ax in axes:
+        ax.legend(fontsize=7)
+    fig.suptitle("adhesion: energy per area of a flat sheet at height h above the flat substrate")
     fig.savefig(out, dpi=110)
     plt.close(fig)
 

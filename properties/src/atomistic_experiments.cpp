@@ -56,7 +56,8 @@ std::string airebo_system(const char* boundary, const std::string& data) {
   append(b, "atom_modify     map array\nread_data       {}\n", data);
   append(b, "pair_style      airebo 3.0 1 1\npair_coeff      * * CH.airebo C\n");
   append(b, "neighbor        2.0 bin\nneigh_modify    delay 0 every 1 check yes\n");
-  append(b, "thermo_modify   norm no\nmin_style       cg\n");
+  append(b, "thermo_style    custom step pe pxx pyy lx ly lz fnorm\nthermo_modify   norm no\n");
+  append(b, "min_style       cg\n");
   return fmt::to_string(b);
 }
 
@@ -229,7 +230,7 @@ std::vector<std::string> scan_deck(const scenario::Scenario& c, const Experiment
   append(in, "variable        data index {}\ninclude         {}\ninclude         {}\n",
          atomistic::RunFiles::start_data, atomistic::RunFiles::system,
          atomistic::RunFiles::substrate);
-  append(in, "thermo_modify   norm no\n");
+  append(in, "thermo_style    custom step pe v_e_substrate\nthermo_modify   norm no\n");
   for (std::size_t k = 0; k < heights.size(); ++k) {
     append(in, "set             group sheet z {:.17g}\nrun             0 post no\n", heights[k]);
     if (model_a)

@@ -189,14 +189,38 @@ AdhesionExperiment coarse_adhesion(const scenario::Scenario& s, const std::vecto
       "adhesion term of [coarse] (bonds and bending are zero on the flat sheet)";
   const double per_area = 1.0 / (static_cast<double>(sys.state.x.size()) * coarse_particle_area(s));
   std::vector<Vec3> f(sys.state.x.size());
-  for (double h : heights) {
+  auto energy = [&](double h) {
     for (Vec3& p : sys.state.x) p.z = h;
     coarse::EvalOptions opt;
     opt.damping = false;
-    const auto ev = coarse::evaluate_reference(sys, f, opt);
-    ex.curve.push_back({h, ev.energy.potential() * per_area});
-  }
+    return coarse::evaluate_reference(sys, f, opt).energy.potential() * per_area;
+  };
+  for (double h : heights) ex.curve.push_back({h, energy(h)});
   ex.analysis = analyse_adhesion(ex.curve);
+  // The CG terms have kinks (the harmonic wall ends at r_c): refine the minimum on the model
+  // itself by golden-section search between the neighbours of the lowest sample.
+  std::size_t k = 0;
+  for (std::size_t i = 1; i < ex.curve.size(); ++i)
+    if (ex.curve[i].energy_per_area < ex.curve[k].energy_per_area) k = i;
+  double lo = ex.curve[k > 0 ? k - 1 : k].height,
+         hi = ex.curve[std::min(k + 1, ex.curve.size() - 1)].height;
+  const double g = (std::sqrt(5.0) - 1) / 2;
+  for (int it = 0; it < 100 && hi - lo > 1e-12; ++it) {
+    const double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
+    if (energy(a) < energy(b))
+      hi = b;
+    else
+      lo = a;
+  }
+  ex.analysis.equilibrium_height = 0.5 * (lo + hi);
+  ex.analysis.minimum = energy(ex.analysis.equilibrium_height);
+  if (ex.analysis.finite) {  // the lj term: Gamma and range from the refined minimum
+    const auto refined = ex.analysis;
+    ex.analysis = analyse_adhesion(ex.curve);
+    ex.analysis.equilibrium_height = refined.equilibrium_height;
+    ex.analysis.work += ex.analysis.minimum - refined.minimum;
+    ex.analysis.minimum = refined.minimum;
+  }
   return ex;
 }
 

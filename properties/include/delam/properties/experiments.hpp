@@ -53,7 +53,7 @@ struct ExperimentOptions {
   double fire_tolerance = 1e-9;                        ///< eV/A
   // AIREBO
   std::vector<std::array<int, 2>> airebo_cells{{{5, 9}}, {{10, 16}}};  ///< nx x ny cells
-  std::vector<int> airebo_tubes{6, 8, 10, 12, 15, 20};  ///< (n,n) armchair tubes
+  std::vector<int> airebo_tubes{6, 8, 10, 12, 15, 20, 25, 30};  ///< (n,n) armchair tubes
   int airebo_tube_cells = 5;                             ///< cells along the tube axis
   std::function<void(const std::string&)> progress;      ///< one line per finished step
 };
