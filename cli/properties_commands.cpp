@@ -48,6 +48,30 @@ void add_properties_commands(CLI::App& app) {
     o.quiet = args->quiet;
     properties::run_properties(load_scenario(args->scenario), args->out, o, std::cout);
   });
+
+  auto* cal = app.add_subcommand(
+      "calibrate",
+      "Write the [coarse] k_stretch, k_bend and lj adhesion that match the CG's E2D, kappa and "
+      "work of adhesion to model A or B");
+  cal->add_option("SCENARIO", args->scenario, "scenario TOML file")->required();
+  cal->add_option("--to", args->target, "target model: A or B")
+      ->required()
+      ->check(CLI::IsMember({"A", "B"}));
+  cal->add_option("-o,--output", args->out, "the calibrated scenario TOML (must not exist)")
+      ->required();
+  cal->add_option("--properties", args->from,
+                  "take the target's values from this properties.json instead of measuring");
+  cal->add_option("--lmp", args->lmp, "LAMMPS executable (default lmp)");
+  cal->add_flag("-q,--quiet", args->quiet, "no progress lines");
+  cal->callback([args] {
+    properties::PropertiesOptions o;
+    o.experiments.lmp = args->lmp;
+    o.quiet = args->quiet;
+    std::optional<std::filesystem::path> from;
+    if (!args->from.empty()) from = args->from;
+    properties::calibrate(load_scenario(args->scenario), args->target, args->out, from, o,
+                          std::cout);
+  });
 }
 
 }  // namespace delam::cli

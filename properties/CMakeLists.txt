@@ -3,17 +3,19 @@
 # models A and B; `delam properties` and `delam calibrate`.
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(Eigen3 CONFIG REQUIRED)
+find_package(tomlplusplus CONFIG REQUIRED)
 add_library(delam_properties
   src/analysis.cpp
   src/lammps_runner.cpp
   src/coarse_experiments.cpp
   src/atomistic_experiments.cpp
-  src/properties.cpp)
+  src/properties.cpp
+  src/calibrate.cpp)
 add_library(delam::properties ALIAS delam_properties)
 target_include_directories(delam_properties PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(delam_properties
   PUBLIC delam::coarse delam::atomistic delam::scenario delam::common
-  PRIVATE fmt::fmt nlohmann_json::nlohmann_json Eigen3::Eigen)
+  PRIVATE fmt::fmt nlohmann_json::nlohmann_json Eigen3::Eigen tomlplusplus::tomlplusplus)
 delam_set_target_options(delam_properties)
 # properties_plots.py is found next to the binary (bin/../share/delam) or in the source tree.
 target_compile_definitions(delam_properties PRIVATE

@@ -113,3 +113,11 @@ add_test(NAME CoarseVsAtomistic.TwoParticleScenarioMeasuredAndComparedEndToEnd
 set_tests_properties(CoarseVsAtomistic.TwoParticleScenarioMeasuredAndComparedEndToEnd PROPERTIES
   LABELS smoke TIMEOUT 600 FIXTURES_REQUIRED atomistic_A_open_run
   ENVIRONMENT DELAM_ATOMISTIC_A_RUN=${DELAM_ATOMISTIC_A_FIXTURE})
+
+# ---- material properties and calibration (issue 11) ----
+find_package(tomlplusplus CONFIG REQUIRED)
+add_executable(delam_properties_unit_tests properties/properties_unit_test.cpp)
+target_link_libraries(delam_properties_unit_tests PRIVATE delam::properties delam_test_support
+                      nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus GTest::gtest_main)
+delam_set_target_options(delam_properties_unit_tests)
+gtest_discover_tests(delam_properties_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -42,7 +42,10 @@ std::vector<double> join(std::vector<double> a, const std::vector<double>& b) {
 /// Model A: through the well finely, then out past the cutoff (the last two beyond it: flat).
 std::vector<double> heights_a(const scenario::Scenario& s) {
   const double sg = s.atomistic.lj.sigma, rc = s.atomistic.lj.cutoff;
-  return join(join(range(0.85 * sg, 1.6 * sg, 0.01 * sg), range(1.6 * sg, 4 * sg, 0.05 * sg)),
+  // 0.002 sigma around the minimum (2^(1/6) sigma) so that the parabola there is accurate
+  const auto well = join(join(range(0.85 * sg, 1.06 * sg, 0.01 * sg), range(1.06 * sg, 1.2 * sg, 0.002 * sg)),
+                         range(1.2 * sg, 1.6 * sg, 0.01 * sg));
+  return join(join(well, range(1.6 * sg, 4 * sg, 0.05 * sg)),
               join(range(4 * sg, rc, 0.5), {rc + 1, rc + 2}));
 }
 /// Model B: C-Si Tersoff reaches 2.51 A; the last heights are beyond it.

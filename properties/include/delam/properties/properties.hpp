@@ -64,7 +64,7 @@ struct Calibration {
   double k_stretch = 0, k_bend = 0;  ///< per-layer values for [coarse], eV/A^2 and eV/rad^2
   double lj_epsilon = 0, lj_sigma = 0, lj_cutoff = 0;  ///< per CG particle: eV, A, A
   // verification: the properties computation run on the calibrated scenario
-  double e2d = 0, kappa = 0, work = 0, poisson = 0;
+  double e2d = 0, kappa = 0, work = 0, poisson = 0;  ///< per layer (E2D / n, kappa / n^3)
   std::vector<std::string> unmatched;  ///< what the CG cannot match, with the numbers
 };
 

@@ -1,0 +1,206 @@
+// `delam calibrate`: the CG's k_stretch, k_bend and lj adhesion wall matched to model A or B.
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "delam/common/atomic_output.hpp"
+#include "delam/common/error.hpp"
+#include "delam/common/version.hpp"
+#include "delam/properties/properties.hpp"
+
+namespace delam::properties {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+void lj_parameters_for(double work, double height, double cutoff, double particle_area,
+                       Calibration& c) {
+  c.lj_sigma = height / std::pow(2.0, 1.0 / 6);
+  c.lj_cutoff = cutoff;
+  c.lj_epsilon = work * particle_area / lj126_wall_depth(1.0, c.lj_sigma, cutoff);
+}
+
+namespace {
+
+double number(const json& j, std::initializer_list<const char*> path, const std::string& file) {
+  const json* p = &j;
+  std::string key;
+  for (const char* k : path) {
+    key += key.empty() ? k : std::string(".") + k;
+    if (!p->is_object() || !p->contains(k) || (*p)[k].is_null())
+      throw InputError(file, 0, key, "(missing)", "the properties file lacks this value");
+    p = &(*p)[k];
+  }
+  if (!p->is_number()) throw InputError(file, 0, key, p->dump(), "not a number");
+  return p->get<double>();
+}
+
+/// The CG curve the calibrated [coarse] model gives (closed form until the lj term is in
+/// coarse/): per particle the shifted lj wall plus the harmonic substrate wall, per area.
+AdhesionAnalysis calibrated_cg_adhesion(const scenario::Scenario& s, const Calibration& c) {
+  const double ap = coarse_particle_area(s);
+  std::vector<AdhesionPoint> curve;
+  for (double h = 0.5 * c.lj_sigma; h <= c.lj_cutoff + 2.0 + 1e-9; h += 0.001 * c.lj_sigma) {
+    const double wall = h < s.coarse.wall_cutoff
+                            ? s.coarse.wall_epsilon * std::pow(s.coarse.wall_cutoff - h, 2)
+                            : 0.0;
+    curve.push_back({h, (lj126_wall(h, c.lj_epsilon, c.lj_sigma, c.lj_cutoff) + wall) / ap});
+  }
+  return analyse_adhesion(curve);
+}
+
+}  // namespace
+
+std::string calibrated_scenario_toml(const std::string& text, const std::string& origin,
+                                     const Calibration& c) {
+  toml::table t;
+  try {
+    t = toml::parse(text, origin);
+  } catch (const toml::parse_error& e) {
+    throw InputError(origin, static_cast<int>(e.source().begin.line), one_line(e.what()));
+  }
+  if (auto* name = t["name"].as_string())
+    t.insert_or_assign("name", name->get() + "-calibrated-" + c.target);
+  if (!t["coarse"].is_table()) t.insert_or_assign("coarse", toml::table{});
+  toml::table& co = *t["coarse"].as_table();
+  co.insert_or_assign("k_stretch", c.k_stretch);
+  co.insert_or_assign("k_bend", c.k_bend);
+  co.insert_or_assign("adhesion", "lj");
+  co.insert_or_assign("adhesion_lj_epsilon", c.lj_epsilon);
+  co.insert_or_assign("adhesion_lj_sigma", c.lj_sigma);
+  co.insert_or_assign("adhesion_lj_cutoff", c.lj_cutoff);
+  std::ostringstream out;
+  out << fmt::format(
+      "# Calibrated by delam {} (delam calibrate --to {}) from {}.\n"
+      "# [coarse] k_stretch, k_bend and the lj adhesion wall reproduce model {}'s measured\n"
+      "#   E2D = {:.6g} eV/A^2, kappa = {:.6g} eV, work of adhesion = {:.6g} J/m^2 (h0 = {:.4g} A).\n"
+      "# Not matched:\n",
+      version(), c.target, origin, c.target, c.target_e2d, c.target_kappa,
+      c.target_work * kEvPerA2ToNPerM, c.target_height);
+  for (const auto& u : c.unmatched) out << "#   " << u << "\n";
+  out << "\n" << t << "\n";
+  return out.str();
+}
+
+Calibration calibrate(const scenario::Scenario& s, const std::string& target, const fs::path& out,
+                      const std::optional<fs::path>& properties_file,
+                      const PropertiesOptions& options, std::ostream& log) {
+  if (target != "A" && target != "B")
+    throw Error(fmt::format("--to {}: the target must be A or B", target));
+  if (fs::exists(out))
+    throw Error(fmt::format("{}: exists; delam never overwrites a file (choose another -o)",
+                            out.string()));
+  Calibration c;
+  c.target = target;
+  const int n = s.sheet.layers;
+  // ---- the target's properties ----
+  json p;
+  std::string source;
+  if (properties_file) {
+    source = properties_file->string();
+    std::ifstream in(*properties_file);
+    if (!in) throw InputError(source, 0, "cannot read the properties file");
+    try {
+      p = json::parse(in);
+    } catch (const json::exception& e) {
+      throw InputError(source, 0, one_line(e.what()));
+    }
+    if (p.value("format", "") != "delam-properties" || p.value("version", 0) != 1)
+      throw InputError(source, 0, "format", p.value("format", "?"),
+                       "not a delam-properties version 1 file");
+  } else {
+    PropertiesOptions o = options;
+    o.models = {target};
+    const fs::path work = fs::temp_directory_path() /
+                          fmt::format("delam-calibrate-{}-{}", target,
+                                      std::chrono::steady_clock::now().time_since_epoch().count());
+    log << fmt::format("measuring model {} (LAMMPS files in {})\n", target, work.string());
+    const auto models = compute_properties(s, o, work, log);
+    p = properties_json(s, models, 0);
+    source = fmt::format("model {} measured now", target);
+  }
+  const json& m = p["models"].contains(target) ? p["models"][target] : json();
+  if (m.is_null())
+    throw InputError(source, 0, "models." + target, "(missing)", "no results for the target model");
+  c.target_e2d = number(m, {"elastic", "E2D_eV_per_A2"}, source);
+  c.target_poisson = number(m, {"elastic", "poisson_xy"}, source);
+  c.target_kappa = number(m, {"bending", "kappa_eV"}, source);
+  c.target_work = number(m, {"adhesion", "work_of_adhesion_eV_per_A2"}, source);
+  c.target_height = number(m, {"adhesion", "equilibrium_height_A"}, source);
+  const double target_range = number(m, {"adhesion", "range_A"}, source);
+  const double target_c11 = number(m, {"elastic", "C11_eV_per_A2"}, source);
+
+  // ---- closed forms, then one correction by the measured CG values ----
+  // per-layer values (the CG's k_s = n k_stretch, k_b = n^3 k_bend): the n-layer CG sheet then
+  // has n x the monolayer's E2D and n^3 x its kappa (the paper's scaling); c.e2d and c.kappa
+  // below are per layer likewise.
+  const double per_layer_e2d = n, per_layer_kappa = double(n) * n * n;
+  c.k_stretch = std::sqrt(3.0) * c.target_e2d / 4.0;
+  c.k_bend = c.target_kappa / std::sqrt(3.0);
+  scenario::Scenario cal = s;
+  const ExperimentOptions& eo = options.experiments;
+  ElasticExperiment el;
+  BendingExperiment be;
+  for (int pass = 0; pass < 2; ++pass) {
+    cal.coarse.k_stretch = c.k_stretch;
+    cal.coarse.k_bend = c.k_bend;
+    el = coarse_elastic(cal, eo);
+    be = coarse_bending(cal, eo);
+    c.e2d = el.constants.young() / per_layer_e2d;
+    c.kappa = be.fit.kappa / per_layer_kappa;
+    c.poisson = el.constants.poisson_xy();
+    const bool ok = std::abs(c.e2d / c.target_e2d - 1) < 1e-3 &&
+                    std::abs(c.kappa / c.target_kappa - 1) < 1e-3;
+    if (ok) break;
+    c.k_stretch *= c.target_e2d / c.e2d;
+    c.k_bend *= c.target_kappa / c.kappa;
+  }
+  // ---- the lj wall: same depth per area and equilibrium height as the target ----
+  const double cutoff = target == "A" ? s.atomistic.lj.cutoff
+                                      : 2.5 * c.target_height / std::pow(2.0, 1.0 / 6);
+  lj_parameters_for(c.target_work, c.target_height, cutoff, coarse_particle_area(s), c);
+  const AdhesionAnalysis ad = calibrated_cg_adhesion(s, c);
+  c.work = ad.work;
+
+  // ---- what cannot be matched ----
+  c.unmatched.push_back(fmt::format(
+      "Poisson ratio: the triangular spring lattice has nu = 1/3 (measured {:.6f}), model {} "
+      "{:.4f}; with E2D matched, C11 = {:.4g} eV/A^2 against the target's {:.4g} ({:+.1f} %)",
+      c.poisson, target, c.target_poisson, el.constants.c11, target_c11,
+      100 * (el.constants.c11 / target_c11 - 1)));
+  c.unmatched.push_back(fmt::format(
+      "adhesion range (E back to Gamma/10): the calibrated 12-6 wall {:.3f} A, model {} {:.3f} A; "
+      "equilibrium height {:.4f} A (target {:.4f} A)",
+      ad.range, target, target_range, ad.equilibrium_height, c.target_height));
+  if (target == "B")
+    c.unmatched.push_back(
+        "model B's C-Si Tersoff contact is short-ranged and covalent; a 12-6 wall with the same "
+        "depth and minimum (cutoff 2.5 sigma) is only a stand-in for it");
+  if (n > 1)
+    c.unmatched.push_back(fmt::format(
+        "layers = {}: matched per layer (the CG sheet has {} x the monolayer's E2D and {} x its "
+        "kappa, the paper's scaling); the lj wall is the monolayer's",
+        n, n, n * n * n));
+  write_file_atomically(out, calibrated_scenario_toml(s.text, s.source.string(), c));
+  log << fmt::format(
+      "calibrated to model {} ({}):\n"
+      "  k_stretch = {:.8g} eV/A^2, k_bend = {:.8g} eV/rad^2\n"
+      "  adhesion = \"lj\": epsilon = {:.8g} eV per CG particle, sigma = {:.8g} A, cutoff = {:.6g} A\n"
+      "  verified by the CG experiments: E2D {:.6g} eV/A^2 (target {:.6g}, {:+.2e}), kappa {:.6g} eV "
+      "(target {:.6g}, {:+.2e})\n"
+      "  work of adhesion (closed form until the lj term is in coarse/): {:.6g} J/m^2 (target "
+      "{:.6g}, {:+.2e})\n",
+      target, source, c.k_stretch, c.k_bend, c.lj_epsilon, c.lj_sigma, c.lj_cutoff, c.e2d,
+      c.target_e2d, c.e2d / c.target_e2d - 1, c.kappa, c.target_kappa,
+      c.kappa / c.target_kappa - 1, c.work * kEvPerA2ToNPerM, c.target_work * kEvPerA2ToNPerM,
+      c.work / c.target_work - 1);
+  log << "  not matched:\n";
+  for (const auto& u : c.unmatched) log << "    " << u << "\n";
+  log << fmt::format("wrote {}\n", out.string());
+  return c;
+}
+
+}  // namespace delam::properties

@@ -1,0 +1,217 @@
+// delam properties, unit: the analysis arithmetic against analytic inputs, the CG's closed-form
+// lattice properties against the native virtual experiments, and the calibrate round trip.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "delam/common/error.hpp"
+#include "delam/properties/analysis.hpp"
+#include "delam/properties/experiments.hpp"
+#include "delam/properties/properties.hpp"
+#include "delam/scenario/scenario.hpp"
+#include "support.hpp"
+
+namespace delam::properties {
+namespace {
+
+scenario::Scenario builtin() {
+  return scenario::parse_scenario(scenario::builtin_two_particles_toml(), "<built-in>");
+}
+
+ExperimentOptions quick() {
+  ExperimentOptions o;
+  o.coarse_cell = 8;
+  o.coarse_tubes = {48, 64, 96, 128};
+  return o;
+}
+
+TEST(PropertiesAnalysis, StencilRecoversAQuadraticFormWithResidualStress) {
+  // W(e) = sigma . G + 1/2 G.C.G with the Green strain G = e + e^2/2 (what a stressed cell does)
+  const double c11 = 21.0, c22 = 19.0, c12 = 7.0, sx = 0.3, sy = -0.2, d = 1e-3;
+  auto w = [&](double ex, double ey) {
+    const double gx = ex + ex * ex / 2, gy = ey + ey * ey / 2;
+    return sx * gx + sy * gy + 0.5 * c11 * gx * gx + 0.5 * c22 * gy * gy + c12 * gx * gy;
+  };
+  auto pts = strain_stencil(d);
+  for (auto& p : pts) p.energy_per_area = w(p.exx, p.eyy);
+  const auto c = elastic_from_stencil(pts, d);
+  EXPECT_NEAR(c.c11, c11, 2e-3 * c11);
+  EXPECT_NEAR(c.c22, c22, 2e-3 * c22);
+  EXPECT_NEAR(c.c12, c12, 2e-3 * c12);
+  // the first difference carries the cubic term of 1/2 C G^2: error C d^2 / 2
+  EXPECT_NEAR(c.sigma_xx, sx, c11 * d * d);
+  EXPECT_NEAR(c.sigma_yy, sy, c22 * d * d);
+}
+
+TEST(PropertiesAnalysis, BendingFitRecoversKappaAndQuartic) {
+  std::vector<BendingPoint> pts;
+  for (double r : {4.0, 6.0, 8.0, 12.0, 20.0}) {
+    const double u = 1 / (2 * r * r);
+    pts.push_back({r, 1.4 * u - 3.0 * u * u, 0, ""});
+  }
+  const auto f = fit_bending(pts);
+  EXPECT_NEAR(f.kappa, 1.4, 1e-10);
+  EXPECT_NEAR(f.quartic, -3.0, 1e-7);
+  EXPECT_LT(f.rms_residual, 1e-12);
+  EXPECT_GT(f.rms_residual_linear, 1e-6);  // the one-term fit cannot take the u^2 term
+  EXPECT_NEAR(f.small_radius_deviation, -3.0 / (2 * 16) / 1.4, 1e-9);
+}
+
+TEST(PropertiesAnalysis, LjWallCurveGivesItsClosedFormWorkHeightAndRange) {
+  const double eps = 0.04, sigma = 1.0, rc = 25.0, rho = 0.3946;
+  std::vector<AdhesionPoint> curve;
+  for (double h = 0.85; h <= 27.0; h += (h < 1.6 ? 0.002 : 0.05))
+    curve.push_back({h, rho * lj126_wall(h, eps, sigma, rc)});
+  const auto a = analyse_adhesion(curve);
+  ASSERT_TRUE(a.finite);
+  // parabola through the lowest samples, 0.002 A apart
+  EXPECT_NEAR(a.work, rho * lj126_wall_depth(eps, sigma, rc), 1e-6 * a.work);
+  EXPECT_NEAR(a.equilibrium_height, std::pow(2.0, 1.0 / 6), 5e-5);
+  // E = E_min / 10 where 4 (s^12 - s^6) = -0.1: s^6 = (1 - sqrt(1 - 0.1)) / 2
+  const double s6 = (1 - std::sqrt(0.9)) / 2;
+  EXPECT_NEAR(a.range, sigma / std::pow(s6, 1.0 / 6) - std::pow(2.0, 1.0 / 6), 2e-3);
+}
+
+TEST(PropertiesAnalysis, ConstantForceHasNoFiniteWorkAndAHeightForAnyWork) {
+  const double f = 0.001, ap = 21.65;
+  std::vector<AdhesionPoint> curve;
+  for (double h = 0.5; h <= 40; h += 0.25)
+    curve.push_back({h, (f * h + (h < 1 ? (1 - h) * (1 - h) : 0.0)) / ap});
+  const auto a = analyse_adhesion(curve);
+  EXPECT_FALSE(a.finite);
+  EXPECT_NEAR(a.tail_slope, f / ap, 1e-12);
+  const double h = height_for_work(curve, a, 0.0158);
+  EXPECT_NEAR(f * h / ap - a.minimum, 0.0158, 1e-12);  // beyond the wall E = F h / A_p
+  EXPECT_GT(h, 300.0);  // far beyond the samples: extrapolated along the straight line
+}
+
+TEST(PropertiesAnalysis, LjDepthClosedFormIsTheMinimumOfTheShiftedWall) {
+  for (double rc : {2.5, 4.0, 25.0}) {
+    double emin = 0;
+    for (double z = 0.9; z < rc; z += 1e-5) emin = std::min(emin, lj126_wall(z, 0.3, 1.0, rc));
+    EXPECT_NEAR(-emin, lj126_wall_depth(0.3, 1.0, rc), 1e-9) << "rc " << rc;
+  }
+}
+
+TEST(PropertiesAnalysis, LjParametersGiveTheTargetWorkInClosedForm) {
+  // the calibrated wall per CG particle: depth / A_p = Gamma, minimum at h0
+  for (double rc : {25.0, 4.0}) {
+    Calibration c;
+    lj_parameters_for(0.0158, 1.1225, rc, 21.65, c);
+    EXPECT_NEAR(c.lj_sigma * std::pow(2.0, 1.0 / 6), 1.1225, 1e-12);
+    EXPECT_NEAR(lj126_wall_depth(c.lj_epsilon, c.lj_sigma, c.lj_cutoff) / 21.65, 0.0158, 1e-14);
+    double emin = 0, hmin = 0;
+    for (double z = 0.9; z < 2.0; z += 1e-5) {
+      const double e = lj126_wall(z, c.lj_epsilon, c.lj_sigma, c.lj_cutoff);
+      if (e < emin) emin = e, hmin = z;
+    }
+    EXPECT_NEAR(-emin / 21.65, 0.0158, 1e-9);
+    EXPECT_NEAR(hmin, 1.1225, 2e-5);
+  }
+}
+
+TEST(CoarseProperties, ElasticConstantsEqualTheTriangularLatticeClosedForm) {
+  for (int layers : {1, 3}) {
+    auto s = builtin();
+    s.sheet.layers = layers;
+    s.coarse.k_stretch = 13.0;
+    s.coarse.lattice = 4.2;
+    const auto ex = coarse_elastic(s, quick());
+    const auto cf = triangular_spring_lattice(layers * 13.0);
+    EXPECT_NEAR(ex.constants.c11, cf.c11, 0.01 * cf.c11);
+    EXPECT_NEAR(ex.constants.c22, cf.c22, 0.01 * cf.c22);
+    EXPECT_NEAR(ex.constants.c12, cf.c12, 0.01 * cf.c12);
+    EXPECT_NEAR(ex.constants.young(), 4 * layers * 13.0 / std::sqrt(3.0), 0.01 * cf.young());
+    EXPECT_NEAR(ex.constants.poisson_xy(), 1.0 / 3, 0.01 / 3);
+  }
+}
+
+TEST(CoarseProperties, BendingRigidityOfCylindersEqualsSqrt3KbClosedForm) {
+  for (int layers : {1, 2}) {
+    auto s = builtin();
+    s.sheet.layers = layers;
+    s.coarse.k_bend = 0.7;
+    const auto ex = coarse_bending(s, quick());
+    const double kappa = triangular_dihedral_kappa(layers * layers * layers * 0.7);
+    EXPECT_NEAR(ex.fit.kappa, kappa, 0.01 * kappa) << "layers " << layers;
+    // the relaxed cylinders are the rolled lattice: R close to n a / 2 pi
+    EXPECT_NEAR(ex.points.front().radius, 48 * 5.0 / (2 * M_PI), 0.01 * 48 * 5.0 / (2 * M_PI));
+  }
+}
+
+TEST(CoarseProperties, AdhesionOfThePapersConstantForceIsAStraightLineWithoutFiniteWork) {
+  auto s = builtin();
+  std::vector<double> h;
+  for (double x = 0.5; x <= 40; x += 0.1) h.push_back(x);
+  const auto ex = coarse_adhesion(s, h);
+  EXPECT_FALSE(ex.analysis.finite);
+  const double ap = coarse_particle_area(s);
+  EXPECT_NEAR(ex.analysis.tail_slope, s.coarse.adhesion_force / ap, 1e-12);
+  // minimum where the harmonic wall balances the force: h0 = r_c - F / (2 eps)
+  EXPECT_NEAR(ex.analysis.equilibrium_height,
+              s.coarse.wall_cutoff - s.coarse.adhesion_force / (2 * s.coarse.wall_epsilon), 1e-7);
+}
+
+TEST(Calibrate, RoundTripMatchesTheTargetsE2DKappaAndWork) {
+  test::TempDir dir("delam-calibrate");
+  // a target as a properties.json (AIREBO-like values)
+  const double e2d = 17.4, kappa = 0.968, work = 0.01578, h0 = 1.1225;
+  nlohmann::json p = {{"format", "delam-properties"},
+                      {"version", 1},
+                      {"models",
+                       {{"A",
+                         {{"elastic", {{"E2D_eV_per_A2", e2d}, {"poisson_xy", 0.361}, {"C11_eV_per_A2", 20.0}}},
+                          {"bending", {{"kappa_eV", kappa}}},
+                          {"adhesion",
+                           {{"work_of_adhesion_eV_per_A2", work},
+                            {"equilibrium_height_A", h0},
+                            {"range_A", 0.72}}}}}}}};
+  test::write_text(dir / "properties.json", p.dump());
+  auto s = builtin();
+  PropertiesOptions o;
+  o.experiments = quick();
+  o.quiet = true;
+  std::ostringstream log;
+  const auto c = calibrate(s, "A", dir / "cal.toml", dir / "properties.json", o, log);
+  // the written file carries the agreed [coarse] keys
+  const toml::table t = toml::parse_file((dir / "cal.toml").string());
+  const auto* co = t["coarse"].as_table();
+  ASSERT_NE(co, nullptr);
+  EXPECT_EQ((*co)["adhesion"].value<std::string>(), "lj");
+  const double ks = *(*co)["k_stretch"].value<double>(), kb = *(*co)["k_bend"].value<double>();
+  const double eps = *(*co)["adhesion_lj_epsilon"].value<double>();
+  const double sigma = *(*co)["adhesion_lj_sigma"].value<double>();
+  const double rc = *(*co)["adhesion_lj_cutoff"].value<double>();
+  EXPECT_EQ(t["name"].value<std::string>(), s.name + "-calibrated-A");
+  // round trip: the CG experiments on the written values reproduce the target to 1 %
+  auto cal = s;
+  cal.coarse.k_stretch = ks;
+  cal.coarse.k_bend = kb;
+  EXPECT_NEAR(coarse_elastic(cal, quick()).constants.young(), e2d, 0.01 * e2d);
+  EXPECT_NEAR(coarse_bending(cal, quick()).fit.kappa, kappa, 0.01 * kappa);
+  // the lj work of adhesion in closed form (until the lj term is in coarse/)
+  EXPECT_NEAR(lj126_wall_depth(eps, sigma, rc) / coarse_particle_area(s), work, 0.01 * work);
+  EXPECT_NEAR(sigma * std::pow(2.0, 1.0 / 6), h0, 1e-9);
+  EXPECT_EQ(rc, s.atomistic.lj.cutoff);
+  EXPECT_NEAR(c.work, work, 0.01 * work);  // its own check includes the harmonic substrate wall
+  EXPECT_NE(log.str().find("Poisson"), std::string::npos);
+  // never overwrites
+  EXPECT_THROW(calibrate(s, "A", dir / "cal.toml", dir / "properties.json", o, log), Error);
+}
+
+TEST(Calibrate, RefusesAPropertiesFileWithoutTheTarget) {
+  test::TempDir dir("delam-calibrate");
+  test::write_text(dir / "p.json", R"({"format": "delam-properties", "version": 1, "models": {}})");
+  PropertiesOptions o;
+  std::ostringstream log;
+  EXPECT_THROW(calibrate(builtin(), "B", dir / "x.toml", dir / "p.json", o, log), InputError);
+  test::write_text(dir / "q.json", R"({"format": "other", "version": 1})");
+  EXPECT_THROW(calibrate(builtin(), "A", dir / "x.toml", dir / "q.json", o, log), InputError);
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.toml"));
+}
+
+}  // namespace
+}  // namespace delam::properties
