@@ -121,3 +121,9 @@ target_link_libraries(delam_properties_unit_tests PRIVATE delam::properties dela
                       nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus GTest::gtest_main)
 delam_set_target_options(delam_properties_unit_tests)
 gtest_discover_tests(delam_properties_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+add_executable(delam_properties_xval_tests properties/properties_xval_test.cpp)
+target_link_libraries(delam_properties_xval_tests PRIVATE delam::properties delam_test_support
+                      GTest::gtest_main)
+delam_set_target_options(delam_properties_xval_tests)
+gtest_discover_tests(delam_properties_xval_tests PROPERTIES LABELS xval DISCOVERY_TIMEOUT 60)

@@ -230,12 +230,15 @@ std::vector<std::string> scan_deck(const scenario::Scenario& c, const Experiment
   append(in, "variable        data index {}\ninclude         {}\ninclude         {}\n",
          atomistic::RunFiles::start_data, atomistic::RunFiles::system,
          atomistic::RunFiles::substrate);
-  append(in, "thermo_style    custom step pe v_e_substrate\nthermo_modify   norm no\n");
+  // the total z force on the sheet (AIREBO's internal forces sum to zero): the wall's force;
+  // fix wall/region's own scalar and vector are stale in this LAMMPS build (README)
+  append(in, "compute         fz_sheet sheet reduce sum fz\n");
+  append(in, "thermo_style    custom step pe v_e_substrate c_fz_sheet\nthermo_modify   norm no\n");
   for (std::size_t k = 0; k < heights.size(); ++k) {
     append(in, "set             group sheet z {:.17g}\nrun             0 post no\n", heights[k]);
     if (model_a)
       append(in,
-             "print           \"delam-height {} $(v_e_substrate:%.17g) $(f_substrate[3]:%.17g) "
+             "print           \"delam-height {} $(v_e_substrate:%.17g) $(c_fz_sheet:%.17g) "
              "$(pe:%.17g)\"\n",
              k);
     else

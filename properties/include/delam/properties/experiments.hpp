@@ -36,8 +36,8 @@ struct AdhesionExperiment {
   std::vector<AdhesionPoint> curve;
   AdhesionAnalysis analysis;
   std::string method;  ///< how the curve was computed
-  /// Model A only: the closed form rho E_lj(h) at the same heights, and the LAMMPS fix's
-  /// force per area (eV/A^3, the +z force on the sheet) for the -dE/dh check.
+  /// Model A only: the closed form rho E_lj(h) at the same heights, and the total +z force on
+  /// the sheet atoms in LAMMPS per area (eV/A^3; the wall's force) for the -dE/dh check.
   std::vector<double> closed_form, fix_force_per_area;
 };
 
