@@ -127,3 +127,10 @@ target_link_libraries(delam_properties_xval_tests PRIVATE delam::properties dela
                       GTest::gtest_main)
 delam_set_target_options(delam_properties_xval_tests)
 gtest_discover_tests(delam_properties_xval_tests PROPERTIES LABELS xval DISCOVERY_TIMEOUT 60)
+
+add_executable(delam_properties_smoke_tests properties/properties_smoke_test.cpp)
+target_link_libraries(delam_properties_smoke_tests PRIVATE delam_test_support
+                      nlohmann_json::nlohmann_json GTest::gtest_main)
+add_dependencies(delam_properties_smoke_tests delam)
+delam_set_target_options(delam_properties_smoke_tests)
+gtest_discover_tests(delam_properties_smoke_tests PROPERTIES LABELS smoke DISCOVERY_TIMEOUT 60 TIMEOUT 300)
