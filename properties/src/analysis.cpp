@@ -10,7 +10,7 @@
 namespace delam::properties {
 
 std::vector<StrainPoint> strain_stencil(double d) {
-  return {{0, 0, 0},  {d, 0, 0},  {-d, 0, 0}, {0, d, 0}, {0, -d, 0},
+  return {{0, 0, 0}, {d, 0, 0},  {-d, 0, 0}, {0, d, 0},  {0, -d, 0},
           {d, d, 0}, {d, -d, 0}, {-d, d, 0}, {-d, -d, 0}};
 }
 
@@ -22,9 +22,9 @@ ElasticConstants elastic_from_stencil(const std::vector<StrainPoint>& p, double 
   c.sigma_yy = (p[3].energy_per_area - p[4].energy_per_area) / (2 * d);
   c.c11 = (p[1].energy_per_area - 2 * w0 + p[2].energy_per_area) / (d * d) - c.sigma_xx;
   c.c22 = (p[3].energy_per_area - 2 * w0 + p[4].energy_per_area) / (d * d) - c.sigma_yy;
-  c.c12 = (p[5].energy_per_area - p[6].energy_per_area - p[7].energy_per_area +
-           p[8].energy_per_area) /
-          (4 * d * d);
+  c.c12 =
+      (p[5].energy_per_area - p[6].energy_per_area - p[7].energy_per_area + p[8].energy_per_area) /
+      (4 * d * d);
   return c;
 }
 
@@ -48,7 +48,8 @@ BendingFit fit_bending(const std::vector<BendingPoint>& points) {
   f.rms_residual = std::sqrt((a * c - w).squaredNorm() / static_cast<double>(n));
   const Eigen::VectorXd u = a.col(0);
   f.kappa_linear = u.dot(w) / u.dot(u);
-  f.rms_residual_linear = std::sqrt((f.kappa_linear * u - w).squaredNorm() / static_cast<double>(n));
+  f.rms_residual_linear =
+      std::sqrt((f.kappa_linear * u - w).squaredNorm() / static_cast<double>(n));
   const auto& ps = points[smallest];
   f.small_radius_deviation = (2 * ps.radius * ps.radius * ps.energy_per_area - f.kappa) / f.kappa;
   return f;
@@ -89,8 +90,8 @@ AdhesionAnalysis analyse_adhesion(const std::vector<AdhesionPoint>& c) {
     a.range = std::numeric_limits<double>::quiet_NaN();
     for (std::size_t i = k; i + 1 < c.size(); ++i)
       if (c[i].energy_per_area <= target && c[i + 1].energy_per_area > target) {
-        const double t = (target - c[i].energy_per_area) /
-                         (c[i + 1].energy_per_area - c[i].energy_per_area);
+        const double t =
+            (target - c[i].energy_per_area) / (c[i + 1].energy_per_area - c[i].energy_per_area);
         a.range = c[i].height + t * (c[i + 1].height - c[i].height) - a.equilibrium_height;
         break;
       }

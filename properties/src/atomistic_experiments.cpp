@@ -155,7 +155,8 @@ BendingExperiment airebo_bending(const scenario::Scenario& s, const ExperimentOp
   const double d = s.atomistic.bond_length;
   // relaxed cell lengths of the flat reference (isotropic for the honeycomb at zero stress)
   const double scale_x = flat.lx / (3 * d * std::round(flat.lx / (3 * d)));
-  const double scale_y = flat.ly / (std::sqrt(3.0) * d * std::round(flat.ly / (std::sqrt(3.0) * d)));
+  const double scale_y =
+      flat.ly / (std::sqrt(3.0) * d * std::round(flat.ly / (std::sqrt(3.0) * d)));
   const double area_per_atom = flat.lx * flat.ly / flat.atoms;
   BendingExperiment ex;
   ex.geometry = fmt::format(
@@ -184,7 +185,8 @@ BendingExperiment airebo_bending(const scenario::Scenario& s, const ExperimentOp
            "minimize        0.0 1.0e-8 20000 200000\nrun             0\n"
            "variable        cx equal xcm(all,x)\nvariable        cz equal xcm(all,z)\n"
            "variable        rr atom sqrt((x-v_cx)^2+(z-v_cz)^2)\n"
-           "compute         rmean all reduce ave v_rr\nthermo_style    custom step pe c_rmean fnorm\nrun             0\n");
+           "compute         rmean all reduce ave v_rr\nthermo_style    custom step pe c_rmean "
+           "fnorm\nrun             0\n");
     append(in, "print           \"delam-tube {} $(pe:%.17g) $(c_rmean:%.17g) $(atoms)\"\n\n", n);
   }
   write_file_atomically(dir / "in.tubes.lmp", fmt::to_string(in));
@@ -193,7 +195,8 @@ BendingExperiment airebo_bending(const scenario::Scenario& s, const ExperimentOp
     const auto v = detail::tagged(lines, fmt::format("delam-tube {}", n));
     if (v.size() != 1 || v[0].size() != 3) throw Error("AIREBO tubes: missing tube line");
     const double atoms = v[0][2];
-    ex.points.push_back({v[0][1], (v[0][0] - atoms * flat.energy_per_atom) / (atoms * area_per_atom),
+    ex.points.push_back({v[0][1],
+                         (v[0][0] - atoms * flat.energy_per_atom) / (atoms * area_per_atom),
                          static_cast<int>(atoms), fmt::format("({},{}) armchair", n, n)});
   }
   ex.fit = fit_bending(ex.points);

@@ -1,11 +1,11 @@
 // `delam calibrate`: the CG's k_stretch, k_bend and lj adhesion wall matched to model A or B.
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <chrono>
 #include <cmath>
 #include <fstream>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "delam/common/atomic_output.hpp"
 #include "delam/common/error.hpp"
@@ -76,7 +76,8 @@ std::string calibrated_scenario_toml(const std::string& text, const std::string&
   out << fmt::format(
       "# Calibrated by delam {} (delam calibrate --to {}) from {}.\n"
       "# [coarse] k_stretch, k_bend and the lj adhesion wall reproduce model {}'s measured\n"
-      "#   E2D = {:.6g} eV/A^2, kappa = {:.6g} eV, work of adhesion = {:.6g} J/m^2 (h0 = {:.4g} A).\n"
+      "#   E2D = {:.6g} eV/A^2, kappa = {:.6g} eV, work of adhesion = {:.6g} J/m^2 (h0 = {:.4g} "
+      "A).\n"
       "# Not matched:\n",
       version(), c.target, origin, c.target, c.target_e2d, c.target_kappa,
       c.target_work * kEvPerA2ToNPerM, c.target_height);
@@ -91,8 +92,8 @@ Calibration calibrate(const scenario::Scenario& s, const std::string& target, co
   if (target != "A" && target != "B")
     throw Error(fmt::format("--to {}: the target must be A or B", target));
   if (fs::exists(out))
-    throw Error(fmt::format("{}: exists; delam never overwrites a file (choose another -o)",
-                            out.string()));
+    throw Error(
+        fmt::format("{}: exists; delam never overwrites a file (choose another -o)", out.string()));
   Calibration c;
   c.target = target;
   const int n = s.sheet.layers;
@@ -152,15 +153,15 @@ Calibration calibrate(const scenario::Scenario& s, const std::string& target, co
     c.e2d = el.constants.young() / per_layer_e2d;
     c.kappa = be.fit.kappa / per_layer_kappa;
     c.poisson = el.constants.poisson_xy();
-    const bool ok = std::abs(c.e2d / c.target_e2d - 1) < 1e-3 &&
-                    std::abs(c.kappa / c.target_kappa - 1) < 1e-3;
+    const bool ok =
+        std::abs(c.e2d / c.target_e2d - 1) < 1e-3 && std::abs(c.kappa / c.target_kappa - 1) < 1e-3;
     if (ok) break;
     c.k_stretch *= c.target_e2d / c.e2d;
     c.k_bend *= c.target_kappa / c.kappa;
   }
   // ---- the lj wall: same depth per area and equilibrium height as the target ----
-  const double cutoff = target == "A" ? s.atomistic.lj.cutoff
-                                      : 2.5 * c.target_height / std::pow(2.0, 1.0 / 6);
+  const double cutoff =
+      target == "A" ? s.atomistic.lj.cutoff : 2.5 * c.target_height / std::pow(2.0, 1.0 / 6);
   lj_parameters_for(c.target_work, c.target_height, cutoff, coarse_particle_area(s), c);
   const AdhesionAnalysis ad = calibrated_cg_adhesion(s, c);
   c.work = ad.work;
@@ -188,15 +189,16 @@ Calibration calibrate(const scenario::Scenario& s, const std::string& target, co
   log << fmt::format(
       "calibrated to model {} ({}):\n"
       "  k_stretch = {:.8g} eV/A^2, k_bend = {:.8g} eV/rad^2\n"
-      "  adhesion = \"lj\": epsilon = {:.8g} eV per CG particle, sigma = {:.8g} A, cutoff = {:.6g} A\n"
-      "  verified by the CG experiments: E2D {:.6g} eV/A^2 (target {:.6g}, {:+.2e}), kappa {:.6g} eV "
+      "  adhesion = \"lj\": epsilon = {:.8g} eV per CG particle, sigma = {:.8g} A, cutoff = {:.6g} "
+      "A\n"
+      "  verified by the CG experiments: E2D {:.6g} eV/A^2 (target {:.6g}, {:+.2e}), kappa {:.6g} "
+      "eV "
       "(target {:.6g}, {:+.2e})\n"
       "  work of adhesion (closed form until the lj term is in coarse/): {:.6g} J/m^2 (target "
       "{:.6g}, {:+.2e})\n",
       target, source, c.k_stretch, c.k_bend, c.lj_epsilon, c.lj_sigma, c.lj_cutoff, c.e2d,
-      c.target_e2d, c.e2d / c.target_e2d - 1, c.kappa, c.target_kappa,
-      c.kappa / c.target_kappa - 1, c.work * kEvPerA2ToNPerM, c.target_work * kEvPerA2ToNPerM,
-      c.work / c.target_work - 1);
+      c.target_e2d, c.e2d / c.target_e2d - 1, c.kappa, c.target_kappa, c.kappa / c.target_kappa - 1,
+      c.work * kEvPerA2ToNPerM, c.target_work * kEvPerA2ToNPerM, c.work / c.target_work - 1);
   log << "  not matched:\n";
   for (const auto& u : c.unmatched) log << "    " << u << "\n";
   log << fmt::format("wrote {}\n", out.string());

@@ -91,9 +91,10 @@ coarse::FireResult relax(coarse::System& sys, const ExperimentOptions& o) {
   f.max_iterations = 2000000;
   coarse::FireResult r = coarse::minimize_fire(sys, f);
   if (!r.converged)
-    throw Error(fmt::format("CG relaxation did not converge: max |F| {:.3g} eV/A after {} "
-                            "iterations",
-                            r.max_force, r.iterations));
+    throw Error(
+        fmt::format("CG relaxation did not converge: max |F| {:.3g} eV/A after {} "
+                    "iterations",
+                    r.max_force, r.iterations));
   return r;
 }
 
@@ -127,7 +128,8 @@ std::string minimise_block(const std::string& tag, const std::string& change_box
   append(b,
          "variable        cx equal xcm(all,x)\nvariable        cz equal xcm(all,z)\n"
          "variable        rr atom sqrt((x-v_cx)^2+(z-v_cz)^2)\n"
-         "compute         rmean all reduce ave v_rr\nthermo_style    custom step pe ebond eimp c_rmean fnorm\nrun             0\n");
+         "compute         rmean all reduce ave v_rr\nthermo_style    custom step pe ebond eimp "
+         "c_rmean fnorm\nrun             0\n");
   append(b,
          "print           \"{} $(ebond:%.17g) $(eimp:%.17g) $(c_rmean:%.17g) $(fnorm:%.3e)\"\n\n",
          tag);
@@ -180,7 +182,8 @@ BendingExperiment coarse_bending(const scenario::Scenario& s, const ExperimentOp
   return ex;
 }
 
-AdhesionExperiment coarse_adhesion(const scenario::Scenario& s, const std::vector<double>& heights) {
+AdhesionExperiment coarse_adhesion(const scenario::Scenario& s,
+                                   const std::vector<double>& heights) {
   const auto c = periodic_cell(s, 4, 4, false);
   coarse::System sys = flat_system(c, heights.front());
   AdhesionExperiment ex;
@@ -276,8 +279,8 @@ BendingExperiment coarse_lammps_bending(const scenario::Scenario& s, const Exper
         "in.cylinder.lmp\n\n" +
         minimise_block("delam-cylinder", "");
     write_file_atomically(sub / "in.cylinder.lmp", in);
-    const auto v = detail::tagged(detail::run_lammps(o.lmp, sub, "in.cylinder.lmp"),
-                                  "delam-cylinder");
+    const auto v =
+        detail::tagged(detail::run_lammps(o.lmp, sub, "in.cylinder.lmp"), "delam-cylinder");
     if (v.size() != 1 || v[0].size() < 3) throw Error("CG deck: missing cylinder energy in output");
     const double area = sys.model.box.lx() * sys.model.box.ly();
     ex.points.push_back({v[0][2], (v[0][0] + v[0][1]) / area, static_cast<int>(sys.state.x.size()),

@@ -24,8 +24,9 @@ std::vector<std::string> run_lammps(const std::string& lmp, const std::filesyste
                     if (error.empty() && line.rfind("ERROR", 0) == 0) error = std::string(line);
                   });
   if (!r.ok() || !error.empty())
-    throw Error(fmt::format("LAMMPS failed on {} ({}): {}", (dir / input).string(), r.describe(),
-                            error.empty() ? "see " + (dir / "log.lammps").string() : one_line(error)));
+    throw Error(
+        fmt::format("LAMMPS failed on {} ({}): {}", (dir / input).string(), r.describe(),
+                    error.empty() ? "see " + (dir / "log.lammps").string() : one_line(error)));
   return lines;
 }
 

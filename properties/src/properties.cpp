@@ -43,8 +43,9 @@ std::vector<double> join(std::vector<double> a, const std::vector<double>& b) {
 std::vector<double> heights_a(const scenario::Scenario& s) {
   const double sg = s.atomistic.lj.sigma, rc = s.atomistic.lj.cutoff;
   // 0.002 sigma around the minimum (2^(1/6) sigma) so that the parabola there is accurate
-  const auto well = join(join(range(0.85 * sg, 1.06 * sg, 0.01 * sg), range(1.06 * sg, 1.2 * sg, 0.002 * sg)),
-                         range(1.2 * sg, 1.6 * sg, 0.01 * sg));
+  const auto well =
+      join(join(range(0.85 * sg, 1.06 * sg, 0.01 * sg), range(1.06 * sg, 1.2 * sg, 0.002 * sg)),
+           range(1.2 * sg, 1.6 * sg, 0.01 * sg));
   return join(join(well, range(1.6 * sg, 4 * sg, 0.05 * sg)),
               join(range(4 * sg, rc, 0.5), {rc + 1, rc + 2}));
 }
@@ -61,7 +62,8 @@ json elastic_json(const ElasticExperiment& e) {
   const auto& c = e.constants;
   json states = json::array();
   for (const auto& p : e.points)
-    states.push_back({{"exx", p.exx}, {"eyy", p.eyy}, {"energy_per_area_eV_per_A2", p.energy_per_area}});
+    states.push_back(
+        {{"exx", p.exx}, {"eyy", p.eyy}, {"energy_per_area_eV_per_A2", p.energy_per_area}});
   return {{"cell", e.cell},
           {"atoms", e.atoms},
           {"area_A2", e.area},
@@ -72,8 +74,10 @@ json elastic_json(const ElasticExperiment& e) {
           {"C11_N_per_m", c.c11 * kEvPerA2ToNPerM},
           {"C22_N_per_m", c.c22 * kEvPerA2ToNPerM},
           {"C12_N_per_m", c.c12 * kEvPerA2ToNPerM},
-          {"stencil_residual_stress_N_per_m", {c.sigma_xx * kEvPerA2ToNPerM, c.sigma_yy * kEvPerA2ToNPerM}},
-          {"lammps_residual_stress_N_per_m", {e.residual_stress_N_per_m[0], e.residual_stress_N_per_m[1]}},
+          {"stencil_residual_stress_N_per_m",
+           {c.sigma_xx * kEvPerA2ToNPerM, c.sigma_yy * kEvPerA2ToNPerM}},
+          {"lammps_residual_stress_N_per_m",
+           {e.residual_stress_N_per_m[0], e.residual_stress_N_per_m[1]}},
           {"states", states}};
 }
 
@@ -165,7 +169,8 @@ json adhesion_json(const AdhesionExperiment& e) {
     j["curve"]["closed_form_eV_per_A2"] = cf;
     j["deck_vs_closed_form_max_abs_over_depth"] = dev / scale;
   }
-  if (!e.fix_force_per_area.empty()) j["curve"]["fix_force_z_per_area_eV_per_A3"] = e.fix_force_per_area;
+  if (!e.fix_force_per_area.empty())
+    j["curve"]["fix_force_z_per_area_eV_per_A3"] = e.fix_force_per_area;
   return j;
 }
 
@@ -217,7 +222,8 @@ std::vector<ModelProperties> compute_properties(const scenario::Scenario& s,
     m.bending = coarse_lammps_bending(s, o, work / "coarse-lammps" / "bending");
     note("coarse-lammps: bending (cylinders)");
     m.seconds = seconds_since(t0);
-    m.notes.push_back("adhesion: the deck's fixes are the native terms (xval parity); not rescanned");
+    m.notes.push_back(
+        "adhesion: the deck's fixes are the native terms (xval parity); not rescanned");
     out.push_back(std::move(m));
   }
   const bool a = wants("A"), b = wants("B");
@@ -250,7 +256,7 @@ std::vector<ModelProperties> compute_properties(const scenario::Scenario& s,
     if (b) {
       const auto t1 = std::chrono::steady_clock::now();
       ModelProperties mb;
-    mb.model = "B";
+      mb.model = "B";
       mb.elastic = ma.elastic;
       mb.bending = ma.bending;
       mb.sheet_from = "A";
@@ -302,16 +308,18 @@ json properties_json(const scenario::Scenario& s, const std::vector<ModelPropert
           {"E2D_N_per_m", cf.young() * kEvPerA2ToNPerM},
           {"poisson", cf.poisson_xy()},
           {"kappa_eV", kappa_cf},
-          {"formulas", "C11 = C22 = 3 sqrt3 k_s / 2, C12 = sqrt3 k_s / 2, E2D = 4 k_s / sqrt3, "
-                       "nu = 1/3, kappa = sqrt3 k_b (README: Material properties)"}};
+          {"formulas",
+           "C11 = C22 = 3 sqrt3 k_s / 2, C12 = sqrt3 k_s / 2, E2D = 4 k_s / sqrt3, "
+           "nu = 1/3, kappa = sqrt3 k_b (README: Material properties)"}};
       if (!m.elastic.empty() && m.bending) {
         const auto& c = m.elastic.back().constants;
-        mj["deviation_from_closed_form_relative"] = {{"C11", rel(c.c11, cf.c11)},
-                                                     {"C22", rel(c.c22, cf.c22)},
-                                                     {"C12", rel(c.c12, cf.c12)},
-                                                     {"E2D", rel(c.young(), cf.young())},
-                                                     {"poisson", rel(c.poisson_xy(), 1.0 / 3)},
-                                                     {"kappa", rel(m.bending->fit.kappa, kappa_cf)}};
+        mj["deviation_from_closed_form_relative"] = {
+            {"C11", rel(c.c11, cf.c11)},
+            {"C22", rel(c.c22, cf.c22)},
+            {"C12", rel(c.c12, cf.c12)},
+            {"E2D", rel(c.young(), cf.young())},
+            {"poisson", rel(c.poisson_xy(), 1.0 / 3)},
+            {"kappa", rel(m.bending->fit.kappa, kappa_cf)}};
       }
       if (m.adhesion && !m.adhesion->analysis.finite) {
         const double h = height_for_work(m.adhesion->curve, m.adhesion->analysis, work_a_closed);
@@ -326,17 +334,20 @@ json properties_json(const scenario::Scenario& s, const std::vector<ModelPropert
       const auto& c = m.elastic.back().constants;
       const auto& cn = native->elastic.back().constants;
       double tube = 0, radius = 0;
-      for (std::size_t k = 0; k < m.bending->points.size() && k < native->bending->points.size(); ++k) {
+      for (std::size_t k = 0; k < m.bending->points.size() && k < native->bending->points.size();
+           ++k) {
         tube = std::max(tube, rel(m.bending->points[k].energy_per_area,
                                   native->bending->points[k].energy_per_area));
-        radius = std::max(radius, rel(m.bending->points[k].radius, native->bending->points[k].radius));
+        radius =
+            std::max(radius, rel(m.bending->points[k].radius, native->bending->points[k].radius));
       }
-      mj["agreement_with_native_relative"] = {{"C11", rel(c.c11, cn.c11)},
-                                              {"C22", rel(c.c22, cn.c22)},
-                                              {"C12", rel(c.c12, cn.c12)},
-                                              {"kappa", rel(m.bending->fit.kappa, native->bending->fit.kappa)},
-                                              {"cylinder_energy_max", tube},
-                                              {"cylinder_radius_max", radius}};
+      mj["agreement_with_native_relative"] = {
+          {"C11", rel(c.c11, cn.c11)},
+          {"C22", rel(c.c22, cn.c22)},
+          {"C12", rel(c.c12, cn.c12)},
+          {"kappa", rel(m.bending->fit.kappa, native->bending->fit.kappa)},
+          {"cylinder_energy_max", tube},
+          {"cylinder_radius_max", radius}};
     }
     if (m.model == "A" && m.adhesion) {
       mj["adhesion"]["closed_form"] = {
@@ -361,7 +372,8 @@ json properties_json(const scenario::Scenario& s, const std::vector<ModelPropert
           elastocapillary_length(m.bending->fit.kappa, m.adhesion->analysis.work);
     else
       d["elastocapillary_length_A"] = nullptr;
-    d["formulas"] = "R = r (4 E2D / 3 Gamma)^(1/4) (E2D of the whole n-layer sheet), l = sqrt(kappa / Gamma)";
+    d["formulas"] =
+        "R = r (4 E2D / 3 Gamma)^(1/4) (E2D of the whole n-layer sheet), l = sqrt(kappa / Gamma)";
     if (!finite && m.adhesion) d["note"] = "not defined: no finite work of adhesion";
     if (!m.adhesion) d["note"] = "no adhesion curve for this model";
     if (r <= 0) d["note"] = "the scenario has no particles";
@@ -380,7 +392,8 @@ std::string format_table(const json& p) {
   std::vector<std::string> order;
   for (const auto& k : known_models())
     if (std::find(names.begin(), names.end(), k) != names.end()) order.push_back(k);
-  auto get = [&](const std::string& m, std::vector<std::string> path, double scale = 1) -> std::string {
+  auto get = [&](const std::string& m, std::vector<std::string> path,
+                 double scale = 1) -> std::string {
     const json* j = &ms[m];
     for (const auto& k : path) {
       if (!j->is_object() || !j->contains(k)) return "-";
@@ -435,8 +448,9 @@ fs::path plots_script() {
   }
   const fs::path source = fs::path(DELAM_PROPERTIES_PYTHON_DIR) / "properties_plots.py";
   if (fs::exists(source)) return source;
-  throw Error("properties_plots.py not found (looked in $DELAM_PROPERTIES_PLOTS, "
-              "<delam>/../share/delam/, the source tree); use --no-plots");
+  throw Error(
+      "properties_plots.py not found (looked in $DELAM_PROPERTIES_PLOTS, "
+      "<delam>/../share/delam/, the source tree); use --no-plots");
 }
 
 void make_plots(const fs::path& json_file, const fs::path& dir) {
@@ -461,7 +475,8 @@ void run_properties(const scenario::Scenario& s, const fs::path& dir,
                     const PropertiesOptions& options, std::ostream& out) {
   for (const auto& m : options.models)
     if (std::find(known_models().begin(), known_models().end(), m) == known_models().end())
-      throw Error(fmt::format("--models: unknown model '{}' (known: coarse, coarse-lammps, A, B)", m));
+      throw Error(
+          fmt::format("--models: unknown model '{}' (known: coarse, coarse-lammps, A, B)", m));
   const bool atomistic = std::any_of(options.models.begin(), options.models.end(),
                                      [](const std::string& m) { return m == "A" || m == "B"; });
   if (atomistic && s.sheet.layers != 1)

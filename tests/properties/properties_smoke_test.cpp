@@ -60,8 +60,8 @@ TEST(PropertiesCli, BadModelsAndMultilayerAtomisticAreOneLineErrors) {
   std::string text = read_text(kSmoke);
   text.replace(text.find("layers = 1"), 10, "layers = 2");
   write_text(dir / "two-layers.toml", text);
-  const CommandOutput ml = run_delam(
-      {"properties", (dir / "two-layers.toml").string(), "-o", (dir / "y").string(), "--models", "A"});
+  const CommandOutput ml = run_delam({"properties", (dir / "two-layers.toml").string(), "-o",
+                                      (dir / "y").string(), "--models", "A"});
   EXPECT_FALSE(ml.result.ok());
   EXPECT_NE(ml.output.find("sheet.layers = 2"), std::string::npos) << ml.output;
   EXPECT_FALSE(fs::exists(dir / "y.partial"));

@@ -1,11 +1,11 @@
 // delam properties, unit: the analysis arithmetic against analytic inputs, the CG's closed-form
 // lattice properties against the native virtual experiments, and the calibrate round trip.
 #include <gtest/gtest.h>
+#include <toml++/toml.h>
 
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "delam/common/error.hpp"
 #include "delam/properties/analysis.hpp"
@@ -159,16 +159,17 @@ TEST(Calibrate, RoundTripMatchesTheTargetsE2DKappaAndWork) {
   test::TempDir dir("delam-calibrate");
   // a target as a properties.json (AIREBO-like values)
   const double e2d = 17.4, kappa = 0.968, work = 0.01578, h0 = 1.1225;
-  nlohmann::json p = {{"format", "delam-properties"},
-                      {"version", 1},
-                      {"models",
-                       {{"A",
-                         {{"elastic", {{"E2D_eV_per_A2", e2d}, {"poisson_xy", 0.361}, {"C11_eV_per_A2", 20.0}}},
-                          {"bending", {{"kappa_eV", kappa}}},
-                          {"adhesion",
-                           {{"work_of_adhesion_eV_per_A2", work},
-                            {"equilibrium_height_A", h0},
-                            {"range_A", 0.72}}}}}}}};
+  nlohmann::json p = {
+      {"format", "delam-properties"},
+      {"version", 1},
+      {"models",
+       {{"A",
+         {{"elastic", {{"E2D_eV_per_A2", e2d}, {"poisson_xy", 0.361}, {"C11_eV_per_A2", 20.0}}},
+          {"bending", {{"kappa_eV", kappa}}},
+          {"adhesion",
+           {{"work_of_adhesion_eV_per_A2", work},
+            {"equilibrium_height_A", h0},
+            {"range_A", 0.72}}}}}}}};
   test::write_text(dir / "properties.json", p.dump());
   auto s = builtin();
   PropertiesOptions o;

@@ -1,9 +1,8 @@
 // delam properties, xval (the real lmp): the CG experiments natively and on the exported deck;
 // AIREBO elastic constants against the same computation done by hand in a LAMMPS input written
 // here; model A's adhesion curve from the deck's fix wall against its closed form.
-#include <gtest/gtest.h>
-
 #include <fmt/format.h>
+#include <gtest/gtest.h>
 
 #include <cmath>
 
@@ -65,10 +64,11 @@ TEST(PropertiesXval, AireboElasticConstantsAgreeWithAHandWrittenLammpsInput) {
   const std::string pair = fmt::format(
       "pair_style airebo 3.0 1 1\npair_coeff * * {} C\nthermo_modify norm no\nmin_style cg\n", pot);
   in += pair;
-  in += "fix r all box/relax x 0.0 y 0.0 couple none vmax 0.001\nminimize 0 1e-10 10000 100000\n"
-        "unfix r\nfix r all box/relax x 0.0 y 0.0 couple none vmax 0.001\n"
-        "minimize 0 1e-10 10000 100000\nunfix r\nminimize 0 1e-10 10000 100000\n"
-        "print \"hand-area $(lx*ly:%.17g)\"\nwrite_data ref.data\n";
+  in +=
+      "fix r all box/relax x 0.0 y 0.0 couple none vmax 0.001\nminimize 0 1e-10 10000 100000\n"
+      "unfix r\nfix r all box/relax x 0.0 y 0.0 couple none vmax 0.001\n"
+      "minimize 0 1e-10 10000 100000\nunfix r\nminimize 0 1e-10 10000 100000\n"
+      "print \"hand-area $(lx*ly:%.17g)\"\nwrite_data ref.data\n";
   const double sx[5] = {0, step, -step, step, -step}, sy[5] = {0, 0, 0, step, -step};
   const double tx[4] = {step, step, -step, -step}, ty[4] = {step, -step, step, -step};
   auto state = [&](const std::string& tag, double ex, double ey) {

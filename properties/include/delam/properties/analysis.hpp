@@ -52,11 +52,11 @@ struct BendingPoint {
 /// Least-squares fit of w = E/A against u = 1/(2 R^2): w = kappa u + c u^2 (the u^2 term takes the
 /// small-radius deviation), and the one-term fit w = kappa_linear u through the origin.
 struct BendingFit {
-  double kappa = 0;         ///< eV
-  double quartic = 0;       ///< c, eV A^2
-  double kappa_linear = 0;  ///< eV, one-term fit
-  double rms_residual = 0;          ///< eV/A^2, of the two-term fit
-  double rms_residual_linear = 0;   ///< eV/A^2, of the one-term fit
+  double kappa = 0;                ///< eV
+  double quartic = 0;              ///< c, eV A^2
+  double kappa_linear = 0;         ///< eV, one-term fit
+  double rms_residual = 0;         ///< eV/A^2, of the two-term fit
+  double rms_residual_linear = 0;  ///< eV/A^2, of the one-term fit
   /// (2 R^2 w - kappa) / kappa at the smallest radius: the small-radius deviation.
   double small_radius_deviation = 0;
 };
@@ -74,11 +74,11 @@ struct AdhesionPoint {
 /// constant force) it keeps rising with the slope `tail_slope` and Gamma is not finite.
 struct AdhesionAnalysis {
   bool finite = false;
-  double work = 0;               ///< Gamma, eV/A^2 (finite only)
-  double equilibrium_height = 0; ///< h0 at the minimum (parabola through the lowest 3 samples), A
-  double minimum = 0;            ///< E(h0), eV/A^2
-  double range = 0;              ///< h - h0 where E climbs back to E_far - Gamma/10 (finite), A
-  double tail_slope = 0;         ///< dE/dh at the far end, eV/A^3
+  double work = 0;                ///< Gamma, eV/A^2 (finite only)
+  double equilibrium_height = 0;  ///< h0 at the minimum (parabola through the lowest 3 samples), A
+  double minimum = 0;             ///< E(h0), eV/A^2
+  double range = 0;               ///< h - h0 where E climbs back to E_far - Gamma/10 (finite), A
+  double tail_slope = 0;          ///< dE/dh at the far end, eV/A^3
 };
 AdhesionAnalysis analyse_adhesion(const std::vector<AdhesionPoint>& curve);
 

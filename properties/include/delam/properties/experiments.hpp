@@ -43,19 +43,19 @@ struct AdhesionExperiment {
 
 /// Options shared by every experiment.
 struct ExperimentOptions {
-  std::string lmp = "lmp";  ///< LAMMPS executable
+  std::string lmp = "lmp";           ///< LAMMPS executable
   std::filesystem::path potentials;  ///< CH.airebo, SiC.tersoff (empty: as atomistic generate)
   double strain = 1e-3;              ///< stencil step (engineering strain)
   // CG
-  int coarse_cell = 12;                               ///< nx = ny of the CG elastic cell
+  int coarse_cell = 12;                                ///< nx = ny of the CG elastic cell
   std::vector<int> coarse_tubes{32, 48, 64, 96, 128};  ///< particles around each CG cylinder
   int coarse_tube_rows = 4;                            ///< rows along the cylinder axis
   double fire_tolerance = 1e-9;                        ///< eV/A
   // AIREBO
   std::vector<std::array<int, 2>> airebo_cells{{{5, 9}}, {{10, 16}}};  ///< nx x ny cells
-  std::vector<int> airebo_tubes{6, 8, 10, 12, 15, 20, 25, 30};  ///< (n,n) armchair tubes
-  int airebo_tube_cells = 5;                             ///< cells along the tube axis
-  std::function<void(const std::string&)> progress;      ///< one line per finished step
+  std::vector<int> airebo_tubes{6, 8, 10, 12, 15, 20, 25, 30};         ///< (n,n) armchair tubes
+  int airebo_tube_cells = 5;                         ///< cells along the tube axis
+  std::function<void(const std::string&)> progress;  ///< one line per finished step
 };
 
 // ---- native CG ----------------------------------------------------------------------------
@@ -76,8 +76,8 @@ BendingExperiment coarse_lammps_bending(const scenario::Scenario& s, const Exper
 // ---- AIREBO graphene (the sheet of models A and B) ------------------------------------------
 /// The relaxed flat reference of a cell: box relaxed to zero in-plane stress, then fixed.
 struct AireboReference {
-  double lx = 0, ly = 0;        ///< relaxed box, A
-  double energy_per_atom = 0;   ///< eV
+  double lx = 0, ly = 0;       ///< relaxed box, A
+  double energy_per_atom = 0;  ///< eV
   int atoms = 0;
 };
 ElasticExperiment airebo_elastic(const scenario::Scenario& s, const ExperimentOptions& o,

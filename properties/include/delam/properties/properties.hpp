@@ -59,13 +59,14 @@ const std::vector<std::string>& known_models();
 /// The CG parameters that reproduce a target's E2D, kappa and work of adhesion.
 struct Calibration {
   std::string target;  ///< "A" / "B"
-  double target_e2d = 0, target_kappa = 0, target_work = 0, target_height = 0;  ///< eV/A^2, eV, eV/A^2, A
+  double target_e2d = 0, target_kappa = 0, target_work = 0,
+         target_height = 0;  ///< eV/A^2, eV, eV/A^2, A
   double target_poisson = 0;
   double k_stretch = 0, k_bend = 0;  ///< per-layer values for [coarse], eV/A^2 and eV/rad^2
   double lj_epsilon = 0, lj_sigma = 0, lj_cutoff = 0;  ///< per CG particle: eV, A, A
   // verification: the properties computation run on the calibrated scenario
   double e2d = 0, kappa = 0, work = 0, poisson = 0;  ///< per layer (E2D / n, kappa / n^3)
-  std::vector<std::string> unmatched;  ///< what the CG cannot match, with the numbers
+  std::vector<std::string> unmatched;                ///< what the CG cannot match, with the numbers
 };
 
 /// The lj wall parameters of a CG particle for a target work of adhesion (eV/A^2) and
