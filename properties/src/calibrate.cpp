@@ -118,7 +118,15 @@ Calibration calibrate(const scenario::Scenario& s, const std::string& target, co
     const fs::path work = fs::temp_directory_path() /
                           fmt::format("delam-calibrate-{}-{}", target,
                                       std::chrono::steady_clock::now().time_since_epoch().count());
-    log << fmt::format("measuring model {} (LAMMPS files in {})\n", target, work.string());
+    log << fmt::format("measuring model {} (LAMMPS files in {}, removed afterwards)\n", target,
+                       work.string());
+    struct RemoveWork {
+      fs::path dir;
+      ~RemoveWork() {
+        std::error_code ec;
+        fs::remove_all(dir, ec);
+      }
+    } remove_work{work};
     const auto models = compute_properties(s, o, work, log);
     p = properties_json(s, models, 0);
     source = fmt::format("model {} measured now", target);

@@ -192,12 +192,25 @@ std::vector<ModelProperties> compute_properties(const scenario::Scenario& s,
                                                 const fs::path& work, std::ostream& log) {
   const auto& o = options.experiments;
   const auto t_start = std::chrono::steady_clock::now();
-  auto note = [&](const std::string& m) {
-    if (!options.quiet)
-      log << fmt::format("[{:6.1f} s] {}\n", seconds_since(t_start), m) << std::flush;
-  };
   auto wants = [&](const char* m) {
     return std::find(options.models.begin(), options.models.end(), m) != options.models.end();
+  };
+  // progress: one line per experiment, with an ETA from the typical cost of each (measured
+  // here: CG ~1 unit per experiment, AIREBO cells / tubes ~1.5, model B's slab ~4)
+  double planned = 0, done = 0;
+  if (wants("coarse")) planned += 3;
+  if (wants("coarse-lammps")) planned += 3;
+  if (wants("A") || wants("B")) planned += 1.5 * (static_cast<double>(o.airebo_cells.size()) + 1);
+  if (wants("A")) planned += 1;
+  if (wants("B")) planned += 4;
+  auto note = [&](const std::string& m, double cost) {
+    done += cost;
+    if (options.quiet) return;
+    const double t = seconds_since(t_start);
+    const double eta = done > 0 && done < planned ? t * (planned - done) / done : 0.0;
+    log << fmt::format("[{:6.1f} s] {}{}\n", t, m,
+                       eta > 0 ? fmt::format(" (ETA ~{:.0f} s)", eta) : "")
+        << std::flush;
   };
   std::vector<ModelProperties> out;
   if (wants("coarse")) {
@@ -205,11 +218,11 @@ std::vector<ModelProperties> compute_properties(const scenario::Scenario& s,
     ModelProperties m;
     m.model = "coarse";
     m.elastic.push_back(coarse_elastic(s, o));
-    note("coarse: elastic constants");
+    note("coarse: elastic constants", 1);
     m.bending = coarse_bending(s, o);
-    note("coarse: bending (cylinders)");
+    note("coarse: bending (cylinders)", 1.5);
     m.adhesion = coarse_adhesion(s, heights_cg(s));
-    note("coarse: adhesion curve");
+    note("coarse: adhesion curve", 0.5);
     m.seconds = seconds_since(t0);
     out.push_back(std::move(m));
   }
@@ -218,9 +231,9 @@ std::vector<ModelProperties> compute_properties(const scenario::Scenario& s,
     ModelProperties m;
     m.model = "coarse-lammps";
     m.elastic.push_back(coarse_lammps_elastic(s, o, work / "coarse-lammps" / "elastic"));
-    note("coarse-lammps: elastic constants");
+    note("coarse-lammps: elastic constants", 1);
     m.bending = coarse_lammps_bending(s, o, work / "coarse-lammps" / "bending");
-    note("coarse-lammps: bending (cylinders)");
+    note("coarse-lammps: bending (cylinders)", 2);
     m.seconds = seconds_since(t0);
     m.notes.push_back(
         "adhesion: the deck's fixes are the native terms (xval parity); not rescanned");
@@ -241,15 +254,15 @@ std::vector<ModelProperties> compute_properties(const scenario::Scenario& s,
       ma.elastic.push_back(airebo_elastic(
           s, o, cells, work / "airebo" / fmt::format("elastic-{}x{}", cells[0], cells[1]), &r));
       if (k == 0) ref = r;
-      note(fmt::format("AIREBO: elastic constants, {} x {} cells", cells[0], cells[1]));
+      note(fmt::format("AIREBO: elastic constants, {} x {} cells", cells[0], cells[1]), 1.5);
     }
     ma.bending = airebo_bending(s, o, ref, work / "airebo" / "nanotubes");
-    note("AIREBO: nanotubes");
+    note("AIREBO: nanotubes", 1.5);
     const double sheet_seconds = seconds_since(t0);
     if (a) {
       const auto t1 = std::chrono::steady_clock::now();
       ma.adhesion = model_a_adhesion(s, o, heights_a(s), work / "A" / "adhesion");
-      note("model A: adhesion curve");
+      note("model A: adhesion curve", 1);
       ma.seconds = sheet_seconds + seconds_since(t1);
       out.push_back(ma);
     }
@@ -261,7 +274,7 @@ std::vector<ModelProperties> compute_properties(const scenario::Scenario& s,
       mb.bending = ma.bending;
       mb.sheet_from = "A";
       mb.adhesion = model_b_adhesion(s, o, heights_b(), work / "B" / "adhesion");
-      note("model B: adhesion curve");
+      note("model B: adhesion curve", 4);
       mb.seconds = (a ? 0 : sheet_seconds) + seconds_since(t1);
       mb.notes.push_back("elastic constants and bending are model A's: the same AIREBO sheet");
       out.push_back(std::move(mb));
