@@ -209,7 +209,9 @@ namespace {
 /// `set group sheet z h` + `run 0` per height.
 std::vector<std::string> scan_deck(const scenario::Scenario& c, const ExperimentOptions& o,
                                    const std::vector<double>& heights, const fs::path& dir,
-                                   bool model_a, double* area) {
+                                   bool model_a, double* area,
+                                   const std::vector<std::array<double, 2>>& shifts = {},
+                                   const std::vector<double>& shift_heights = {}) {
   fs::create_directories(dir);
   const atomistic::AtomisticSetup set = atomistic::build_setup(c);
   *area = set.lattice.size_x() * set.lattice.size_y();
@@ -246,6 +248,19 @@ std::vector<std::string> scan_deck(const scenario::Scenario& c, const Experiment
              k);
     else
       append(in, "print           \"delam-height {} $(v_e_substrate:%.17g) $(pe:%.17g)\"\n", k);
+  }
+  // other lateral registries of the rigid sheet (model B: the Si surface is not uniform)
+  for (std::size_t r = 0; r < shifts.size(); ++r) {
+    append(in, "# registry {}: the sheet shifted in-plane by ({}, {}) A from the start\n", r + 1,
+           shifts[r][0], shifts[r][1]);
+    append(in, "displace_atoms  sheet move {:.17g} {:.17g} 0 units box\n",
+           shifts[r][0] - (r > 0 ? shifts[r - 1][0] : 0.0),
+           shifts[r][1] - (r > 0 ? shifts[r - 1][1] : 0.0));
+    for (std::size_t k = 0; k < shift_heights.size(); ++k) {
+      append(in, "set             group sheet z {:.17g}\nrun             0 post no\n",
+             shift_heights[k]);
+      append(in, "print           \"delam-registry {} {} $(v_e_substrate:%.17g)\"\n", r + 1, k);
+    }
   }
   write_file_atomically(dir / "in.adhesion.lmp", fmt::to_string(in));
   return detail::run_lammps(o.lmp, dir, "in.adhesion.lmp");
@@ -284,7 +299,13 @@ AdhesionExperiment model_b_adhesion(const scenario::Scenario& s, const Experimen
   // commensurate box search, max_strain 1 %)
   const auto c = flat_periodic(s, scenario::AtomisticModel::silicon, 9, 9);
   double area = 0;
-  const auto lines = scan_deck(c, o, heights, dir, false, &area);
+  // three more registries: shifts of a quarter Si cell (the surface atoms' spacing is a/sqrt2),
+  // scanned through the well only
+  const double a = s.atomistic.silicon.lattice;
+  const std::vector<std::array<double, 2>> shifts{{{a / 4, 0}}, {{0, a / 4}}, {{a / 4, a / 4}}};
+  std::vector<double> well;
+  for (double h = 1.4; h <= 2.5 + 1e-9; h += 0.02) well.push_back(h);
+  const auto lines = scan_deck(c, o, heights, dir, false, &area, shifts, well);
   AdhesionExperiment ex;
   ex.method =
       "rigid flat AIREBO sheet (9 x 9 cells) at height h above the top atomic layer of the "
@@ -296,6 +317,20 @@ AdhesionExperiment model_b_adhesion(const scenario::Scenario& s, const Experimen
     ex.curve.push_back({heights[k], v[0][0] / area});
   }
   ex.analysis = analyse_adhesion(ex.curve);
+  for (std::size_t r = 0; r < shifts.size(); ++r) {
+    std::vector<AdhesionPoint> curve;
+    for (std::size_t k = 0; k < well.size(); ++k) {
+      const auto v = detail::tagged(lines, fmt::format("delam-registry {} {}", r + 1, k));
+      if (v.size() != 1 || v[0].size() != 1) throw Error("model B scan: missing registry line");
+      curve.push_back({well[k], v[0][0] / area});
+    }
+    // the far end of the registry scan is inside the well's tail: Gamma from the main curve's
+    // far value (zero: out of Tersoff range), the minimum from this registry
+    const auto a_r = analyse_adhesion(curve);
+    ex.registries.push_back({shifts[r][0], shifts[r][1],
+                             ex.curve.back().energy_per_area - a_r.minimum,
+                             a_r.equilibrium_height});
+  }
   return ex;
 }
 

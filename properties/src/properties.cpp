@@ -171,6 +171,19 @@ json adhesion_json(const AdhesionExperiment& e) {
   }
   if (!e.fix_force_per_area.empty())
     j["curve"]["fix_force_z_per_area_eV_per_A3"] = e.fix_force_per_area;
+  if (!e.registries.empty()) {
+    json rs = json::array();
+    double lo = a.work, hi = a.work;
+    for (const auto& r : e.registries) {
+      rs.push_back({{"shift_A", {r.shift_x, r.shift_y}},
+                    {"work_of_adhesion_J_per_m2", r.work * kEvPerA2ToNPerM},
+                    {"equilibrium_height_A", r.equilibrium_height}});
+      lo = std::min(lo, r.work);
+      hi = std::max(hi, r.work);
+    }
+    j["other_registries"] = rs;
+    j["registry_spread_J_per_m2"] = {lo * kEvPerA2ToNPerM, hi * kEvPerA2ToNPerM};
+  }
   return j;
 }
 

@@ -39,6 +39,11 @@ struct AdhesionExperiment {
   /// Model A only: the closed form rho E_lj(h) at the same heights, and the total +z force on
   /// the sheet atoms in LAMMPS per area (eV/A^3; the wall's force) for the -dE/dh check.
   std::vector<double> closed_form, fix_force_per_area;
+  /// Model B only: other in-plane registries of the rigid sheet (shift A, Gamma eV/A^2, h0 A).
+  struct Registry {
+    double shift_x = 0, shift_y = 0, work = 0, equilibrium_height = 0;
+  };
+  std::vector<Registry> registries;
 };
 
 /// Options shared by every experiment.
