@@ -209,13 +209,13 @@ std::vector<ModelProperties> compute_properties(const scenario::Scenario& s,
     return std::find(options.models.begin(), options.models.end(), m) != options.models.end();
   };
   // progress: one line per experiment, with an ETA from the typical cost of each (measured
-  // here: CG ~1 unit per experiment, AIREBO cells / tubes ~1.5, model B's slab ~4)
+  // here: CG ~1 unit per experiment, AIREBO cells / tubes ~1.5, model B's slab and four registries ~8)
   double planned = 0, done = 0;
   if (wants("coarse")) planned += 3;
   if (wants("coarse-lammps")) planned += 3;
   if (wants("A") || wants("B")) planned += 1.5 * (static_cast<double>(o.airebo_cells.size()) + 1);
   if (wants("A")) planned += 1;
-  if (wants("B")) planned += 4;
+  if (wants("B")) planned += 8;
   auto note = [&](const std::string& m, double cost) {
     done += cost;
     if (options.quiet) return;
@@ -287,7 +287,7 @@ std::vector<ModelProperties> compute_properties(const scenario::Scenario& s,
       mb.bending = ma.bending;
       mb.sheet_from = "A";
       mb.adhesion = model_b_adhesion(s, o, heights_b(), work / "B" / "adhesion");
-      note("model B: adhesion curve", 4);
+      note("model B: adhesion curve", 8);
       mb.seconds = (a ? 0 : sheet_seconds) + seconds_since(t1);
       mb.notes.push_back("elastic constants and bending are model A's: the same AIREBO sheet");
       out.push_back(std::move(mb));
