@@ -209,7 +209,8 @@ std::vector<ModelProperties> compute_properties(const scenario::Scenario& s,
     return std::find(options.models.begin(), options.models.end(), m) != options.models.end();
   };
   // progress: one line per experiment, with an ETA from the typical cost of each (measured
-  // here: CG ~1 unit per experiment, AIREBO cells / tubes ~1.5, model B's slab and four registries ~8)
+  // here: CG ~1 unit per experiment, AIREBO cells / tubes ~1.5, model B's slab and four registries
+  // ~8)
   double planned = 0, done = 0;
   if (wants("coarse")) planned += 3;
   if (wants("coarse-lammps")) planned += 3;

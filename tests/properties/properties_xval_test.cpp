@@ -69,7 +69,6 @@ TEST(PropertiesXval, AireboElasticConstantsAgreeWithAHandWrittenLammpsInput) {
       "unfix r\nfix r all box/relax x 0.0 y 0.0 couple none vmax 0.001\n"
       "minimize 0 1e-10 10000 100000\nunfix r\nminimize 0 1e-10 10000 100000\n"
       "print \"hand-area $(lx*ly:%.17g)\"\nwrite_data ref.data\n";
-  const double sx[5] = {0, step, -step, step, -step}, sy[5] = {0, 0, 0, step, -step};
   const double tx[4] = {step, step, -step, -step}, ty[4] = {step, -step, step, -step};
   auto state = [&](const std::string& tag, double ex, double ey) {
     in += "clear\nunits metal\natom_style atomic\nboundary p p m\nread_data ref.data\n" + pair;
@@ -82,8 +81,6 @@ TEST(PropertiesXval, AireboElasticConstantsAgreeWithAHandWrittenLammpsInput) {
   state("hand-yp", 0, step);
   state("hand-ym", 0, -step);
   for (int k = 0; k < 4; ++k) state(fmt::format("hand-m{}", k), tx[k], ty[k]);
-  (void)sx;
-  (void)sy;
   test::write_text(dir / "in.hand.lmp", in);
   const auto out = test::run_lammps(dir.path(), "in.hand.lmp").output;
   auto e = [&](const std::string& tag) { return test::tagged_values(out, tag).at(0); };
