@@ -32,6 +32,7 @@ add_subdirectory(coarse)
 add_subdirectory(fvk)
 add_subdirectory(compare)
 add_subdirectory(atomistic)
+add_subdirectory(properties)
 add_subdirectory(cli)
 
 if(DELAM_BUILD_TESTS)
