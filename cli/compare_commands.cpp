@@ -2,6 +2,7 @@
 // delam::compare.
 #include <fmt/format.h>
 
+#include <cmath>
 #include <iostream>
 
 #include "commands.hpp"
@@ -11,6 +12,36 @@
 namespace delam::cli {
 namespace {
 
+/// A finite number (CLI11 parses "nan" and "inf" as doubles).
+CLI::Validator finite_number() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        try {
+          std::size_t used = 0;
+          const double v = std::stod(text, &used);
+          if (used == text.size() && std::isfinite(v)) return {};
+        } catch (const std::exception&) {
+        }
+        return fmt::format("{} is not a finite number", text);
+      },
+      "FINITE");
+}
+
+/// A positive finite number.
+CLI::Validator positive_finite() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        try {
+          std::size_t used = 0;
+          const double v = std::stod(text, &used);
+          if (used == text.size() && std::isfinite(v) && v > 0) return {};
+        } catch (const std::exception&) {
+        }
+        return fmt::format("{} is not a positive finite number", text);
+      },
+      "POSITIVE");
+}
+
 struct MeasureArgs {
   std::string scenario, model, label, sheet_types, pair, out;
   std::int64_t frame = -1;
@@ -18,7 +49,7 @@ struct MeasureArgs {
   std::optional<double> z_conformed;
   std::vector<std::string> lines;
   int threads = 1;
-  bool no_plots = false, quiet = false;
+  bool no_plots = false, quiet = false, allow_incomplete = false;
 };
 
 void add_measure_options(CLI::App* cmd, MeasureArgs& a) {
@@ -30,7 +61,11 @@ void add_measure_options(CLI::App* cmd, MeasureArgs& a) {
   cmd->add_option(
       "--model", a.model,
       "model of a raw file: coarse, coarse-lammps, atomistic-A, atomistic-B (default: guessed)");
-  cmd->add_option("--label", a.label, "name of the run in reports");
+  cmd->add_option("--label", a.label,
+                  "name of the run in reports: letters, digits, . _ + - (default: the run's name)");
+  cmd->add_flag("--allow-incomplete", a.allow_incomplete,
+                "measure a run directory whose run.json says running or failed (noted in every "
+                "output)");
   cmd->add_option("--sheet-types", a.sheet_types,
                   "atom types forming the sheet, e.g. 1 or 1,2 (default: carbon / type 1)");
   cmd->add_option("--grid-spacing", a.spacing, "height-field grid spacing, A")
@@ -40,12 +75,14 @@ void add_measure_options(CLI::App* cmd, MeasureArgs& a) {
   cmd->add_option("--min-ridge-length", a.min_ridge, "drop skeleton spurs shorter than this, nm")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--z-conformed", a.z_conformed,
-                  "use this conformed level (A) instead of measuring it");
+                  "use this conformed level (A) instead of measuring it")
+      ->check(finite_number());
   cmd->add_option("--pair", a.pair,
                   "particle pair i,j of the parallel/perpendicular profiles (default 0,1)");
   cmd->add_option("--line", a.lines, "extra profile x0,y0,x1,y1 (nm); repeatable");
   cmd->add_option("--profile-step", a.profile_step,
-                  "profile sampling step, A (default: half the grid spacing)");
+                  "profile sampling step, A (default: half the grid spacing)")
+      ->check(positive_finite());
   cmd->add_option("--threads", a.threads, "threads for parsing dumps")->check(CLI::PositiveNumber);
   cmd->add_flag("--no-plots", a.no_plots, "do not make PNG figures");
   cmd->add_flag("-q,--quiet", a.quiet, "only the summary");
@@ -82,6 +119,7 @@ compare::MeasureOptions measure_options(const MeasureArgs& a) {
   o.load.model = a.model;
   o.load.label = a.label;
   o.load.threads = a.threads;
+  o.load.allow_incomplete = a.allow_incomplete;
   if (!a.sheet_types.empty()) {
     std::size_t start = 0;
     while (start <= a.sheet_types.size()) {
@@ -153,9 +191,11 @@ void add_compare_commands(CLI::App& app) {
                     "override one tolerance, table.key=value (e.g. height.rmse_A=1.5); repeatable");
     cmd->add_flag("--register", *do_register,
                   "register every run onto the first (translation + small rotation)");
-    cmd->add_option("--max-shift", *shift_nm, "registration search range, nm")
+    cmd->add_option("--max-shift", *shift_nm,
+                    "registration search range, nm (at most the reference field's extent)")
         ->check(CLI::NonNegativeNumber);
-    cmd->add_option("--max-rotation", reg->max_rotation_deg, "registration search range, degrees")
+    cmd->add_option("--max-rotation", reg->max_rotation_deg,
+                    "registration search range, degrees (at most 180)")
         ->check(CLI::NonNegativeNumber);
     cmd->callback([=] {
       compare::CompareOptions o;

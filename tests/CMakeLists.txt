@@ -24,8 +24,10 @@ gtest_discover_tests(delam_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 6
 
 # xval: against the real LAMMPS executable (lmp on PATH, or DELAM_LMP)
 add_executable(delam_xval_tests
-  xval/coarse_parity_test.cpp)
-target_link_libraries(delam_xval_tests PRIVATE delam_test_support GTest::gtest_main)
+  xval/coarse_parity_test.cpp
+  xval/continue_lammps_test.cpp)
+target_link_libraries(delam_xval_tests PRIVATE delam_test_support nlohmann_json::nlohmann_json
+                      GTest::gtest_main)
 delam_set_target_options(delam_xval_tests)
 gtest_discover_tests(delam_xval_tests PROPERTIES LABELS xval DISCOVERY_TIMEOUT 60)
 
@@ -50,7 +52,8 @@ add_executable(delam_compare_unit_tests
   compare_unit/height_field_test.cpp
   compare_unit/wrinkles_test.cpp
   compare_unit/scores_test.cpp
-  compare_unit/load_test.cpp)
+  compare_unit/load_test.cpp
+  compare_unit/hardening_test.cpp)
 target_link_libraries(delam_compare_unit_tests PRIVATE delam_compare_test_support delam_test_support GTest::gtest_main)
 delam_set_target_options(delam_compare_unit_tests)
 gtest_discover_tests(delam_compare_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
@@ -73,6 +76,21 @@ delam_set_target_options(delam_compare_smoke_tests)
 # One ctest test: the suite's CG run and LAMMPS deck are made once (SetUpTestSuite), not per test.
 add_test(NAME delam_compare_smoke COMMAND delam_compare_smoke_tests --gtest_filter=-CoarseVsAtomistic.*)
 set_tests_properties(delam_compare_smoke PROPERTIES LABELS smoke TIMEOUT 600)
+
+# issue 9: measure/compare hardening through the CLI (one suite: its two coarse runs are shared)
+add_executable(delam_compare_hardening_tests compare_smoke/hardening_cli_test.cpp)
+target_link_libraries(delam_compare_hardening_tests PRIVATE delam_test_support
+                      nlohmann_json::nlohmann_json GTest::gtest_main)
+add_dependencies(delam_compare_hardening_tests delam)
+delam_set_target_options(delam_compare_hardening_tests)
+add_test(NAME delam_compare_hardening COMMAND delam_compare_hardening_tests
+         --gtest_filter=-RotatedLayout.*)
+set_tests_properties(delam_compare_hardening PROPERTIES LABELS smoke TIMEOUT 600)
+# a 30-degree rotated layout through atomistic generate -> run (2 ranks) -> measure -> compare
+add_test(NAME RotatedLayout.GenerateRunMeasureCompareAllPutTheParticlesWhereTheyAre
+         COMMAND delam_compare_hardening_tests --gtest_filter=RotatedLayout.*)
+set_tests_properties(RotatedLayout.GenerateRunMeasureCompareAllPutTheParticlesWhereTheyAre
+                     PROPERTIES LABELS smoke PROCESSORS 2 TIMEOUT 1200)
 
 # ---- atomistic setups (issue 3) ----
 add_executable(delam_atomistic_unit_tests atomistic/unit_test.cpp)

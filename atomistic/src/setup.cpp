@@ -138,17 +138,16 @@ AtomisticSetup build_setup(const scenario::Scenario& s) {
                sheet_xhi = lat.periodic ? lx / 2 : -(x0 + d);
   const double sheet_ylo = lat.periodic ? -ly / 2 : y0, sheet_yhi = lat.periodic ? ly / 2 : -y0;
 
-  // ---- particles: rotated layout, periodic images that reach into the box ----
-  const double th = at.particle_rotation_deg * std::numbers::pi / 180.0;
-  const double cs = std::cos(th), sn = std::sin(th);
+  // ---- particles: the scenario's layout (already rotated by particle_rotation_deg: one layout
+  // for every model), periodic images that reach into the box ----
   const double clearance = at.protocol.particle_clearance;
   for (std::size_t k = 0; k < s.particles.size(); ++k) {
     const auto& p = s.particles[k];
     const double r = p.diameter_nm * 5;
-    double cx = 10 * (cs * p.center_nm.x - sn * p.center_nm.y);
-    double cy = 10 * (sn * p.center_nm.x + cs * p.center_nm.y);
+    double cx = 10 * p.center_nm.x;
+    double cy = 10 * p.center_nm.y;
     const std::string key = fmt::format("particles[{}].center_nm", k);
-    const std::string value = fmt::format("[{}, {}]", p.center_nm.x, p.center_nm.y);
+    const std::string value = fmt::format("[{}, {}]", p.listed_center_nm.x, p.listed_center_nm.y);
     if (lat.periodic) {
       if (2 * r >= std::min(lx, ly))
         fail(s, fmt::format("particles[{}].diameter_nm", k), fmt::format("{}", p.diameter_nm),

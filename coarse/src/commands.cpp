@@ -66,6 +66,15 @@ json parameters_json(const scenario::Scenario& s) {
       {"stress_volume_A3", c.stress_area * c.layer_thickness * s.sheet.layers}};
 }
 
+/// Where the run's particles are (the scenario's layout, rotation applied): the run's record of
+/// them, read back by `delam measure`.
+json particles_json(const scenario::Scenario& s) {
+  json out = json::array();
+  for (const auto& p : s.particles)
+    out.push_back({{"center_nm", {p.center_nm.x, p.center_nm.y}}, {"diameter_nm", p.diameter_nm}});
+  return out;
+}
+
 }  // namespace
 
 void eval_data_file(const scenario::Scenario& s, const fs::path& data, const fs::path& out,
@@ -150,6 +159,8 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
                             sys, fmt::format("delam {} coarse final state, scenario {}, step {}",
                                              version(), s.name, sys.step))));
   write_file_atomically(tmp / "final.dump", format_state_dump(sys, state));
+  // What continues this run in LAMMPS exactly (groups and spring anchors from the start state).
+  write_continuation(s, build_flat_sheet(s), sys, tmp, dir.string());
   std::vector<double> trace(sys.state.x.size());
   for (std::size_t i = 0; i < trace.size(); ++i)
     trace[i] =
@@ -204,13 +215,16 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
       {"energy_eV", energies_json(res.energy)},
       {"kinetic_eV", state.kinetic},
       {"z_range_A", {zmin, zmax}},
+      {"particles", particles_json(s)},
   };
   write_file_atomically(tmp / "summary.json", summary.dump(2) + "\n");
   manifest.outputs = {{"final_data", "final.data"},
                       {"final_dump", "final.dump"},
                       {"final_vtk", "final.vtk"},
                       {"trajectory_h5md", "trajectory.h5"},
-                      {"summary", "summary.json"}};
+                      {"summary", "summary.json"},
+                      {"continue_input", ContinueFiles::input},
+                      {"start_data", ContinueFiles::start_data}};
   manifest.status = "complete";
   manifest.message = paper_protocol
                          ? (res.criterion_met ? "criterion met" : "criterion NOT met")

@@ -11,6 +11,7 @@
 #include "delam/common/error.hpp"
 #include "delam/common/format.hpp"
 #include "delam/common/version.hpp"
+#include "delam/io/lammps_dump.hpp"
 
 namespace delam::coarse {
 namespace {
@@ -319,6 +320,71 @@ void write_lammps_deck(const scenario::Scenario& s, const System& sys,
   append(b, "run             0\n");
   append(b, "write_data      final.data\n");
   write_file_atomically(dir / DeckFiles::input, fmt::to_string(b));
+}
+
+void write_continuation(const scenario::Scenario& s, const System& start, const System& fin,
+                        const std::filesystem::path& dir, const std::string& dir_name) {
+  write_file_atomically(dir / ContinueFiles::start_data,
+                        io::format_lammps_data(to_lammps_data(
+                            start, fmt::format("delam {} coarse START state (groups and spring "
+                                               "anchors of continue.lmp), {}",
+                                               version(), scenario_origin(s)))));
+  write_file_atomically(dir / ContinueFiles::model, format_model_lmp(s, start));
+  const Model& m = fin.model;
+  io::DumpFrame f;
+  f.timestep = fin.step;
+  const io::LammpsData box = to_lammps_data(fin, "");  // the box final.data uses
+  f.box.lo = box.box.lo;
+  f.box.hi = box.box.hi;
+  f.box.flags = m.box.periodic_xy ? std::array<std::string, 3>{"pp", "pp", "mm"}
+                                  : std::array<std::string, 3>{"mm", "mm", "mm"};
+  f.columns = {"x", "y", "z", "ix", "iy", "iz", "vx", "vy", "vz"};
+  for (std::size_t i = 0; i < fin.state.x.size(); ++i) {
+    int image[3] = {0, 0, 0};
+    const Vec3 x = m.box.wrap(fin.state.x[i], image);
+    const Vec3& v = fin.state.v[i];
+    f.ids.push_back(fin.ids[i]);
+    for (double c :
+         {x.x, x.y, x.z, double(image[0]), double(image[1]), double(image[2]), v.x, v.y, v.z})
+      f.values.push_back(c);
+  }
+  std::string dump;
+  io::append_dump_frame(dump, f);
+  write_file_atomically(dir / ContinueFiles::state, dump);
+
+  fmt::memory_buffer b;
+  append(b, "# delam: continue this coarse run in LAMMPS with exactly its system\n");
+  append(b, "# {}\n# written by delam {}\n", scenario_origin(s), version());
+  append(b, "# run:  cd {} && lmp -in {} [-var steps N]\n", dir_name, ContinueFiles::input);
+  append(b,
+         "# The groups (edge band, nuclei) and the fix spring/self anchors are defined from the\n"
+         "# run's START state ({}), as in the run; the final state (step {}: positions, image\n"
+         "# flags, velocities) is then read over it from {}. (read_data final.data alone would\n"
+         "# define them from the final positions: another edge group, zero spring energy.)\n\n",
+         ContinueFiles::start_data, fin.step, ContinueFiles::state);
+  append(b, "variable        data index {}\n", ContinueFiles::start_data);
+  append(b, "variable        steps index 0\n");
+  append(b, "include         {}\n", ContinueFiles::model);
+  append(b, "read_dump       {} {} x y z ix iy iz vx vy vz box yes\n", ContinueFiles::state,
+         fin.step);
+  append(b, "# max |F| of the potential terms: fix viscous subtracts gamma v from f\n");
+  append(b,
+         "variable        f_potential atom \"sqrt((fx+{0}*vx)^2+(fy+{0}*vy)^2+(fz+{0}*vz)^2)\"\n",
+         m.damping);
+  append(b, "compute         max_force all reduce max v_f_potential\n");
+  append(b,
+         "thermo_style    custom step pe ke v_e_bond v_e_improper v_e_wall v_e_indent "
+         "v_e_adhesion v_e_edge v_e_nuclei c_max_force\n");
+  append(b, "thermo_modify   norm no format float %.10g\nthermo          1000\n");
+  append(b, "run             0\n");
+  append(b,
+         "print           \"delam-continue step $(step) bond $(v_e_bond:%.17g) improper "
+         "$(v_e_improper:%.17g) wall $(v_e_wall:%.17g) indent $(v_e_indent:%.17g) adhesion "
+         "$(v_e_adhesion:%.17g) edge $(v_e_edge:%.17g) nuclei $(v_e_nuclei:%.17g) potential "
+         "$(v_e_bond+v_e_improper+v_e_wall+v_e_indent+v_e_adhesion+v_e_edge+v_e_nuclei:%.17g) "
+         "kinetic $(ke:%.17g) max_force $(c_max_force:%.17g)\"\n");
+  append(b, "if              \"${{steps}} > 0\" then \"run ${{steps}}\"\n");
+  write_file_atomically(dir / ContinueFiles::input, fmt::to_string(b));
 }
 
 }  // namespace delam::coarse

@@ -37,13 +37,22 @@ def run_names(f):
     return list(f["runs"].keys())
 
 
-def draw_particles(ax, run):
+class PlotError(Exception):
+    """A figure that cannot be made; main() turns it into one error line."""
+
+
+def attached(run):
+    return int(run.attrs.get("sheet_attached", 1)) != 0
+
+
+def draw_particles(ax, run, color="w"):
+    """Particle footprints; white on viridis heights, black on the white-centred stress map."""
     if "particles/center_nm" not in run:
         return
     c = run["particles/center_nm"][:]
     d = run["particles/diameter_nm"][:]
     for (x, y), di in zip(c.reshape(-1, 2), d):
-        ax.add_patch(plt.Circle((x, y), di / 2, fill=False, color="w", lw=0.8))
+        ax.add_patch(plt.Circle((x, y), di / 2, fill=False, color=color, lw=0.9))
 
 
 def draw_skeleton(ax, run, f):
@@ -57,6 +66,8 @@ def draw_skeleton(ax, run, f):
 def height_maps(f, names, out, title):
     runs = [f["runs"][n] for n in names]
     hs = [np.ma.masked_invalid(r["height_A"][:]) for r in runs]
+    if not any(h.count() for h in hs):
+        raise PlotError(f"no finite height on the grid for {', '.join(names)}: no height map to draw")
     vmin = min(float(h.min()) for h in hs if h.count())
     vmax = max(float(h.max()) for h in hs if h.count())
     n = len(runs)
@@ -67,7 +78,8 @@ def height_maps(f, names, out, title):
         im = ax.imshow(h, origin="lower", extent=ext, cmap="viridis", vmin=vmin, vmax=vmax, interpolation="nearest")
         draw_skeleton(ax, r, f)
         draw_particles(ax, r)
-        ax.set_title(f"{name} ({text(r.attrs['model'])})")
+        note = "" if attached(r) else "\nno sheet attached: heights above z = 0"
+        ax.set_title(f"{name} ({text(r.attrs['model'])}){note}")
         ax.set_xlabel("x (nm)")
         ax.set_ylabel("y (nm)")
         ax.set_aspect("equal")
@@ -118,28 +130,37 @@ def profiles(f, names, out):
 
 
 def stress_maps(f, names, out):
+    """Tr(sigma) of the whole sheet; the delaminated region (h > threshold) is outlined, not
+    hidden, so that a sheet lifted everywhere still shows its stress. Returns False (and writes
+    nothing) when no run has a finite trace."""
     runs = [(n, f["runs"][n]) for n in names if "stress_trace_GPa" in f["runs"][n]]
+    runs = [(n, r) for n, r in runs if np.isfinite(r["stress_trace_GPa"][:]).any()]
     if not runs:
-        return
+        return False
     fig, axes = plt.subplots(1, len(runs), figsize=(4.6 * len(runs) + 1, 4.4), squeeze=False, constrained_layout=True)
-    im = None
+    x = f["grid/x_A"][:] / 10.0
+    y = f["grid/y_A"][:] / 10.0
     for ax, (n, r) in zip(axes[0], runs):
         tr = r["stress_trace_GPa"][:]
         h = r["height_A"][:]
         thr = float(r.attrs["threshold_A"])
-        # As in the paper's figures: the wrinkle interiors (h > threshold) are not shown.
-        shown = np.ma.masked_where(~np.isfinite(tr) | (h > thr), tr)
-        lim = float(np.nanpercentile(np.abs(shown.compressed()), 99)) if shown.count() else 1.0
-        lim = lim if lim > 0 else 1.0
+        shown = np.ma.masked_invalid(tr)
+        lim = float(np.percentile(np.abs(shown.compressed()), 99))
+        lim = lim if lim > 0 else max(float(np.abs(shown.compressed()).max()), 1e-12)
         im = ax.imshow(shown, origin="lower", extent=extent_nm(f), cmap="RdBu_r", vmin=-lim, vmax=lim, interpolation="nearest")
-        draw_particles(ax, r)
-        ax.set_title(f"Tr(sigma) {n}")
+        lifted = np.where(np.isfinite(h), (h > thr).astype(float), 0.0)
+        if 0 < lifted.sum() < lifted.size and len(x) > 1 and len(y) > 1:
+            ax.contour(x, y, lifted, levels=[0.5], colors="k", linewidths=0.6)
+        draw_particles(ax, r, color="k")
+        note = "" if attached(r) else "\nno sheet attached (all of it lifted)"
+        ax.set_title(f"Tr(sigma) {n}{note}")
         ax.set_xlabel("x (nm)")
         ax.set_ylabel("y (nm)")
         ax.set_aspect("equal")
-        fig.colorbar(im, ax=ax, label="GPa (clipped at the 99th percentile)")
+        fig.colorbar(im, ax=ax, label="GPa (clipped at the 99th percentile of |Tr|)")
     fig.savefig(out, dpi=110)
     plt.close(fig)
+    return True
 
 
 def main():
@@ -162,11 +183,25 @@ def main():
             made += ["heights.png", "difference.png"]
         profiles(f, names, os.path.join(out, "profiles.png"))
         made.append("profiles.png")
+        skipped = []
         if any("stress_trace_GPa" in f["runs"][n] for n in names):
-            stress_maps(f, names, os.path.join(out, "stress_trace.png"))
-            made.append("stress_trace.png")
-    print("figures: " + ", ".join(made))
+            if stress_maps(f, names, os.path.join(out, "stress_trace.png")):
+                made.append("stress_trace.png")
+            else:
+                skipped.append("stress_trace.png (no finite stress on the grid)")
+    print("figures: " + ", ".join(made) + ("; not written: " + ", ".join(skipped) if skipped else ""))
 
 
 if __name__ == "__main__":
-    main()
+    try:
+        main()
+    except Exception as e:  # one line for delam's error message, never a traceback
+        where = ""
+        tb = e.__traceback__
+        while tb is not None and tb.tb_next is not None:
+            tb = tb.tb_next
+        if tb is not None and not isinstance(e, PlotError):
+            where = f" (plots.py line {tb.tb_lineno})"
+        msg = " ".join(str(e).split())
+        sys.stderr.write(f"plots.py: {type(e).__name__}: {msg}{where}\n")
+        sys.exit(1)

@@ -33,12 +33,17 @@ double percentile(std::vector<double> v, double p) {
 ConformedLevel measure_z_conformed(const SheetState& sh, const scenario::Scenario& s,
                                    const ConformedOptions& o) {
   ConformedLevel c;
-  if (o.fixed_A) {
-    c.z_A = *o.fixed_A;
-    c.method = "given (--z-conformed)";
-    c.contact_fraction = 1;
-    return c;
+  if (sh.x.empty()) throw Error("z_conformed: the sheet has no atoms");
+  c.contact_range_A = sh.kind == SheetKind::coarse ? s.coarse.wall_cutoff + 0.5
+                                                   : s.atomistic.protocol.contact_distance;
+  c.lowest_A = sh.x[0].z;
+  std::size_t touching = 0;
+  for (const Vec3& p : sh.x) {
+    c.lowest_A = std::min(c.lowest_A, p.z);
+    if (p.z <= c.contact_range_A) ++touching;
   }
+  c.attached_fraction = static_cast<double>(touching) / static_cast<double>(sh.x.size());
+  c.attached = touching > 0;
   std::vector<double> far;
   far.reserve(sh.x.size());
   for (const Vec3& p : sh.x) {
@@ -75,6 +80,18 @@ ConformedLevel measure_z_conformed(const SheetState& sh, const scenario::Scenari
         "median z of the {} atoms within {} A of the {}th percentile of the {} atoms away from "
         "the particles",
         level.size(), o.band_A, o.percentile, far.size());
+  c.measured_z_A = c.z_A;
+  if (o.fixed_A) {
+    c.z_A = *o.fixed_A;
+    c.method =
+        fmt::format("given (--z-conformed); the atoms' own level is {:.3f} A", c.measured_z_A);
+  } else if (!c.attached) {
+    c.z_A = 0;
+    c.method = fmt::format(
+        "the substrate plane z = 0: no sheet atom within {:.2f} A of the substrate (lowest at "
+        "{:.2f} A), so there is no conformed level",
+        c.contact_range_A, c.lowest_A);
+  }
   return c;
 }
 

@@ -45,8 +45,26 @@ struct Objective {
 
 }  // namespace
 
+void check_registration_options(const Grid& grid, const RegistrationOptions& o) {
+  // What the grid can produce: a shift beyond the field's extent leaves no overlap at all (the
+  // search needs 25 %), and rotations repeat after 180 degrees.
+  const double extent_x = grid.dx * grid.nx, extent_y = grid.dy * grid.ny;
+  const double max_useful_shift = std::max(extent_x, extent_y);
+  if (!(o.max_shift_A >= 0) || o.max_shift_A > max_useful_shift)
+    throw Error(fmt::format(
+        "--max-shift = {} nm: beyond what the grid can produce (the reference field is {:.1f} x "
+        "{:.1f} nm; a larger shift leaves no overlap): use at most {:.1f} nm",
+        o.max_shift_A / 10, extent_x / 10, extent_y / 10, max_useful_shift / 10));
+  if (!(o.max_rotation_deg >= 0) || o.max_rotation_deg > 180)
+    throw Error(
+        fmt::format("--max-rotation = {} degrees: rotations repeat after 180 degrees; use "
+                    "at most 180",
+                    o.max_rotation_deg));
+}
+
 RigidTransform register_fields(const HeightField& ref, const HeightField& mov,
                                const RegistrationOptions& o) {
+  check_registration_options(ref.grid, o);
   Objective all{ref, mov, {}, 0};
   for (std::size_t k = 0; k < ref.h.size(); ++k)
     if (!std::isnan(ref.h[k])) all.cells.push_back(k);
@@ -62,23 +80,44 @@ RigidTransform register_fields(const HeightField& ref, const HeightField& mov,
   sub.cells.clear();
   for (std::size_t k = 0; k < all.cells.size(); k += stride) sub.cells.push_back(all.cells[k]);
   sub.min_common = sub.cells.size() / 4;
-  const double step = std::max(ref.grid.dx, ref.grid.dy);
-  const int ns = std::max(0, static_cast<int>(std::floor(o.max_shift_A / step)));
-  const int na = std::max(0, static_cast<int>(std::floor(o.max_rotation_deg / 0.5)));
+  // Coarse-to-fine grid search with a fixed budget per level: at most kPoints shift positions
+  // per axis and kPoints angles, the steps halved around the best point until they reach one
+  // cell and 0.5 degrees (the default ranges, 5 nm / 5 degrees on 5 A cells, are searched
+  // exhaustively in the first level).
+  constexpr int kPoints = 10;  // per side: 2 kPoints + 1 samples per axis
+  const double cell = std::max(ref.grid.dx, ref.grid.dy);
+  double shift_step = std::max(cell, o.max_shift_A / kPoints);
+  double angle_step = std::max(0.5, o.max_rotation_deg / kPoints);
+  const int ns = std::min(kPoints, static_cast<int>(std::floor(o.max_shift_A / shift_step)));
+  const int na = std::min(kPoints, static_cast<int>(std::floor(o.max_rotation_deg / angle_step)));
   double best = 1e300, bx = 0, by = 0, ba = 0;
-  for (int a = -na; a <= na; ++a)
-    for (int j = -ns; j <= ns; ++j)
-      for (int i = -ns; i <= ns; ++i) {
-        const double v = sub(i * step, j * step, a * 0.5);
-        if (v < best) {
-          best = v;
-          bx = i * step;
-          by = j * step;
-          ba = a * 0.5;
+  auto search = [&](double cx, double cy, double ca, int nsx, int nax) {
+    for (int a = -nax; a <= nax; ++a)
+      for (int j = -nsx; j <= nsx; ++j)
+        for (int i = -nsx; i <= nsx; ++i) {
+          const double x = cx + i * shift_step, y = cy + j * shift_step, th = ca + a * angle_step;
+          if (std::abs(x) > o.max_shift_A + 1e-9 || std::abs(y) > o.max_shift_A + 1e-9 ||
+              std::abs(th) > o.max_rotation_deg + 1e-9)
+            continue;
+          const double v = sub(x, y, th);
+          if (v < best) {
+            best = v;
+            bx = x;
+            by = y;
+            ba = th;
+          }
         }
-      }
+  };
+  search(0, 0, 0, ns, na);
+  // At most log2(extent / cell) + log2(180 / 0.5) levels.
+  for (int level = 0; level < 64 && (shift_step > cell || angle_step > 0.5); ++level) {
+    shift_step = std::max(cell, shift_step / 2);
+    angle_step = std::max(0.5, angle_step / 2);
+    search(bx, by, ba, 2, 2);
+  }
   if (best >= 1e300)
     throw Error("registration: the fields do not overlap (less than 25 % common area)");
+  const double step = cell;
 
   // Nelder-Mead on (tx, ty, theta) with every common cell.
   using P = std::array<double, 3>;

@@ -50,7 +50,14 @@ void measure_loaded(MeasuredRun& r, const MeasureOptions& o, const Grid& grid, s
                             "particles at that level); {}",
                             sh.label, r.conformed.z_A, 100 * r.conformed.contact_fraction,
                             r.triangulation));
-  if (sh.kind == SheetKind::coarse && !o.conformed.fixed_A && s.coarse.adhesion_force > 0) {
+  if (!r.conformed.attached) {
+    r.run.sheet.notes.push_back(fmt::format(
+        "NO SHEET ATTACHED: no atom within {:.2f} A of the substrate (lowest point {:.2f} A): the "
+        "sheet rests on the particles{}; heights are above {}",
+        r.conformed.contact_range_A, r.conformed.lowest_A, s.particles.empty() ? "" : " as a tent",
+        o.conformed.fixed_A ? fmt::format("the given z_conformed = {} A", *o.conformed.fixed_A)
+                            : std::string("the substrate plane z = 0")));
+  } else if (sh.kind == SheetKind::coarse && !o.conformed.fixed_A && s.coarse.adhesion_force > 0) {
     // The CG sheet rests where the adhesion force balances the harmonic wall.
     const double expected =
         s.coarse.wall_cutoff - s.coarse.adhesion_force / (2 * s.coarse.wall_epsilon);
@@ -60,11 +67,12 @@ void measure_loaded(MeasuredRun& r, const MeasureOptions& o, const Grid& grid, s
                       "substrate: it does not touch it (heights are relative to its own level)",
                       r.conformed.z_A, expected));
   }
-  if (r.conformed.contact_fraction < 0.25 && !o.conformed.fixed_A)
-    r.run.sheet.notes.push_back(
-        fmt::format("only {:.0f} % of the sheet away from the particles lies at z_conformed: the "
-                    "sheet may not touch the substrate (use --z-conformed to set the level)",
-                    100 * r.conformed.contact_fraction));
+  if (r.conformed.attached && r.conformed.contact_fraction < 0.25)
+    r.run.sheet.notes.push_back(fmt::format(
+        "only {:.0f} % of the sheet away from the particles lies at its lowest level ({:.3f} A): "
+        "the sheet may not touch the substrate{}",
+        100 * r.conformed.contact_fraction, r.conformed.measured_z_A,
+        o.conformed.fixed_A ? "" : " (use --z-conformed to set the level)"));
   RunMeasurement& m = r.m;
   m.label = sh.label;
   m.field = build_height_field(sh, tri, grid, r.conformed.z_A);
@@ -93,6 +101,29 @@ MeasuredRun measure_run(const fs::path& run, const MeasureOptions& o, const Grid
 
 // ---------------------------------------------------------------------------------------------
 // metrics.json
+
+std::vector<std::pair<std::string, std::string>> not_meaningful(const MeasuredRun& r) {
+  std::vector<std::pair<std::string, std::string>> out;
+  if (r.conformed.attached) return out;
+  const std::string why = fmt::format(
+      "no sheet is attached (no atom within {:.2f} A of the substrate, lowest point {:.2f} A)",
+      r.conformed.contact_range_A, r.conformed.lowest_A);
+  const std::string wrinkle =
+      why +
+      ": wrinkles, their ridges and joins are features of a sheet lying on the substrate; "
+      "here the skeleton only traces the lifted sheet's own shape";
+  for (const char* k :
+       {"ridges", "ridges_per_particle", "mean_ridges_per_particle", "joined_particle_pairs"})
+    out.emplace_back(k, wrinkle);
+  if (!r.m.wrinkles.nuclei.empty()) {
+    out.emplace_back("nuclei", wrinkle);
+    out.emplace_back("nuclei_joined", wrinkle);
+  }
+  if (r.m.stress.available)
+    out.emplace_back("stress.sigma_zz_over_trace",
+                     why + ": the ratio is defined on the attached sheet outside the caps");
+  return out;
+}
 
 namespace {
 
@@ -142,7 +173,14 @@ json metrics_object(const MeasuredRun& r) {
            {"rms_before_A", num(r.registration->rms_before_A)},
            {"rms_after_A", num(r.registration->rms_after_A)}};
   const Grid& g = m.field.grid;
-  return {
+  const auto degenerate = not_meaningful(r);
+  json attachment = {{"attached", r.conformed.attached},
+                     {"lowest_point_A", num(r.conformed.lowest_A)},
+                     {"contact_range_A", num(r.conformed.contact_range_A)},
+                     {"attached_fraction", num(r.conformed.attached_fraction)},
+                     {"not_meaningful", json::object()}};
+  for (const auto& [k, why] : degenerate) attachment["not_meaningful"][k] = why;
+  json out = {
       {"format", "delam-metrics"},
       {"version", kMeasureFormatVersion},
       {"delam_version", std::string(version())},
@@ -167,7 +205,9 @@ json metrics_object(const MeasuredRun& r) {
       {"threshold_A", w.threshold_A},
       {"z_conformed_A", num(m.field.z_conformed_A)},
       {"z_conformed",
-       {{"method", r.conformed.method}, {"contact_fraction", num(r.conformed.contact_fraction)}}},
+       {{"method", r.conformed.method},
+        {"contact_fraction", num(r.conformed.contact_fraction)},
+        {"measured_A", num(r.conformed.measured_z_A)}}},
       {"delaminated_fraction", num(w.delaminated_fraction)},
       {"max_height_A", num(w.max_height_A)},
       {"center_height_A", num(w.center_height_A)},
@@ -182,7 +222,21 @@ json metrics_object(const MeasuredRun& r) {
       {"centroid_drift_nm", drift},
       {"stress", stress},
       {"registration", reg},
+      {"sheet_attached", r.conformed.attached},
+      {"attachment", attachment},
   };
+  // A metric that means nothing for this state is null, never a number that looks like a result.
+  for (const auto& [k, why] : degenerate) {
+    if (k == "stress.sigma_zz_over_trace") {
+      if (out["stress"].is_object()) {
+        out["stress"]["sigma_zz_over_trace_rms"] = nullptr;
+        out["stress"]["sigma_zz_over_trace_max"] = nullptr;
+      }
+    } else {
+      out[k] = nullptr;
+    }
+  }
+  return out;
 }
 
 }  // namespace
@@ -248,6 +302,8 @@ void write_run(io::h5::Node& parent, const std::string& name, const MeasuredRun&
   run.attr("z_conformed_A", m.field.z_conformed_A);
   run.attr("z_conformed_method", r.conformed.method);
   run.attr("threshold_A", w.threshold_A);
+  run.attr("sheet_attached", static_cast<std::int64_t>(r.conformed.attached));
+  run.attr("lowest_point_A", r.conformed.lowest_A);
   run.write("height_A", std::span<const double>(m.field.h), shape);
   run.attr("unit", std::string_view("angstrom"), "height_A");
   run.attr("description", std::string_view("h = z - z_conformed; NaN outside the sheet"),
@@ -453,10 +509,18 @@ void make_plots(const std::string& mode, const fs::path& h5, const fs::path& dir
     output.push_back('\n');
   });
   if (!res.ok()) {
-    std::string tail = output.size() > 600 ? output.substr(output.size() - 600) : output;
-    throw Error(
-        fmt::format("plotting failed ({} {} {} ...: {}): {} (use --no-plots to skip figures)",
-                    argv[0], script.string(), mode, res.describe(), one_line(tail)));
+    // plots.py ends every failure with one "plots.py: Type: message" line; other failures (a
+    // missing module, a crash) end with their own last line.
+    std::string last;
+    std::size_t end = output.find_last_not_of(" \n\r\t");
+    if (end != std::string::npos) {
+      const std::size_t start = output.rfind('\n', end);
+      last = output.substr(start == std::string::npos ? 0 : start + 1,
+                           end + 1 - (start == std::string::npos ? 0 : start + 1));
+    }
+    if (last.size() > 400) last = last.substr(0, 400) + "...";
+    throw Error(fmt::format("{}: plotting failed ({}): {} (use --no-plots to skip figures)",
+                            script.string(), res.describe(), one_line(last)));
   }
   log_line(log, one_line(output));
 }
@@ -468,15 +532,26 @@ void print_summary(std::ostream& out, const MeasuredRun& r) {
              "centre height {:.2f} A\n",
              r.m.label, r.run.sheet.model, r.m.field.z_conformed_A, 100 * w.delaminated_fraction,
              w.threshold_A, w.max_height_A, w.center_height_A);
-  fmt::print(out, "  {} ridge(s); ridges per particle [{}]; joined pairs:", w.ridges.size(),
-             fmt::join(w.ridges_per_particle, ", "));
-  for (const auto& p : w.joined_pairs) fmt::print(out, " ({},{})", p[0], p[1]);
-  fmt::print(out, "\n");
-  for (std::size_t k = 0; k < w.nuclei.size(); ++k)
+  const auto degenerate = not_meaningful(r);
+  if (!degenerate.empty()) {
+    std::vector<std::string> keys;
+    for (const auto& kv : degenerate) keys.push_back(kv.first);
+    fmt::print(out,
+               "  NO SHEET ATTACHED: lowest point {:.2f} A, no atom within {:.2f} A of the "
+               "substrate; not meaningful (null in metrics.json): {}\n",
+               r.conformed.lowest_A, r.conformed.contact_range_A, fmt::join(keys, ", "));
+  } else {
+    fmt::print(out, "  {} ridge(s); ridges per particle [{}]; joined pairs:", w.ridges.size(),
+               fmt::join(w.ridges_per_particle, ", "));
+    for (const auto& p : w.joined_pairs) fmt::print(out, " ({},{})", p[0], p[1]);
+    fmt::print(out, "\n");
+  }
+  for (std::size_t k = 0; k < w.nuclei.size() && degenerate.empty(); ++k)
     fmt::print(out, "  nucleus {}: mu {:.2f} nm, nu {:.2f} nm, xi {:.2f} nm{}\n", k,
                w.nuclei[k].mu_nm, w.nuclei[k].nu_nm, w.nuclei[k].xi_nm,
                w.nuclei[k].grown ? "" : " (no wrinkle beyond its end)");
-  if (!w.nuclei.empty()) fmt::print(out, "  nuclei {}\n", w.nuclei_joined ? "joined" : "avoiding");
+  if (!w.nuclei.empty() && degenerate.empty())
+    fmt::print(out, "  nuclei {}\n", w.nuclei_joined ? "joined" : "avoiding");
   if (r.m.edges.applicable)
     fmt::print(out,
                "  edge contraction (x-, x+, y-, y+) [{:.3f}, {:.3f}, {:.3f}, {:.3f}] nm, centroid "
@@ -487,7 +562,9 @@ void print_summary(std::ostream& out, const MeasuredRun& r) {
   if (r.m.stress.available) {
     fmt::print(out, "  stress trace [{:.3g}, {:.3g}] GPa; ", r.m.stress.trace_min_GPa,
                r.m.stress.trace_max_GPa);
-    if (std::isnan(r.m.stress.sigma_zz_over_trace_rms))
+    if (!degenerate.empty())
+      fmt::print(out, "sigma_zz/Tr not meaningful (no sheet attached)\n");
+    else if (std::isnan(r.m.stress.sigma_zz_over_trace_rms))
       fmt::print(out, "sigma_zz/Tr undefined (no attached sheet outside the caps)\n");
     else
       fmt::print(out, "sigma_zz/Tr {:.3g} (RMS), {:.3g} (max)\n",
@@ -556,6 +633,7 @@ CompareResult run_compare(const std::vector<fs::path>& paths, const fs::path& di
   runs.reserve(paths.size());  // ref_s below refers into runs[0]
   runs.push_back(measure_run(paths[0], o.measure, nullptr, log));
   const Grid grid = runs[0].m.field.grid;
+  if (o.register_runs) check_registration_options(grid, o.registration);  // before the work
   const scenario::Scenario& ref_s = runs[0].run.scenario;
   std::set<std::string> labels{runs[0].m.label};
   for (std::size_t k = 1; k < paths.size(); ++k) {
@@ -570,8 +648,9 @@ CompareResult run_compare(const std::vector<fs::path>& paths, const fs::path& di
         s.sheet.size_nm.y == ref_s.sheet.size_nm.y && s.sheet.boundary == ref_s.sheet.boundary &&
         s.particles.size() == ref_s.particles.size() && s.nuclei.size() == ref_s.nuclei.size();
     for (std::size_t p = 0; same && p < s.particles.size(); ++p)
-      same = s.particles[p].center_nm.x == ref_s.particles[p].center_nm.x &&
-             s.particles[p].center_nm.y == ref_s.particles[p].center_nm.y &&
+      // Centres as each run records them (A in setup.json, nm in summary.json): 1e-6 nm.
+      same = std::abs(s.particles[p].center_nm.x - ref_s.particles[p].center_nm.x) < 1e-6 &&
+             std::abs(s.particles[p].center_nm.y - ref_s.particles[p].center_nm.y) < 1e-6 &&
              s.particles[p].diameter_nm == ref_s.particles[p].diameter_nm;
     if (!same)
       throw InputError(

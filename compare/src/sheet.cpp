@@ -3,9 +3,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <numeric>
 #include <set>
 
@@ -19,6 +21,52 @@
 
 namespace delam::compare {
 namespace fs = std::filesystem;
+
+void check_model_name(const std::string& where, const std::string& key, const std::string& model) {
+  if (model.empty()) return;
+  for (const char* known : kKnownModels)
+    if (model == known) return;
+  const std::string what =
+      fmt::format("{} = {}: unknown model (known: {})", key, model,
+                  fmt::join(std::begin(kKnownModels), std::end(kKnownModels), ", "));
+  throw Error(where.empty() ? what : where + ": " + what);
+}
+
+void check_label(const std::string& key, const std::string& label) {
+  const bool ok_chars = std::all_of(label.begin(), label.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-' ||
+           c == '+';
+  });
+  if (label.empty() || label.size() > 64 || !ok_chars || label[0] == '.' || label[0] == '-')
+    throw Error(fmt::format(
+        "{} = {}: a label names HDF5 groups, CSV columns and figure files: use 1-64 letters, "
+        "digits, '.', '_', '+', '-' (not starting with '.' or '-')",
+        key, label));
+}
+
+fs::path confined_run_path(const fs::path& run_dir, const std::string& key,
+                           const std::string& relative) {
+  const std::string manifest = (run_dir / "run.json").string();
+  const fs::path rel(relative);
+  if (relative.empty()) throw InputError(manifest, 0, key, "\"\"", "empty path");
+  if (rel.is_absolute())
+    throw InputError(manifest, 0, key, relative,
+                     "absolute path: run.json names files inside its run directory only");
+  const fs::path lexical = rel.lexically_normal();
+  if (!lexical.empty() && *lexical.begin() == "..")
+    throw InputError(manifest, 0, key, relative, "the path leaves the run directory");
+  // Symlinks: the resolved file must still lie inside the resolved run directory.
+  std::error_code ec;
+  const fs::path root = fs::weakly_canonical(run_dir, ec);
+  const fs::path resolved = fs::weakly_canonical(run_dir / lexical, ec);
+  if (ec) throw InputError(manifest, 0, key, relative, "cannot resolve: " + ec.message());
+  const fs::path inside = resolved.lexically_relative(root);
+  if (inside.empty() || *inside.begin() == "..")
+    throw InputError(manifest, 0, key, relative,
+                     fmt::format("resolves (through a symlink) to {}, outside the run directory",
+                                 resolved.string()));
+  return run_dir / lexical;
+}
 
 double coarse_atom_volume(const scenario::Scenario& s) {
   return s.coarse.stress_area * s.coarse.layer_thickness * s.sheet.layers;
@@ -295,6 +343,69 @@ void check_particles(const SheetState& s, const scenario::Scenario& sc) {
   }
 }
 
+/// Where the particles of a run really are, from the run's own record: setup.json's
+/// (non-image) sphere centres for atomistic runs, summary.json's "particles" for coarse runs.
+/// Replaces the scenario's centres (noted when they differ by more than 0.01 A, e.g. a run made
+/// before particle_rotation_deg applied to every model). No record: the scenario's centres.
+void particles_from_record(const fs::path& run_dir, const RunManifest& m, scenario::Scenario& sc,
+                           std::vector<std::string>& notes) {
+  using nlohmann::json;
+  std::vector<std::pair<std::size_t, scenario::Vec2>> centres;  // particle index, nm
+  std::string key;
+  for (const char* k : {"geometry", "summary"}) {
+    auto it = m.outputs.find(k);
+    if (it == m.outputs.end()) continue;
+    const fs::path file = confined_run_path(run_dir, std::string("outputs.") + k, it->second);
+    if (!fs::is_regular_file(file)) continue;
+    std::ifstream in(file);
+    json j;
+    try {
+      in >> j;
+    } catch (const json::exception& e) {
+      throw InputError(file.string(), 0, fmt::format("malformed JSON: {}", one_line(e.what())));
+    }
+    try {
+      if (j.contains("spheres")) {
+        for (const json& sp : j.at("spheres"))
+          if (!sp.at("image").get<bool>())
+            centres.push_back({sp.at("particle").get<std::size_t>(),
+                               {sp.at("center_A").at(0).get<double>() / 10,
+                                sp.at("center_A").at(1).get<double>() / 10}});
+      } else if (j.contains("particles") && j.at("particles").is_array()) {
+        std::size_t k2 = 0;
+        for (const json& p : j.at("particles"))
+          centres.push_back(
+              {k2++,
+               {p.at("center_nm").at(0).get<double>(), p.at("center_nm").at(1).get<double>()}});
+      } else {
+        continue;
+      }
+    } catch (const json::exception& e) {
+      throw InputError(file.string(), 0, fmt::format("particle centres: {}", one_line(e.what())));
+    }
+    key = file.string();
+    break;
+  }
+  if (key.empty()) return;
+  if (centres.size() != sc.particles.size())
+    throw InputError(key, 0,
+                     fmt::format("records {} particles, but scenario \"{}\" has {}: the run "
+                                 "does not match the scenario",
+                                 centres.size(), sc.name, sc.particles.size()));
+  for (const auto& [k, c] : centres) {
+    if (k >= sc.particles.size())
+      throw InputError(key, 0, fmt::format("particle index {} out of range", k));
+    scenario::Particle& p = sc.particles[k];
+    const double moved_A = 10 * std::hypot(c.x - p.center_nm.x, c.y - p.center_nm.y);
+    if (moved_A > 0.01)
+      notes.push_back(fmt::format(
+          "particle {} at ({:.3f}, {:.3f}) nm as {} records (the scenario now places it at "
+          "({:.3f}, {:.3f}) nm, {:.2f} A away); measured where the run had it",
+          k, c.x, c.y, fs::path(key).filename().string(), p.center_nm.x, p.center_nm.y, moved_A));
+    p.center_nm = c;
+  }
+}
+
 std::string stem_label(const fs::path& p) {
   fs::path q = p;
   while (!q.empty() && q.filename().empty()) q = q.parent_path();
@@ -308,17 +419,39 @@ LoadedRun load_run(const fs::path& run, const LoadOptions& opt) {
   fs::path file;
   std::string model = opt.model;
   std::optional<scenario::Scenario> sc;
+  std::vector<std::string> load_notes;
+  check_model_name("", "--model", opt.model);
+  if (!opt.label.empty()) check_label("--label", opt.label);
   if (fs::is_directory(run)) {
     out.run_dir = run;
     const RunManifest m = read_run_manifest(run);
     const fs::path manifest = run / "run.json";
+    check_model_name(manifest.string(), "model", m.model);
     if (model.empty()) model = m.model;
-    const fs::path sfile = opt.scenario.empty() ? run / m.scenario : opt.scenario;
+    // A run that is still going (or died) has no final state: measuring its last file would
+    // present an intermediate or broken state as a result.
+    if (m.status == "running" || m.status == "failed") {
+      const std::string why =
+          m.status == "running"
+              ? "the run has not finished (or was killed)"
+              : fmt::format("the run failed{}", m.message.empty() ? "" : ": " + m.message);
+      if (!opt.allow_incomplete)
+        throw InputError(manifest.string(), 0, "status", m.status,
+                         why + " (--allow-incomplete measures it anyway)");
+      load_notes.push_back(fmt::format(
+          "INCOMPLETE RUN: run.json status \"{}\" ({}); measured because of --allow-incomplete",
+          m.status, why));
+    }
+    const fs::path sfile =
+        opt.scenario.empty() ? confined_run_path(run, "scenario", m.scenario) : opt.scenario;
     sc = scenario::read_scenario(sfile);
+    particles_from_record(run, m, *sc, load_notes);
     for (const char* key : {"final_dump", "final_h5md", "h5md", "trajectory_h5md", "final_data"}) {
       auto it = m.outputs.find(key);
-      if (it != m.outputs.end() && fs::exists(run / it->second)) {
-        file = run / it->second;
+      if (it == m.outputs.end()) continue;
+      const fs::path candidate = confined_run_path(run, std::string("outputs.") + key, it->second);
+      if (fs::exists(candidate)) {
+        file = candidate;
         break;
       }
     }
@@ -334,9 +467,6 @@ LoadedRun load_run(const fs::path& run, const LoadOptions& opt) {
                                      : fmt::format("{} not found", fmt::join(listed, ", ")),
                       m.status, m.message.empty() ? "" : "; " + m.message));
     }
-    if (m.status == "failed")
-      throw InputError(manifest.string(), 0, "status", "failed",
-                       fmt::format("the run failed{}", m.message.empty() ? "" : ": " + m.message));
   } else {
     file = run;
   }
@@ -357,6 +487,7 @@ LoadedRun load_run(const fs::path& run, const LoadOptions& opt) {
     }
   }
   if (model.empty()) model = raw.model;
+  check_model_name(file.string(), "model", raw.model);
   out.scenario = *sc;
   const scenario::Scenario& s = out.scenario;
   const scenario::SheetLattice lat = scenario::coarse_lattice(s);
@@ -367,6 +498,7 @@ LoadedRun load_run(const fs::path& run, const LoadOptions& opt) {
       opt.label.empty() ? stem_label(out.run_dir.empty() ? file.stem() : out.run_dir) : opt.label;
   st.step = raw.step;
   st.coordinates = raw.coordinates;
+  st.notes = std::move(load_notes);
   select_sheet(raw, opt, st, file.string());
   st.ids = std::move(raw.ids);
   st.x = std::move(raw.x);
@@ -415,12 +547,15 @@ LoadedRun load_run(const fs::path& run, const LoadOptions& opt) {
     const RunManifest m = read_run_manifest(out.run_dir);
     for (const char* key : {"start_data", "initial_data"}) {
       auto it = m.outputs.find(key);
-      if (it == m.outputs.end() || !fs::exists(out.run_dir / it->second)) continue;
-      Raw ref = read_data_raw(out.run_dir / it->second);
+      if (it == m.outputs.end()) continue;
+      const fs::path start =
+          confined_run_path(out.run_dir, std::string("outputs.") + key, it->second);
+      if (!fs::exists(start)) continue;
+      Raw ref = read_data_raw(start);
       SheetState tmp;
-      select_sheet(ref, opt, tmp, (out.run_dir / it->second).string());
+      select_sheet(ref, opt, tmp, start.string());
       st.reference = std::move(ref.x);
-      st.reference_source = (out.run_dir / it->second).string();
+      st.reference_source = start.string();
       break;
     }
   }

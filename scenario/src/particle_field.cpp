@@ -51,6 +51,7 @@ void place_particle_field(TomlTable& table, const ParticleField& field, const Sh
       ok = separation(p, particles[k]) >= need;
     }
     if (!ok) continue;
+    p.listed_center_nm = p.center_nm;
     particles.push_back(p);
     ++placed;
   }

@@ -279,14 +279,24 @@ Scenario parse_scenario(std::string_view text, const std::string& origin) {
     positive(t, "diameter_nm", p.diameter_nm);
     t.finish();
     check_particle(t, p, lat);
-    if (atomistic && !lat.periodic && s.atomistic.particle_rotation_deg != 0) {
-      const Vec2 c = rotated(p.center_nm, s.atomistic.particle_rotation_deg);
-      const double r = p.diameter_nm / 2;
-      if (std::abs(c.x) + r > lat.size_x() / 20.0 || std::abs(c.y) + r > lat.size_y() / 20.0)
-        t.fail("center_nm",
-               fmt::format("rotated by atomistic.particle_rotation_deg = {} the particle "
-                           "(diameter {} nm) is off the sheet (at {:.3f}, {:.3f} nm)",
-                           s.atomistic.particle_rotation_deg, p.diameter_nm, c.x, c.y));
+    // One layout for every model: the rotation moves the particle, not one model's view of it.
+    p.listed_center_nm = p.center_nm;
+    const double rotation = s.atomistic.particle_rotation_deg;
+    if (rotation != 0) {
+      p.center_nm = rotated(p.center_nm, rotation);
+      if (lat.periodic) {
+        const double lx = lat.size_x() / 10.0, ly = lat.size_y() / 10.0;  // nm
+        p.center_nm.x -= lx * std::floor(p.center_nm.x / lx + 0.5);
+        p.center_nm.y -= ly * std::floor(p.center_nm.y / ly + 0.5);
+      } else {
+        const double r = p.diameter_nm / 2;
+        if (std::abs(p.center_nm.x) + r > lat.size_x() / 20.0 ||
+            std::abs(p.center_nm.y) + r > lat.size_y() / 20.0)
+          t.fail("center_nm",
+                 fmt::format("rotated by atomistic.particle_rotation_deg = {} the particle "
+                             "(diameter {} nm) is off the sheet (at {:.3f}, {:.3f} nm)",
+                             rotation, p.diameter_nm, p.center_nm.x, p.center_nm.y));
+      }
     }
     s.particles.push_back(p);
   }

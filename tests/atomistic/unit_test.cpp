@@ -50,7 +50,7 @@ TEST(AtomisticScenario, DefaultsAreThePaperValues) {
   const auto& a = s.atomistic;
   EXPECT_EQ(a.model, AtomisticModel::lj_wall);
   EXPECT_DOUBLE_EQ(a.bond_length, 1.39675);
-  EXPECT_DOUBLE_EQ(a.particle_rotation_deg, 10.0);
+  EXPECT_DOUBLE_EQ(a.particle_rotation_deg, 0.0);  // no hidden rotation; paper inputs set 10
   EXPECT_DOUBLE_EQ(a.lj.epsilon, 0.04);
   EXPECT_DOUBLE_EQ(a.lj.sigma, 1.0);
   EXPECT_DOUBLE_EQ(a.lj.cutoff, 25.0);

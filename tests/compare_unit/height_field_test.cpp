@@ -50,8 +50,10 @@ TEST(HeightField, ZConformedIsMeasuredAwayFromParticlesForEachModel) {
   auto f = [](double x, double y) {
     return std::max(tent(x, y, -75, 0, 40, 12), tent(x, y, 75, 0, 40, 12));
   };
-  // CG ~1 A above the plane, model A ~2^(1/6) sigma, model B: a Si top layer plus contact distance.
-  for (double z0 : {0.9995, std::pow(2.0, 1.0 / 6.0), 7.35 + 2.1}) {
+  // CG ~1 A above the plane, model A ~2^(1/6) sigma, a sheet resting higher (still within the
+  // contact distance of the substrate plane z = 0, where every delam frame puts it; a sheet
+  // farther up is not attached: see Degenerate.* in hardening_test.cpp).
+  for (double z0 : {0.9995, std::pow(2.0, 1.0 / 6.0), 1.4}) {
     const auto m = measure(coarse_sheet(s, f, z0), s);
     EXPECT_NEAR(m.conformed.z_A, z0, 1e-9);
     EXPECT_GT(m.conformed.contact_fraction, 0.5);

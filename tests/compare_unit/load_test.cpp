@@ -61,7 +61,7 @@ TEST(LoadRun, H5mdCarriesItsScenarioAndStressAndMeasuresLikeTheSheet) {
   EXPECT_EQ(f0.run.sheet.step, 0);
   EXPECT_TRUE(f0.m.field.has_stress == false);
   ASSERT_FALSE(f0.run.sheet.notes.empty());
-  EXPECT_NE(f0.run.sheet.notes.back().find("does not touch it"), std::string::npos)
+  EXPECT_NE(f0.run.sheet.notes.back().find("NO SHEET ATTACHED"), std::string::npos)
       << f0.run.sheet.notes.back();
 }
 

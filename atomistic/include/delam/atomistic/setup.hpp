@@ -5,7 +5,8 @@
 // Frame (every coordinate delam and the decks write): A, origin at the sheet centre, x along the
 // armchair direction of the graphene, y along zigzag, substrate plane z = 0 (model A: the LJ
 // wall plane; model B: the top (001) atomic layer of the Si slab). Particles rest on that plane
-// (centre at z = R), their layout rotated by atomistic.particle_rotation_deg about the origin.
+// (centre at z = R) where the scenario puts them (its layout, rotated by
+// atomistic.particle_rotation_deg about the origin for every model).
 #include <cstdint>
 #include <string>
 #include <vector>

@@ -35,6 +35,25 @@ struct DeckFiles {
 void write_lammps_deck(const scenario::Scenario& s, const System& sys,
                        const std::filesystem::path& dir, const std::string& dir_name);
 
+/// Files of the continuation written into a coarse run directory, relative to it.
+struct ContinueFiles {
+  static constexpr const char* input = "continue.lmp";
+  static constexpr const char* start_data = "start.data";
+  static constexpr const char* model = "model.lmp";
+  static constexpr const char* state = "continue.dump";
+};
+
+/// Continue a finished run in LAMMPS with exactly its system: start.data (the run's start
+/// state: the edge group, nucleus groups and fix spring/self anchors are defined from it, as in
+/// the run), model.lmp, continue.dump (the final positions, image flags and velocities, %.17g,
+/// timestep = final.step) read over it with read_dump, and continue.lmp, whose `run 0` prints
+/// "delam-continue step N bond .. improper .. wall .. indent .. adhesion .. edge .. nuclei ..
+/// potential .. kinetic .. max_force .." (eV; max |F| of the potential terms in eV/A: fix
+/// viscous's -gamma v taken back out) and then runs ${steps} more steps (-var steps N).
+/// final.data alone would define groups and anchors from the final positions.
+void write_continuation(const scenario::Scenario& s, const System& start, const System& final_state,
+                        const std::filesystem::path& dir, const std::string& dir_name);
+
 /// The model.lmp text alone (for tests that drive LAMMPS with their own run commands).
 std::string format_model_lmp(const scenario::Scenario& s, const System& sys);
 

@@ -26,11 +26,20 @@ struct ConformedOptions {
 /// and (b) within band_A of the percentile-th percentile of those atoms' z. contact_fraction is
 /// the share of far atoms at that level (a sheet that does not touch the substrate has a small
 /// one; reports flag < 0.25).
+/// Attachment is measured in every case (also with fixed_A): the sheet is attached when some of
+/// its atoms lie within contact_range_A of the substrate plane z = 0 (coarse: wall_cutoff +
+/// 0.5 A; atomistic: the protocol's contact_distance). A sheet that is not attached (a tent on
+/// the particles) has no conformed level: without fixed_A, z_A is then the substrate plane 0.
 struct ConformedLevel {
   double z_A = 0;
   std::size_t atoms_used = 0;
   double contact_fraction = 0;
   std::string method;
+  double measured_z_A = 0;       ///< the level measured from the atoms (also with fixed_A)
+  double lowest_A = 0;           ///< lowest sheet atom, A above the substrate plane
+  double contact_range_A = 0;    ///< substrate contact range used for `attached`
+  double attached_fraction = 0;  ///< share of the sheet atoms within contact_range_A
+  bool attached = true;
 };
 ConformedLevel measure_z_conformed(const SheetState& sheet, const scenario::Scenario& s,
                                    const ConformedOptions& o = {});

@@ -20,8 +20,13 @@ struct RigidTransform {
 };
 
 /// Minimise mean (h_ref(p) - h_mov(T^-1 p))^2 over the reference cells where both are defined
-/// (bilinear on the moving grid): a grid search (one-cell shifts, 0.5 degree rotations, on a
-/// subsample of cells) refined by Nelder-Mead on every common cell. Requires >= 25 % overlap.
+/// (bilinear on the moving grid): a coarse-to-fine grid search (21 shifts per axis x 21 angles
+/// per level, steps halved down to one cell and 0.5 degrees, on a subsample of <= 4000 cells)
+/// refined by Nelder-Mead (<= 400 iterations) on every common cell. Requires >= 25 % overlap.
+/// Bounded work: max_shift_A beyond the field's extent and max_rotation_deg beyond 180 (or NaN)
+/// are refused (delam::Error naming --max-shift / --max-rotation and the limit).
+void check_registration_options(const Grid& reference_grid, const RegistrationOptions& o);
+
 RigidTransform register_fields(const HeightField& reference, const HeightField& moving,
                                const RegistrationOptions& o = {});
 

@@ -73,6 +73,11 @@ CompareResult run_compare(const std::vector<std::filesystem::path>& runs,
                           const std::filesystem::path& dir, const CompareOptions& o,
                           std::ostream& report);
 
+/// The metrics that mean nothing for this run's state, each with the reason (empty when the
+/// sheet is attached): with no sheet attached, ridges, joins, nuclei and sigma_zz/Tr. They are
+/// null in metrics.json and named in the printed summary.
+std::vector<std::pair<std::string, std::string>> not_meaningful(const MeasuredRun& r);
+
 /// The metrics.json object of one run (keys as in docs/compare.md), serialized.
 std::string metrics_json_text(const MeasuredRun& r);
 

@@ -54,7 +54,27 @@ struct LoadOptions {
   std::vector<int> sheet_types;  ///< atom types that form the sheet (empty: automatic)
   std::string label;             ///< overrides the report label
   int threads = 1;               ///< dump parsing threads
+  /// Measure a run directory whose run.json says "running" or "failed" (noted in the output).
+  bool allow_incomplete = false;
 };
+
+/// The model names a run can carry (run.json "model", --model).
+inline constexpr const char* kKnownModels[] = {"coarse", "coarse-lammps", "atomistic-A",
+                                               "atomistic-B"};
+
+/// Throws delam::Error "KEY = VALUE: unknown model (known: ...)" unless `model` is empty or one
+/// of kKnownModels; `where` prefixes the message (a file, or empty for a command-line option).
+void check_model_name(const std::string& where, const std::string& key, const std::string& model);
+
+/// A report label becomes a directory/group/column name: 1-64 characters of [A-Za-z0-9._+-],
+/// not starting with '.' or '-'. Throws delam::Error naming `key` and the value otherwise.
+void check_label(const std::string& key, const std::string& label);
+
+/// `relative` (a path read from DIR/run.json under `key`) resolved inside `run_dir`: refused
+/// (delam::InputError naming run.json, the key and the value) when it is absolute, climbs out
+/// with "..", or resolves through a symlink to a place outside the run directory.
+std::filesystem::path confined_run_path(const std::filesystem::path& run_dir,
+                                        const std::string& key, const std::string& relative);
 
 struct LoadedRun {
   scenario::Scenario scenario;
@@ -62,8 +82,10 @@ struct LoadedRun {
   std::filesystem::path run_dir;  ///< empty for raw files
 };
 
-/// Load a run. A directory must carry run.json (format delam-run v1); its outputs are tried in
-/// the order final_dump, final_h5md, h5md, trajectory_h5md, final_data. A file is recognised by
+/// Load a run. A directory must carry run.json (format delam-run v1) with a known model and a
+/// status other than "running"/"failed" (unless options.allow_incomplete); every path it names
+/// is confined to the directory (confined_run_path); its outputs are tried in the order
+/// final_dump, final_h5md, h5md, trajectory_h5md, final_data. A file is recognised by
 /// content (HDF5 signature, "ITEM:" dump header, else a LAMMPS data file) and needs
 /// options.scenario. Coarse runs must match the scenario's lattice (count, ids 1..N, every
 /// particle near its lattice site); every run must keep its atoms out of the scenario's

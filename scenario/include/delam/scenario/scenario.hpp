@@ -31,8 +31,12 @@ struct Sheet {
 
 /// A sphere resting on the substrate plane z = 0 (centre at z = R).
 struct Particle {
+  /// Where the particle is, in every model (coarse, atomistic, scalar, FvK, compare): the listed
+  /// centre rotated by atomistic.particle_rotation_deg about the sheet centre (wrapped into the
+  /// cell on periodic sheets); generated (particle_field) particles are placed, not rotated.
   Vec2 center_nm;
   double diameter_nm = 0;
+  Vec2 listed_center_nm;  ///< the centre as the scenario file lists it (messages only)
 };
 
 /// Random particle field: Poisson-disc-like random sequential placement.
@@ -134,8 +138,10 @@ struct AtomisticProtocol {
 struct AtomisticParams {
   AtomisticModel model = AtomisticModel::lj_wall;
   double bond_length = 1.39675;  ///< initial C-C distance d, A (AIREBO minimum, this LAMMPS)
-  double particle_rotation_deg =
-      10.0;  ///< particle layout rotated about the sheet centre (paper: 10)
+  /// The listed particle layout rotated about the sheet centre, degrees, for EVERY model (paper
+  /// Fig. 7: "in both cases ... the centre-centre line at 10 degrees to the x axis", the armchair
+  /// direction). Default 0: no hidden rotation; the paper's inputs set 10.
+  double particle_rotation_deg = 0.0;
   LjWallParams lj;
   SiliconParams silicon;
   AtomisticProtocol protocol;
