@@ -113,6 +113,9 @@ std::vector<double> numbers(const std::string& what, const std::string& text, st
 }
 
 compare::MeasureOptions measure_options(const MeasureArgs& a) {
+  // Checked before any output directory or run is touched.
+  if (!a.label.empty()) compare::check_label("--label", a.label);
+  compare::check_model_name("", "--model", a.model);
   compare::MeasureOptions o;
   o.load.scenario = a.scenario;
   o.load.frame = a.frame;

@@ -46,10 +46,15 @@ void measure_loaded(MeasuredRun& r, const MeasureOptions& o, const Grid& grid, s
   const Triangulation tri = sheet_triangulation(sh, s);
   r.triangulation = fmt::format("{} ({} triangles)", tri.method, tri.triangles.size());
   r.conformed = measure_z_conformed(sh, s, o.conformed);
-  log_line(log, fmt::format("  {}: z_conformed = {:.3f} A ({:.0f} % of the atoms away from the "
-                            "particles at that level); {}",
-                            sh.label, r.conformed.z_A, 100 * r.conformed.contact_fraction,
-                            r.triangulation));
+  if (r.conformed.attached)
+    log_line(log, fmt::format("  {}: z_conformed = {:.3f} A ({:.0f} % of the atoms away from the "
+                              "particles at that level); {}",
+                              sh.label, r.conformed.z_A, 100 * r.conformed.contact_fraction,
+                              r.triangulation));
+  else
+    log_line(log, fmt::format("  {}: no sheet attached (lowest point {:.2f} A); heights above "
+                              "z = {:.3f} A; {}",
+                              sh.label, r.conformed.lowest_A, r.conformed.z_A, r.triangulation));
   if (!r.conformed.attached) {
     r.run.sheet.notes.push_back(fmt::format(
         "NO SHEET ATTACHED: no atom within {:.2f} A of the substrate (lowest point {:.2f} A): the "

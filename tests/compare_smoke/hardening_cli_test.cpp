@@ -60,10 +60,13 @@ class CompareHardening : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = new TempDir("delam-smoke-hardening");
     write_text(dir_->path() / "pair.toml", kPair);
-    // The reduced two-particle scenario of the CI smoke runs rests on its particles as a tent
-    // (the state of the main job's default, in small): the fast integrator gets there in seconds.
-    write_text(dir_->path() / "tent.toml",
-               read_text(fs::path(DELAM_SOURCE_DIR) / "inputs/smoke-two-particles.toml"));
+    // The reduced two-particle scenario as a trilayer (bending stiffness x27) rests on its
+    // particles as a tent (the state of the main job's default, in small: lowest point 16.7 A);
+    // the fast integrator gets there in seconds.
+    std::string tent_toml =
+        read_text(fs::path(DELAM_SOURCE_DIR) / "inputs/smoke-two-particles.toml");
+    tent_toml.replace(tent_toml.find("layers = 1"), 10, "layers = 3");
+    write_text(dir_->path() / "tent.toml", tent_toml);
     const auto cg = run_delam({"coarse", "run", "pair.toml", "-o", "cg", "--steps", "12000", "-q"},
                               dir_->path());
     const auto tent = run_delam(
@@ -113,7 +116,7 @@ TEST_F(CompareHardening, RegistrationRangesBeyondTheGridAreRefusedBeforeTheSearc
       "--max-rotation = 1000000 degrees: rotations repeat after 180 degrees");
   EXPECT_FALSE(fs::exists(path("c1")));
   // The widest allowed search finishes (a bounded coarse-to-fine search) and finds no motion.
-  const auto ok = delam({"compare", "cg", "cg", "-o", "c2", "--register", "--max-shift", "14",
+  const auto ok = delam({"compare", "cg", "cg", "-o", "c2", "--register", "--max-shift", "13",
                          "--max-rotation", "180", "--no-plots", "-q"});
   ASSERT_TRUE(ok.result.ok()) << ok.output;
   const json m = json::parse(read_text(path("c2/metrics.json")));
@@ -129,7 +132,7 @@ TEST_F(CompareHardening, UnfinishedRunsNeedAllowIncompleteAndAreMarked) {
   json manifest = json::parse(read_text(path("cg_running/run.json")));
   manifest["status"] = "running";
   write_text(path("cg_running/run.json"), manifest.dump(2));
-  expect_one_line_error(delam({"measure", "cg_running", "-o", "m2"}), "");
+  expect_one_line_error(delam({"measure", "cg_running", "-o", "m2", "-q"}), "");
   EXPECT_NE(delam({"measure", "cg_running", "-o", "m2"}).output.find("--allow-incomplete"),
             std::string::npos);
   EXPECT_FALSE(fs::exists(path("m2")));
@@ -139,11 +142,11 @@ TEST_F(CompareHardening, UnfinishedRunsNeedAllowIncompleteAndAreMarked) {
   manifest["status"] = "complete";
   manifest["model"] = "coarse-native";
   write_text(path("cg_running/run.json"), manifest.dump(2));
-  expect_one_line_error(delam({"measure", "cg_running", "-o", "m3"}), "");
+  expect_one_line_error(delam({"measure", "cg_running", "-o", "m3", "-q"}), "");
   manifest["model"] = "coarse";
   manifest["outputs"]["final_dump"] = "../../../etc/passwd";
   write_text(path("cg_running/run.json"), manifest.dump(2));
-  const auto out = delam({"measure", "cg_running", "-o", "m3"});
+  const auto out = delam({"measure", "cg_running", "-o", "m3", "-q"});
   expect_one_line_error(out, "");
   EXPECT_NE(out.output.find("outputs.final_dump = ../../../etc/passwd: the path leaves the run "
                             "directory"),

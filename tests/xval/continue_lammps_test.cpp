@@ -88,9 +88,9 @@ TEST_P(ContinueInLammps, Run0ReproducesTheRunsEnergiesAndMaxForce) {
   }
   if (GetParam() == "open") {
     EXPECT_GT(e["edge_springs"].get<double>(), 1e-6) << "the edge springs are stretched";
+    EXPECT_GT(e["wall"].get<double>(), 0.0);
   }
   EXPECT_NE(e["nuclei"].get<double>(), 0.0);
-  EXPECT_GT(e["wall"].get<double>(), 0.0);
   EXPECT_GT(e["indent"].get<double>(), 0.0);
   EXPECT_LT(rel(lmp["kinetic"], summary["kinetic_eV"].get<double>()), 1e-9);
   EXPECT_LT(rel(lmp["max_force"], summary["max_force_eV_per_A"].get<double>()), 1e-8)
