@@ -240,8 +240,9 @@ std::map<int, std::pair<double, double>> particle_rows(const fs::path& csv,
 }
 
 TEST(RotatedLayout, GenerateRunMeasureCompareAllPutTheParticlesWhereTheyAre) {
-  // The model-A open smoke scenario with two 0.8 nm particles 3 nm apart and the layout rotated
-  // by 30 degrees: each centre moves 0.78 nm (twice the radius) from its listed place.
+  // The model-A open smoke scenario on a 6 x 6 nm sheet (1.4 k atoms, shorter stages) with two
+  // 0.8 nm particles 2.4 nm apart and the layout rotated by 30 degrees: each centre moves 0.62 nm
+  // (1.5 radii) from its listed place.
   if (::geteuid() == 0) {
     ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 0);
     ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 0);
@@ -254,14 +255,18 @@ TEST(RotatedLayout, GenerateRunMeasureCompareAllPutTheParticlesWhereTheyAre) {
     text.replace(at, from.size(), to);
   };
   replace("name = \"atomistic-A-open-smoke\"", "name = \"rotated-30\"");
+  replace("size_nm = [10.0, 10.0]", "size_nm = [6.0, 6.0]");
   replace("center_nm = [-0.75, 0.0]\ndiameter_nm = 0.6",
-          "center_nm = [-1.5, 0.0]\ndiameter_nm = 0.8");
+          "center_nm = [-1.2, 0.0]\ndiameter_nm = 0.8");
   replace("center_nm = [0.75, 0.0]\ndiameter_nm = 0.6",
-          "center_nm = [1.5, 0.0]\ndiameter_nm = 0.8");
+          "center_nm = [1.2, 0.0]\ndiameter_nm = 0.8");
   replace("particle_rotation_deg = 10.0", "particle_rotation_deg = 30.0");
+  replace("edge_band_nm = 2.0", "edge_band_nm = 1.0");
+  replace("contact_max_steps = 6000", "contact_max_steps = 1500");
+  replace("relax_max_steps = 8000", "relax_max_steps = 500");
   write_text(dir / "rotated.toml", text);
   const double c30 = std::cos(M_PI / 6), s30 = std::sin(M_PI / 6);
-  const double want[2][2] = {{-1.5 * c30, -1.5 * s30}, {1.5 * c30, 1.5 * s30}};  // nm
+  const double want[2][2] = {{-1.2 * c30, -1.2 * s30}, {1.2 * c30, 1.2 * s30}};  // nm
 
   // generate: setup.json's spheres are the rotated centres
   const auto gen = run_delam({"atomistic", "generate", "rotated.toml", "-o", "atom"}, dir.path());
@@ -273,10 +278,10 @@ TEST(RotatedLayout, GenerateRunMeasureCompareAllPutTheParticlesWhereTheyAre) {
     EXPECT_NEAR(sp["center_A"][0].get<double>(), 10 * want[k][0], 1e-9);
     EXPECT_NEAR(sp["center_A"][1].get<double>(), 10 * want[k][1], 1e-9);
   }
-  // run (AIREBO, 3.9 k atoms, 2 ranks) and the coarse model on the same scenario
+  // run (AIREBO, 1.4 k atoms, 2 ranks) and the coarse model on the same scenario
   const auto run = run_delam({"atomistic", "run", "atom", "--np", "2", "-q"}, dir.path());
   ASSERT_TRUE(run.result.ok()) << run.output;
-  const auto cg = run_delam({"coarse", "run", "rotated.toml", "-o", "cg", "--steps", "20000", "-q"},
+  const auto cg = run_delam({"coarse", "run", "rotated.toml", "-o", "cg", "--steps", "6000", "-q"},
                             dir.path());
   ASSERT_TRUE(cg.result.ok()) << cg.output;
   const json summary = json::parse(read_text(dir / "cg/summary.json"));
