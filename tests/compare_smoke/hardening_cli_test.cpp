@@ -281,8 +281,8 @@ TEST(RotatedLayout, GenerateRunMeasureCompareAllPutTheParticlesWhereTheyAre) {
   // run (AIREBO, 1.4 k atoms, 2 ranks) and the coarse model on the same scenario
   const auto run = run_delam({"atomistic", "run", "atom", "--np", "2", "-q"}, dir.path());
   ASSERT_TRUE(run.result.ok()) << run.output;
-  const auto cg = run_delam({"coarse", "run", "rotated.toml", "-o", "cg", "--steps", "6000", "-q"},
-                            dir.path());
+  const auto cg =
+      run_delam({"coarse", "run", "rotated.toml", "-o", "cg", "--steps", "6000", "-q"}, dir.path());
   ASSERT_TRUE(cg.result.ok()) << cg.output;
   const json summary = json::parse(read_text(dir / "cg/summary.json"));
   for (int k = 0; k < 2; ++k) {
