@@ -115,6 +115,7 @@ void place_particle_field(TomlTable& table, const ParticleField& field, const Sh
         cell_index(cell_of(p.center_nm.x, sx, cx), cell_of(p.center_nm.y, sy, cy));
     next.push_back(head[c]);
     head[c] = placed;
+    p.listed_center_nm = p.center_nm;
     particles.push_back(p);
     ++placed;
   }
