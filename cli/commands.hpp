@@ -7,6 +7,7 @@
 namespace delam::cli {
 
 void add_coarse_commands(CLI::App& app);
+void add_scalar_commands(CLI::App& app);
 void add_compare_commands(CLI::App& app);
 void add_atomistic_commands(CLI::App& app);
 void add_scenario_commands(CLI::App& app);

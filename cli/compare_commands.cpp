@@ -29,7 +29,8 @@ void add_measure_options(CLI::App* cmd, MeasureArgs& a) {
   cmd->add_option("--frame", a.frame, "dump / H5MD frame: 0 = first, -1 = last (default)");
   cmd->add_option(
       "--model", a.model,
-      "model of a raw file: coarse, coarse-lammps, atomistic-A, atomistic-B (default: guessed)");
+      "model of a raw file: coarse, coarse-lammps, atomistic-A, atomistic-B, scalar (default: "
+      "guessed)");
   cmd->add_option("--label", a.label, "name of the run in reports");
   cmd->add_option("--sheet-types", a.sheet_types,
                   "atom types forming the sheet, e.g. 1 or 1,2 (default: carbon / type 1)");

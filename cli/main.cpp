@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string(delam::version()));
   delam::cli::add_scenario_commands(app);
   delam::cli::add_coarse_commands(app);
+  delam::cli::add_scalar_commands(app);
   delam::cli::add_compare_commands(app);
   delam::cli::add_atomistic_commands(app);
   try {

@@ -113,3 +113,15 @@ add_test(NAME CoarseVsAtomistic.TwoParticleScenarioMeasuredAndComparedEndToEnd
 set_tests_properties(CoarseVsAtomistic.TwoParticleScenarioMeasuredAndComparedEndToEnd PROPERTIES
   LABELS smoke TIMEOUT 600 FIXTURES_REQUIRED atomistic_A_open_run
   ENVIRONMENT DELAM_ATOMISTIC_A_RUN=${DELAM_ATOMISTIC_A_FIXTURE})
+
+# ---- scalar height-field model (issue 13, paper Appendix B) ----
+add_executable(delam_scalar_unit_tests scalar/scalar_unit_test.cpp)
+target_link_libraries(delam_scalar_unit_tests PRIVATE delam::scalar delam_test_support GTest::gtest_main)
+delam_set_target_options(delam_scalar_unit_tests)
+gtest_discover_tests(delam_scalar_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+add_executable(delam_scalar_smoke_tests scalar/scalar_smoke_test.cpp)
+target_link_libraries(delam_scalar_smoke_tests PRIVATE delam_test_support nlohmann_json::nlohmann_json GTest::gtest_main)
+add_dependencies(delam_scalar_smoke_tests delam)
+delam_set_target_options(delam_scalar_smoke_tests)
+gtest_discover_tests(delam_scalar_smoke_tests PROPERTIES LABELS smoke DISCOVERY_TIMEOUT 60 TIMEOUT 300)

@@ -177,9 +177,9 @@ void apply_transform(SheetState& sh, const RigidTransform& t) {
     p.y = y;
   };
   for (Vec3& p : sh.x) move(p);
-  // A start state of the run lives in the run's frame and moves with it; the coarse lattice is
-  // the scenario frame itself.
-  if (sh.kind != SheetKind::coarse)
+  // A start state of the run lives in the run's frame and moves with it; the coarse and scalar
+  // lattices are the scenario frame itself.
+  if (sh.kind == SheetKind::atomistic)
     for (Vec3& p : sh.reference) move(p);
   sh.notes.push_back(fmt::format("registered: x' = R({:.4f} deg) x + ({:.3f}, {:.3f}) A",
                                  t.theta_deg, t.tx_A, t.ty_A));

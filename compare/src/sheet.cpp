@@ -213,10 +213,15 @@ void select_sheet(Raw& r, const LoadOptions& opt, SheetState& s, const std::stri
   r.stress.swap(out.stress);
 }
 
-SheetKind kind_of(const std::string& model, std::size_t atoms, const scenario::SheetLattice& lat) {
+SheetKind kind_of(const std::string& model, std::size_t atoms, const scenario::Scenario& s) {
   if (model == "coarse" || model == "coarse-lammps") return SheetKind::coarse;
+  if (model == "scalar") return SheetKind::scalar;
   if (model.rfind("atomistic", 0) == 0) return SheetKind::atomistic;
-  return atoms == static_cast<std::size_t>(lat.count()) ? SheetKind::coarse : SheetKind::atomistic;
+  if (atoms == static_cast<std::size_t>(scenario::coarse_lattice(s).count()))
+    return SheetKind::coarse;
+  if (atoms == static_cast<std::size_t>(scenario::scalar_lattice(s).count()))
+    return SheetKind::scalar;
+  return SheetKind::atomistic;
 }
 
 /// Coarse runs: the lattice of the scenario, ids 1..N, each particle near its site.
@@ -250,6 +255,33 @@ void check_coarse_layout(const SheetState& s, const scenario::Scenario& sc,
                       "({:.1f}, {:.1f}) "
                       "A: the file does not match scenario \"{}\"'s lattice",
                       s.ids[k], s.x[k].x, s.x[k].y, std::hypot(dx, dy), site.x, site.y, sc.name));
+  }
+}
+
+/// Scalar runs: the scenario's square lattice, ids 1..N, each site exactly at its lattice point
+/// (the model moves sites only vertically).
+void check_scalar_layout(const SheetState& s, const scenario::Scenario& sc,
+                         const scenario::ScalarLattice& lat, int count_line) {
+  const std::size_t n = s.ids.size();
+  if (n != static_cast<std::size_t>(lat.count()))
+    throw InputError(
+        s.source, count_line,
+        fmt::format("{} sites, but scenario \"{}\" has a {} x {} scalar lattice of {} sites", n,
+                    sc.name, lat.nx, lat.ny, lat.count()));
+  for (std::size_t k = 0; k < n; ++k) {
+    if (s.ids[k] != static_cast<std::int64_t>(k + 1))
+      throw InputError(s.source, s.lines[k],
+                       fmt::format("site ids must be 1..{} (the scalar lattice order); found id {}",
+                                   n, s.ids[k]));
+    const int i = static_cast<int>(k) % lat.nx, j = static_cast<int>(k) / lat.nx;
+    const Vec3 site = lat.position(i, j, 0);
+    const double off = std::hypot(s.x[k].x - site.x, s.x[k].y - site.y);
+    if (off > 0.01 * lat.a)
+      throw InputError(
+          s.source, s.lines[k],
+          fmt::format("site {} at ({:.2f}, {:.2f}) A is {:.2f} A from its lattice point ({:.2f}, "
+                      "{:.2f}) A: the file does not match scenario \"{}\"'s scalar lattice",
+                      s.ids[k], s.x[k].x, s.x[k].y, off, site.x, site.y, sc.name));
   }
 }
 
@@ -372,8 +404,11 @@ LoadedRun load_run(const fs::path& run, const LoadOptions& opt) {
   st.x = std::move(raw.x);
   st.lines = std::move(raw.lines);
   st.stress = std::move(raw.stress);
-  st.kind = kind_of(model, st.ids.size(), lat);
-  st.model = model.empty() ? (st.kind == SheetKind::coarse ? "coarse" : "atomistic") : model;
+  st.kind = kind_of(model, st.ids.size(), s);
+  st.model = model.empty() ? (st.kind == SheetKind::coarse   ? "coarse"
+                              : st.kind == SheetKind::scalar ? "scalar"
+                                                             : "atomistic")
+                           : model;
   if (st.ids.empty()) throw InputError(file.string(), 0, "no atoms");
 
   st.periodic = s.sheet.boundary == scenario::Boundary::periodic;
@@ -396,6 +431,9 @@ LoadedRun load_run(const fs::path& run, const LoadOptions& opt) {
     st.atom_volume_note =
         fmt::format("coarse: stress_area {} A^2 x layer_thickness {} A x {} layer(s)",
                     s.coarse.stress_area, s.coarse.layer_thickness, s.sheet.layers);
+  } else if (st.kind == SheetKind::scalar) {
+    check_scalar_layout(st, s, scenario::scalar_lattice(s), raw.count_line);
+    st.atom_volume_note = "scalar height field: no in-plane stress";
   } else {
     check_atomistic_count(st, s, raw.count_line);
     st.atom_volume_A3 = kGrapheneAreaPerAtom_A2 * kGrapheneThickness_A;
@@ -411,6 +449,13 @@ LoadedRun load_run(const fs::path& run, const LoadOptions& opt) {
       for (int i = 0; i < lat.nx; ++i)
         st.reference[static_cast<std::size_t>(lat.index(i, j))] = lat.position(i, j, 0);
     st.reference_source = "the scenario's coarse lattice";
+  } else if (st.kind == SheetKind::scalar) {
+    const scenario::ScalarLattice sl = scenario::scalar_lattice(s);
+    st.reference.resize(static_cast<std::size_t>(sl.count()));
+    for (int j = 0; j < sl.ny; ++j)
+      for (int i = 0; i < sl.nx; ++i)
+        st.reference[static_cast<std::size_t>(sl.index(i, j))] = sl.position(i, j, 0);
+    st.reference_source = "the scenario's scalar lattice";
   } else if (!out.run_dir.empty()) {
     const RunManifest m = read_run_manifest(out.run_dir);
     for (const char* key : {"start_data", "initial_data"}) {

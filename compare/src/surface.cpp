@@ -19,6 +19,13 @@ Triangulation lattice_triangulation(const scenario::SheetLattice& lat) {
   return t;
 }
 
+Triangulation scalar_lattice_triangulation(const scenario::ScalarLattice& lat) {
+  Triangulation t;
+  t.method = fmt::format("scalar square lattice triangles ({} x {})", lat.nx, lat.ny);
+  t.triangles = scenario::scalar_lattice_triangles(lat, true);
+  return t;
+}
+
 Triangulation delaunay_triangulation(const SheetState& s, double max_edge) {
   const std::size_t n = s.x.size();
   if (n < 3) throw Error(fmt::format("{}: {} atoms cannot form a surface", s.source, n));
@@ -156,6 +163,8 @@ Triangulation delaunay_triangulation(const SheetState& s, double max_edge) {
 
 Triangulation sheet_triangulation(const SheetState& sheet, const scenario::Scenario& s) {
   if (sheet.kind == SheetKind::coarse) return lattice_triangulation(scenario::coarse_lattice(s));
+  if (sheet.kind == SheetKind::scalar)
+    return scalar_lattice_triangulation(scenario::scalar_lattice(s));
   return delaunay_triangulation(sheet);
 }
 

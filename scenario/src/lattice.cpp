@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace delam::scenario {
@@ -96,6 +97,45 @@ std::vector<std::string> coarse_resolution_notes(const Scenario& s, const SheetL
           "particles",
           k + 1, s.nuclei[k].width_nm, lattice.a / 10));
   return notes;
+}
+
+Vec3 ScalarLattice::position(int i, int j, double z) const {
+  return {(i - (nx - 1) / 2.0) * a, (j - (ny - 1) / 2.0) * a, z};
+}
+
+int ScalarLattice::site(int i, int j) const {
+  if (periodic) {
+    i = (i % nx + nx) % nx;
+    j = (j % ny + ny) % ny;
+  } else if (i < 0 || i >= nx || j < 0 || j >= ny) {
+    return -1;
+  }
+  return index(i, j);
+}
+
+ScalarLattice scalar_lattice(const Scenario& s) {
+  ScalarLattice lat;
+  lat.a = s.scalar.lattice_nm * 10.0;
+  lat.periodic = s.sheet.boundary == Boundary::periodic;
+  lat.nx = std::max(1, static_cast<int>(std::lround(s.sheet.size_nm.x / s.scalar.lattice_nm)));
+  lat.ny = std::max(1, static_cast<int>(std::lround(s.sheet.size_nm.y / s.scalar.lattice_nm)));
+  return lat;
+}
+
+std::vector<std::array<int, 3>> scalar_lattice_triangles(const ScalarLattice& lat,
+                                                         bool across_seams) {
+  std::vector<std::array<int, 3>> tris;
+  tris.reserve(static_cast<std::size_t>(2) * lat.nx * lat.ny);
+  const bool wrap = lat.periodic && across_seams;
+  for (int j = 0; j < lat.ny; ++j)
+    for (int i = 0; i < lat.nx; ++i) {
+      if (!wrap && (i + 1 >= lat.nx || j + 1 >= lat.ny)) continue;
+      const int p00 = lat.index(i, j), p10 = lat.site(i + 1, j), p01 = lat.site(i, j + 1),
+                p11 = lat.site(i + 1, j + 1);
+      tris.push_back({p00, p10, p11});
+      tris.push_back({p00, p11, p01});
+    }
+  return tris;
 }
 
 }  // namespace delam::scenario

@@ -178,6 +178,30 @@ void read_atomistic(TomlTable t, AtomisticParams& a) {
   t.finish();
 }
 
+void read_scalar(TomlTable t, ScalarParams& c) {
+  auto pos = [&](std::string_view key, double& field) {
+    field = t.number(key, field);
+    positive(t, key, field);
+  };
+  auto nonneg = [&](std::string_view key, double& field) {
+    field = t.number(key, field);
+    if (field < 0) t.fail(key, "must not be negative");
+  };
+  pos("lattice_nm", c.lattice_nm);
+  nonneg("bending", c.bending);
+  nonneg("tension", c.tension);
+  if (c.bending == 0 && c.tension == 0)
+    t.fail("tension", "bending and tension cannot both be zero (the sheet would have no rigidity)");
+  nonneg("adhesion_k", c.adhesion_k);
+  pos("contact_kappa", c.contact_kappa);
+  nonneg("z_star_nm", c.z_star_nm);
+  nonneg("pressure", c.pressure);
+  c.max_iterations = t.integer("max_iterations", c.max_iterations);
+  if (c.max_iterations < 1 || c.max_iterations > 1000000)
+    t.fail("max_iterations", "must be an integer from 1 to 1000000");
+  t.finish();
+}
+
 /// Particle centre rotated about the sheet centre by `deg` degrees, nm.
 Vec2 rotated(const Vec2& c, double deg) {
   const double th = deg * std::numbers::pi / 180.0, cs = std::cos(th), sn = std::sin(th);
@@ -250,6 +274,7 @@ Scenario parse_scenario(std::string_view text, const std::string& origin) {
   if (!sheet) throw InputError(origin, 0, "sheet: required table [sheet] is missing");
   read_sheet(*sheet, s);
   if (auto coarse = root.table("coarse")) read_coarse(*coarse, s.coarse);
+  if (auto scalar = root.table("scalar")) read_scalar(*scalar, s.scalar);
   std::optional<TomlTable> atomistic = root.table("atomistic");
   if (atomistic) {
     read_atomistic(*atomistic, s.atomistic);

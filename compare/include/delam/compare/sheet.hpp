@@ -14,14 +14,15 @@
 
 namespace delam::compare {
 
-/// Which kind of sheet a run holds: the coarse lattice (triangular, a = coarse.lattice) or an
-/// atomistic graphene sheet.
-enum class SheetKind { coarse, atomistic };
+/// Which kind of sheet a run holds: the coarse lattice (triangular, a = coarse.lattice), an
+/// atomistic graphene sheet, or the scalar model's square lattice (a = scalar.lattice_nm).
+enum class SheetKind { coarse, atomistic, scalar };
 
 struct SheetState {
   std::string label;   ///< name used in reports (run directory or file stem)
   std::string source;  ///< file the positions were read from
-  std::string model;   ///< "coarse", "coarse-lammps", "atomistic-A", "atomistic-B", or a user value
+  std::string model;   ///< "coarse", "coarse-lammps", "atomistic-A", "atomistic-B", "scalar", or a
+                       ///< user value
   SheetKind kind = SheetKind::coarse;
   std::int64_t step = 0;
   std::string coordinates;        ///< which columns positions came from (dumps), e.g. "xu yu zu"

@@ -25,7 +25,11 @@ Triangulation lattice_triangulation(const scenario::SheetLattice& lattice);
 /// triangulated with ghost images across the seams, each triangle kept once.
 Triangulation delaunay_triangulation(const SheetState& sheet, double max_edge_A = 0);
 
-/// The lattice triangulation for coarse sheets, Delaunay otherwise.
+/// The scalar model's square lattice, two triangles per cell, wrapping across periodic seams;
+/// site index = lattice index (id - 1).
+Triangulation scalar_lattice_triangulation(const scenario::ScalarLattice& lattice);
+
+/// The lattice triangulation for coarse and scalar sheets, Delaunay otherwise.
 Triangulation sheet_triangulation(const SheetState& sheet, const scenario::Scenario& s);
 
 /// Linear interpolation of per-atom fields on the triangulation.

@@ -53,4 +53,30 @@ std::string describe_lattice(const Scenario& s, const SheetLattice& lattice);
 inline constexpr double kResolvedDiameterSpacings = 2.0;
 std::vector<std::string> coarse_resolution_notes(const Scenario& s, const SheetLattice& lattice);
 
+/// The square lattice of the scalar height-field model (README "Scalar height-field model"):
+/// nx x ny sites of spacing a, the point set centred on the origin; site (i, j) has index
+/// j * nx + i (dump id index + 1). Periodic lattices tile the box nx a by ny a.
+struct ScalarLattice {
+  double a = 5.0;      ///< spacing, A
+  int nx = 0, ny = 0;  ///< sites per row, rows
+  bool periodic = false;
+
+  double size_x() const { return nx * a; }  ///< A (the periodic box)
+  double size_y() const { return ny * a; }  ///< A
+  int count() const { return nx * ny; }
+  int index(int i, int j) const { return j * nx + i; }
+  /// ((i - (nx-1)/2) a, (j - (ny-1)/2) a, z), A.
+  Vec3 position(int i, int j, double z) const;
+  /// Index of site (i, j), wrapped across the seams when periodic; -1 when off an open sheet.
+  int site(int i, int j) const;
+};
+
+/// NX = round(Lx / a), NY = round(Ly / a) with a = scalar.lattice_nm (at least 1 each).
+ScalarLattice scalar_lattice(const Scenario& s);
+
+/// The square lattice as triangles (two per cell, counter-clockwise), across the periodic seams
+/// when `across_seams` is set.
+std::vector<std::array<int, 3>> scalar_lattice_triangles(const ScalarLattice& lattice,
+                                                         bool across_seams);
+
 }  // namespace delam::scenario

@@ -143,6 +143,27 @@ struct AtomisticParams {
 
 const char* to_string(AtomisticModel model);  ///< "A" / "B"
 
+/// The scalar height-field ("fuse") model of Appendix B,
+///   B grad^4 z - E grad^2 z + f(z - s) + p = 0,
+/// for the sheet height z(x, y) over the substrate height s(x, y) (the plane z = 0 and the
+/// upper surfaces of the particles), with the piecewise substrate force per area
+///   f(d) = kappa d (d <= 0, contact), k d (0 < d <= z*, adhered), 0 (d > z*, delaminated).
+/// Units are the paper's: nm and eV. Defaults are the paper's values (B, E, k, kappa, z*) with
+/// the unit and sign choices README "Scalar height-field model" explains: f is restoring on both
+/// branches (the paper prints -kappa z), k is read as a stiffness in eV/nm^4 (the paper prints
+/// eV/nm^2, an adhesion-energy unit), and the downward load p (not in the paper) defaults to 0.
+/// B and E are per layer and scale as the [coarse] constants do: n^3 B and n E.
+struct ScalarParams {
+  double lattice_nm = 0.5;            ///< square-lattice spacing, nm (paper: 5 A)
+  double bending = 1.0;               ///< B per layer^3, eV
+  double tension = 2.0e3;             ///< E per layer (the paper's "Young's modulus"), eV/nm^2
+  double adhesion_k = 5.0;            ///< k: adhered-branch stiffness, eV/nm^4
+  double contact_kappa = 1.0e4;       ///< kappa: contact-branch (hard repulsion) stiffness, eV/nm^4
+  double z_star_nm = 0.0;             ///< z*: delamination threshold on d = z - s, nm
+  double pressure = 0.0;              ///< p: uniform downward load, eV/nm^3 (not in the paper)
+  std::int64_t max_iterations = 500;  ///< attachment updates before the solver gives up
+};
+
 struct Scenario {
   int schema = kSchemaVersion;
   std::string name;
@@ -153,6 +174,7 @@ struct Scenario {
   std::vector<Nucleus> nuclei;
   CoarseParams coarse;
   AtomisticParams atomistic;
+  ScalarParams scalar;
 
   std::filesystem::path source;   ///< the file it was read from ("<built-in>" for defaults)
   std::string text;               ///< the file's text (copied into run directories)

@@ -1,0 +1,241 @@
+#include "delam/scalar/commands.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+
+#include <bit>
+#include <chrono>
+#include <cstring>
+#include <nlohmann/json.hpp>
+
+#include "delam/common/atomic_output.hpp"
+#include "delam/common/error.hpp"
+#include "delam/common/progress.hpp"
+#include "delam/common/run_manifest.hpp"
+#include "delam/common/version.hpp"
+#include "delam/io/lammps_dump.hpp"
+#include "delam/scalar/model.hpp"
+#include "delam/scenario/identity.hpp"
+#include "delam/scenario/lattice.hpp"
+
+namespace delam::scalar {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+template <class T>
+void put_big_endian(std::string& out, T value) {
+  unsigned char bytes[sizeof(T)];
+  std::memcpy(bytes, &value, sizeof(T));
+  if constexpr (std::endian::native == std::endian::little)
+    for (std::size_t k = 0; k < sizeof(T) / 2; ++k) std::swap(bytes[k], bytes[sizeof(T) - 1 - k]);
+  out.append(reinterpret_cast<const char*>(bytes), sizeof(T));
+}
+
+/// LAMMPS text dump of the sites, A: positions on the lattice, z the height.
+std::string format_dump(const Grid& g, const Solution& sol, const std::vector<double>& sub) {
+  io::DumpFrame f;
+  f.timestep = sol.iterations;
+  const double hx = g.nx * g.a * 5.0, hy = g.ny * g.a * 5.0;  // half sizes, A
+  double zlo = 0, zhi = 0;
+  for (double z : sol.z) {
+    zlo = std::min(zlo, 10 * z);
+    zhi = std::max(zhi, 10 * z);
+  }
+  if (g.periodic) {
+    f.box.flags = {"pp", "pp", "mm"};
+    f.box.lo = {-hx, -hy, zlo};
+    f.box.hi = {hx, hy, zhi};
+  } else {
+    // Open sheets: the bounding box of the sites, as coarse dumps do.
+    f.box.flags = {"mm", "mm", "mm"};
+    f.box.lo = {10 * g.x(0), 10 * g.y(0), zlo};
+    f.box.hi = {10 * g.x(g.nx - 1), 10 * g.y(g.ny - 1), zhi};
+  }
+  f.columns = {"type", "x", "y", "z", "substrate_z", "attachment"};
+  const auto n = static_cast<std::size_t>(g.count());
+  f.ids.reserve(n);
+  f.values.reserve(n * f.columns.size());
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      const auto k = static_cast<std::size_t>(j * g.nx + i);
+      f.ids.push_back(static_cast<std::int64_t>(k) + 1);
+      for (double v : {1.0, 10 * g.x(i), 10 * g.y(j), 10 * sol.z[k], 10 * sub[k],
+                       static_cast<double>(sol.attachment[k])})
+        f.values.push_back(v);
+    }
+  std::string out;
+  io::append_dump_frame(out, f);
+  return out;
+}
+
+/// Legacy VTK polydata (binary, big-endian): the sites as points (A) and the lattice cells as
+/// quads (within the sheet; periodic seams are not closed, as in coarse VTK files).
+void write_vtk(const fs::path& file, const Grid& g, const Solution& sol,
+               const std::vector<double>& sub, const std::string& title) {
+  const auto n = static_cast<std::size_t>(g.count());
+  std::string out;
+  out.reserve(n * 60 + 256);
+  std::string head = title.substr(0, 255);
+  for (char& c : head)
+    if (c == '\n') c = ' ';
+  out += "# vtk DataFile Version 3.0\n" + head + "\nBINARY\nDATASET POLYDATA\n";
+  out += fmt::format("POINTS {} double\n", n);
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      put_big_endian(out, 10 * g.x(i));
+      put_big_endian(out, 10 * g.y(j));
+      put_big_endian(out, 10 * sol.z[static_cast<std::size_t>(j * g.nx + i)]);
+    }
+  const std::size_t cells = static_cast<std::size_t>(g.nx - 1) * static_cast<std::size_t>(g.ny - 1);
+  out += fmt::format("\nPOLYGONS {} {}\n", cells, 5 * cells);
+  for (int j = 0; j + 1 < g.ny; ++j)
+    for (int i = 0; i + 1 < g.nx; ++i) {
+      put_big_endian<std::int32_t>(out, 4);
+      for (int v : {j * g.nx + i, j * g.nx + i + 1, (j + 1) * g.nx + i + 1, (j + 1) * g.nx + i})
+        put_big_endian<std::int32_t>(out, v);
+    }
+  out += fmt::format("\nPOINT_DATA {}\nSCALARS height_A double 1\nLOOKUP_TABLE default\n", n);
+  for (double z : sol.z) put_big_endian(out, 10 * z);
+  out += "\nSCALARS substrate_A double 1\nLOOKUP_TABLE default\n";
+  for (double v : sub) put_big_endian(out, 10 * v);
+  out += "\nSCALARS attachment int 1\nLOOKUP_TABLE default\n";
+  for (Attachment a : sol.attachment) put_big_endian<std::int32_t>(out, static_cast<int>(a));
+  out += "\n";
+  write_file_atomically(file, out);
+}
+
+json parameters_json(const scenario::Scenario& s, const Material& m) {
+  return {{"layers", s.sheet.layers},
+          {"boundary", s.sheet.boundary == scenario::Boundary::open ? "open" : "periodic"},
+          {"lattice_nm", s.scalar.lattice_nm},
+          {"bending_eV", m.bending},
+          {"tension_eV_per_nm2", m.tension},
+          {"adhesion_k_eV_per_nm4", m.adhesion_k},
+          {"contact_kappa_eV_per_nm4", m.contact_kappa},
+          {"z_star_nm", m.z_star},
+          {"pressure_eV_per_nm3", m.pressure},
+          {"max_iterations", s.scalar.max_iterations}};
+}
+
+}  // namespace
+
+void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOptions& options,
+                  std::ostream& report) {
+  // Refuse what the model cannot do before any output exists.
+  if (!s.nuclei.empty())
+    throw InputError(s.source.string(), 0,
+                     "nuclei: the scalar model has no nuclei (it has no in-plane lattice to pull "
+                     "up); remove [[nuclei]] or use `delam coarse run`");
+  const Grid g = grid_of(s);
+  if (g.nx < 3 || g.ny < 3)
+    throw InputError(s.source.string(), 0, "scalar.lattice_nm",
+                     fmt::format("{}", s.scalar.lattice_nm),
+                     fmt::format("gives a {} x {} lattice; the scalar model needs at least 3 x 3 "
+                                 "sites",
+                                 g.nx, g.ny));
+  if (static_cast<long long>(g.nx) * g.ny > kMaxSites)
+    throw InputError(s.source.string(), 0, "scalar.lattice_nm",
+                     fmt::format("{}", s.scalar.lattice_nm),
+                     fmt::format("gives {} x {} = {} sites, above the {} this solver accepts", g.nx,
+                                 g.ny, static_cast<long long>(g.nx) * g.ny, kMaxSites));
+  StagedDirectory staged(dir, ExistingOutput::refuse);
+  const fs::path tmp = staged.path();
+  const auto t0 = std::chrono::steady_clock::now();
+
+  const Material m = material_of(s);
+  const std::vector<double> sub = substrate_height(s, g);
+  fmt::print(report,
+             "scenario {}: scalar lattice {} x {} = {} sites, a = {} nm, {:.2f} x {:.2f} nm, {}\n",
+             s.name, g.nx, g.ny, g.count(), g.a, g.nx * g.a, g.ny * g.a,
+             g.periodic ? "periodic" : "open (free edges)");
+  Progress progress("scalar", 0, 0.0, options.quiet);
+  SolveOptions opt;
+  opt.max_iterations = s.scalar.max_iterations;
+  opt.progress = [&](std::int64_t it, std::int64_t changed) {
+    progress.message(fmt::format("iteration {}: {} sites changed branch ({:.1f} s)", it, changed,
+                                 progress.elapsed_s()),
+                     true);
+  };
+  const Solution sol = solve(g, m, sub, opt);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  write_file_atomically(tmp / "scenario.toml", s.text);
+  write_file_atomically(tmp / "final.dump", format_dump(g, sol, sub));
+  write_vtk(tmp / "final.vtk", g, sol, sub,
+            fmt::format("delam {} scalar height field, scenario {}", version(), s.name));
+  double zmin = sol.z.empty() ? 0 : sol.z[0], zmax = zmin;
+  for (double z : sol.z) {
+    zmin = std::min(zmin, z);
+    zmax = std::max(zmax, z);
+  }
+  const double a2 = g.a * g.a;
+  json summary = {
+      {"format", "delam-scalar-summary"},
+      {"version", 1},
+      {"delam_version", std::string(version())},
+      {"scenario", scenario::identity_json(s)},
+      {"model", "scalar height field (paper Appendix B)"},
+      {"lattice",
+       {{"nx", g.nx},
+        {"ny", g.ny},
+        {"sites", g.count()},
+        {"spacing_nm", g.a},
+        {"size_nm", {g.nx * g.a, g.ny * g.a}}}},
+      {"parameters", parameters_json(s, m)},
+      {"solver",
+       "CHOLMOD supernodal LLT through Eigen (CholmodSupernodalLLT): one symbolic analysis, one "
+       "numeric factorization per "
+       "iteration"},
+      {"iterations", sol.iterations},
+      {"factorizations", sol.factorizations},
+      {"converged", sol.converged},
+      {"cycled", sol.cycled},
+      {"changes_per_iteration", sol.changes},
+      {"residual_eV_per_nm3", sol.residual},
+      {"linear_relative_residual", sol.linear_residual},
+      {"solve_seconds", sol.solve_seconds},
+      {"wall_seconds", wall},
+      {"sites",
+       {{"contact", sol.contact_sites}, {"adhered", sol.adhered_sites}, {"free", sol.free_sites}}},
+      {"delaminated_area_nm2", static_cast<double>(sol.free_sites) * a2},
+      {"energy_eV",
+       {{"bending", sol.energy.bending},
+        {"tension", sol.energy.tension},
+        {"contact", sol.energy.contact},
+        {"adhesion", sol.energy.adhesion},
+        {"load", sol.energy.load},
+        {"total", sol.energy.total()}}},
+      {"z_range_nm", {zmin, zmax}},
+  };
+  write_file_atomically(tmp / "summary.json", summary.dump(2) + "\n");
+  RunManifest manifest;
+  manifest.model = "scalar";
+  manifest.outputs = {
+      {"final_dump", "final.dump"}, {"final_vtk", "final.vtk"}, {"summary", "summary.json"}};
+  manifest.status = "complete";
+  manifest.message = sol.converged ? fmt::format("converged after {} iterations", sol.iterations)
+                     : sol.cycled
+                         ? fmt::format(
+                               "NOT converged: the attachment set cycles (after {} "
+                               "iterations)",
+                               sol.iterations)
+                         : fmt::format("NOT converged after {} iterations", sol.iterations);
+  write_run_manifest(tmp, manifest);
+  staged.commit();
+  fmt::print(report,
+             "{} in {:.2f} s ({} factorizations); residual {:.3g} eV/nm^3; sites: {} contact, {} "
+             "adhered, {} free (delaminated {:.1f} nm^2); z {:.4g} .. {:.4g} nm\n",
+             manifest.message, wall, sol.factorizations, sol.residual, sol.contact_sites,
+             sol.adhered_sites, sol.free_sites, static_cast<double>(sol.free_sites) * a2, zmin,
+             zmax);
+  fmt::print(report,
+             "energy (eV): bending {:.10g}  tension {:.10g}  contact {:.10g}  adhesion {:.10g}  "
+             "load {:.10g}  total {:.10g}\n",
+             sol.energy.bending, sol.energy.tension, sol.energy.contact, sol.energy.adhesion,
+             sol.energy.load, sol.energy.total());
+  fmt::print(report, "results written to {}\n", fs::absolute(dir).string());
+}
+
+}  // namespace delam::scalar
