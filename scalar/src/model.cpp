@@ -187,7 +187,12 @@ Solution solve(const Grid& g, const Material& m, const std::vector<double>& s,
   const int n = g.count();
   const auto un = static_cast<std::size_t>(n);
   if (s.size() != un) throw Error("scalar::solve: one substrate height per site is required");
-  if (start.empty()) start.assign(un, Attachment::contact);
+  // Every fuse intact: the sheet glued on (adhered, or in contact when z* leaves no adhered
+  // branch). Starting on the contact branch instead would let the attached sheet's
+  // exponentially small tail (d ~ 1e-9 nm far from a protrusion) creep from contact to adhered
+  // a few rows per iteration, across the whole sheet, without changing anything visible.
+  if (start.empty())
+    start.assign(un, m.z_star > opt.contact_tolerance ? Attachment::adhered : Attachment::contact);
   if (start.size() != un) throw Error("scalar::solve: one start branch per site is required");
   const double a2 = g.a * g.a;
 

@@ -28,26 +28,33 @@ TEST(ScalarSmoke, RunThenMeasureGivesTwoSeparateRoundRegions) {
   EXPECT_EQ(manifest["outputs"]["final_dump"], "final.dump");
   const json summary = json::parse(read_text(dir / "run/summary.json"));
   EXPECT_TRUE(summary["converged"].get<bool>());
-  EXPECT_EQ(summary["lattice"]["sites"], 24000);
+  EXPECT_EQ(summary["lattice"]["sites"], 22500);
   EXPECT_GT(summary["iterations"].get<int>(), 2);
   EXPECT_LT(summary["residual_eV_per_nm3"].get<double>(), 1e-6);
   EXPECT_GT(summary["sites"]["free"].get<int>(), 100);
   EXPECT_GT(summary["energy_eV"]["tension"].get<double>(), 0);
   EXPECT_GT(summary["energy_eV"]["bending"].get<double>(), 0);
+  const double zmax_nm = summary["z_range_nm"][1].get<double>();
 
   const auto measure = run_delam({"measure", "run", "-o", "m"}, dir.path());
   ASSERT_TRUE(measure.result.ok()) << measure.output;
+  EXPECT_NE(measure.output.find("22500 scalar atoms"), std::string::npos) << measure.output;
   const json m = json::parse(read_text(dir / "m/metrics.json"));
-  // The sheet rests on the substrate away from the protrusions and reaches their 4 nm tops.
+  // The sheet rests on the substrate away from the protrusions and reaches their 2 nm tops (the
+  // sites nearest a centre lie 0.25 nm off it: 1 + sqrt(1 - 0.0625) = 1.968 nm).
   EXPECT_NEAR(m["z_conformed_A"].get<double>(), 0.0, 0.5);
-  EXPECT_NEAR(m["max_height_A"].get<double>(), 40.0, 1.0);
-  // Delaminated, but only around the protrusions: far below the whole sheet.
+  EXPECT_NEAR(m["max_height_A"].get<double>(), 10 * zmax_nm, 1.0);  // grid interpolation
+  EXPECT_NEAR(m["max_height_A"].get<double>(), 19.5, 1.0);
+  // Delaminated (h > 2 A), but only around the protrusions: 7 % of the sheet.
   const double fraction = m["delaminated_fraction"].get<double>();
-  EXPECT_GT(fraction, 0.01);
-  EXPECT_LT(fraction, 0.5);
-  // The two regions do not join: no ridge joins the pair, and the centre between them is flat.
+  EXPECT_GT(fraction, 0.03);
+  EXPECT_LT(fraction, 0.15);
+  // Two round regions that do not join: no ridge, no joined pair, and the sheet midway between
+  // the protrusions is below the delamination threshold.
+  EXPECT_EQ(m["ridges"].size(), 0u) << m["ridges"].dump();
   EXPECT_EQ(m["joined_particle_pairs"], json::array());
   EXPECT_LT(std::abs(m["center_height_A"].get<double>()), 2.0);
+  EXPECT_GT(m["center_height_A"].get<double>(), 0.5);  // but lifted: the attached tails add up
 }
 
 TEST(ScalarSmoke, BadInputIsRefusedBeforeAnyOutput) {

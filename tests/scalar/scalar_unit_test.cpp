@@ -28,12 +28,12 @@ Grid grid(int n, double a, bool periodic) {
 }
 
 // Manufactured solution: z = h exp(-r^2/w^2) on a periodic sheet much larger than w, so that it
-// is periodic to 1e-19. With rho = r^2/w^2: grad^2 z = (4/w^2)(rho - 1) z and
+// is periodic to 1e-11. With rho = r^2/w^2: grad^2 z = (4/w^2)(rho - 1) z and
 // grad^4 z = (16/w^4)(rho^2 - 4 rho + 2) z. With every site on one linear branch of stiffness c
 // the model is B grad^4 z - E grad^2 z + c (z - s) = 0, so s = z + (B grad^4 z - E grad^2 z)/c
 // makes z the exact solution; the discrete solution must approach it as a^2.
 double manufactured_error(double a) {
-  const double L = 40.0, h = 1.0, w = 3.0;
+  const double L = 20.0, h = 1.0, w = 2.0;
   const int n = static_cast<int>(std::lround(L / a));
   const Grid g = grid(n, a, true);
   Material m;

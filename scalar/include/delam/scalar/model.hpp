@@ -107,9 +107,9 @@ struct Solution {
   double solve_seconds = 0;  ///< wall time of factorizations and solves
 };
 
-/// Solve from `start` (one branch per site; empty: every site on the contact branch, i.e. the
-/// sheet pressed onto the substrate). Throws delam::Error when the linear system is singular
-/// (no site on a substrate branch: nothing holds the sheet).
+/// Solve from `start` (one branch per site; empty: every site adhered when z* > 0, on the
+/// contact branch when z* = 0, i.e. every fuse intact). Throws delam::Error when the linear system
+/// is singular (no site on a substrate branch: nothing holds the sheet).
 Solution solve(const Grid& g, const Material& m, const std::vector<double>& substrate,
                const SolveOptions& options, std::vector<Attachment> start = {});
 
