@@ -6,7 +6,8 @@ add_executable(delam
   compare_commands.cpp
   fvk_commands.cpp
   properties_commands.cpp
+  scalar_commands.cpp
   scenario_commands.cpp)
-target_link_libraries(delam PRIVATE delam::fvk delam::properties delam::atomistic delam::compare delam::coarse delam::scenario delam::common
+target_link_libraries(delam PRIVATE delam::fvk delam::properties delam::atomistic delam::compare delam::coarse delam::scalar delam::scenario delam::common
                       CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 delam_set_target_options(delam)

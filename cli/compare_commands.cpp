@@ -62,7 +62,7 @@ void add_measure_options(CLI::App* cmd, MeasureArgs& a) {
   cmd->add_option("--frame", a.frame, "dump / H5MD frame: 0 = first, -1 = last")
       ->check(integer_in(-1, kMaxStepCount, "(frame index)"));
   cmd->add_option("--model", a.model,
-                  "model of a raw file: coarse, coarse-lammps, atomistic-A, atomistic-B")
+                  "model of a raw file: coarse, coarse-lammps, atomistic-A, atomistic-B, scalar")
       ->default_str("guessed");
   cmd->add_option("--label", a.label,
                   "name of the run in reports: letters, digits, . _ + - (default: the run's name)");

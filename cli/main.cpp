@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   app.failure_message(delam::cli::usage_error_message);
   delam::cli::add_scenario_commands(app);
   delam::cli::add_coarse_commands(app);
+  delam::cli::add_scalar_commands(app);
   delam::cli::add_compare_commands(app);
   delam::cli::add_atomistic_commands(app);
   delam::cli::add_fvk_commands(app);
