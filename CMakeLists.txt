@@ -30,6 +30,7 @@ add_subdirectory(io)
 add_subdirectory(coarse)
 add_subdirectory(compare)
 add_subdirectory(atomistic)
+add_subdirectory(study)
 add_subdirectory(cli)
 
 if(DELAM_BUILD_TESTS)

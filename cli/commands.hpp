@@ -10,6 +10,8 @@ void add_coarse_commands(CLI::App& app);
 void add_compare_commands(CLI::App& app);
 void add_atomistic_commands(CLI::App& app);
 void add_scenario_commands(CLI::App& app);
+/// `study`, `report`, `validate`; argv is recorded in study manifests.
+void add_study_commands(CLI::App& app, int argc, char** argv);
 
 /// Read the scenario at `path`, or the built-in default when `path` is empty.
 scenario::Scenario load_scenario(const std::string& path);

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   delam::cli::add_coarse_commands(app);
   delam::cli::add_compare_commands(app);
   delam::cli::add_atomistic_commands(app);
+  delam::cli::add_study_commands(app, argc, argv);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

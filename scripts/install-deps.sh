@@ -12,6 +12,7 @@ packages=(
   libgtest-dev libbenchmark-dev libfftw3-dev libnanoflann-dev
   libopencv-dev libopencv-contrib-dev
   python3-ase python3-mdanalysis python3-h5py python3-numpy python3-matplotlib
+  libssl-dev chromium
 )
 
 missing=()

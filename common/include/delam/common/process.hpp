@@ -19,6 +19,11 @@ struct ProcessResult {
 
 struct ProcessOptions {
   std::filesystem::path working_dir;  ///< empty: the caller's
+  /// Start the child as the leader of a new process group (pgid = its pid), so that the
+  /// caller can later end the child with everything it started (kill(-pid, ...)).
+  bool new_process_group = false;
+  /// Called with the child's pid right after it started (before any output is read).
+  std::function<void(int pid)> on_start;
 };
 
 /// Resolve an executable: a name with '/' is checked as a path, otherwise searched on PATH.

@@ -1,0 +1,218 @@
+// `delam study ...`, `delam report`, `delam validate`: argument parsing only; the work is in
+// delam::study.
+#include <fmt/format.h>
+
+#include <ctime>
+#include <iostream>
+#include <thread>
+
+#include "commands.hpp"
+#include "delam/common/error.hpp"
+#include "delam/study/manifest.hpp"
+#include "delam/study/report.hpp"
+#include "delam/study/runner.hpp"
+#include "delam/study/slurm.hpp"
+
+namespace delam::cli {
+namespace {
+
+struct StudyArgs {
+  std::string study, out, junit;
+  study::RunOptions run;
+  bool no_plots = false;
+};
+
+void add_run_options(CLI::App* cmd, StudyArgs& a) {
+  cmd->add_option("--jobs", a.run.jobs, "steps running at once (default: the number of cores)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--cores", a.run.cores, "cores the steps share (default: all of this machine's)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--np", a.run.np, "MPI ranks of every LAMMPS run (default 1)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--threads", a.run.threads, "threads of every native CG run (default 1)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--resume", a.run.resume,
+                "continue an interrupted study in DIR: rerun only what had not completed");
+  cmd->add_option("--lmp", a.run.lmp, "LAMMPS executable (default: lmp on PATH)");
+  cmd->add_option("--mpirun", a.run.mpirun, "MPI launcher for --np > 1 (default: mpirun)");
+  cmd->add_flag("-q,--quiet", a.run.quiet, "no progress lines");
+}
+
+std::vector<std::string> command_line(int argc, char** argv) {
+  std::vector<std::string> v;
+  for (int i = 0; i < argc; ++i) v.emplace_back(argv[i]);
+  return v;
+}
+
+std::string stamp() {
+  const std::time_t now = std::time(nullptr);
+  std::tm local{};
+  localtime_r(&now, &local);
+  char s[32];
+  std::strftime(s, sizeof s, "%Y%m%d-%H%M%S", &local);
+  return s;
+}
+
+}  // namespace
+
+void add_study_commands(CLI::App& app, int argc, char** argv) {
+  const std::vector<std::string> cmdline = command_line(argc, argv);
+  auto* cmd = app.add_subcommand(
+      "study", "Studies: cases from axes over scenario keys, run, resumed, on Slurm");
+  cmd->require_subcommand(1);
+
+  {
+    auto* run = cmd->add_subcommand(
+        "run", "Run every case and comparison of a study into DIR (manifest.json)");
+    auto a = std::make_shared<StudyArgs>();
+    auto cases = std::make_shared<std::vector<std::string>>();
+    run->add_option("STUDY", a->study, "study TOML file")->required();
+    run->add_option("-o,--output", a->out,
+                    "study directory (must not exist or be empty, unless --resume)")
+        ->required();
+    add_run_options(run, *a);
+    run->add_option("--case", *cases, "run only this case's steps (repeatable; Slurm array tasks)");
+    run->add_flag("--comparisons-only", a->run.comparisons_only,
+                  "run only the comparisons (Slurm collect task)");
+    run->add_flag("--plan-only", a->run.plan_only, "write DIR and its manifest, run nothing");
+    run->callback([a, cases, cmdline] {
+      a->run.command_line = cmdline;
+      a->run.only_cases = *cases;
+      const study::Study st = study::read_study(a->study);
+      study::run_study(st, a->out, a->run, std::cerr);
+    });
+  }
+  {
+    auto* check = cmd->add_subcommand("check", "Validate a study; list its cases and comparisons");
+    auto file = std::make_shared<std::string>();
+    check->add_option("STUDY", *file, "study TOML file")->required();
+    check->callback([file] {
+      const study::Study st = study::read_study(*file);
+      fmt::print("{}: study \"{}\" (schema {}, size {}{}): {} case(s), {} comparison(s)\n", *file,
+                 st.name, st.schema, st.size, st.cluster_sized ? ", cluster-sized" : "",
+                 st.cases.size(), st.comparisons.size());
+      for (const study::Case& c : st.cases) {
+        std::string axes;
+        for (const auto& s : c.axes) axes += fmt::format(" {} = {};", s.key, s.value);
+        fmt::print("  case {}: models {};{}\n", c.name, fmt::join(c.models, ", "), axes);
+      }
+      for (const study::Comparison& c : st.comparisons)
+        fmt::print("  comparison {}: {} vs {} ({}{})\n", c.id, c.reference.id(), c.other.id(),
+                   c.required ? "required" : "not required: ", c.reason);
+    });
+  }
+  {
+    auto* status = cmd->add_subcommand("status", "Print the state of a study directory");
+    auto dir = std::make_shared<std::string>();
+    auto indices = std::make_shared<bool>(false);
+    status->add_option("DIR", *dir, "study directory")->required();
+    status->add_flag("--array-indices", *indices,
+                     "print only the comma-separated indices of the cases that are not complete "
+                     "(Slurm --array)");
+    status->callback([dir, indices] {
+      const auto m = study::read_study_manifest(std::filesystem::path(*dir) / "manifest.json");
+      std::vector<std::string> missing;
+      int k = 0;
+      for (const auto& c : m["cases"]) {
+        if (c["status"] != "complete") missing.push_back(std::to_string(k));
+        if (!*indices)
+          fmt::print("case {}: {}\n", c["name"].get<std::string>(), c["status"].get<std::string>());
+        ++k;
+      }
+      if (*indices) {
+        fmt::print("{}\n", fmt::join(missing, ","));
+        return;
+      }
+      for (const auto& c : m["comparisons"])
+        fmt::print("comparison {}: {}\n", c["id"].get<std::string>(),
+                   c["verdict"].is_string() ? c["verdict"].get<std::string>() : "NOT RUN");
+    });
+  }
+  {
+    auto* emit = cmd->add_subcommand(
+        "emit-slurm",
+        "Write the study as an sbatch array (one task per case) and a dependent collect task");
+    auto file = std::make_shared<std::string>();
+    auto out = std::make_shared<std::string>();
+    auto o = std::make_shared<study::SlurmOptions>();
+    auto study_dir = std::make_shared<std::string>();
+    auto delam_path = std::make_shared<std::string>();
+    emit->add_option("STUDY", *file, "study TOML file")->required();
+    emit->add_option("-o,--output", *out,
+                     "directory for the batch scripts (must not exist or be empty)")
+        ->required();
+    emit->add_option("--partition", o->partition, "sbatch --partition");
+    emit->add_option("--account", o->account, "sbatch --account");
+    emit->add_option("--time", o->time, "sbatch --time of every case task (default 24:00:00)");
+    emit->add_option("--collect-time", o->collect_time,
+                     "sbatch --time of the collect task (default 02:00:00)");
+    emit->add_option("--np", o->np, "MPI ranks per LAMMPS run (the array task's --ntasks)")
+        ->check(CLI::PositiveNumber);
+    emit->add_option("--threads", o->threads, "threads per native CG run (--cpus-per-task)")
+        ->check(CLI::PositiveNumber);
+    emit->add_option("--mpirun", o->mpirun, "MPI launcher inside the allocation (default srun)");
+    emit->add_option("--study-dir", *study_dir, "where the study writes (default: DIR/study)");
+    emit->add_option("--delam", *delam_path, "the delam binary on the cluster (default: this one)");
+    emit->callback([=] {
+      const study::Study st = study::read_study(*file);
+      o->study_dir = *study_dir;
+      o->delam = *delam_path;
+      study::emit_slurm(st, *file, *out, *o, std::cout);
+    });
+  }
+
+  {
+    auto* report = app.add_subcommand(
+        "report", "Static HTML report of a study directory: DIR/report/index.html");
+    auto a = std::make_shared<StudyArgs>();
+    report->add_option("DIR", a->out, "study directory (written by delam study run)")->required();
+    report->add_option("--junit", a->junit,
+                       "also write a JUnit XML file (one test case per comparison)");
+    report->add_flag("--no-plots", a->no_plots, "no study-level figures");
+    report->callback([a] {
+      study::ReportOptions o;
+      o.junit = a->junit;
+      o.plots = !a->no_plots;
+      const auto r = study::write_report(a->out, o, std::cerr);
+      fmt::print("{}\n", std::filesystem::absolute(r.index).string());
+    });
+  }
+  {
+    auto* validate = app.add_subcommand("validate",
+                                        "Run a validation study and its report (default: the smoke "
+                                        "validation study); exit status 2 "
+                                        "when a required comparison does not pass");
+    auto a = std::make_shared<StudyArgs>();
+    validate->add_option("STUDY", a->study,
+                         "study TOML file (default: inputs/studies/smoke-validation.toml)");
+    validate->add_option("-o,--output", a->out,
+                         "study directory (default runs/validate-<study>-<date>-<time>)");
+    validate->add_option("--junit", a->junit,
+                         "also write a JUnit XML file (one test case per comparison)");
+    add_run_options(validate, *a);
+    validate->callback([a, cmdline] {
+      a->run.command_line = cmdline;
+      const std::filesystem::path file =
+          a->study.empty() ? study::default_validation_study() : std::filesystem::path(a->study);
+      const study::Study st = study::read_study(file);
+      if (a->out.empty()) a->out = fmt::format("runs/validate-{}-{}", st.name, stamp());
+      if (!a->run.resume && a->run.np == 1 && !a->run.jobs) {
+        // Default split of this machine: LAMMPS on up to 2 ranks, the rest for other steps.
+        const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+        a->run.np = std::min(2, cores);
+      }
+      const study::RunSummary s = study::run_study(st, a->out, a->run, std::cerr);
+      study::ReportOptions ro;
+      ro.junit = a->junit;
+      const auto r = study::write_report(a->out, ro, std::cerr);
+      fmt::print("validation report: {}\n", std::filesystem::absolute(r.index).string());
+      if (s.required_failed > 0) {
+        std::fprintf(stderr, "delam: validate: %d required comparison(s) did not pass\n",
+                     s.required_failed);
+        throw CLI::RuntimeError(2);
+      }
+    });
+  }
+}
+
+}  // namespace delam::cli

@@ -1,0 +1,33 @@
+# delam::study: studies (cases from axes over scenario keys, a local job pool of delam child
+# processes, a resumable manifest), static HTML reports with JUnit output, Slurm arrays. Above
+# coarse/atomistic/compare (it runs them as child processes of the delam binary), below cli.
+find_package(OpenSSL REQUIRED)
+find_package(tomlplusplus CONFIG REQUIRED)
+
+set(DELAM_GIT_REVISION_CPP ${CMAKE_CURRENT_BINARY_DIR}/git_revision.cpp)
+add_custom_target(delam_study_git_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${DELAM_GIT_REVISION_CPP}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/git_revision.cmake
+  BYPRODUCTS ${DELAM_GIT_REVISION_CPP}
+  COMMENT "git revision for study provenance")
+
+add_library(delam_study
+  src/study_file.cpp
+  src/runner.cpp
+  src/manifest.cpp
+  src/report.cpp
+  src/slurm.cpp
+  ${DELAM_GIT_REVISION_CPP})
+add_dependencies(delam_study delam_study_git_revision)
+add_library(delam::study ALIAS delam_study)
+target_include_directories(delam_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(delam_study
+  PUBLIC delam::compare delam::scenario delam::common nlohmann_json::nlohmann_json
+  PRIVATE fmt::fmt tomlplusplus::tomlplusplus OpenSSL::Crypto)
+target_compile_definitions(delam_study PRIVATE
+  DELAM_STUDIES_DIR="${PROJECT_SOURCE_DIR}/inputs/studies"
+  DELAM_STUDY_PYTHON_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python")
+delam_set_target_options(delam_study)
+
+configure_file(python/study_plots.py ${CMAKE_BINARY_DIR}/share/delam/study_plots.py COPYONLY)
+install(FILES python/study_plots.py DESTINATION share/delam)

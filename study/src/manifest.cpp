@@ -1,0 +1,52 @@
+#include "delam/study/manifest.hpp"
+
+#include <fmt/format.h>
+
+#include <fstream>
+
+#include "delam/common/atomic_output.hpp"
+#include "delam/common/error.hpp"
+#include "delam/study/runner.hpp"
+
+namespace delam::study {
+using json = nlohmann::json;
+
+json read_study_manifest(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in)
+    throw InputError(file.string(), 0,
+                     "no study manifest here (not a `delam study run` output directory)");
+  json m;
+  try {
+    m = json::parse(in);
+  } catch (const json::exception& e) {
+    throw InputError(file.string(), 0, fmt::format("malformed JSON: {}", e.what()));
+  }
+  if (!m.is_object() || m.value("format", "") != "delam-study")
+    throw InputError(file.string(), 0, "format",
+                     m.is_object() ? m.value("format", "(missing)") : "(not an object)",
+                     "expected \"delam-study\"");
+  if (m.value("version", 0) != kManifestVersion)
+    throw InputError(
+        file.string(), 0, "version", std::to_string(m.value("version", 0)),
+        fmt::format("unsupported study manifest version (this delam reads {})", kManifestVersion));
+  return m;
+}
+
+void write_study_manifest(const std::filesystem::path& file, const json& m) {
+  write_file_atomically(file, m.dump(2) + "\n");
+}
+
+json without_timings(json m) {
+  m.erase("invocations");
+  auto strip = [](json& step) {
+    for (const char* k : {"wall_s", "started", "finished", "pid", "host", "adopted"}) step.erase(k);
+  };
+  for (json& c : m["cases"])
+    for (json& s : c["steps"]) strip(s);
+  for (json& c : m["comparisons"])
+    if (c.contains("step")) strip(c["step"]);
+  return m;
+}
+
+}  // namespace delam::study

@@ -1,0 +1,843 @@
+#include "delam/study/runner.hpp"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <openssl/evp.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <ctime>
+#include <fstream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "delam/common/atomic_output.hpp"
+#include "delam/common/error.hpp"
+#include "delam/common/process.hpp"
+#include "delam/common/run_manifest.hpp"
+#include "delam/common/version.hpp"
+#include "delam/study/manifest.hpp"
+
+namespace delam::study {
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+std::string sha256_text(std::string_view bytes) {
+  unsigned char md[EVP_MAX_MD_SIZE];
+  unsigned int n = 0;
+  EVP_Digest(bytes.data(), bytes.size(), md, &n, EVP_sha256(), nullptr);
+  std::string hex;
+  for (unsigned int i = 0; i < n; ++i) hex += fmt::format("{:02x}", md[i]);
+  return hex;
+}
+
+std::string sha256_file(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw Error(fmt::format("{}: cannot read (for its sha256)", file.string()));
+  EVP_MD_CTX* ctx = EVP_MD_CTX_new();
+  EVP_DigestInit_ex(ctx, EVP_sha256(), nullptr);
+  std::vector<char> buf(1 << 20);
+  while (in) {
+    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+    EVP_DigestUpdate(ctx, buf.data(), static_cast<std::size_t>(in.gcount()));
+  }
+  unsigned char md[EVP_MAX_MD_SIZE];
+  unsigned int n = 0;
+  EVP_DigestFinal_ex(ctx, md, &n);
+  EVP_MD_CTX_free(ctx);
+  std::string hex;
+  for (unsigned int i = 0; i < n; ++i) hex += fmt::format("{:02x}", md[i]);
+  return hex;
+}
+
+fs::path self_executable() {
+  std::error_code ec;
+  fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw Error("cannot find the delam executable (/proc/self/exe)");
+  return p;
+}
+
+namespace {
+
+std::string now_utc() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string host_name() {
+  char buf[256] = {0};
+  if (::gethostname(buf, sizeof buf - 1) != 0) return "unknown";
+  return buf;
+}
+
+// Children run in their own process groups; a signal to the study ends them too.
+constexpr int kMaxChildren = 256;
+std::atomic<int> g_children[kMaxChildren];
+
+void remember_child(int pid) {
+  for (auto& slot : g_children) {
+    int expected = 0;
+    if (slot.compare_exchange_strong(expected, pid)) return;
+  }
+}
+void forget_child(int pid) {
+  for (auto& slot : g_children) {
+    int expected = pid;
+    if (slot.compare_exchange_strong(expected, 0)) return;
+  }
+}
+extern "C" void end_children_and_exit(int sig) {
+  for (auto& slot : g_children)
+    if (int pid = slot.load(); pid > 0) ::kill(-pid, SIGTERM);
+  ::signal(sig, SIG_DFL);
+  ::raise(sig);
+}
+
+/// The LAMMPS version string `lmp -h` prints ("29 Sep 2021 - Update 2"), or why not.
+std::string lammps_version(const std::string& lmp) {
+  std::string version;
+  try {
+    run_process({lmp, "-h"}, {}, [&](std::string_view line) {
+      const std::string_view tag = "Large-scale Atomic/Molecular Massively Parallel Simulator - ";
+      if (version.empty())
+        if (auto p = line.find(tag); p != std::string_view::npos)
+          version = std::string(line.substr(p + tag.size()));
+    });
+  } catch (const Error& e) {
+    return fmt::format("unknown ({})", e.what());
+  }
+  while (!version.empty() && version.back() == ' ') version.pop_back();
+  return version.empty() ? "unknown" : version;
+}
+
+struct Step {
+  std::string id;    ///< "A-open/coarse/run", "compare/<id>"
+  std::string kind;  ///< run, export, lammps, generate, measure, compare
+  std::string case_name, model, comparison;
+  std::vector<std::string> argv;
+  fs::path cwd;
+  fs::path output;  ///< the directory the step creates (relative to the study dir)
+  fs::path log;     ///< relative to the study dir
+  int cores = 1;
+  std::vector<std::size_t> deps;
+  std::vector<fs::path> hashed;  ///< files whose sha256 goes into the manifest (relative to output)
+  std::string scenario_sha256;
+};
+
+std::string rel(const fs::path& p) { return p.generic_string(); }
+
+struct Plan {
+  std::vector<Step> steps;
+  std::map<std::string, std::size_t> last_run_step;  ///< "case/model" -> its final run step
+};
+
+Plan make_plan(const Study& st, const RunOptions& o) {
+  Plan plan;
+  const std::string delam = o.delam.string();
+  auto add = [&](Step s) {
+    plan.steps.push_back(std::move(s));
+    return plan.steps.size() - 1;
+  };
+  for (const Case& c : st.cases) {
+    const fs::path cdir = fs::path("cases") / c.name;
+    for (const std::string& m : c.models) {
+      const ModelInfo& info = *find_model(m);
+      const std::string scen_name =
+          c.model_scenarios.at(m) == c.scenario_text ? "scenario.toml" : "scenario-" + m + ".toml";
+      const std::string scen = rel(cdir / scen_name);
+      const std::string sha = sha256_text(c.model_scenarios.at(m));
+      const fs::path run_dir = cdir / m;
+      auto step = [&](const std::string& kind) {
+        Step s;
+        s.id = fmt::format("{}/{}/{}", c.name, m, kind);
+        s.kind = kind;
+        s.case_name = c.name;
+        s.model = m;
+        s.log = cdir / "logs" / fmt::format("{}-{}.log", m, kind);
+        s.scenario_sha256 = sha;
+        return s;
+      };
+      std::size_t last = 0;
+      if (m == "coarse") {
+        Step s = step("run");
+        s.argv = {delam,          "coarse",
+                  "run",          scen,
+                  "-o",           rel(run_dir),
+                  "--integrator", st.run.coarse_integrator,
+                  "--threads",    std::to_string(o.threads)};
+        s.output = run_dir;
+        s.cores = o.threads;
+        last = add(s);
+      } else if (m == "coarse-lammps") {
+        Step e = step("export");
+        e.argv = {delam, "coarse", "export-lammps", scen, "-o", rel(run_dir)};
+        e.output = run_dir;
+        const std::size_t ie = add(e);
+        Step l = step("lammps");
+        if (o.np > 1) l.argv = {o.mpirun, "-np", std::to_string(o.np)};
+        for (const std::string& a :
+             {o.lmp, std::string("-in"), std::string("in.coarse.lmp"), std::string("-log"),
+              std::string("log.lammps"), std::string("-nocite")})
+          l.argv.push_back(a);
+        l.cwd = run_dir;
+        l.output = run_dir / "final.dump";
+        l.cores = o.np;
+        l.deps = {ie};
+        last = add(l);
+      } else if (!info.atomistic_model.empty()) {
+        Step g = step("generate");
+        g.argv = {delam, "atomistic", "generate", scen, "-o", rel(run_dir)};
+        g.output = run_dir;
+        const std::size_t ig = add(g);
+        Step r = step("run");
+        r.argv = {delam,   "atomistic", "run",      rel(run_dir), "--np", std::to_string(o.np),
+                  "--lmp", o.lmp,       "--mpirun", o.mpirun};
+        r.output = run_dir / "final.dump";
+        r.cores = o.np;
+        r.deps = {ig};
+        r.hashed = {"CH.airebo"};
+        if (info.atomistic_model == "B") r.hashed.push_back("SiC_CSi.tersoff");
+        last = add(r);
+      } else {
+        throw Error(fmt::format("model {}: the study runner has no steps for it", m));
+      }
+      plan.last_run_step[c.name + "/" + m] = last;
+      Step ms = step("measure");
+      ms.argv = {delam, "measure", rel(run_dir), "-o", rel(cdir / ("measure-" + m)), "-q"};
+      if (st.measure.grid_spacing_A)
+        for (const std::string& a :
+             {std::string("--grid-spacing"), fmt::format("{}", *st.measure.grid_spacing_A)})
+          ms.argv.push_back(a);
+      if (st.measure.z_conformed_A)
+        for (const std::string& a :
+             {std::string("--z-conformed"), fmt::format("{}", *st.measure.z_conformed_A)})
+          ms.argv.push_back(a);
+      ms.output = cdir / ("measure-" + m);
+      ms.deps = {last};
+      add(ms);
+    }
+  }
+  for (const Comparison& cmp : st.comparisons) {
+    Step s;
+    s.id = "compare/" + cmp.id;
+    s.kind = "compare";
+    s.comparison = cmp.id;
+    s.output = fs::path("comparisons") / cmp.id;
+    s.log = fs::path("comparisons") / "logs" / (cmp.id + ".log");
+    const fs::path ref = fs::path("cases") / cmp.reference.case_name / cmp.reference.model;
+    const fs::path oth = fs::path("cases") / cmp.other.case_name / cmp.other.model;
+    s.argv = {delam, "compare", rel(ref), rel(oth), "-o", rel(s.output), "-q"};
+    if (cmp.across_cases)
+      // Cases differ in one scenario key: both runs are measured on the reference case's grid
+      // (delam compare compares runs of one scenario).
+      for (const std::string& a : {std::string("--scenario"), rel(ref / "scenario.toml")})
+        s.argv.push_back(a);
+    for (const std::string& t : cmp.tolerances)
+      for (const std::string& a : {std::string("--tol"), t}) s.argv.push_back(a);
+    if (!cmp.tolerances_file.empty())
+      for (const std::string& a : {std::string("--tolerances"), cmp.tolerances_file.string()})
+        s.argv.push_back(a);
+    if (st.measure.grid_spacing_A)
+      for (const std::string& a :
+           {std::string("--grid-spacing"), fmt::format("{}", *st.measure.grid_spacing_A)})
+        s.argv.push_back(a);
+    if (st.measure.z_conformed_A)
+      for (const std::string& a :
+           {std::string("--z-conformed"), fmt::format("{}", *st.measure.z_conformed_A)})
+        s.argv.push_back(a);
+    s.deps = {plan.last_run_step.at(cmp.reference.id()), plan.last_run_step.at(cmp.other.id())};
+    plan.steps.push_back(std::move(s));
+  }
+  return plan;
+}
+
+/// The lines of two texts that differ first, for "the study file changed" messages.
+std::string first_difference(const std::string& a, const std::string& b) {
+  std::istringstream x(a), y(b);
+  std::string la, lb;
+  for (int line = 1;; ++line) {
+    const bool ea = !std::getline(x, la), eb = !std::getline(y, lb);
+    if (ea && eb) return "";
+    if (ea || eb || la != lb)
+      return fmt::format("line {}: was \"{}\", now \"{}\"", line, ea ? "(end of file)" : la,
+                         eb ? "(end of file)" : lb);
+  }
+}
+
+json step_json(const Step& s) {
+  json j = {{"id", s.id},        {"kind", s.kind},    {"status", "pending"},
+            {"command", s.argv}, {"log", rel(s.log)}, {"output", rel(s.output)},
+            {"wall_s", nullptr}, {"reason", ""}};
+  if (!s.cwd.empty()) j["cwd"] = rel(s.cwd);
+  if (!s.scenario_sha256.empty()) j["scenario_sha256"] = s.scenario_sha256;
+  return j;
+}
+
+/// A new manifest for the plan (every step pending).
+json new_manifest(const Study& st, const Plan& plan, const std::string& lammps) {
+  json m = {{"format", "delam-study"}, {"version", kManifestVersion}};
+  m["study"] = {{"name", st.name},
+                {"description", st.description},
+                {"file", fs::absolute(st.file).string()},
+                {"sha256", sha256_text(st.text)},
+                {"size", st.size},
+                {"cluster_sized", st.cluster_sized},
+                {"text", st.text}};
+  json inputs = json::array();
+  for (const fs::path& p : st.inputs)
+    inputs.push_back({{"path", p.string()}, {"sha256", sha256_file(p)}});
+  m["inputs"] = inputs;
+  m["provenance"] = {{"delam_version", std::string(version())},
+                     {"git_revision", std::string(git_revision())},
+                     {"lammps_version", lammps},
+                     {"host", host_name()}};
+  m["invocations"] = json::array();
+  json cases = json::array();
+  for (const Case& c : st.cases) {
+    json axes = json::array();
+    for (const AxisSetting& a : c.axes)
+      axes.push_back({{"key", a.key}, {"label", a.label}, {"value", a.value}});
+    json steps = json::array();
+    for (const Step& s : plan.steps)
+      if (s.case_name == c.name) steps.push_back(step_json(s));
+    cases.push_back({{"name", c.name},
+                     {"group", c.group},
+                     {"axes", axes},
+                     {"models", c.models},
+                     {"scenario", rel(fs::path("cases") / c.name / "scenario.toml")},
+                     {"scenario_sha256", sha256_text(c.scenario_text)},
+                     {"status", "pending"},
+                     {"steps", steps}});
+  }
+  m["cases"] = cases;
+  json comps = json::array();
+  for (const Comparison& c : st.comparisons) {
+    json j = {{"id", c.id},
+              {"rule", c.rule},
+              {"reference", {{"case", c.reference.case_name}, {"model", c.reference.model}}},
+              {"other", {{"case", c.other.case_name}, {"model", c.other.model}}},
+              {"across_cases", c.across_cases},
+              {"axis", c.axis},
+              {"required", c.required},
+              {"reason_not_required", c.reason},
+              {"tolerances", c.tolerances},
+              {"verdict", nullptr},
+              {"failures", json::array()}};
+    for (const Step& s : plan.steps)
+      if (s.comparison == c.id) j["step"] = step_json(s);
+    comps.push_back(j);
+  }
+  m["comparisons"] = comps;
+  return m;
+}
+
+/// The manifest entry of a step (a case's step or a comparison's).
+json& entry(json& m, const Step& s) {
+  if (!s.comparison.empty()) {
+    for (json& c : m["comparisons"])
+      if (c["id"] == s.comparison) return c["step"];
+  } else {
+    for (json& c : m["cases"])
+      if (c["name"] == s.case_name)
+        for (json& j : c["steps"])
+          if (j["id"] == s.id) return j;
+  }
+  throw Error(fmt::format("study manifest: no entry for step {}", s.id));
+}
+
+void update_case_status(json& m) {
+  for (json& c : m["cases"]) {
+    bool all = true, failed = false, running = false;
+    for (const json& s : c["steps"]) {
+      const std::string st = s["status"];
+      all = all && st == "complete";
+      failed = failed || st == "failed" || st == "skipped";
+      running = running || st == "running";
+    }
+    c["status"] = all ? "complete" : failed ? "failed" : running ? "running" : "pending";
+  }
+}
+
+/// Is a process with this pid still running delam's child `argv0`? (pids are reused.)
+bool still_ours(int pid, const std::string& argv0) {
+  std::ifstream in(fmt::format("/proc/{}/cmdline", pid), std::ios::binary);
+  if (!in) return false;
+  std::string first;
+  std::getline(in, first, '\0');
+  return !first.empty() &&
+         (first == argv0 || fs::path(first).filename() == fs::path(argv0).filename());
+}
+
+/// Did this step complete on disk? Outputs built as staged directories exist only when complete;
+/// a LAMMPS deck is complete when its log has LAMMPS' final "Total wall time" line; an atomistic
+/// run when its run.json says so.
+bool finished_on_disk(const Step& s, const fs::path& dir) {
+  std::error_code ec;
+  if (s.kind == "lammps") {
+    if (!fs::exists(dir / s.output, ec)) return false;
+    std::ifstream log(dir / s.cwd / "log.lammps");
+    std::string line;
+    bool total = false;
+    while (std::getline(log, line)) total = total || line.rfind("Total wall time", 0) == 0;
+    return total;
+  }
+  if (s.kind == "run" && find_model(s.model) && !find_model(s.model)->atomistic_model.empty()) {
+    try {
+      return read_run_manifest(dir / s.output.parent_path()).status == "complete";
+    } catch (const Error&) {
+      return false;
+    }
+  }
+  return fs::is_directory(dir / s.output, ec);
+}
+
+void mark_deck_complete(const Step& s, const fs::path& dir) {
+  RunManifest rm = read_run_manifest(dir / s.cwd);
+  rm.status = "complete";
+  rm.message = fmt::format("run by delam study: {}", fmt::join(s.argv, " "));
+  write_run_manifest(dir / s.cwd, rm);
+}
+
+/// Record a comparison's verdict from its scores.json (exit_code -1: from the file alone).
+void record_verdict(json& m, const Step& s, const fs::path& dir, int exit_code) {
+  for (json& c : m["comparisons"]) {
+    if (c["id"] != s.comparison) continue;
+    bool pass = exit_code == 0;
+    try {
+      std::ifstream in(dir / s.output / "scores.json");
+      json sc = json::parse(in);
+      c["failures"] = sc.value("failures", json::array());
+      if (exit_code < 0) pass = sc.value("pass", false);
+    } catch (const std::exception&) {
+    }
+    c["verdict"] = pass ? "PASS" : "FAIL";
+  }
+}
+
+std::string fmt_duration(double s) {
+  if (s < 90) return fmt::format("{:.0f} s", s);
+  if (s < 5400) return fmt::format("{:.0f} min", s / 60);
+  return fmt::format("{:.1f} h", s / 3600);
+}
+
+std::string clock_in(double seconds) {
+  const std::time_t t = std::time(nullptr) + static_cast<std::time_t>(seconds);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[16];
+  std::strftime(buf, sizeof buf, "%H:%M:%S", &tm);
+  return std::string(buf) + " UTC";
+}
+
+}  // namespace
+
+RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt,
+                     std::ostream& report) {
+  RunOptions o = opt;
+  if (o.delam.empty()) o.delam = self_executable();
+  if (o.cores <= 0) o.cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (o.jobs <= 0) o.jobs = o.cores;
+
+  bool lammps_needed = false;
+  for (const Case& c : st.cases)
+    for (const std::string& m : c.models)
+      lammps_needed = lammps_needed || find_model(m)->uses_lammps;
+  std::string lammps = "not used";
+  if (lammps_needed) {
+    if (!find_executable(o.lmp))
+      throw Error(
+          fmt::format("LAMMPS executable '{}' not found (the study runs models in LAMMPS)", o.lmp));
+    if (o.np > 1 && !find_executable(o.mpirun))
+      throw Error(fmt::format("MPI launcher '{}' not found (needed for --np {})", o.mpirun, o.np));
+    lammps = lammps_version(o.lmp);
+  }
+
+  const fs::path manifest_file = dir / "manifest.json";
+  Plan plan = make_plan(st, o);
+  // Which steps this invocation runs: every step, one case's (a Slurm array task), the
+  // comparisons (the collect task) or none (--plan-only). Other processes may run the rest at
+  // the same time: the manifest is merged under a lock (save below).
+  const std::size_t n = plan.steps.size();
+  std::vector<bool> selected(n, !o.plan_only);
+  for (const std::string& c : o.only_cases)
+    if (!st.find_case(c)) throw Error(fmt::format("--case {}: the study has no such case", c));
+  for (std::size_t i = 0; i < n && !o.plan_only; ++i) {
+    const Step& s = plan.steps[i];
+    if (!o.only_cases.empty())
+      selected[i] =
+          std::find(o.only_cases.begin(), o.only_cases.end(), s.case_name) != o.only_cases.end();
+    if (o.comparisons_only) selected[i] = selected[i] && s.kind == "compare";
+  }
+  json m;
+  std::error_code ec;
+  if (o.resume) {
+    m = read_study_manifest(manifest_file);
+    const std::string old_text = m["study"].value("text", "");
+    if (old_text != st.text)
+      throw InputError(st.file.string(), 0,
+                       fmt::format("the study file changed since the first run of {} ({}); "
+                                   "refusing to resume (use a new -o)",
+                                   dir.string(), first_difference(old_text, st.text)));
+    for (const json& in : m["inputs"]) {
+      const fs::path p = in.value("path", "");
+      const std::string now = fs::exists(p) ? sha256_file(p) : "(missing)";
+      if (now != in.value("sha256", ""))
+        throw InputError(
+            p.string(), 0,
+            fmt::format("this input of the study changed since the first run of {} "
+                        "(sha256 {} -> {}); refusing to resume",
+                        dir.string(), in.value("sha256", "").substr(0, 12), now.substr(0, 12)));
+    }
+    json fresh = new_manifest(st, plan, lammps);
+    if (fresh["cases"].size() != m["cases"].size() ||
+        fresh["comparisons"].size() != m["comparisons"].size())
+      throw Error(
+          fmt::format("{}: the study expands differently from the first run; refusing to resume",
+                      manifest_file.string()));
+    // End what a killed study left running on this host (each child leads its own process
+    // group); steps of other invocations (other Slurm tasks) are theirs.
+    for (std::size_t i = 0; i < n; ++i) {
+      const Step& s = plan.steps[i];
+      json& e = entry(m, s);
+      if (!selected[i]) continue;
+      if (e.contains("pid") && e["pid"].is_number_integer()) {
+        const int pid = e["pid"];
+        if (pid > 0 && e.value("host", "") == host_name() && still_ours(pid, s.argv.front())) {
+          ::kill(-pid, SIGKILL);
+          report << fmt::format("study: ended {} (pid {}) left running by the interrupted study\n",
+                                s.id, pid);
+        }
+        e.erase("pid");
+      }
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const Step& s = plan.steps[i];
+      if (!selected[i]) continue;
+      json& e = entry(m, s);
+      const bool done = e["status"] == "complete" && fs::exists(dir / s.output);
+      if (done) continue;
+      e = step_json(s);
+      // A step that finished after the last manifest write (the study was killed in between)
+      // is adopted, not rerun.
+      if (finished_on_disk(s, dir)) {
+        e["status"] = "complete";
+        e["reason"] = "";
+        e["adopted"] = true;
+        if (s.kind == "lammps") mark_deck_complete(s, dir);
+        if (s.kind == "compare") record_verdict(m, s, dir, -1);
+      }
+    }
+  } else {
+    if (fs::exists(dir, ec) && !(fs::is_directory(dir, ec) && fs::is_empty(dir, ec)))
+      throw Error(fmt::format("{}: output exists and is not empty (choose another -o, or --resume)",
+                              dir.string()));
+    fs::create_directories(dir, ec);
+    if (ec) throw Error(fmt::format("{}: cannot create: {}", dir.string(), ec.message()));
+    m = new_manifest(st, plan, lammps);
+    write_file_atomically(dir / "study.toml", st.text);
+    for (const Case& c : st.cases) {
+      const fs::path cdir = dir / "cases" / c.name;
+      fs::create_directories(cdir / "logs");
+      write_file_atomically(cdir / "scenario.toml", c.scenario_text);
+      for (const auto& [model, text] : c.model_scenarios)
+        if (text != c.scenario_text)
+          write_file_atomically(cdir / ("scenario-" + model + ".toml"), text);
+    }
+    fs::create_directories(dir / "comparisons" / "logs");
+  }
+  const json invocation = {{"command_line", o.command_line},
+                           {"started", now_utc()},
+                           {"host", host_name()},
+                           {"pid", static_cast<int>(::getpid())},
+                           {"resume", o.resume}};
+  bool invocation_recorded = false;
+  // Write the manifest: this invocation's steps from memory, every other step as another process
+  // may have written it meanwhile (Slurm array tasks share one study directory).
+  auto merge_and_write = [&](bool finished) {
+    const int fd = ::open((dir / "manifest.lock").c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+    if (fd < 0) throw Error(fmt::format("{}: cannot lock the manifest", dir.string()));
+    ::flock(fd, LOCK_EX);
+    json disk = fs::exists(manifest_file) ? read_study_manifest(manifest_file) : m;
+    if (!fs::exists(manifest_file)) disk["invocations"] = json::array();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!selected[i]) continue;
+      entry(disk, plan.steps[i]) = entry(m, plan.steps[i]);
+      if (plan.steps[i].kind == "compare")
+        for (json& c : disk["comparisons"])
+          if (c["id"] == plan.steps[i].comparison)
+            for (const json& mine : m["comparisons"])
+              if (mine["id"] == c["id"]) c = mine;
+    }
+    if (!invocation_recorded) {
+      disk["invocations"].push_back(invocation);
+      invocation_recorded = true;
+    }
+    if (finished)
+      for (json& inv : disk["invocations"])
+        if (inv["pid"] == invocation["pid"] && inv["started"] == invocation["started"])
+          inv["finished"] = now_utc();
+    update_case_status(disk);
+    write_study_manifest(manifest_file, disk);
+    m = std::move(disk);
+    ::flock(fd, LOCK_UN);
+    ::close(fd);
+  };
+  if (!o.resume) write_study_manifest(manifest_file, m);
+  merge_and_write(false);
+
+  std::vector<std::string> state(n);
+  for (std::size_t i = 0; i < n; ++i) state[i] = entry(m, plan.steps[i])["status"];
+
+  RunSummary summary;
+  for (std::size_t i = 0; i < n; ++i)
+    if (state[i] == "complete") ++summary.steps_reused;
+  if (summary.steps_reused > 0)
+    report << fmt::format("study {}: {} step(s) complete from the first run, kept\n", st.name,
+                          summary.steps_reused);
+  if (st.cluster_sized)
+    report << fmt::format(
+        "study {}: note: this study is cluster-sized; `delam study emit-slurm` writes its batch "
+        "jobs\n",
+        st.name);
+
+  struct sigaction sa {};
+  sa.sa_handler = end_children_and_exit;
+  sigemptyset(&sa.sa_mask);
+  struct sigaction old_int {
+  }, old_term{};
+  ::sigaction(SIGINT, &sa, &old_int);
+  ::sigaction(SIGTERM, &sa, &old_term);
+
+  std::mutex mu;
+  std::condition_variable cv;
+  int used_cores = 0, running = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::size_t finished_now = 0, to_run = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (selected[i] && state[i] == "pending") ++to_run;
+
+  auto save = [&] { merge_and_write(false); };
+  auto progress = [&] {
+    if (o.quiet) return;
+    int done = 0, fail = 0, run = 0;
+    for (const json& c : m["cases"]) {
+      const std::string s = c["status"];
+      done += s == "complete";
+      fail += s == "failed";
+      run += s == "running";
+    }
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::string eta = "ETA unknown";
+    if (finished_now > 0 && finished_now < to_run) {
+      const double left =
+          el / static_cast<double>(finished_now) * static_cast<double>(to_run - finished_now);
+      eta = fmt::format("ETA {} (in {})", clock_in(left), fmt_duration(left));
+    } else if (finished_now == to_run) {
+      eta = "finished";
+    }
+    report << fmt::format(
+                  "study {}: cases {} done / {} running / {} failed of {}; steps {}/{}; {} "
+                  "elapsed; {}\n",
+                  st.name, done, run, fail, m["cases"].size(), finished_now, to_run,
+                  fmt_duration(el), eta)
+           << std::flush;
+  };
+
+  std::vector<std::thread> workers;
+  auto launch = [&](std::size_t i) {
+    Step& s = plan.steps[i];
+    state[i] = "running";
+    json& e = entry(m, s);
+    e["status"] = "running";
+    e["started"] = now_utc();
+    e["host"] = host_name();
+    used_cores += s.cores;
+    ++running;
+    save();
+    workers.emplace_back([&, i] {
+      Step& s = plan.steps[i];
+      const auto start = std::chrono::steady_clock::now();
+      std::string status = "complete", reason, error_line;
+      int exit_code = -1;
+      std::vector<std::string> tail;
+      try {
+        fs::create_directories((dir / s.log).parent_path());
+        std::ofstream log(dir / s.log);
+        log << "# " << fmt::format("{}", fmt::join(s.argv, " ")) << "\n";
+        ProcessOptions po;
+        // Every command runs in the study directory (or a run directory below it) with relative
+        // paths, so that the manifest of a study does not depend on where it was written.
+        po.working_dir = s.cwd.empty() ? dir : dir / s.cwd;
+        po.new_process_group = true;
+        po.on_start = [&](int pid) {
+          remember_child(pid);
+          std::lock_guard<std::mutex> lock(mu);
+          entry(m, s)["pid"] = pid;
+          save();
+        };
+        ProcessResult r = run_process(s.argv, po, [&](std::string_view line) {
+          log << line << '\n';
+          if (error_line.empty() &&
+              (line.rfind("ERROR", 0) == 0 || line.rfind("delam: error:", 0) == 0))
+            error_line = std::string(line);
+          tail.emplace_back(line);
+          if (tail.size() > 5) tail.erase(tail.begin());
+        });
+        exit_code = r.exit_code;
+        if (s.kind == "compare" && r.exit_code == 2 && r.term_signal == 0) {
+          // delam compare ran and a tolerance failed: a finding, not a failed step.
+        } else if (!r.ok() || !error_line.empty()) {
+          status = "failed";
+          reason = !error_line.empty()
+                       ? error_line
+                       : fmt::format("{} {}{}", fs::path(s.argv.front()).filename().string(),
+                                     r.describe(), tail.empty() ? "" : ": " + tail.back());
+        } else if (s.kind == "lammps") {
+          // The exported deck ran: its run directory now holds the final state.
+          if (!fs::exists(dir / s.output)) {
+            status = "failed";
+            reason = fmt::format("LAMMPS finished without writing {}", rel(s.output));
+          } else {
+            mark_deck_complete(s, dir);
+          }
+        }
+        log << fmt::format("# {}: {}{}\n", status, r.describe(),
+                           reason.empty() ? "" : "; " + reason);
+      } catch (const std::exception& ex) {
+        status = "failed";
+        reason = one_line(ex.what());
+      }
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::lock_guard<std::mutex> lock(mu);
+      json& e = entry(m, s);
+      if (e.contains("pid")) {
+        forget_child(e["pid"].get<int>());
+        e.erase("pid");
+      }
+      e["status"] = status;
+      e["reason"] = reason;
+      e["wall_s"] = wall;
+      e["finished"] = now_utc();
+      if (status == "complete" && !s.hashed.empty()) {
+        json h = json::object();
+        for (const fs::path& f : s.hashed) {
+          const fs::path p = dir / s.output.parent_path() / f;
+          h[f.string()] = fs::exists(p) ? sha256_file(p) : "(missing)";
+        }
+        e["potentials_sha256"] = h;
+      }
+      if (s.kind == "compare") {
+        if (status == "complete") {
+          record_verdict(m, s, dir, exit_code);
+        } else {
+          for (json& c : m["comparisons"])
+            if (c["id"] == s.comparison) c["verdict"] = "NOT RUN";
+        }
+      }
+      state[i] = status;
+      used_cores -= s.cores;
+      --running;
+      ++finished_now;
+      save();
+      progress();
+      cv.notify_all();
+    });
+  };
+
+  {
+    std::unique_lock<std::mutex> lock(mu);
+    progress();
+    for (;;) {
+      bool pending_left = false, started = false;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!selected[i] || state[i] != "pending") continue;
+        const Step& s = plan.steps[i];
+        bool ready = true, blocked = false;
+        std::string why;
+        for (std::size_t d : s.deps) {
+          if (state[d] == "complete") continue;
+          ready = false;
+          if (state[d] == "failed" || state[d] == "skipped") {
+            blocked = true;
+            why = fmt::format("not run: {} {}", plan.steps[d].id, state[d]);
+          } else if (!selected[d]) {
+            blocked = true;
+            why = fmt::format("not run: {} is not part of this run", plan.steps[d].id);
+          }
+        }
+        if (blocked) {
+          state[i] = "skipped";
+          json& e = entry(m, s);
+          e["status"] = "skipped";
+          e["reason"] = why;
+          if (s.kind == "compare")
+            for (json& c : m["comparisons"])
+              if (c["id"] == s.comparison) c["verdict"] = "NOT RUN";
+          ++finished_now;
+          save();
+          started = true;
+          continue;
+        }
+        pending_left = true;
+        if (!ready) continue;
+        const bool fits = running == 0 || (running < o.jobs && used_cores + s.cores <= o.cores);
+        if (!fits) continue;
+        launch(i);
+        started = true;
+      }
+      if (started) continue;
+      if (running == 0 && !pending_left) break;
+      cv.wait(lock);
+    }
+  }
+  for (auto& w : workers) w.join();
+  ::sigaction(SIGINT, &old_int, nullptr);
+  ::sigaction(SIGTERM, &old_term, nullptr);
+  merge_and_write(true);
+
+  for (std::size_t i = 0; i < n; ++i)
+    if (selected[i] && (state[i] == "complete" || state[i] == "failed") &&
+        entry(m, plan.steps[i]).contains("started"))
+      ++summary.steps_run;
+  summary.cases = static_cast<int>(m["cases"].size());
+  for (const json& c : m["cases"]) {
+    summary.cases_complete += c["status"] == "complete";
+    summary.cases_failed += c["status"] == "failed";
+  }
+  for (const json& c : m["comparisons"]) {
+    ++summary.comparisons;
+    const json v = c["verdict"];
+    const std::string verdict = v.is_string() ? v.get<std::string>() : "NOT RUN";
+    summary.passed += verdict == "PASS";
+    summary.failed += verdict == "FAIL";
+    summary.not_run += verdict != "PASS" && verdict != "FAIL";
+    if (c["required"].get<bool>() && verdict != "PASS") ++summary.required_failed;
+  }
+  report << fmt::format(
+      "study {}: {} of {} cases complete, {} failed; comparisons: {} PASS, {} FAIL, {} not run; "
+      "{} required comparison(s) not passed; manifest {}\n",
+      st.name, summary.cases_complete, summary.cases, summary.cases_failed, summary.passed,
+      summary.failed, summary.not_run, summary.required_failed,
+      fs::absolute(manifest_file).string());
+  for (const json& c : m["cases"])
+    for (const json& s : c["steps"])
+      if (s["status"] == "failed")
+        report << fmt::format("  FAILED {}: {} (log {})\n", s["id"].get<std::string>(),
+                              s["reason"].get<std::string>(),
+                              (dir / s["log"].get<std::string>()).string());
+  return summary;
+}
+
+}  // namespace delam::study

@@ -1,0 +1,724 @@
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <set>
+#include <sstream>
+
+#include "delam/common/error.hpp"
+#include "delam/compare/scores.hpp"
+#include "delam/scenario/scenario.hpp"
+#include "delam/scenario/toml_reader.hpp"
+#include "delam/study/study.hpp"
+
+namespace delam::study {
+namespace fs = std::filesystem;
+using scenario::TomlTable;
+
+const std::vector<ModelInfo>& known_models() {
+  // The extension point for new models: add a row here and its steps in the runner.
+  static const std::vector<ModelInfo> models = {
+      {"coarse", "coarse", false, "", "the native CG model (delam coarse run)"},
+      {"coarse-lammps", "coarse-lammps", true, "",
+       "the CG model as a LAMMPS deck (delam coarse export-lammps + lmp)"},
+      {"A", "atomistic-A", true, "A", "AIREBO graphene on an LJ wall (delam atomistic, model A)"},
+      {"B", "atomistic-B", true, "B",
+       "AIREBO graphene on frozen Tersoff Si (delam atomistic, model B)"},
+  };
+  return models;
+}
+
+const ModelInfo* find_model(const std::string& name) {
+  for (const ModelInfo& m : known_models())
+    if (m.name == name) return &m;
+  return nullptr;
+}
+
+const Case* Study::find_case(const std::string& n) const {
+  for (const Case& c : cases)
+    if (c.name == n) return &c;
+  return nullptr;
+}
+
+namespace {
+
+std::string model_list() {
+  std::string s;
+  for (const ModelInfo& m : known_models()) s += (s.empty() ? "" : ", ") + m.name;
+  return s;
+}
+
+/// A TOML value as TOML text (strings quoted), one line.
+std::string toml_text(const toml::node& n) {
+  std::ostringstream out;
+  if (auto s = n.as_string()) {
+    std::string q = "\"";
+    for (char c : s->get())
+      q += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+    return q + "\"";
+  }
+  if (auto a = n.as_array()) {
+    std::string s = "[";
+    for (std::size_t i = 0; i < a->size(); ++i) s += (i ? ", " : "") + toml_text(*a->get(i));
+    return s + "]";
+  }
+  if (auto f = n.as_floating_point()) return fmt::format("{}", f->get());
+  n.visit([&](const auto& v) { out << v; });
+  return one_line(out.str());
+}
+
+/// The label of an axis value in case names: a string as it is, otherwise the key's last part
+/// followed by the value, e.g. "layers2", "center_nm10_0".
+std::string default_label(const std::string& key, const toml::node& v) {
+  std::string text;
+  if (auto s = v.as_string()) {
+    text = s->get();
+  } else {
+    std::string last =
+        key.substr(key.find_last_of('.') == std::string::npos ? 0 : key.find_last_of('.') + 1);
+    if (auto b = last.find('['); b != std::string::npos) last = last.substr(0, b);
+    text = last + toml_text(v);
+  }
+  std::string out;
+  for (char c : text) {
+    if (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.' || c == '_')
+      out.push_back(c);
+    else if (c == ',' || c == ' ')
+      out.push_back('_');
+  }
+  std::string squeezed;
+  for (char c : out)
+    if (!(c == '_' && !squeezed.empty() && squeezed.back() == '_')) squeezed.push_back(c);
+  return squeezed;
+}
+
+struct Segment {
+  std::string name;
+  std::optional<std::size_t> index;
+};
+
+/// "particles[1].center_nm" -> {particles,1}, {center_nm}; empty when malformed.
+std::vector<Segment> split_key(const std::string& key) {
+  std::vector<Segment> out;
+  std::size_t start = 0;
+  while (start <= key.size()) {
+    std::size_t dot = key.find('.', start);
+    if (dot == std::string::npos) dot = key.size();
+    std::string part = key.substr(start, dot - start);
+    Segment seg;
+    if (auto b = part.find('['); b != std::string::npos) {
+      if (part.back() != ']') return {};
+      const std::string digits = part.substr(b + 1, part.size() - b - 2);
+      if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos) return {};
+      seg.index = std::stoul(digits);
+      part = part.substr(0, b);
+    }
+    if (part.empty()) return {};
+    for (char c : part)
+      if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return {};
+    seg.name = part;
+    out.push_back(seg);
+    start = dot + 1;
+    if (dot == key.size()) break;
+  }
+  return out;
+}
+
+/// Set `key` of the scenario table to `value`; returns an error text, empty on success.
+std::string set_key(toml::table& root, const std::string& key, const toml::node& value) {
+  const std::vector<Segment> segs = split_key(key);
+  if (segs.empty())
+    return "not a scenario key path (expected e.g. sheet.layers or particles[1].center_nm)";
+  toml::table* cur = &root;
+  for (std::size_t k = 0; k < segs.size(); ++k) {
+    const Segment& s = segs[k];
+    const bool last = k + 1 == segs.size();
+    if (s.index) {
+      toml::array* arr = cur->get_as<toml::array>(s.name);
+      if (!arr) return fmt::format("the base scenario has no [[{}]]", s.name);
+      if (*s.index >= arr->size())
+        return fmt::format("the base scenario has {} [[{}]] (indices 0 to {})", arr->size(), s.name,
+                           arr->size() == 0 ? 0 : arr->size() - 1);
+      if (last) {
+        value.visit([&](const auto& v) { arr->replace(arr->begin() + *s.index, v); });
+        return {};
+      }
+      cur = arr->get_as<toml::table>(*s.index);
+      if (!cur) return fmt::format("{}[{}] is not a table", s.name, *s.index);
+      continue;
+    }
+    if (last) {
+      value.visit([&](const auto& v) { cur->insert_or_assign(s.name, v); });
+      return {};
+    }
+    toml::node* next = cur->get(s.name);
+    if (!next) {
+      cur->insert(s.name, toml::table{});
+      next = cur->get(s.name);
+    }
+    cur = next->as_table();
+    if (!cur) return fmt::format("{} is not a table in the base scenario", s.name);
+  }
+  return {};
+}
+
+std::string serialize(const toml::table& t, const std::string& header) {
+  std::ostringstream out;
+  out << header << toml::toml_formatter(t) << "\n";
+  return out.str();
+}
+
+struct Axis {
+  std::string key;
+  int line = 0;
+  std::vector<const toml::node*> values;
+  std::vector<std::string> labels;
+  std::string path;  ///< for messages: "axes.sheet.boundary"
+  std::string file;
+  std::string value_text;
+};
+
+/// Collect axes from [axes]: dotted keys may be nested tables (sheet.boundary = [...]) or quoted
+/// ("particles[1].center_nm" = [...]); a value is an array of values or {values, labels}.
+void collect_axes(const toml::table& t, const std::string& prefix, const std::string& file,
+                  const std::string& where, std::vector<Axis>& out) {
+  for (auto&& [k, node] : t) {
+    const std::string key =
+        prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    const std::string path = where + "." + key;
+    const int line = static_cast<int>(k.source().begin.line);
+    Axis a;
+    a.key = key;
+    a.line = line;
+    a.path = path;
+    a.file = file;
+    a.value_text = toml_text(node);
+    const toml::array* values = nullptr;
+    const toml::array* labels = nullptr;
+    if (auto sub = node.as_table()) {
+      if (!sub->contains("values")) {
+        collect_axes(*sub, key, file, where, out);
+        continue;
+      }
+      for (auto&& [sk, sv] : *sub)
+        if (sk.str() != "values" && sk.str() != "labels")
+          throw InputError(file, static_cast<int>(sk.source().begin.line),
+                           path + "." + std::string(sk.str()), toml_text(sv),
+                           "unknown key (an axis table has values and labels)");
+      values = sub->get_as<toml::array>("values");
+      labels = sub->get_as<toml::array>("labels");
+      if (!values)
+        throw InputError(file, line, path + ".values", a.value_text, "expected an array of values");
+      if (sub->contains("labels") && !labels)
+        throw InputError(file, line, path + ".labels", a.value_text,
+                         "expected an array of strings");
+    } else {
+      values = node.as_array();
+      if (!values)
+        throw InputError(file, line, path, a.value_text,
+                         "an axis is an array of values (or a table {values, labels})");
+    }
+    if (values->empty())
+      throw InputError(file, line, path, a.value_text, "an axis needs at least one value");
+    for (const toml::node& v : *values) a.values.push_back(&v);
+    if (labels) {
+      if (labels->size() != values->size())
+        throw InputError(file, line, path + ".labels", toml_text(*labels),
+                         fmt::format("{} labels for {} values", labels->size(), values->size()));
+      for (const toml::node& l : *labels) {
+        auto s = l.as_string();
+        if (!s || s->get().empty())
+          throw InputError(file, line, path + ".labels", toml_text(*labels),
+                           "labels are non-empty strings");
+        a.labels.push_back(default_label("", l));
+        if (a.labels.back() != s->get())
+          throw InputError(
+              file, line, path + ".labels", toml_text(*labels),
+              "labels use only letters, digits, '-', '_' and '.' (they name directories)");
+      }
+    } else {
+      for (const toml::node& v : *values) a.labels.push_back(default_label(key, v));
+    }
+    if (key == "schema" || key == "name")
+      throw InputError(file, line, path, a.value_text,
+                       "not an axis: the schema is fixed and case names come from the axes");
+    std::set<std::string> seen;
+    for (const std::string& l : a.labels)
+      if (!seen.insert(l).second)
+        throw InputError(file, line, path, a.value_text,
+                         fmt::format("two values have the label \"{}\" (give labels)", l));
+    out.push_back(std::move(a));
+  }
+}
+
+/// Validate a case's scenario text with the scenario reader; on failure, name the study file,
+/// the line of the axis responsible (or of the group) and the reader's reason.
+void validate_case(const std::string& text, const std::string& case_name,
+                   const std::vector<Axis>& axes, const std::string& file, int group_line,
+                   const std::string& what) {
+  try {
+    (void)scenario::parse_scenario(text, fmt::format("case {}", case_name));
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    for (const Axis& a : axes) {
+      if (msg.find(": " + a.key + " = ") != std::string::npos ||
+          msg.find(" " + a.key + ":") != std::string::npos) {
+        const bool unknown = msg.find("unknown key") != std::string::npos;
+        throw InputError(file, a.line, a.path, a.value_text,
+                         unknown ? fmt::format("not a key of the scenario schema ({})", msg)
+                                 : fmt::format("{} {}: {}", what, case_name, msg));
+      }
+    }
+    throw InputError(file, group_line, fmt::format("{} {}: {}", what, case_name, msg));
+  }
+}
+
+std::string atomistic_model_of(const toml::table& t) {
+  if (auto a = t.get_as<toml::table>("atomistic"))
+    if (auto m = a->get_as<std::string>("model")) return m->get();
+  return "A";
+}
+
+/// Flatten [comparison.tolerances] into "table.key=value" (nested or quoted dotted keys).
+void collect_tolerances(const toml::table& t, const std::string& prefix, const std::string& file,
+                        const std::string& where, std::vector<std::string>& out) {
+  for (auto&& [k, node] : t) {
+    const std::string key =
+        prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    if (auto sub = node.as_table()) {
+      collect_tolerances(*sub, key, file, where, out);
+      continue;
+    }
+    const int line = static_cast<int>(k.source().begin.line);
+    std::string value;
+    if (auto f = node.as_floating_point())
+      value = fmt::format("{}", f->get());
+    else if (auto i = node.as_integer())
+      value = fmt::format("{}", i->get());
+    else if (auto s = node.as_string(); s && s->get() == "inf")
+      value = "inf";
+    else
+      throw InputError(file, line, where + "." + key, toml_text(node),
+                       "expected a number or \"inf\"");
+    const std::string assignment = key + "=" + value;
+    compare::Tolerances probe = compare::default_tolerances();
+    try {
+      compare::apply_tolerance_override(probe, assignment);
+    } catch (const Error& e) {
+      throw InputError(file, line, where + "." + key, toml_text(node),
+                       fmt::format("not a delam compare tolerance ({})", e.what()));
+    }
+    out.push_back(assignment);
+  }
+}
+
+fs::path resolve(const fs::path& dir, const std::string& p) {
+  fs::path q(p);
+  return q.is_absolute() ? q : fs::absolute(dir / q).lexically_normal();
+}
+
+void read_group(TomlTable& g, const toml::table& raw, const std::string& group_name,
+                const fs::path& dir, const std::string& file, const std::string& where, Study& st) {
+  // Base scenario: a path or an inline table.
+  toml::table base;
+  fs::path base_file;
+  const toml::node* sc = raw.get("scenario");
+  if (!sc)
+    throw InputError(file, g.line(),
+                     fmt::format("{}scenario: required key is missing (a path or an inline table)",
+                                 where.empty() ? "" : where + "."));
+  if (sc->is_string()) {
+    base_file = resolve(dir, g.string("scenario"));
+    std::ifstream in(base_file, std::ios::binary);
+    if (!in) g.fail("scenario", fmt::format("cannot open {}", base_file.string()));
+    std::ostringstream text;
+    text << in.rdbuf();
+    try {
+      (void)scenario::parse_scenario(text.str(), base_file.string());
+      base = toml::parse(text.str(), base_file.string());
+    } catch (const InputError& e) {
+      g.fail("scenario", fmt::format("the base scenario is invalid: {}", e.what()));
+    } catch (const toml::parse_error& e) {
+      g.fail("scenario", fmt::format("the base scenario is invalid: {}", e.description()));
+    }
+    st.inputs.push_back(base_file);
+  } else if (sc->is_table()) {
+    (void)g.table("scenario");
+    base = *sc->as_table();
+  } else {
+    g.fail("scenario", "expected a path (string) or an inline table");
+  }
+  const int scenario_line = g.line("scenario");
+
+  std::vector<std::string> models;
+  {
+    const toml::node* m = raw.get("models");
+    if (!m)
+      throw InputError(
+          file, g.line(),
+          fmt::format("{}models: required key is missing", where.empty() ? "" : where + "."));
+    (void)g.has("models");
+    auto arr = m->as_array();
+    if (!arr || arr->empty())
+      g.fail("models", fmt::format("expected a non-empty array of model names ({})", model_list()));
+    for (const toml::node& e : *arr) {
+      auto s = e.as_string();
+      if (!s) g.fail("models", "expected an array of model names (strings)");
+      if (!find_model(s->get()))
+        g.fail("models", fmt::format("unknown model \"{}\" (known: {})", s->get(), model_list()));
+      for (const std::string& x : models)
+        if (x == s->get()) g.fail("models", fmt::format("model \"{}\" listed twice", x));
+      models.push_back(s->get());
+    }
+  }
+  // Mark keys read through raw access.
+  const int combine = g.choice("combine", {"cross", "zip"}, 0);
+  std::vector<Axis> axes;
+  if (auto a = g.table("axes")) {
+    collect_axes(*raw.get_as<toml::table>("axes"), "", file,
+                 where.empty() ? "axes" : where + ".axes", axes);
+    // toml++ keeps keys sorted; cases are named in the order the axes appear in the file.
+    std::stable_sort(axes.begin(), axes.end(),
+                     [](const Axis& x, const Axis& y) { return x.line < y.line; });
+  }
+  // Unknown keys of the group (the root's own keys are checked by parse_study).
+  if (!where.empty())
+    for (auto&& [k, v] : raw) {
+      const std::string key(k.str());
+      if (key != "name" && key != "scenario" && key != "models" && key != "combine" &&
+          key != "axes")
+        throw InputError(file, static_cast<int>(k.source().begin.line), where + "." + key,
+                         toml_text(v), "unknown key");
+    }
+  if (combine == 1 && !axes.empty())
+    for (const Axis& a : axes)
+      if (a.values.size() != axes.front().values.size())
+        throw InputError(
+            file, a.line, a.path, a.value_text,
+            fmt::format("combine = \"zip\" needs axes of one length ({} has {}, {} has {})",
+                        axes.front().key, axes.front().values.size(), a.key, a.values.size()));
+
+  // Every combination: indices into each axis.
+  std::vector<std::vector<std::size_t>> combos;
+  if (axes.empty()) {
+    combos.push_back({});
+  } else if (combine == 1) {
+    for (std::size_t i = 0; i < axes.front().values.size(); ++i)
+      combos.push_back(std::vector<std::size_t>(axes.size(), i));
+  } else {
+    combos.push_back({});
+    for (const Axis& a : axes) {
+      std::vector<std::vector<std::size_t>> next;
+      for (const auto& c : combos)
+        for (std::size_t i = 0; i < a.values.size(); ++i) {
+          auto d = c;
+          d.push_back(i);
+          next.push_back(d);
+        }
+      combos = std::move(next);
+    }
+  }
+
+  for (const auto& combo : combos) {
+    Case c;
+    c.group = group_name;
+    c.models = models;
+    c.base_scenario = base_file;
+    std::vector<std::string> labels;
+    if (!group_name.empty()) labels.push_back(group_name);
+    toml::table t = base;
+    for (std::size_t k = 0; k < axes.size(); ++k) {
+      const Axis& a = axes[k];
+      const toml::node& v = *a.values[combo[k]];
+      labels.push_back(a.labels[combo[k]]);
+      c.axes.push_back({a.key, a.labels[combo[k]], toml_text(v)});
+    }
+    if (labels.empty()) labels.push_back(st.name);
+    c.name = fmt::format("{}", fmt::join(labels, "-"));
+    for (std::size_t k = 0; k < axes.size(); ++k) {
+      const std::string err = set_key(t, axes[k].key, *axes[k].values[combo[k]]);
+      if (!err.empty())
+        throw InputError(file, axes[k].line, axes[k].path, axes[k].value_text,
+                         fmt::format("not a key of the base scenario: {}", err));
+    }
+    t.insert_or_assign("name", c.name);
+    if (st.find_case(c.name))
+      throw InputError(
+          file, g.line(),
+          fmt::format("two cases are named \"{}\" (name the groups or label the axes)", c.name));
+    std::string header = fmt::format(
+        "# Case \"{}\" of study \"{}\" ({}), written by delam study; base scenario: {}\n", c.name,
+        st.name, file, base_file.empty() ? std::string("inline") : base_file.string());
+    for (const AxisSetting& s : c.axes) header += fmt::format("#   {} = {}\n", s.key, s.value);
+    c.scenario_text = serialize(t, header);
+    validate_case(c.scenario_text, c.name, axes, file, scenario_line, "case");
+    for (const std::string& m : models) {
+      const ModelInfo* info = find_model(m);
+      if (!info->atomistic_model.empty() && atomistic_model_of(t) != info->atomistic_model) {
+        toml::table v = t;
+        toml::table* a = v.get_as<toml::table>("atomistic");
+        if (!a) {
+          v.insert("atomistic", toml::table{});
+          a = v.get_as<toml::table>("atomistic");
+        }
+        a->insert_or_assign("model", info->atomistic_model);
+        const std::string text =
+            serialize(v, header + fmt::format("# model {}: atomistic.model = \"{}\"\n", m,
+                                              info->atomistic_model));
+        try {
+          (void)scenario::parse_scenario(text, fmt::format("case {} model {}", c.name, m));
+        } catch (const InputError& e) {
+          g.fail("models", fmt::format("model {} cannot run case {}: {}", m, c.name, e.what()));
+        }
+        c.model_scenarios[m] = text;
+      } else {
+        c.model_scenarios[m] = c.scenario_text;
+      }
+    }
+    st.cases.push_back(std::move(c));
+  }
+}
+
+void read_comparison(TomlTable& t, const toml::table& raw, const fs::path& dir,
+                     const std::string& file, Study& st) {
+  for (auto&& [k, v] : raw) {
+    static const std::set<std::string> allowed = {
+        "name",  "models",   "model",  "across",     "values",
+        "cases", "required", "reason", "tolerances", "tolerances_file"};
+    if (!allowed.count(std::string(k.str())))
+      throw InputError(file, static_cast<int>(k.source().begin.line), t.path(k.str()), toml_text(v),
+                       "unknown key");
+  }
+  const std::string rule = t.string("name");
+  if (rule.empty() || default_label("", toml::value<std::string>(rule)) != rule)
+    t.fail("name", "use only letters, digits, '-', '_' and '.' (it names directories)");
+  const bool required = t.boolean("required", true);
+  const std::string reason = t.string("reason", "");
+  if (!required && reason.empty())
+    t.fail("required", "a comparison that is not required says why (reason = \"...\")");
+  std::vector<std::string> tol;
+  if (auto tt = raw.get_as<toml::table>("tolerances"))
+    collect_tolerances(*tt, "", file, t.path("tolerances"), tol);
+  fs::path tol_file;
+  if (t.has("tolerances_file")) {
+    tol_file = resolve(dir, t.string("tolerances_file"));
+    try {
+      (void)compare::read_tolerances(tol_file);
+    } catch (const Error& e) {
+      t.fail("tolerances_file", e.what());
+    }
+    st.inputs.push_back(tol_file);
+  }
+  std::set<std::string> only;
+  if (auto arr = raw.get_as<toml::array>("cases")) {
+    for (const toml::node& e : *arr) {
+      auto s = e.as_string();
+      if (!s) t.fail("cases", "expected an array of case names");
+      if (!st.find_case(s->get()))
+        t.fail("cases", fmt::format("no case is named \"{}\"", s->get()));
+      only.insert(s->get());
+    }
+  } else if (raw.contains("cases")) {
+    t.fail("cases", "expected an array of case names");
+  }
+  auto model_named = [&](const std::string& key, const toml::node& n) {
+    auto s = n.as_string();
+    if (!s) t.fail(key, "expected a model name");
+    if (!find_model(s->get()))
+      t.fail(key, fmt::format("unknown model \"{}\" (known: {})", s->get(), model_list()));
+    return s->get();
+  };
+  auto runs = [](const Case& c, const std::string& m) {
+    for (const std::string& x : c.models)
+      if (x == m) return true;
+    return false;
+  };
+  const std::size_t before = st.comparisons.size();
+  Comparison proto;
+  proto.rule = rule;
+  proto.required = required;
+  proto.reason = reason;
+  proto.tolerances = tol;
+  proto.tolerances_file = tol_file;
+  proto.line = t.line();
+  if (raw.contains("models")) {
+    if (raw.contains("model") || raw.contains("across") || raw.contains("values"))
+      t.fail("models",
+             "give either models = [reference, other] (within a case) or model, across and values "
+             "(between cases)");
+    auto arr = raw.get_as<toml::array>("models");
+    if (!arr || arr->size() != 2) t.fail("models", "expected [reference model, other model]");
+    const std::string a = model_named("models", *arr->get(0)),
+                      b = model_named("models", *arr->get(1));
+    if (a == b) t.fail("models", "compare two different models (or use across for cases)");
+    for (const Case& c : st.cases) {
+      if (!only.empty() && !only.count(c.name)) continue;
+      if (!runs(c, a) || !runs(c, b)) continue;
+      Comparison x = proto;
+      x.id = rule + "." + c.name;
+      x.reference = {c.name, a};
+      x.other = {c.name, b};
+      st.comparisons.push_back(x);
+    }
+    if (st.comparisons.size() == before)
+      t.fail("models", fmt::format("no case runs both {} and {}", a, b));
+  } else if (raw.contains("across")) {
+    const std::string model = raw.contains("model") ? model_named("model", *raw.get("model")) : "";
+    if (model.empty())
+      throw InputError(file, t.line(),
+                       t.path("model") + ": required key is missing (the model both cases run)");
+    const std::string axis = t.string("across");
+    auto vals = raw.get_as<toml::array>("values");
+    if (!vals || vals->size() != 2)
+      throw InputError(file, t.line("values"), t.path("values"),
+                       vals ? toml_text(*vals) : "(missing)",
+                       "expected [reference value, other value] of the axis");
+    const std::string ref_value = toml_text(*vals->get(0)), other_value = toml_text(*vals->get(1));
+    bool axis_seen = false;
+    for (const Case& r : st.cases) {
+      if (!only.empty() && !only.count(r.name)) continue;
+      auto value_of = [&](const Case& c) -> std::optional<std::string> {
+        for (const AxisSetting& s : c.axes)
+          if (s.key == axis) return s.value;
+        return std::nullopt;
+      };
+      auto rv = value_of(r);
+      if (rv) axis_seen = true;
+      if (!rv || *rv != ref_value || !runs(r, model)) continue;
+      for (const Case& o : st.cases) {
+        if (o.group != r.group || &o == &r || !runs(o, model)) continue;
+        auto ov = value_of(o);
+        if (!ov || *ov != other_value) continue;
+        bool same_elsewhere = o.axes.size() == r.axes.size();
+        std::vector<std::string> rest;
+        for (std::size_t k = 0; same_elsewhere && k < r.axes.size(); ++k) {
+          if (r.axes[k].key == axis) continue;
+          same_elsewhere = r.axes[k].key == o.axes[k].key && r.axes[k].value == o.axes[k].value;
+          rest.push_back(r.axes[k].label);
+        }
+        if (!same_elsewhere) continue;
+        Comparison x = proto;
+        x.id = rest.empty() ? (r.group.empty() ? rule : rule + "." + r.group)
+                            : rule + "." + (r.group.empty() ? "" : r.group + "-") +
+                                  fmt::format("{}", fmt::join(rest, "-"));
+        x.reference = {r.name, model};
+        x.other = {o.name, model};
+        x.across_cases = true;
+        x.axis = axis;
+        st.comparisons.push_back(x);
+      }
+    }
+    if (!axis_seen) t.fail("across", "no case has this axis");
+    if (st.comparisons.size() == before)
+      t.fail("values", fmt::format("no pair of cases running {} differs only in {} from {} to {}",
+                                   model, axis, ref_value, other_value));
+  } else {
+    t.fail_table(
+        "give models = [reference, other] (within a case) or model, across and values (between "
+        "cases)");
+  }
+  (void)t.has("cases");
+}
+
+}  // namespace
+
+Study parse_study(const std::string& text, const std::string& origin, const fs::path& dir) {
+  toml::table root;
+  try {
+    root = toml::parse(text, origin);
+  } catch (const toml::parse_error& e) {
+    throw InputError(origin, static_cast<int>(e.source().begin.line),
+                     fmt::format("TOML syntax error: {}", e.description()));
+  }
+  TomlTable r(root, origin, "");
+  Study st;
+  st.file = origin;
+  st.text = text;
+  for (auto&& [k, v] : root) {
+    static const std::set<std::string> allowed = {
+        "schema", "name",       "description", "size",   "cluster_sized", "run", "measure",
+        "group",  "comparison", "scenario",    "models", "combine",       "axes"};
+    if (!allowed.count(std::string(k.str())))
+      throw InputError(origin, static_cast<int>(k.source().begin.line), std::string(k.str()),
+                       toml_text(v), "unknown key");
+  }
+  st.schema = static_cast<int>(r.integer("schema"));
+  if (st.schema != kStudySchema)
+    r.fail("schema",
+           fmt::format("unsupported study schema (this delam reads schema {})", kStudySchema));
+  st.name = r.string("name");
+  if (st.name.empty() || default_label("", toml::value<std::string>(st.name)) != st.name)
+    r.fail("name", "use only letters, digits, '-', '_' and '.' (it names files)");
+  st.description = r.string("description", "");
+  st.size = std::vector<std::string>{"smoke", "medium",
+                                     "paper"}[r.choice("size", {"smoke", "medium", "paper"}, 0)];
+  st.cluster_sized = r.boolean("cluster_sized", false);
+  if (auto run = r.table("run")) {
+    st.run.coarse_integrator = std::vector<std::string>{
+        "damped", "fast", "fire"}[run->choice("coarse_integrator", {"damped", "fast", "fire"}, 0)];
+    run->finish();
+  }
+  if (auto m = r.table("measure")) {
+    if (m->has("grid_spacing_A")) {
+      st.measure.grid_spacing_A = m->number("grid_spacing_A");
+      if (!(*st.measure.grid_spacing_A > 0)) m->fail("grid_spacing_A", "must be positive");
+    }
+    if (m->has("z_conformed_A")) st.measure.z_conformed_A = m->number("z_conformed_A");
+    m->finish();
+  }
+  const bool groups = root.contains("group");
+  const bool top = root.contains("scenario") || root.contains("models") || root.contains("axes");
+  if (groups && top)
+    throw InputError(
+        origin, r.line("group"),
+        "give either [[group]] tables or one top-level scenario/models/axes, not both");
+  if (groups) {
+    auto arr = root.get_as<toml::array>("group");
+    if (!arr) r.fail("group", "expected an array of tables ([[group]])");
+    std::vector<TomlTable> gs = r.tables("group");
+    for (std::size_t i = 0; i < gs.size(); ++i) {
+      const toml::table& raw = *arr->get_as<toml::table>(i);
+      const std::string name = gs[i].string("name");
+      if (name.empty() || default_label("", toml::value<std::string>(name)) != name)
+        gs[i].fail("name", "use only letters, digits, '-', '_' and '.' (it names directories)");
+      read_group(gs[i], raw, name, dir, origin, fmt::format("group[{}]", i), st);
+    }
+  } else if (top) {
+    (void)r.has("scenario");
+    read_group(r, root, "", dir, origin, "", st);
+  } else {
+    throw InputError(origin, 0, "scenario: required key is missing (or [[group]] tables)");
+  }
+  if (auto arr = root.get_as<toml::array>("comparison")) {
+    std::vector<TomlTable> cs = r.tables("comparison");
+    std::set<std::string> rules;
+    for (std::size_t i = 0; i < cs.size(); ++i) {
+      read_comparison(cs[i], *arr->get_as<toml::table>(i), dir, origin, st);
+      if (!rules.insert(st.comparisons.back().rule).second)
+        cs[i].fail("name", "two comparisons have this name");
+    }
+  } else if (root.contains("comparison")) {
+    r.fail("comparison", "expected an array of tables ([[comparison]])");
+  }
+  return st;
+}
+
+Study read_study(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string(), 0, "cannot open study file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_study(text.str(), file.string(), fs::absolute(file).parent_path());
+}
+
+fs::path default_validation_study() {
+  if (const char* d = std::getenv("DELAM_STUDIES_DIR"))
+    return fs::path(d) / "smoke-validation.toml";
+  return fs::path(DELAM_STUDIES_DIR) / "smoke-validation.toml";
+}
+
+}  // namespace delam::study
