@@ -460,6 +460,12 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
           fmt::format("LAMMPS executable '{}' not found (the study runs models in LAMMPS)", o.lmp));
     if (o.np > 1 && !find_executable(o.mpirun))
       throw Error(fmt::format("MPI launcher '{}' not found (needed for --np {})", o.mpirun, o.np));
+    // OpenMPI refuses root unless told; refuse before any work rather than fail every run.
+    if (o.np > 1 && ::geteuid() == 0 && !std::getenv("OMPI_ALLOW_RUN_AS_ROOT"))
+      throw Error(fmt::format("--np {} runs LAMMPS under {} as root, which OpenMPI refuses: set "
+                              "OMPI_ALLOW_RUN_AS_ROOT=1 and OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 (or "
+                              "run as a normal user, or --np 1)",
+                              o.np, o.mpirun));
     lammps = lammps_version(o.lmp);
   }
 
@@ -638,10 +644,33 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
       run += s == "running";
     }
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    // ETA: every step still to run is expected to take the mean wall time of the finished steps
+    // of its kind ("lammps", "measure", ...; of all kinds when none has finished yet), and the
+    // steps so far ran this many at a time on average.
     std::string eta = "ETA unknown";
-    if (finished_now > 0 && finished_now < to_run) {
-      const double left =
-          el / static_cast<double>(finished_now) * static_cast<double>(to_run - finished_now);
+    std::map<std::string, std::pair<double, int>> by_kind;
+    double all = 0, busy = 0;
+    int finished_steps = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const json& e = entry(m, plan.steps[i]);
+      if (selected[i] && (state[i] == "complete" || state[i] == "failed") && e["wall_s"].is_number()) {
+        auto& k = by_kind[plan.steps[i].kind];
+        k.first += e["wall_s"].get<double>();
+        ++k.second;
+        all += e["wall_s"].get<double>();
+        ++finished_steps;
+      }
+    }
+    if (finished_steps > 0 && finished_now < to_run) {
+      double work = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!selected[i] || (state[i] != "pending" && state[i] != "running")) continue;
+        auto it = by_kind.find(plan.steps[i].kind);
+        const double mean = it != by_kind.end() ? it->second.first / it->second.second : all / finished_steps;
+        work += state[i] == "running" ? mean / 2 : mean;
+      }
+      busy = std::clamp(all / std::max(el, 1e-9), 1.0, static_cast<double>(std::max(1, o.jobs)));
+      const double left = work / busy;
       eta = fmt::format("ETA {} (in {})", clock_in(left), fmt_duration(left));
     } else if (finished_now == to_run) {
       eta = "finished";
@@ -691,8 +720,10 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
           if (error_line.empty() &&
               (line.rfind("ERROR", 0) == 0 || line.rfind("delam: error:", 0) == 0))
             error_line = std::string(line);
-          tail.emplace_back(line);
-          if (tail.size() > 5) tail.erase(tail.begin());
+          // The first lines that say something (not rulers of dashes): the reason of a failure
+          // that printed no ERROR line (e.g. mpirun's own refusals).
+          if (tail.size() < 2 && line.find_first_not_of("-= *") != std::string_view::npos)
+            tail.emplace_back(line);
         });
         exit_code = r.exit_code;
         if (s.kind == "compare" && r.exit_code == 2 && r.term_signal == 0) {
@@ -702,7 +733,7 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
           reason = !error_line.empty()
                        ? error_line
                        : fmt::format("{} {}{}", fs::path(s.argv.front()).filename().string(),
-                                     r.describe(), tail.empty() ? "" : ": " + tail.back());
+                                     r.describe(), tail.empty() ? "" : ": " + fmt::format("{}", fmt::join(tail, " ")));
         } else if (s.kind == "lammps") {
           // The exported deck ran: its run directory now holds the final state.
           if (!fs::exists(dir / s.output)) {

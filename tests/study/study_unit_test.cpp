@@ -68,7 +68,7 @@ TEST(StudyFile, ZippedAxesPairValues) {
                    2.0);
   EXPECT_NE(error_of(study("models = [\"coarse\"]\ncombine = \"zip\"\n",
                            "[axes]\nsheet.layers = [1, 2]\ncoarse.mass = [1.0, 2.0, 3.0]\n"))
-                .find("study.toml:23: axes.coarse.mass"),
+                .find("study.toml:21: axes.coarse.mass"),
             std::string::npos);
 }
 
@@ -112,13 +112,13 @@ TEST(StudyFile, RefusalsNameFileLineAndKey) {
   const std::vector<Case> cases = {
       {study(models + "colour = 1\n"), "study.toml:4: colour = 1: unknown key"},
       {study(models, "[axes]\nsheet.boundry = [\"open\"]\n"),
-       "study.toml:20: axes.sheet.boundry = [\"open\"]: not a key of the scenario schema"},
+       "study.toml:19: axes.sheet.boundry = [\"open\"]: not a key of the scenario schema"},
       {study(models, "[axes]\n\"particles[2].center_nm\" = [[1.0, 1.0]]\n"),
        "the base scenario has 2 [[particles]]"},
       {study(models, "[axes]\nsheet.layers = [1, 0]\n"),
-       "study.toml:20: axes.sheet.layers = [1, 0]: case layers0: case layers0:"},
+       "study.toml:19: axes.sheet.layers = [1, 0]: case layers0: case layers0:10: sheet.layers = 0: must be"},
       {study("models = [\"coarse\", \"fvk2\"]\n"),
-       "study.toml:3: models = [\"coarse\", \"fvk2\"]: unknown model \"fvk2\" (known: coarse, "
+       "study.toml:3: models = [ 'coarse', 'fvk2' ]: unknown model \"fvk2\" (known: coarse, "
        "coarse-lammps, A, B)"},
       {study(models, "[[comparison]]\nname = \"x\"\nmodels = [\"coarse\", \"A\"]\n"),
        "no case runs both coarse and A"},
@@ -136,7 +136,7 @@ TEST(StudyFile, RefusalsNameFileLineAndKey) {
              "[axes]\nsheet.layers = [1, 2]\n[[comparison]]\nname = \"x\"\nmodel = "
              "\"coarse\"\nacross = \"sheet.layers\"\nvalues = [1, "
              "2]\n[comparison.tolerances]\n\"height.rmse\" = 1.0\n"),
-       "comparison[0].tolerances.height.rmse = 1.0: not a delam compare tolerance"},
+       "study.toml:26: comparison[0].tolerances.height.rmse = 1: not a delam compare tolerance"},
       {"schema = 2\nname = \"s\"\n", "study.toml:1: schema = 2: unsupported study schema"},
   };
   for (const Case& c : cases) {

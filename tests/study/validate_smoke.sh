@@ -5,6 +5,10 @@
 set -euo pipefail
 delam=$1 src=$2 work=$3
 rm -rf "$work" && mkdir -p "$work"
+# LAMMPS runs on 2 MPI ranks; OpenMPI refuses root unless told (CI containers run as root).
+if [ "$(id -u)" -eq 0 ]; then
+  export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+fi
 start=$(date +%s)
 status=0
 "$delam" validate -o "$work/study" --junit "$work/junit.xml" || status=$?
