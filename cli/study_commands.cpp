@@ -150,7 +150,9 @@ void add_study_commands(CLI::App& app, int argc, char** argv) {
         ->check(CLI::PositiveNumber);
     emit->add_option("--threads", o->threads, "threads per native CG run (--cpus-per-task)")
         ->check(CLI::PositiveNumber);
-    emit->add_option("--mpirun", o->mpirun, "MPI launcher inside the allocation (default srun)");
+    emit->add_option(
+        "--mpirun", o->mpirun,
+        "MPI launcher inside the allocation, called as LAUNCHER -np N (default mpirun)");
     emit->add_option("--study-dir", *study_dir, "where the study writes (default: DIR/study)");
     emit->add_option("--delam", *delam_path, "the delam binary on the cluster (default: this one)");
     emit->callback([=] {

@@ -358,13 +358,15 @@ json& entry(json& m, const Step& s) {
 
 void update_case_status(json& m) {
   for (json& c : m["cases"]) {
-    bool all = true, failed = false, running = false;
+    bool all = true, failed = false, running = false, started = false;
     for (const json& s : c["steps"]) {
       const std::string st = s["status"];
       all = all && st == "complete";
       failed = failed || st == "failed" || st == "skipped";
       running = running || st == "running";
+      started = started || st == "complete";
     }
+    running = running || (started && !all);
     c["status"] = all ? "complete" : failed ? "failed" : running ? "running" : "pending";
   }
 }
@@ -462,10 +464,11 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
       throw Error(fmt::format("MPI launcher '{}' not found (needed for --np {})", o.mpirun, o.np));
     // OpenMPI refuses root unless told; refuse before any work rather than fail every run.
     if (o.np > 1 && ::geteuid() == 0 && !std::getenv("OMPI_ALLOW_RUN_AS_ROOT"))
-      throw Error(fmt::format("--np {} runs LAMMPS under {} as root, which OpenMPI refuses: set "
-                              "OMPI_ALLOW_RUN_AS_ROOT=1 and OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 (or "
-                              "run as a normal user, or --np 1)",
-                              o.np, o.mpirun));
+      throw Error(
+          fmt::format("--np {} runs LAMMPS under {} as root, which OpenMPI refuses: set "
+                      "OMPI_ALLOW_RUN_AS_ROOT=1 and OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 (or "
+                      "run as a normal user, or --np 1)",
+                      o.np, o.mpirun));
     lammps = lammps_version(o.lmp);
   }
 
@@ -653,7 +656,8 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
     int finished_steps = 0;
     for (std::size_t i = 0; i < n; ++i) {
       const json& e = entry(m, plan.steps[i]);
-      if (selected[i] && (state[i] == "complete" || state[i] == "failed") && e["wall_s"].is_number()) {
+      if (selected[i] && (state[i] == "complete" || state[i] == "failed") &&
+          e["wall_s"].is_number()) {
         auto& k = by_kind[plan.steps[i].kind];
         k.first += e["wall_s"].get<double>();
         ++k.second;
@@ -666,7 +670,8 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
       for (std::size_t i = 0; i < n; ++i) {
         if (!selected[i] || (state[i] != "pending" && state[i] != "running")) continue;
         auto it = by_kind.find(plan.steps[i].kind);
-        const double mean = it != by_kind.end() ? it->second.first / it->second.second : all / finished_steps;
+        const double mean =
+            it != by_kind.end() ? it->second.first / it->second.second : all / finished_steps;
         work += state[i] == "running" ? mean / 2 : mean;
       }
       busy = std::clamp(all / std::max(el, 1e-9), 1.0, static_cast<double>(std::max(1, o.jobs)));
@@ -716,7 +721,7 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
           save();
         };
         ProcessResult r = run_process(s.argv, po, [&](std::string_view line) {
-          log << line << '\n';
+          log << line << std::endl;  // flushed: users tail the logs of running steps
           if (error_line.empty() &&
               (line.rfind("ERROR", 0) == 0 || line.rfind("delam: error:", 0) == 0))
             error_line = std::string(line);
@@ -732,8 +737,9 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
           status = "failed";
           reason = !error_line.empty()
                        ? error_line
-                       : fmt::format("{} {}{}", fs::path(s.argv.front()).filename().string(),
-                                     r.describe(), tail.empty() ? "" : ": " + fmt::format("{}", fmt::join(tail, " ")));
+                       : fmt::format(
+                             "{} {}{}", fs::path(s.argv.front()).filename().string(), r.describe(),
+                             tail.empty() ? "" : ": " + fmt::format("{}", fmt::join(tail, " ")));
         } else if (s.kind == "lammps") {
           // The exported deck ran: its run directory now holds the final state.
           if (!fs::exists(dir / s.output)) {
@@ -830,7 +836,8 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
       }
       if (started) continue;
       if (running == 0 && !pending_left) break;
-      cv.wait(lock);
+      // A progress line at least every 30 s, also while long steps run.
+      if (cv.wait_for(lock, std::chrono::seconds(30)) == std::cv_status::timeout) progress();
     }
   }
   for (auto& w : workers) w.join();

@@ -116,7 +116,8 @@ TEST(StudyFile, RefusalsNameFileLineAndKey) {
       {study(models, "[axes]\n\"particles[2].center_nm\" = [[1.0, 1.0]]\n"),
        "the base scenario has 2 [[particles]]"},
       {study(models, "[axes]\nsheet.layers = [1, 0]\n"),
-       "study.toml:19: axes.sheet.layers = [1, 0]: case layers0: case layers0:10: sheet.layers = 0: must be"},
+       "study.toml:19: axes.sheet.layers = [1, 0]: case layers0: case layers0:10: sheet.layers = "
+       "0: must be"},
       {study("models = [\"coarse\", \"fvk2\"]\n"),
        "study.toml:3: models = [ 'coarse', 'fvk2' ]: unknown model \"fvk2\" (known: coarse, "
        "coarse-lammps, A, B)"},

@@ -20,7 +20,9 @@ struct SlurmOptions {
   int threads = 1;                        ///< threads per native CG run
   std::filesystem::path delam;            ///< delam on the cluster (default: this binary)
   std::filesystem::path study_dir;        ///< where the study writes (default: DIR/study)
-  std::string lmp = "lmp", mpirun = "srun";
+  /// Launcher of the LAMMPS ranks inside the allocation ("mpirun -np N": OpenMPI reads the
+  /// Slurm allocation).
+  std::string lmp = "lmp", mpirun = "mpirun";
 };
 
 /// Write DIR/run-cases.sbatch, DIR/collect.sbatch and DIR/submit.sh (DIR must not exist or be
