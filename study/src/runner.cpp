@@ -648,8 +648,8 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
     }
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     // ETA: every step still to run is expected to take the mean wall time of the finished steps
-    // of its kind ("lammps", "measure", ...; of all kinds when none has finished yet), and the
-    // steps so far ran this many at a time on average.
+    // of its model and kind ("A/run", "coarse/measure", ...; of all steps when none has finished
+    // yet), and the steps so far ran this many at a time on average.
     std::string eta = "ETA unknown";
     std::map<std::string, std::pair<double, int>> by_kind;
     double all = 0, busy = 0;
@@ -658,7 +658,7 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
       const json& e = entry(m, plan.steps[i]);
       if (selected[i] && (state[i] == "complete" || state[i] == "failed") &&
           e["wall_s"].is_number()) {
-        auto& k = by_kind[plan.steps[i].kind];
+        auto& k = by_kind[plan.steps[i].model + "/" + plan.steps[i].kind];
         k.first += e["wall_s"].get<double>();
         ++k.second;
         all += e["wall_s"].get<double>();
@@ -669,7 +669,7 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
       double work = 0;
       for (std::size_t i = 0; i < n; ++i) {
         if (!selected[i] || (state[i] != "pending" && state[i] != "running")) continue;
-        auto it = by_kind.find(plan.steps[i].kind);
+        auto it = by_kind.find(plan.steps[i].model + "/" + plan.steps[i].kind);
         const double mean =
             it != by_kind.end() ? it->second.first / it->second.second : all / finished_steps;
         work += state[i] == "running" ? mean / 2 : mean;
