@@ -114,8 +114,9 @@ def main():
             with open(mf) as f:
                 hc = find_key(json.load(f), "center_height_A")
             if isinstance(hc, (int, float)):
-                points.setdefault(model, {}).setdefault(n, []).append((s, hc))
-    for model, by_n in points.items():
+                # Spacings are compared only within a group (one base scenario).
+                points.setdefault((case.get("group", ""), model), {}).setdefault(n, []).append((s, hc))
+    for (group, model), by_n in points.items():
         spacings = {s for pts in by_n.values() for s, _ in pts}
         if len(spacings) < 2:
             continue
@@ -128,18 +129,19 @@ def main():
                 axes[0][1].plot([p[0] / n ** 0.25 for p in pts], [p[1] for p in pts], "o-", label=f"n = {n}")
         axes[0][0].set_xlabel("particle spacing s (nm)")
         axes[0][0].set_ylabel("centre height (A)")
-        axes[0][0].set_title(f"{model}: centre height against spacing")
+        label = f"{group} / {model}" if group else model
+        axes[0][0].set_title(f"{label}: centre height against spacing")
         axes[0][0].legend()
         if collapse:
             axes[0][1].set_xlabel("s / n^(1/4) (nm)")
             axes[0][1].set_ylabel("centre height (A)")
-            axes[0][1].set_title(f"{model}: collapse with s / n^(1/4)")
+            axes[0][1].set_title(f"{label}: collapse with s / n^(1/4)")
             axes[0][1].legend()
         fig.tight_layout()
-        name = f"study-center-height-{model}.png"
+        name = f"study-center-height-{group + '-' if group else ''}{model}.png"
         fig.savefig(os.path.join(out, name), dpi=100)
         plt.close(fig)
-        made.append((name, f"{model}: height at the centre of the particle group against the particle spacing s per layer count n" + (", and against s / n^(1/4)" if collapse else "")))
+        made.append((name, f"{label}: height at the centre of the particle group against the particle spacing s per layer count n" + (", and against s / n^(1/4)" if collapse else "")))
 
     # Ridges per particle over every measured run.
     counts = []
