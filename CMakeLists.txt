@@ -34,6 +34,7 @@ add_subdirectory(scalar)
 add_subdirectory(compare)
 add_subdirectory(atomistic)
 add_subdirectory(properties)
+add_subdirectory(study)
 add_subdirectory(cli)
 
 if(DELAM_BUILD_TESTS)

@@ -13,6 +13,7 @@ packages=(
   libopencv-dev libopencv-contrib-dev
   python3-ase python3-mdanalysis python3-h5py python3-numpy python3-matplotlib
   python3-vtk9 python3-meshio
+  libssl-dev chromium
 )
 
 missing=()
