@@ -263,7 +263,7 @@ TEST(DumpReader, BadInputNamesFileAndLine) {
         {"inverted.dump:6: box dimension x has hi < lo"});
   check(
       "inverted_y.dump",
-      "ITEM: TIMESTEP\n0\nITEM: UNITS\nmetal\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp pp\n"
+      "ITEM: UNITS\nmetal\nITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp pp\n"
       "0 1\n10 0\n0 10\nITEM: ATOMS id x y z\n1 0 0 0\n",
       {"inverted_y.dump:9: box dimension y has hi < lo"});
   // Unsorted ids: the duplicate is cited at its second row, with the first.
