@@ -73,6 +73,12 @@ GrapheneLattice graphene_lattice(const scenario::Scenario& s) {
     atoms += 8 * (lx + margin) * (ly + margin) * (si.thickness_nm * 10) /
              (si.lattice * si.lattice * si.lattice);
   }
+  const double cells_along = std::max(lx / lat.cell_x(), ly / lat.cell_y());
+  if (!(cells_along <= static_cast<double>(kMaxAtomisticAtoms)))
+    fail(s, "sheet.size_nm", fmt::format("[{}, {}]", s.sheet.size_nm.x, s.sheet.size_nm.y),
+         fmt::format("the atomistic sheet would have {:.3g} cells along one side, more than the "
+                     "limit of {} atoms",
+                     cells_along, kMaxAtomisticAtoms));
   if (!(atoms <= static_cast<double>(kMaxAtomisticAtoms)))
     fail(s, "sheet.size_nm", fmt::format("[{}, {}]", s.sheet.size_nm.x, s.sheet.size_nm.y),
          fmt::format("the atomistic model {} would have {:.3g} atoms (~{} at ~{} bytes each), more "

@@ -228,6 +228,14 @@ void check_lattice_size(const Scenario& s, TomlTable& sheet, std::optional<TomlT
            (s.sheet.size_nm.y * 10 / (spacing * std::sqrt(3.0) / 2));
   };
   const double count = count_at(a);
+  // Each dimension alone must fit too: a 1e9 x 1e-3 nm strip has few particles but a row count
+  // beyond int (coarse_lattice would overflow before its 4 x 4 check).
+  const double longest =
+      std::max(s.sheet.size_nm.x, s.sheet.size_nm.y) * 10 / (a * std::sqrt(3.0) / 2);
+  if (!(longest <= static_cast<double>(kMaxCoarseParticles)))
+    sheet.fail("size_nm", fmt::format("the coarse lattice (a = {} A) would have {:.3g} particles "
+                                      "along one side, more than the limit of {} particles",
+                                      a, longest, kMaxCoarseParticles));
   if (!(count <= static_cast<double>(kMaxCoarseParticles))) {
     const std::string why = fmt::format(
         "the coarse lattice (a = {} A) would have {:.3g} particles (~{} at ~{} bytes each), more "
