@@ -222,32 +222,33 @@ void check_diameter(TomlTable& t, std::string_view key, double diameter_nm,
 /// integer is formed: refused beyond kMaxCoarseParticles, naming the key that sets it, the count
 /// and the memory it would take.
 void check_lattice_size(const Scenario& s, TomlTable& sheet, std::optional<TomlTable>& coarse) {
-  const double a = s.coarse.lattice;
-  auto count_at = [&](double spacing) {
-    return (s.sheet.size_nm.x * 10 / spacing) *
-           (s.sheet.size_nm.y * 10 / (spacing * std::sqrt(3.0) / 2));
+  const double limit = static_cast<double>(kMaxCoarseParticles);
+  // Why a lattice of spacing `a` is too large ("" when it is not). Each side alone must fit too:
+  // a 1e9 x 1e-3 nm strip has few particles but a row count beyond int (coarse_lattice would
+  // overflow before its 4 x 4 check).
+  auto too_large = [&](double a) -> std::string {
+    const double rows = a * std::sqrt(3.0) / 2;
+    const double count = (s.sheet.size_nm.x * 10 / a) * (s.sheet.size_nm.y * 10 / rows);
+    const double longest = std::max(s.sheet.size_nm.x * 10 / a, s.sheet.size_nm.y * 10 / rows);
+    if (!(longest <= limit))
+      return fmt::format(
+          "the coarse lattice (a = {} A) would have {:.3g} particles along one "
+          "side, more than the limit of {} particles",
+          a, longest, kMaxCoarseParticles);
+    if (!(count <= limit))
+      return fmt::format(
+          "the coarse lattice (a = {} A) would have {:.3g} particles (~{} at ~{} bytes each), "
+          "more than the limit of {} particles (~{})",
+          a, count, format_bytes(count * kCoarseBytesPerParticle), kCoarseBytesPerParticle,
+          kMaxCoarseParticles, format_bytes(limit * kCoarseBytesPerParticle));
+    return {};
   };
-  const double count = count_at(a);
-  // Each dimension alone must fit too: a 1e9 x 1e-3 nm strip has few particles but a row count
-  // beyond int (coarse_lattice would overflow before its 4 x 4 check).
-  const double longest =
-      std::max(s.sheet.size_nm.x, s.sheet.size_nm.y) * 10 / (a * std::sqrt(3.0) / 2);
-  if (!(longest <= static_cast<double>(kMaxCoarseParticles)))
-    sheet.fail("size_nm", fmt::format("the coarse lattice (a = {} A) would have {:.3g} particles "
-                                      "along one side, more than the limit of {} particles",
-                                      a, longest, kMaxCoarseParticles));
-  if (!(count <= static_cast<double>(kMaxCoarseParticles))) {
-    const std::string why = fmt::format(
-        "the coarse lattice (a = {} A) would have {:.3g} particles (~{} at ~{} bytes each), more "
-        "than the limit of {} particles (~{})",
-        a, count, format_bytes(count * kCoarseBytesPerParticle), kCoarseBytesPerParticle,
-        kMaxCoarseParticles, format_bytes(kMaxCoarseParticles * kCoarseBytesPerParticle));
-    const bool lattice_given = coarse && coarse->has("lattice");
-    if (lattice_given &&
-        count_at(CoarseParams{}.lattice) <= static_cast<double>(kMaxCoarseParticles))
-      coarse->fail("lattice", why);
-    sheet.fail("size_nm", why);
-  }
+  const std::string why = too_large(s.coarse.lattice);
+  if (why.empty()) return;
+  // Name coarse.lattice when it was written and the default spacing would have been fine.
+  if (coarse && coarse->has("lattice") && too_large(CoarseParams{}.lattice).empty())
+    coarse->fail("lattice", why);
+  sheet.fail("size_nm", why);
 }
 
 void check_nucleus(TomlTable& t, const Nucleus& n, const SheetLattice& lat) {

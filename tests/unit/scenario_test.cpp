@@ -250,7 +250,7 @@ TEST(Scenario, SheetBeyondTheCoarseParticleLimitIsRefusedWithCountAndBytes) {
   const std::string strip = error_of("schema = 1\nname = \"t\"\n[sheet]\nsize_nm = [1e9, 1e-3]\n");
   EXPECT_NE(
       strip.find("case.toml:4: sheet.size_nm = [ 1000000000.0, 0.001 ]: the coarse lattice (a "
-                 "= 5 A) would have 2.31e+09 particles along one side"),
+                 "= 5 A) would have 2e+09 particles along one side"),
       std::string::npos)
       << strip;
   const std::string lattice = error_of(std::string(kBase) + "[coarse]\nlattice = 1e-6\n");
