@@ -60,7 +60,9 @@ struct Reader {
     const auto n = get<std::uint64_t>();
     if (n > (in.size() - pos) / sizeof(T)) fail("truncated array");
     std::vector<T> v(n);
-    std::memcpy(v.data(), in.data() + pos, n * sizeof(T));
+    // No memcpy for an empty array: v.data() may be null, and memcpy(nullptr, ..., 0) is
+    // undefined behaviour (UBSan, DELAM_SANITIZE=ON).
+    if (n > 0) std::memcpy(v.data(), in.data() + pos, n * sizeof(T));
     pos += n * sizeof(T);
     return v;
   }
