@@ -14,36 +14,6 @@
 namespace delam::cli {
 namespace {
 
-/// A finite number (CLI11 parses "nan" and "inf" as doubles).
-CLI::Validator finite_number() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        try {
-          std::size_t used = 0;
-          const double v = std::stod(text, &used);
-          if (used == text.size() && std::isfinite(v)) return {};
-        } catch (const std::exception&) {
-        }
-        return fmt::format("{} is not a finite number", text);
-      },
-      "FINITE");
-}
-
-/// A positive finite number.
-CLI::Validator positive_finite() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        try {
-          std::size_t used = 0;
-          const double v = std::stod(text, &used);
-          if (used == text.size() && std::isfinite(v) && v > 0) return {};
-        } catch (const std::exception&) {
-        }
-        return fmt::format("{} is not a positive finite number", text);
-      },
-      "POSITIVE");
-}
-
 struct MeasureArgs {
   std::string scenario, model, label, sheet_types, pair, out;
   std::int64_t frame = -1;
