@@ -720,7 +720,23 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
           entry(m, s)["pid"] = pid;
           save();
         };
-        ProcessResult r = run_process(s.argv, po, [&](std::string_view line) {
+        // A step killed with the study (kill -9) leaves its staging directory, which every delam
+        // command refuses to overwrite: a coarse run continues from it (--resume, the same final
+        // state); any other step's incomplete output, the study's own, is made again.
+        std::vector<std::string> argv = s.argv;
+        const fs::path staging = dir / (s.output.string() + ".partial");
+        if (fs::exists(staging)) {
+          const bool coarse_run = argv.size() > 2 && argv[1] == "coarse" && argv[2] == "run";
+          if (coarse_run && fs::exists(staging / "scenario.toml")) {
+            argv.push_back("--resume");
+            log << "# continuing the interrupted run in " << rel(staging) << " (--resume)\n";
+          } else {
+            fs::remove_all(staging);
+            log << "# removed the incomplete output " << rel(staging)
+                << " of an interrupted step\n";
+          }
+        }
+        ProcessResult r = run_process(argv, po, [&](std::string_view line) {
           log << line << std::endl;  // flushed: users tail the logs of running steps
           if (error_line.empty() &&
               (line.rfind("ERROR", 0) == 0 || line.rfind("delam: error:", 0) == 0))

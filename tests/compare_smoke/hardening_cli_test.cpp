@@ -90,7 +90,7 @@ TEST_F(CompareHardening, AbsurdValuesAreRefusedUpFrontInOneLine) {
                         "--label = ../../x: a label names");
   expect_one_line_error(delam({"measure", "cg", "-o", "m1", "--model", "atomistic-C"}),
                         "--model = atomistic-C: unknown model (known: coarse, coarse-lammps, "
-                        "atomistic-A, atomistic-B)");
+                        "atomistic-A, atomistic-B, scalar)");
   EXPECT_FALSE(fs::exists(path("m1")));
   for (const char* v : {"nan", "inf", "-nan"}) {
     const auto out = delam({"measure", "cg", "-o", "m1", "--z-conformed", v});
@@ -100,7 +100,10 @@ TEST_F(CompareHardening, AbsurdValuesAreRefusedUpFrontInOneLine) {
   for (const char* v : {"-1", "0", "nan"}) {
     const auto out = delam({"measure", "cg", "-o", "m1", "--profile-step", v});
     EXPECT_FALSE(out.result.ok()) << v;
-    EXPECT_NE(out.output.find("not a positive finite number"), std::string::npos) << out.output;
+    // One line naming the option, the value and what is allowed (above 0, finite).
+    EXPECT_NE(out.output.find(std::string("--profile-step = ") + v), std::string::npos)
+        << out.output;
+    EXPECT_NE(out.output.find("allowed: above 0"), std::string::npos) << out.output;
   }
   EXPECT_FALSE(fs::exists(path("m1")));
 }

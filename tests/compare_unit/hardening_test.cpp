@@ -106,7 +106,7 @@ TEST(RunDirectory, UnknownModelsAreRefusedWithTheKnownOnes) {
   const fs::path run = make_run(dir, m);
   std::string e = error_of([&] { compare::load_run(run, {}); });
   EXPECT_NE(e.find("run.json: model = coarse-lamps: unknown model (known: coarse, coarse-lammps, "
-                   "atomistic-A, atomistic-B)"),
+                   "atomistic-A, atomistic-B, scalar)"),
             std::string::npos)
       << e;
   m.model = "coarse";
@@ -116,7 +116,7 @@ TEST(RunDirectory, UnknownModelsAreRefusedWithTheKnownOnes) {
   e = error_of([&] { compare::load_run(run, o); });
   EXPECT_EQ(e,
             "--model = atomistic-C: unknown model (known: coarse, coarse-lammps, atomistic-A, "
-            "atomistic-B)");
+            "atomistic-B, scalar)");
   o.model = "coarse";
   EXPECT_EQ(compare::load_run(run, o).sheet.model, "coarse");
 }

@@ -214,27 +214,28 @@ TEST_F(AnalyticDumps, AShiftedAndRotatedCopyIsRegisteredBack) {
 }
 
 TEST(AtomisticModelB, SheetTypeIsSelectedAndZConformedIsTheSiliconTopPlusContact) {
-  // A graphene sheet (type 1) lying 2.1 A above a Si slab's top layer at z = 7.35 A (type 2),
-  // with a bump; written by LAMMPS with the type column.
+  // A graphene sheet (type 1) lying 1.8 A (as in model B runs) above a Si slab's top layer (type
+  // 2), with a bump; written by LAMMPS with the type column. delam's frame: the top Si layer at z =
+  // 0 (a sheet 9 A above z = 0 would count as not attached).
   TempDir dir("delam-xval-model-b");
   const std::string toml = scenario_text("modelb", 20, 20, false);
   const auto s = scenario::parse_scenario(toml, "modelb");
   const compare::SheetState sheet = graphene_sheet(
-      s, [](double x, double y) { return 6 * std::exp(-(x * x + y * y) / 500.0); }, 9.45);
+      s, [](double x, double y) { return 6 * std::exp(-(x * x + y * y) / 500.0); }, 1.8);
   io::LammpsData d = sheet_data(sheet, s);
   d.atom_types = 2;
   d.masses = {12.011, 28.0855};
   std::int64_t id = static_cast<std::int64_t>(d.atoms.size()) + 1;
   for (double x = -100; x < 100; x += 3.84)
     for (double y = -100; y < 100; y += 3.84)
-      for (double z : {7.35, 5.43, 3.51}) {
+      for (double z : {0.0, -1.92, -3.84}) {
         io::DataAtom a;
         a.id = id++;
         a.type = 2;
         a.x = {x, y, z};
         d.atoms.push_back(a);
       }
-  d.box.lo.z = 0;
+  d.box.lo.z = -8;
   write_text(dir / "modelb.toml", toml);
   write_text(dir / "b.data", io::format_lammps_data(d));
   write_text(dir / "in.b",
@@ -246,7 +247,7 @@ TEST(AtomisticModelB, SheetTypeIsSelectedAndZConformedIsTheSiliconTopPlusContact
   o.load.model = "atomistic-B";
   const auto r = compare::measure_run(dir / "b.dump", o);
   EXPECT_EQ(r.run.sheet.ids.size(), sheet.ids.size());
-  EXPECT_NEAR(r.m.field.z_conformed_A, 9.45, 1e-4);  // %g in the dump
+  EXPECT_NEAR(r.m.field.z_conformed_A, 1.8, 1e-4);  // %g in the dump
   EXPECT_NEAR(r.m.wrinkles.max_height_A, 6, 0.05);
   ASSERT_FALSE(r.run.sheet.notes.empty());
   EXPECT_NE(r.run.sheet.notes[0].find("type(s) 1 of types 1,2"), std::string::npos)
@@ -254,7 +255,7 @@ TEST(AtomisticModelB, SheetTypeIsSelectedAndZConformedIsTheSiliconTopPlusContact
   // The data file route picks carbon by its mass.
   const auto rd = compare::measure_run(dir / "b.data", o);
   EXPECT_EQ(rd.run.sheet.ids.size(), sheet.ids.size());
-  EXPECT_NEAR(rd.m.field.z_conformed_A, 9.45, 1e-4);
+  EXPECT_NEAR(rd.m.field.z_conformed_A, 1.8, 1e-4);
 }
 
 }  // namespace

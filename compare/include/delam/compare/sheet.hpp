@@ -61,7 +61,7 @@ struct LoadOptions {
 
 /// The model names a run can carry (run.json "model", --model).
 inline constexpr const char* kKnownModels[] = {"coarse", "coarse-lammps", "atomistic-A",
-                                               "atomistic-B"};
+                                               "atomistic-B", "scalar"};
 
 /// Throws delam::Error "KEY = VALUE: unknown model (known: ...)" unless `model` is empty or one
 /// of kKnownModels; `where` prefixes the message (a file, or empty for a command-line option).
