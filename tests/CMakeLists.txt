@@ -136,6 +136,12 @@ add_test(NAME coarse_vtu_readers
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/vtu-python)
 set_tests_properties(coarse_vtu_readers PROPERTIES LABELS "smoke;python" TIMEOUT 300)
 
+# final.vtu of a scalar run read by VTK and meshio (the same io::write_vtu, quad cells)
+add_test(NAME scalar_vtu_readers
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/check_scalar_vtu.py $<TARGET_FILE:delam>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/scalar-vtu-python)
+set_tests_properties(scalar_vtu_readers PROPERTIES LABELS "smoke;python" TIMEOUT 300)
+
 # Coarse vs atomistic end to end: the CG model on the model-A smoke scenario, measured and
 # compared with the atomistic run kept by the model-A open smoke test.
 add_test(NAME CoarseVsAtomistic.TwoParticleScenarioMeasuredAndComparedEndToEnd

@@ -3,9 +3,8 @@
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
-#include <bit>
 #include <chrono>
-#include <cstring>
+#include <cstdint>
 #include <nlohmann/json.hpp>
 
 #include "delam/common/atomic_output.hpp"
@@ -14,6 +13,7 @@
 #include "delam/common/run_manifest.hpp"
 #include "delam/common/version.hpp"
 #include "delam/io/lammps_dump.hpp"
+#include "delam/io/vtu.hpp"
 #include "delam/scalar/model.hpp"
 #include "delam/scenario/identity.hpp"
 #include "delam/scenario/lattice.hpp"
@@ -23,15 +23,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-template <class T>
-void put_big_endian(std::string& out, T value) {
-  unsigned char bytes[sizeof(T)];
-  std::memcpy(bytes, &value, sizeof(T));
-  if constexpr (std::endian::native == std::endian::little)
-    for (std::size_t k = 0; k < sizeof(T) / 2; ++k) std::swap(bytes[k], bytes[sizeof(T) - 1 - k]);
-  out.append(reinterpret_cast<const char*>(bytes), sizeof(T));
-}
 
 /// LAMMPS text dump of the sites, A: positions on the lattice, z the height.
 std::string format_dump(const Grid& g, const Solution& sol, const std::vector<double>& sub) {
@@ -70,40 +61,41 @@ std::string format_dump(const Grid& g, const Solution& sol, const std::vector<do
   return out;
 }
 
-/// Legacy VTK polydata (binary, big-endian): the sites as points (A) and the lattice cells as
-/// quads (within the sheet; periodic seams are not closed, as in coarse VTK files).
-void write_vtk(const fs::path& file, const Grid& g, const Solution& sol,
-               const std::vector<double>& sub, const std::string& title) {
+/// The height field as a quad mesh (VTK XML UnstructuredGrid, io::write_vtu): the N sites as
+/// points (A) and the lattice cells within the sheet as VTK_QUAD cells (periodic seams are not
+/// closed, as in coarse meshes); point data height_A, substrate_A (A) and attachment (the branch
+/// of f: 0 contact, 1 adhered, 2 free; Int64), each of N values, ids j nx + i + 1 as in final.dump.
+void write_mesh(const fs::path& file, const Grid& g, const Solution& sol,
+                const std::vector<double>& sub, const std::string& title) {
   const auto n = static_cast<std::size_t>(g.count());
-  std::string out;
-  out.reserve(n * 60 + 256);
-  std::string head = title.substr(0, 255);
-  for (char& c : head)
-    if (c == '\n') c = ' ';
-  out += "# vtk DataFile Version 3.0\n" + head + "\nBINARY\nDATASET POLYDATA\n";
-  out += fmt::format("POINTS {} double\n", n);
+  std::vector<double> points, height, substrate;
+  std::vector<std::int64_t> attachment, ids;
+  points.reserve(3 * n);
   for (int j = 0; j < g.ny; ++j)
     for (int i = 0; i < g.nx; ++i) {
-      put_big_endian(out, 10 * g.x(i));
-      put_big_endian(out, 10 * g.y(j));
-      put_big_endian(out, 10 * sol.z[static_cast<std::size_t>(j * g.nx + i)]);
+      const auto k = static_cast<std::size_t>(j * g.nx + i);
+      points.insert(points.end(), {10 * g.x(i), 10 * g.y(j), 10 * sol.z[k]});
+      height.push_back(10 * sol.z[k]);
+      substrate.push_back(10 * sub[k]);
+      attachment.push_back(static_cast<std::int64_t>(sol.attachment[k]));
+      ids.push_back(static_cast<std::int64_t>(k) + 1);
     }
-  const std::size_t cells = static_cast<std::size_t>(g.nx - 1) * static_cast<std::size_t>(g.ny - 1);
-  out += fmt::format("\nPOLYGONS {} {}\n", cells, 5 * cells);
+  std::vector<std::int64_t> quads;
+  quads.reserve(4 * static_cast<std::size_t>(g.nx - 1) * static_cast<std::size_t>(g.ny - 1));
   for (int j = 0; j + 1 < g.ny; ++j)
-    for (int i = 0; i + 1 < g.nx; ++i) {
-      put_big_endian<std::int32_t>(out, 4);
+    for (int i = 0; i + 1 < g.nx; ++i)
       for (int v : {j * g.nx + i, j * g.nx + i + 1, (j + 1) * g.nx + i + 1, (j + 1) * g.nx + i})
-        put_big_endian<std::int32_t>(out, v);
-    }
-  out += fmt::format("\nPOINT_DATA {}\nSCALARS height_A double 1\nLOOKUP_TABLE default\n", n);
-  for (double z : sol.z) put_big_endian(out, 10 * z);
-  out += "\nSCALARS substrate_A double 1\nLOOKUP_TABLE default\n";
-  for (double v : sub) put_big_endian(out, 10 * v);
-  out += "\nSCALARS attachment int 1\nLOOKUP_TABLE default\n";
-  for (Attachment a : sol.attachment) put_big_endian<std::int32_t>(out, static_cast<int>(a));
-  out += "\n";
-  write_file_atomically(file, out);
+        quads.push_back(v);
+  io::VtuMesh mesh;
+  mesh.points = points;
+  mesh.connectivity = quads;
+  mesh.vertices_per_cell = 4;
+  mesh.cell_type = 9;  // VTK_QUAD
+  mesh.point_data = {{"height_A", std::span<const double>(height)},
+                     {"substrate_A", std::span<const double>(substrate)},
+                     {"attachment", std::span<const std::int64_t>(attachment)},
+                     {"id", std::span<const std::int64_t>(ids)}};
+  io::write_vtu(file, mesh, title);
 }
 
 json parameters_json(const scenario::Scenario& s, const Material& m) {
@@ -163,8 +155,8 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
 
   write_file_atomically(tmp / "scenario.toml", s.text);
   write_file_atomically(tmp / "final.dump", format_dump(g, sol, sub));
-  write_vtk(tmp / "final.vtk", g, sol, sub,
-            fmt::format("delam {} scalar height field, scenario {}", version(), s.name));
+  write_mesh(tmp / "final.vtu", g, sol, sub,
+             fmt::format("delam {} scalar height field, scenario {}", version(), s.name));
   double zmin = sol.z.empty() ? 0 : sol.z[0], zmax = zmin;
   for (double z : sol.z) {
     zmin = std::min(zmin, z);
@@ -213,7 +205,7 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
   RunManifest manifest;
   manifest.model = "scalar";
   manifest.outputs = {
-      {"final_dump", "final.dump"}, {"final_vtk", "final.vtk"}, {"summary", "summary.json"}};
+      {"final_dump", "final.dump"}, {"final_vtu", "final.vtu"}, {"summary", "summary.json"}};
   manifest.status = "complete";
   manifest.message = sol.converged ? fmt::format("converged after {} iterations", sol.iterations)
                      : sol.cycled

@@ -20,12 +20,15 @@ TEST(ScalarSmoke, RunThenMeasureGivesTwoSeparateRoundRegions) {
   const auto run = run_delam({"scalar", "run", kScenario, "-o", "run", "-q"}, dir.path());
   ASSERT_TRUE(run.result.ok()) << run.output;
   EXPECT_NE(run.output.find("converged after"), std::string::npos) << run.output;
-  for (const char* f : {"run.json", "summary.json", "final.dump", "final.vtk", "scenario.toml"})
+  for (const char* f : {"run.json", "summary.json", "final.dump", "final.vtu", "scenario.toml"})
     EXPECT_TRUE(fs::exists(dir / "run" / f)) << f;
+  EXPECT_FALSE(
+      fs::exists(dir / "run/final.vtk"));  // no legacy VTK (tests/python/check_scalar_vtu.py)
   EXPECT_FALSE(fs::exists(dir / "run.partial"));
   const json manifest = json::parse(read_text(dir / "run/run.json"));
   EXPECT_EQ(manifest["model"], "scalar");
   EXPECT_EQ(manifest["outputs"]["final_dump"], "final.dump");
+  EXPECT_EQ(manifest["outputs"]["final_vtu"], "final.vtu");
   const json summary = json::parse(read_text(dir / "run/summary.json"));
   EXPECT_TRUE(summary["converged"].get<bool>());
   EXPECT_EQ(summary["lattice"]["sites"], 22500);

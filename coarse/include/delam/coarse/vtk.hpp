@@ -1,8 +1,6 @@
 #pragma once
-// The sheet as a triangle mesh for ParaView, VTK and meshio: VTK XML UnstructuredGrid (.vtu,
-// file version 1.0, raw little-endian appended data, UInt64 block headers). Not PolyData (.vtp):
-// Debian 12's meshio 5.0 reads .vtu but has no .vtp reader; not legacy .vtk: VTK's legacy reader
-// returns only the first of several SCALARS and meshio refuses legacy POLYDATA.
+// The sheet as a triangle mesh for ParaView, VTK and meshio (VTK XML UnstructuredGrid, written by
+// io::write_vtu; see delam/io/vtu.hpp for why .vtu).
 #include <array>
 #include <filesystem>
 #include <span>

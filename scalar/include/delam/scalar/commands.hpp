@@ -14,8 +14,8 @@ struct RunOptions {
 /// `delam scalar run`: solve the scalar height-field model (Appendix B) on scenario `s` and write
 /// `dir` (built as dir.partial, renamed when complete; an existing non-empty `dir` is refused
 /// before any work): final.dump (LAMMPS text dump `id type x y z substrate_z attachment`, A, one
-/// row per lattice site, ids j nx + i + 1), final.vtk (quad mesh with height_A, substrate_A and
-/// attachment point data), summary.json (parameters, iterations, residuals, wall time, energy
+/// row per lattice site, ids j nx + i + 1), final.vtu (VTK XML quad mesh with height_A,
+/// substrate_A, attachment and id point data), summary.json (parameters, iterations, residuals, wall time, energy
 /// terms), scenario.toml and run.json (model "scalar"). Scenarios with [[nuclei]] are refused:
 /// the scalar model has no in-plane lattice to pull up.
 void run_scenario(const scenario::Scenario& s, const std::filesystem::path& dir,
