@@ -6,7 +6,9 @@
 #   coarse    the CG with the paper's parameters (constant force)   } atomistic-bc-medium.toml
 #   cg-A      the CG calibrated to model A (`delam calibrate --to A`: k_stretch, k_bend, lj
 #             adhesion), run from the exported LAMMPS deck with the approach stage of
-#             inputs/studies/cg-lj-approach.lmp (without it the lj sheet floats at 22 A)
+#             inputs/studies/cg-lj-approach.lmp (without it the lj sheet floats at 22 A), with two
+#             approach drives: the paper's CG force (cgA-*) and model A's press_force per area
+#             (cgApress-*)
 #
 # usage: scripts/medium-rung.sh [OUT] [PHASE ...]
 #   OUT     default runs/medium-rung (the study directory; the calibrated CG goes to OUT/cg-A)
@@ -59,21 +61,28 @@ for phase in "${phases[@]}"; do
       [ -f "$cga/$bc.toml" ] ||
         nice "$delam" calibrate "$out/cases/$bc/scenario.toml" --to A \
           --properties "$cga/properties/properties.json" -o "$cga/$bc.toml"
-      run="$cga/cgA-$bc"   # the run's name is its label in compare's outputs
-      if [ ! -f "$run/final.dump" ]; then
-        [ -d "$run" ] && mv "$run" "$run.incomplete.$(date +%s)"  # never delete: keep it aside
-        "$delam" coarse export-lammps "$cga/$bc.toml" -o "$run" > /dev/null
-        cp "$approach" "$run/approach.lmp"
-        sed -i 's/^include         model.lmp$/include         model.lmp\ninclude         approach.lmp/' \
-          "$run/in.coarse.lmp"
-        grep -q '^include         approach.lmp$' "$run/in.coarse.lmp" ||
-          { echo "medium-rung: could not add the approach stage to $run/in.coarse.lmp" >&2; exit 1; }
-        note "cg-A $bc: LAMMPS start"
-        start=$(date +%s)
-        (cd "$run" && nice lmp -in in.coarse.lmp -log log.lammps -nocite > lammps.out)
-        note "cg-A $bc: LAMMPS done, $(( $(date +%s) - start )) s wall; $(grep -E '^delam-(approach done|criterion (met|NOT))' "$run/lammps.out" | tr '\n' ';')"
-      fi
-      [ -d "$cga/measure-cgA-$bc" ] || nice "$delam" measure "$run" -o "$cga/measure-cgA-$bc" -q
+      # Two approach drives (inputs/studies/cg-lj-approach.lmp), both reported:
+      #   cgA-*      0.001 eV/A per CG particle, the paper's CG adhesion force;
+      #   cgApress-* 0.008543 eV/A per CG particle = model A's press_force (0.001 eV/A per C atom)
+      #              per area: N_C = 8.543 C atoms per CG particle (README "lj adhesion").
+      for variant in "cgA 0.001" "cgApress 0.008543"; do
+        set -- $variant
+        run="$cga/$1-$bc"   # the run's name is its label in compare's outputs
+        if [ ! -f "$run/final.dump" ]; then
+          [ -d "$run" ] && mv "$run" "$run.incomplete.$(date +%s)"  # never delete: keep it aside
+          "$delam" coarse export-lammps "$cga/$bc.toml" -o "$run" > /dev/null
+          cp "$approach" "$run/approach.lmp"
+          sed -i 's/^include         model.lmp$/include         model.lmp\ninclude         approach.lmp/' \
+            "$run/in.coarse.lmp"
+          grep -q '^include         approach.lmp$' "$run/in.coarse.lmp" ||
+            { echo "medium-rung: could not add the approach stage to $run/in.coarse.lmp" >&2; exit 1; }
+          note "$1 $bc: LAMMPS start (approach_force $2 eV/A)"
+          start=$(date +%s)
+          (cd "$run" && nice lmp -in in.coarse.lmp -var approach_force "$2" -log log.lammps -nocite > lammps.out)
+          note "$1 $bc: LAMMPS done, $(( $(date +%s) - start )) s wall; $(grep -E '^delam-(approach done|criterion (met|NOT))' "$run/lammps.out" | tr '\n' ';')"
+        fi
+        [ -d "$cga/measure-$1-$bc" ] || nice "$delam" measure "$run" -o "$cga/measure-$1-$bc" -q
+      done
     done
     ;;
   compare)
@@ -84,12 +93,14 @@ for phase in "${phases[@]}"; do
     mkdir -p "$cga/compare"
     for bc in open periodic; do
       dir="$cga/compare/A-vs-coarse-vs-cgA-$bc"
-      [ -d "$dir" ] || nice "$delam" compare "$out/cases/$bc/A" "$out/cases/$bc/coarse" "$cga/cgA-$bc" \
+      [ -d "$dir" ] || nice "$delam" compare "$out/cases/$bc/A" "$out/cases/$bc/coarse" "$cga/cgA-$bc" "$cga/cgApress-$bc" \
         --scenario "$out/cases/$bc/scenario.toml" -o "$dir" -q || true   # exit 2 = FAIL: a finding
     done
-    dir="$cga/compare/open-vs-periodic-cgA"
-    [ -d "$dir" ] || nice "$delam" compare "$cga/cgA-open" "$cga/cgA-periodic" \
-      --scenario "$cga/open.toml" -o "$dir" -q || true
+    for v in cgA cgApress; do
+      dir="$cga/compare/open-vs-periodic-$v"
+      [ -d "$dir" ] || nice "$delam" compare "$cga/$v-open" "$cga/$v-periodic" \
+        --scenario "$cga/open.toml" -o "$dir" -q || true
+    done
     ;;
   report)
     nice "$delam" report "$out"

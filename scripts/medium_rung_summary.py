@@ -17,7 +17,8 @@ cga = os.path.join(out, "cg-A")
 models = [
     ("A", lambda bc: os.path.join(out, "cases", bc, "measure-A", "metrics.json")),
     ("coarse (paper)", lambda bc: os.path.join(out, "cases", bc, "measure-coarse", "metrics.json")),
-    ("coarse (cal. A, lj)", lambda bc: os.path.join(cga, f"measure-cgA-{bc}", "metrics.json")),
+    ("coarse (cal. A, lj), approach 0.001", lambda bc: os.path.join(cga, f"measure-cgA-{bc}", "metrics.json")),
+    ("coarse (cal. A, lj), approach 0.0085", lambda bc: os.path.join(cga, f"measure-cgApress-{bc}", "metrics.json")),
 ]
 
 
@@ -148,9 +149,10 @@ for bc in ("open", "periodic"):
                         wall = st.get("wall_s")
         r = lammps_rate(os.path.join(out, "cases", bc, model, "log.lammps")) if model == "A" else None
         p(f"| {model} {bc} | {fmt(wall, '.0f')} | {r[2] if r else 1} | {fmt(r[0], '.3g') if r else '-'} |")
-    r = lammps_rate(os.path.join(cga, f"cgA-{bc}", "log.lammps"))
-    p(f"| cg-A {bc} (LAMMPS deck) | {fmt(r[1], '.0f') if r else '-'} | {r[2] if r else '-'} | "
-      f"{fmt(r[0], '.3g') if r else '-'} |")
+    for v in ("cgA", "cgApress"):
+        r = lammps_rate(os.path.join(cga, f"{v}-{bc}", "log.lammps"))
+        p(f"| {v} {bc} (LAMMPS deck) | {fmt(r[1], '.0f') if r else '-'} | {r[2] if r else '-'} | "
+          f"{fmt(r[0], '.3g') if r else '-'} |")
 
 text = "\n".join(lines) + "\n"
 with open(os.path.join(out, "summary.md"), "w") as f:
