@@ -18,8 +18,10 @@
 # a study whose binary is relinked under it fails its next step), NP (default 1: the two model-A
 # runs run at the same time on 1 rank each, measured faster on this loaded 2-core machine than
 # one after the other on 2 ranks), JOBS (default 2).
-# Every step runs under nice. Wall time on 2 cores: ~25-30 min for the two model-A runs (at the
-# ~7e4 atom-steps/s per rank measured under load 8-9), ~2 min per CG run.
+# Every step runs under nice; OUT.load.txt logs each stage with the time and load average.
+# Measured wall time (README "Medium rung"): 43 and 47 min for the two concurrent model-A runs on
+# this 2-core machine under load 7-11 (3.4-3.6e4 atom-steps/s per rank; ~5 min each on an idle
+# core), 1-6 min per CG run.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 out="${1:-$here/runs/medium-rung}"
