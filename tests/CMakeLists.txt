@@ -190,7 +190,7 @@ delam_set_target_options(delam_scalar_smoke_tests)
 gtest_discover_tests(delam_scalar_smoke_tests PROPERTIES LABELS smoke DISCOVERY_TIMEOUT 60 TIMEOUT 300)
 
 # ---- studies, reports, validate, Slurm (issue 12) ----
-add_executable(delam_study_unit_tests study/study_unit_test.cpp)
+add_executable(delam_study_unit_tests study/study_unit_test.cpp study/study_report_unit_test.cpp)
 target_link_libraries(delam_study_unit_tests PRIVATE delam::study delam_test_support GTest::gtest_main)
 delam_set_target_options(delam_study_unit_tests)
 gtest_discover_tests(delam_study_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

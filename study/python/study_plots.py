@@ -11,7 +11,11 @@ Figures are made only where the axes allow:
     cases (e.g. per spacing), both runs measured on the reference case's grid;
   - centre height against particle spacing s per layer count n, and against s / n^(1/4) (the
     collapse), when the cases span at least two spacings;
-  - the ridges-per-particle histogram over every measured run.
+  - the ridges-per-particle histogram over every measured run;
+  - for nucleus pairs (cases with two nuclei at >= 2 tip separations R): the paper's Fig. 2 (b),
+    (d), (e): join / avoid in the (X/Y, R) plane, the wrinkle extension xi = sqrt(mu^2 + nu^2)
+    and the aspect ratio mu/nu against R, one series per X/Y. X and Y as in the paper: the tip
+    offsets perpendicular to and along the nuclei, R = sqrt(X^2 + Y^2).
 """
 import csv
 import json
@@ -62,6 +66,120 @@ def spacing_nm(scenario_file):
     return (min(d) if d else None), int(sc.get("sheet", {}).get("layers", 1))
 
 
+def nucleus_pair_geometry(scenario_file):
+    """(X, Y, R) in nm of a scenario with exactly two nuclei, else None.
+
+    The paper (Fig. 2a; X is the analogue of the lateral notch offset of Fender et al.) measures
+    X between the nucleus tips perpendicular to the nuclei and Y along them; R = sqrt(X^2 + Y^2).
+    The direction is the first nucleus's (from -> to); its tip is `to_nm`.
+    """
+    with open(scenario_file, "rb") as f:
+        sc = tomllib.load(f)
+    nuclei = sc.get("nuclei", [])
+    if len(nuclei) != 2:
+        return None
+    (fx, fy), (tx, ty) = nuclei[0]["from_nm"], nuclei[0]["to_nm"]
+    length = math.hypot(tx - fx, ty - fy)
+    if length == 0:
+        return None
+    ux, uy = (tx - fx) / length, (ty - fy) / length
+    dx, dy = nuclei[1]["to_nm"][0] - tx, nuclei[1]["to_nm"][1] - ty
+    along = abs(dx * ux + dy * uy)
+    across = abs(-dx * uy + dy * ux)
+    return across, along, math.hypot(across, along)
+
+
+def nucleus_pair_points(m, study_dir):
+    """{(group, model): [point]} with point = dict(X, Y, R, xi, mu_over_nu, joined, case)."""
+    out = {}
+    for case in m["cases"]:
+        scen = os.path.join(study_dir, case["scenario"])
+        if not os.path.exists(scen):
+            continue
+        geom = nucleus_pair_geometry(scen)
+        if geom is None:
+            continue
+        X, Y, R = geom
+        for model in case["models"]:
+            mf = os.path.join(study_dir, "cases", case["name"], f"measure-{model}", "metrics.json")
+            if not os.path.exists(mf):
+                continue
+            with open(mf) as f:
+                met = json.load(f)
+            nuclei = met.get("nuclei")
+            # null when the sheet is not attached (metrics.json attachment.not_meaningful)
+            if not isinstance(nuclei, list) or len(nuclei) != 2:
+                continue
+            grown = nuclei_grown(os.path.join(os.path.dirname(mf), "nuclei.csv"), nuclei)
+            # A wrinkle that did not grow beyond its nucleus has mu = nu = xi = 0: no shape to plot.
+            xi = [n["xi_nm"] for n, g in zip(nuclei, grown) if g and isinstance(n.get("xi_nm"), (int, float))]
+            ratio = [n["mu_nm"] / n["nu_nm"] for n, g in zip(nuclei, grown)
+                     if g and isinstance(n.get("mu_nm"), (int, float)) and isinstance(n.get("nu_nm"), (int, float)) and n["nu_nm"] > 0]
+            out.setdefault((case.get("group", ""), model), []).append({
+                "X": X, "Y": Y, "R": R, "case": case["name"], "grown": any(grown),
+                "xi": xi, "mu_over_nu": ratio, "joined": bool(met.get("nuclei_joined")),
+            })
+    return out
+
+
+def nuclei_grown(csv_file, nuclei):
+    """Per nucleus: did a wrinkle grow beyond its end (nuclei.csv `grown`; else xi > 0)."""
+    if os.path.exists(csv_file):
+        with open(csv_file, newline="") as f:
+            rows = list(csv.DictReader(f))
+        if len(rows) == len(nuclei) and all("grown" in r for r in rows):
+            return [r["grown"] == "1" for r in rows]
+    return [isinstance(n.get("xi_nm"), (int, float)) and n["xi_nm"] > 0 for n in nuclei]
+
+
+def pair_kind(p):
+    return "none" if not p["grown"] else "joined" if p["joined"] else "avoiding"
+
+
+def plot_nucleus_pairs(points, label):
+    """The paper's Fig. 2 (b), (d), (e) for one group and model; returns the figure."""
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.2))
+    ax = axes[0]
+    for kind, marker, name, color in (("joined", "o", "joined", "tab:red"),
+                                      ("avoiding", "x", "avoiding pair", "tab:blue"),
+                                      ("none", "s", "no wrinkle grew", "0.6")):
+        pts = [p for p in points if pair_kind(p) == kind]
+        if pts:
+            ax.scatter([p["X"] / p["Y"] if p["Y"] > 0 else math.inf for p in pts], [p["R"] for p in pts],
+                       marker=marker, s=60, label=name, color=color)
+    ax.set_xscale("log")
+    ax.set_xlabel("X / Y")
+    ax.set_ylabel("R (nm)")
+    ax.set_title(f"{label}: join or avoid (Fig. 2b)", fontsize=10)
+    ax.legend(fontsize=8)
+    ratios = sorted({round(p["X"] / p["Y"], 3) if p["Y"] > 0 else math.inf for p in points})
+    cmap = plt.get_cmap("viridis")
+    for col, (key, ylabel, title) in enumerate(
+            (("xi", "extension xi = sqrt(mu^2 + nu^2) (nm)", "wrinkle extension (Fig. 2d)"),
+             ("mu_over_nu", "aspect ratio mu / nu", "wrinkle aspect ratio (Fig. 2e)")), start=1):
+        ax = axes[col]
+        for k, q in enumerate(ratios):
+            pts = sorted((p for p in points if (round(p["X"] / p["Y"], 3) if p["Y"] > 0 else math.inf) == q and p[key]),
+                         key=lambda p: p["R"])
+            if not pts:
+                continue
+            color = cmap(k / max(1, len(ratios) - 1))
+            R = [p["R"] for p in pts]
+            mean = [sum(p[key]) / len(p[key]) for p in pts]
+            lo = [mean[i] - min(p[key]) for i, p in enumerate(pts)]
+            hi = [max(p[key]) - mean[i] for i, p in enumerate(pts)]
+            ax.errorbar(R, mean, yerr=[lo, hi], color=color, lw=1, capsize=3, label=f"X/Y = {q:g}")
+            for p, y in zip(pts, mean):
+                ax.scatter([p["R"]], [y], color=color, s=45, zorder=3,
+                           facecolors="none" if p["joined"] else color)
+        ax.set_xlabel("nucleus tip separation R (nm)")
+        ax.set_ylabel(ylabel)
+        ax.set_title(f"{label}: {title}", fontsize=10)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
 def main():
     if len(sys.argv) != 4:
         sys.exit(__doc__)
@@ -69,6 +187,7 @@ def main():
     with open(manifest) as f:
         m = json.load(f)
     made = []
+    notes = []  # printed as "note: TEXT": what could not be plotted and why
 
     # Open against periodic (comparisons across cases), grouped by rule.
     rules = {}
@@ -165,8 +284,32 @@ def main():
         plt.close(fig)
         made.append(("study-ridges-per-particle.png", "number of ridges leaving each particle, over every measured run of the study"))
 
+    # Nucleus pairs (paper Fig. 2): xi and mu/nu against R, join / avoid against X/Y and R.
+    for (group, model), pts in nucleus_pair_points(m, study_dir).items():
+        label = f"{group} / {model}" if group else model
+        if len({round(p["R"], 6) for p in pts}) < 2:
+            continue
+        if not any(p["grown"] for p in pts):
+            # Nothing to plot against R: say so instead of drawing zeros.
+            notes.append(f"{label}: nucleus pairs: in none of the {len(pts)} measured cases did a wrinkle grow "
+                         "beyond its nucleus (delam measure: grown = 0, mu = nu = xi = 0), so there is no "
+                         "xi or mu/nu against R to plot (the paper's Fig. 2 needs grown wrinkles)")
+            continue
+        fig = plot_nucleus_pairs(pts, label)
+        name = f"study-nucleus-pairs-{group + '-' if group else ''}{model}.png"
+        fig.savefig(os.path.join(out, name), dpi=100)
+        plt.close(fig)
+        made.append((name, f"{label}: nucleus pairs as in the paper's Fig. 2 ({len(pts)} cases): "
+                     "whether the two wrinkles join (circles), form an avoiding pair (crosses) or did not grow (grey squares) against "
+                     "X/Y and the tip separation R; the wrinkle extension xi and aspect ratio mu/nu "
+                     "against R, one line per X/Y (the mean of the grown wrinkles, bars from the smaller "
+                     "to the larger; open markers: the pair joined; cases without a grown wrinkle are left out). X is the tip offset perpendicular "
+                     "to the nuclei and Y along them, as in the paper"))
+
     for name, caption in made:
         print(f"figure: {name}\t{caption}")
+    for text in notes:
+        print(f"note: {text}")
 
 
 if __name__ == "__main__":

@@ -4,6 +4,8 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <functional>
+#include <map>
 #include <set>
 
 #include "delam/common/atomic_output.hpp"
@@ -87,6 +89,114 @@ th{background:#eee}.pass{color:#070;font-weight:bold}.fail{color:#c00;font-weigh
 img{max-width:100%;border:1px solid #ccc;margin:4px 0}.pair{display:flex;flex-wrap:wrap;gap:8px}
 .pair figure{margin:0;flex:1 1 45%}code{background:#f4f4f4;padding:0 3px}
 .banner{padding:0.6em 1em;font-size:120%;margin:1em 0}.banner.ok{background:#dfd}.banner.bad{background:#fdd;color:#a00})";
+
+/// One value of properties.json's models.<model> at `path`, formatted (n/a for null: the
+/// property is not defined for this model, e.g. no finite work of adhesion; "-" when absent).
+std::string property_value(const json& model, const std::vector<std::string>& path, double scale) {
+  const json* j = &model;
+  for (const std::string& k : path) {
+    if (!j->is_object() || !j->contains(k)) return "-";
+    j = &(*j)[k];
+  }
+  if (j->is_null()) return "n/a";
+  if (!j->is_number()) return "-";
+  return fmt::format("{:.5g}", j->get<double>() * scale);
+}
+
+/// The material-property section: one table per properties run (a distinct material), one
+/// column per model, from `delam properties`' properties.json (format delam-properties 1).
+std::string properties_section(const json& m, const fs::path& dir,
+                               const std::function<std::string(const fs::path&, const std::string&,
+                                                               const std::string&)>& image) {
+  std::map<std::string, std::vector<std::string>> shared;  // output -> cases
+  std::vector<std::string> outputs;
+  for (const json& c : m["cases"]) {
+    if (!c.contains("properties") || !c["properties"].is_object()) continue;
+    const std::string out = str(c["properties"], "output");
+    if (!shared.count(out)) outputs.push_back(out);
+    shared[out].push_back(str(c, "name"));
+  }
+  if (outputs.empty()) return "";
+  struct Row {
+    const char* label;
+    std::vector<std::string> path;
+    double scale;
+  };
+  static const std::vector<Row> rows{
+      {"C11 / C22 / C12 (N/m)", {"elastic", "C11_N_per_m"}, 1},
+      {"E2D (N/m)", {"elastic", "E2D_N_per_m"}, 1},
+      {"E2D (eV/&Aring;<sup>2</sup>)", {"elastic", "E2D_eV_per_A2"}, 1},
+      {"Poisson ratio &nu;<sub>xy</sub>", {"elastic", "poisson_xy"}, 1},
+      {"bending rigidity &kappa; (eV)", {"bending", "kappa_eV"}, 1},
+      {"&kappa;: small-radius deviation", {"bending", "small_radius_deviation_relative"}, 1},
+      {"work of adhesion &Gamma; (J/m<sup>2</sup>)", {"adhesion", "work_of_adhesion_J_per_m2"}, 1},
+      {"equilibrium height h<sub>0</sub> (&Aring;)", {"adhesion", "equilibrium_height_A"}, 1},
+      {"adhesion range (&Aring;)", {"adhesion", "range_A"}, 1},
+      {"height where the work = model A's &Gamma; (&Aring;)",
+       {"adhesion", "height_for_model_A_work_A"},
+       1},
+      {"particle radius r (nm)", {"derived", "particle_radius_A"}, 0.1},
+      {"delaminated radius R = r (4 E2D / 3&Gamma;)<sup>1/4</sup> (nm)",
+       {"derived", "delaminated_radius_A"},
+       0.1},
+      {"elastocapillary length (&kappa;/&Gamma;)<sup>1/2</sup> (&Aring;)",
+       {"derived", "elastocapillary_length_A"},
+       1},
+      {"wall time (s)", {"wall_seconds"}, 1},
+  };
+  std::string h =
+      "<h2 id=\"properties\">Material properties</h2>\n<p class=\"note\">delam "
+      "properties: the same virtual experiments on every model (README \"Material "
+      "properties\"); one run per distinct material (sheet.layers, [coarse], the first "
+      "particle's diameter, and [atomistic] when A or B is measured), shared by every "
+      "case with that material. n/a: not defined for the model (e.g. the CG's "
+      "constant-force adhesion has no finite work of adhesion); -: not measured.</p>\n";
+  for (const std::string& out : outputs) {
+    const auto props = read_json(dir / out / "properties.json");
+    h += fmt::format("<h3>{}</h3><p>cases: {}</p>\n", esc(out),
+                     esc(fmt::format("{}", fmt::join(shared[out], ", "))));
+    if (!props || !props->contains("models") || props->value("format", "") != "delam-properties" ||
+        props->value("version", 0) != 1) {
+      h += fmt::format(
+          "<p class=\"fail\">no properties table: {} is missing or not delam-properties "
+          "version 1 (see the failures above)</p>\n",
+          esc(out + "/properties.json"));
+      continue;
+    }
+    const json& ms = (*props)["models"];
+    std::vector<std::string> order;
+    for (const char* k : {"coarse", "coarse-lammps", "A", "B"})
+      if (ms.contains(k)) order.push_back(k);
+    h += "<table><tr><th>property</th>";
+    for (const std::string& k : order) h += fmt::format("<th>{}</th>", esc(k));
+    h += "</tr>\n";
+    for (const Row& r : rows) {
+      h += fmt::format("<tr><td>{}</td>", r.label);
+      for (const std::string& k : order) {
+        std::string v = property_value(ms[k], r.path, r.scale);
+        if (r.path.back() == "C11_N_per_m")
+          v += " / " + property_value(ms[k], {"elastic", "C22_N_per_m"}, 1) + " / " +
+               property_value(ms[k], {"elastic", "C12_N_per_m"}, 1);
+        if (ms[k].contains("sheet_results_from_model") && r.path.front() != "adhesion" &&
+            r.path.front() != "derived" && r.path.front() != "wall_seconds")
+          v += " (" + esc(str(ms[k], "sheet_results_from_model")) + "'s sheet)";
+        h += fmt::format("<td>{}</td>", v);
+      }
+      h += "</tr>\n";
+    }
+    h += "</table>\n<div class=\"pair\">";
+    for (const char* png : {"elastic.png", "bending.png", "adhesion.png"})
+      if (fs::exists(dir / out / png))
+        h += "<figure>" +
+             image(dir / out / png,
+                   fmt::format("properties-{}-{}", fs::path(out).parent_path().filename().string(),
+                               png),
+                   out + " " + png) +
+             "</figure>";
+    h += "</div>\n";
+  }
+  return h;
+}
 
 }  // namespace
 
@@ -233,7 +343,7 @@ ReportResult write_report(const fs::path& dir, const ReportOptions& o, std::ostr
   // Study-level figures.
   if (o.plots) {
     const fs::path script = study_plots_script();
-    std::vector<std::string> made;
+    std::vector<std::string> made, notes;
     std::string output;
     try {
       ProcessResult r =
@@ -242,14 +352,18 @@ ReportResult write_report(const fs::path& dir, const ReportOptions& o, std::ostr
                       {}, [&](std::string_view line) {
                         output += std::string(line) + "\n";
                         if (line.rfind("figure: ", 0) == 0) made.emplace_back(line.substr(8));
+                        if (line.rfind("note: ", 0) == 0) notes.emplace_back(line.substr(6));
                       });
       if (!r.ok())
         throw Error(fmt::format("{} {}: {}", script.string(), r.describe(), one_line(output)));
     } catch (const Error& e) {
       throw Error(fmt::format("study figures: {}", e.what()));
     }
+    std::string notes_html;
+    for (const std::string& n : notes)
+      notes_html += fmt::format("<p class=\"note\">{}</p>\n", esc(n));
     if (!made.empty()) {
-      h += "<h2>Study figures</h2>\n";
+      h += "<h2>Study figures</h2>\n" + notes_html;
       for (const std::string& line : made) {
         const auto tab = line.find('\t');
         const std::string file = line.substr(0, tab),
@@ -261,10 +375,13 @@ ReportResult write_report(const fs::path& dir, const ReportOptions& o, std::ostr
       }
     } else {
       h += "<h2>Study figures</h2><p class=\"note\">The axes of this study allow no study-level "
-           "figure (they need a boundary axis with open/periodic comparisons, or layers and "
-           "spacing axes).</p>\n";
+           "figure (they need a boundary axis with open/periodic comparisons, two or more particle "
+           "spacings, or nucleus pairs at two or more tip separations).</p>\n" +
+           notes_html;
     }
   }
+
+  h += properties_section(m, dir, image);
 
   // Cases.
   h += "<h2>Cases</h2>\n";
@@ -297,6 +414,15 @@ ReportResult write_report(const fs::path& dir, const ReportOptions& o, std::ostr
     h += "</table>\n";
     for (const json& mj : c["models"]) {
       const std::string model = mj.get<std::string>();
+      if (model == "properties") {
+        h += fmt::format(
+            "<p>{} / properties: see <a href=\"#properties\">Material properties</a> ({})</p>\n",
+            esc(name),
+            esc(c.contains("properties") && c["properties"].is_object()
+                    ? str(c["properties"], "output")
+                    : ""));
+        continue;
+      }
       const fs::path mdir = dir / "cases" / name / ("measure-" + model);
       if (!fs::is_directory(mdir)) {
         h += fmt::format("<p class=\"fail\">{} / {}: not measured (see the failures above)</p>\n",

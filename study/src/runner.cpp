@@ -169,7 +169,31 @@ Plan make_plan(const Study& st, const RunOptions& o) {
         return s;
       };
       std::size_t last = 0;
-      if (m == "coarse") {
+      if (m == "properties") {
+        // Once per distinct material: the first case with this material key runs it, the
+        // others share its table (the report lists them).
+        if (!c.properties_run_by.empty()) continue;
+        Step p = step("properties");
+        p.argv = {delam,
+                  "properties",
+                  scen,
+                  "-o",
+                  rel(cdir / "properties"),
+                  "--models",
+                  fmt::format("{}", fmt::join(c.properties_models, ",")),
+                  "--lmp",
+                  o.lmp,
+                  "-q"};
+        p.output = cdir / "properties";
+        add(p);
+        continue;
+      }
+      if (m == "scalar") {
+        Step s = step("run");
+        s.argv = {delam, "scalar", "run", scen, "-o", rel(run_dir), "-q"};
+        s.output = run_dir;
+        last = add(s);
+      } else if (m == "coarse") {
         Step s = step("run");
         s.argv = {delam,          "coarse",
                   "run",          scen,
@@ -311,7 +335,16 @@ json new_manifest(const Study& st, const Plan& plan, const std::string& lammps) 
     json steps = json::array();
     for (const Step& s : plan.steps)
       if (s.case_name == c.name) steps.push_back(step_json(s));
-    cases.push_back({{"name", c.name},
+    json properties = nullptr;
+    if (!c.material_key.empty()) {
+      const std::string owner = c.properties_run_by.empty() ? c.name : c.properties_run_by;
+      properties = {{"models", c.properties_models},
+                    {"run_by", owner},
+                    {"output", rel(fs::path("cases") / owner / "properties")},
+                    {"material_key", c.material_key}};
+    }
+    cases.push_back({{"properties", properties},
+                     {"name", c.name},
                      {"group", c.group},
                      {"axes", axes},
                      {"models", c.models},
@@ -452,9 +485,12 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
   if (o.jobs <= 0) o.jobs = o.cores;
 
   bool lammps_needed = false;
-  for (const Case& c : st.cases)
+  for (const Case& c : st.cases) {
     for (const std::string& m : c.models)
       lammps_needed = lammps_needed || find_model(m)->uses_lammps;
+    for (const std::string& m : c.properties_models)
+      lammps_needed = lammps_needed || (c.properties_run_by.empty() && m != "coarse");
+  }
   std::string lammps = "not used";
   if (lammps_needed) {
     if (!find_executable(o.lmp))

@@ -28,6 +28,11 @@ const std::vector<ModelInfo>& known_models() {
       {"A", "atomistic-A", true, "A", "AIREBO graphene on an LJ wall (delam atomistic, model A)"},
       {"B", "atomistic-B", true, "B",
        "AIREBO graphene on frozen Tersoff Si (delam atomistic, model B)"},
+      {"scalar", "scalar", false, "", "the scalar height-field model (delam scalar run)"},
+      {"properties", "", false, "",
+       "material properties (delam properties: E2D, Poisson, kappa, adhesion, derived lengths), "
+       "once per distinct material",
+       false},
   };
   return models;
 }
@@ -321,6 +326,47 @@ fs::path resolve(const fs::path& dir, const std::string& p) {
   return q.is_absolute() ? q : fs::absolute(dir / q).lexically_normal();
 }
 
+/// The models `delam properties` can measure.
+bool is_properties_model(const std::string& m) {
+  return m == "coarse" || m == "coarse-lammps" || m == "A" || m == "B";
+}
+
+/// The scenario inputs the properties of `models` depend on, as TOML text: layers, [coarse] and
+/// the first particle's diameter (derived lengths) for every model; [atomistic] without `model`
+/// (the protocol is included: conservative) when A or B is measured. Sheet size, boundary,
+/// particle positions and nuclei do not enter: `delam properties` builds its own cells.
+std::string material_key(const toml::table& t, const std::vector<std::string>& models) {
+  toml::table k;
+  toml::array ms;
+  for (const std::string& m : models) ms.push_back(m);
+  k.insert("models", ms);
+  std::int64_t layers = 1;
+  if (auto sh = t.get_as<toml::table>("sheet"))
+    if (auto l = sh->get_as<std::int64_t>("layers")) layers = l->get();
+  k.insert("layers", layers);
+  if (auto c = t.get_as<toml::table>("coarse")) k.insert("coarse", *c);
+  double diameter = 0;
+  if (auto ps = t.get_as<toml::array>("particles"))
+    if (ps->size() > 0)
+      if (auto p0 = ps->get_as<toml::table>(0))
+        if (auto d = p0->get("diameter_nm")) diameter = d->value<double>().value_or(0.0);
+  if (diameter == 0)
+    if (auto f = t.get_as<toml::table>("particle_field"))
+      if (auto d = f->get("diameter_nm")) diameter = d->value<double>().value_or(0.0);
+  k.insert("particle_diameter_nm", diameter);
+  const bool atomistic = std::find(models.begin(), models.end(), "A") != models.end() ||
+                         std::find(models.begin(), models.end(), "B") != models.end();
+  if (atomistic)
+    if (auto a = t.get_as<toml::table>("atomistic")) {
+      toml::table at = *a;
+      at.erase("model");
+      k.insert("atomistic", at);
+    }
+  std::ostringstream out;
+  out << toml::toml_formatter(k);
+  return out.str();
+}
+
 void read_group(TomlTable& g, const toml::table& raw, const std::string& group_name,
                 const fs::path& dir, const std::string& file, const std::string& where, Study& st) {
   // Base scenario: a path or an inline table.
@@ -456,6 +502,24 @@ void read_group(TomlTable& g, const toml::table& raw, const std::string& group_n
     for (const AxisSetting& s : c.axes) header += fmt::format("#   {} = {}\n", s.key, s.value);
     c.scenario_text = serialize(t, header);
     validate_case(c.scenario_text, c.name, axes, file, scenario_line, "case");
+    if (std::find(models.begin(), models.end(), "properties") != models.end()) {
+      if (!st.properties.models.empty()) {
+        c.properties_models = st.properties.models;
+      } else {
+        for (const std::string& m : models)
+          if (is_properties_model(m)) c.properties_models.push_back(m);
+      }
+      if (c.properties_models.empty())
+        g.fail("models",
+               "the case runs no model that delam properties measures (coarse, coarse-lammps, A, "
+               "B): list one, or give [properties] models = [...]");
+      c.material_key = material_key(t, c.properties_models);
+      for (const Case& o : st.cases)
+        if (o.material_key == c.material_key && o.properties_run_by.empty()) {
+          c.properties_run_by = o.name;
+          break;
+        }
+    }
     for (const std::string& m : models) {
       const ModelInfo* info = find_model(m);
       if (!info->atomistic_model.empty() && atomistic_model_of(t) != info->atomistic_model) {
@@ -530,6 +594,10 @@ void read_comparison(TomlTable& t, const toml::table& raw, const fs::path& dir,
     if (!s) t.fail(key, "expected a model name");
     if (!find_model(s->get()))
       t.fail(key, fmt::format("unknown model \"{}\" (known: {})", s->get(), model_list()));
+    if (!find_model(s->get())->has_run)
+      t.fail(key, fmt::format("model \"{}\" writes a property table, not a run: there is nothing "
+                              "to compare",
+                              s->get()));
     return s->get();
   };
   auto runs = [](const Case& c, const std::string& m) {
@@ -640,8 +708,8 @@ Study parse_study(const std::string& text, const std::string& origin, const fs::
   st.text = text;
   for (auto&& [k, v] : root) {
     static const std::set<std::string> allowed = {
-        "schema", "name",       "description", "size",   "cluster_sized", "run", "measure",
-        "group",  "comparison", "scenario",    "models", "combine",       "axes"};
+        "schema", "name",       "description", "size",   "cluster_sized", "run",  "measure",
+        "group",  "comparison", "scenario",    "models", "combine",       "axes", "properties"};
     if (!allowed.count(std::string(k.str())))
       throw InputError(origin, static_cast<int>(k.source().begin.line), std::string(k.str()),
                        toml_text(v), "unknown key");
@@ -669,6 +737,25 @@ Study parse_study(const std::string& text, const std::string& origin, const fs::
     }
     if (m->has("z_conformed_A")) st.measure.z_conformed_A = m->number("z_conformed_A");
     m->finish();
+  }
+  if (auto p = r.table("properties")) {
+    const toml::table& raw = *root.get_as<toml::table>("properties");
+    // Unknown keys first: `model = [...]` is a typo, not a missing models.
+    for (auto&& [k, v] : raw)
+      if (k.str() != "models")
+        throw InputError(origin, static_cast<int>(k.source().begin.line), p->path(k.str()),
+                         toml_text(v), "unknown key (the table has models)");
+    const toml::array* arr = raw.get_as<toml::array>("models");
+    if (!arr || arr->empty())
+      p->fail("models", "expected a non-empty array of models (coarse, coarse-lammps, A, B)");
+    for (const toml::node& e : *arr) {
+      auto s = e.as_string();
+      if (!s || !is_properties_model(s->get()))
+        p->fail("models",
+                fmt::format("delam properties measures coarse, coarse-lammps, A and B, not {}",
+                            toml_text(e)));
+      st.properties.models.push_back(s->get());
+    }
   }
   const bool groups = root.contains("group");
   const bool top = root.contains("scenario") || root.contains("models") || root.contains("axes");

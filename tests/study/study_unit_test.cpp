@@ -120,7 +120,7 @@ TEST(StudyFile, RefusalsNameFileLineAndKey) {
        "0: must be"},
       {study("models = [\"coarse\", \"fvk2\"]\n"),
        "study.toml:3: models = [ 'coarse', 'fvk2' ]: unknown model \"fvk2\" (known: coarse, "
-       "coarse-lammps, A, B)"},
+       "coarse-lammps, A, B, scalar, properties)"},
       {study(models, "[[comparison]]\nname = \"x\"\nmodels = [\"coarse\", \"A\"]\n"),
        "no case runs both coarse and A"},
       {study(models,
@@ -153,7 +153,7 @@ TEST(StudyFile, ShippedStudiesAreValid) {
         "four-particles-smoke", "four-particles-medium", "four-particles-paper",
         "nuclei-pairs-smoke", "nuclei-pairs-medium", "nuclei-pairs-paper", "random-field-smoke",
         "random-field-medium", "random-field-paper", "model-B-smoke", "model-B-medium",
-        "model-B-paper"}) {
+        "model-B-paper", "scalar-vs-cg-smoke", "scalar-vs-cg-medium", "scalar-vs-cg-paper"}) {
     SCOPED_TRACE(name);
     const auto file = std::filesystem::path(DELAM_SOURCE_DIR) / "inputs" / "studies" /
                       (std::string(name) + ".toml");

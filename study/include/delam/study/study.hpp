@@ -23,6 +23,9 @@ struct ModelInfo {
   bool uses_lammps = false;
   std::string atomistic_model;  ///< "A" / "B" for atomistic models, else empty
   std::string description;
+  /// false for "properties": it writes a property table, not a run directory, so it is neither
+  /// measured nor compared.
+  bool has_run = true;
 };
 const std::vector<ModelInfo>& known_models();
 const ModelInfo* find_model(const std::string& name);
@@ -30,6 +33,13 @@ const ModelInfo* find_model(const std::string& name);
 /// How a coarse run is integrated in a study (`delam coarse run --integrator`).
 struct RunSettings {
   std::string coarse_integrator = "damped";
+};
+
+/// The `[properties]` table: which models `delam properties` measures for a case that lists the
+/// "properties" model. Empty: the case's own models that `delam properties` knows (coarse,
+/// coarse-lammps, A, B).
+struct PropertiesSettings {
+  std::vector<std::string> models;
 };
 
 /// Options of every `delam measure` / `delam compare` of the study.
@@ -54,6 +64,13 @@ struct Case {
   /// atomistic.model set to the model's letter.
   std::map<std::string, std::string> model_scenarios;
   std::filesystem::path base_scenario;  ///< the group's scenario file (empty when inline)
+  /// For a case running "properties": the `delam properties --models` list, and its material
+  /// key: the scenario inputs those models read (sheet.layers, [coarse], the first particle's
+  /// diameter; [atomistic] without `model` when A or B is measured) as TOML text. Cases with one
+  /// key share one properties run (the first such case runs it).
+  std::vector<std::string> properties_models;
+  std::string material_key;
+  std::string properties_run_by;  ///< the case whose properties step this case shares
 };
 
 struct RunRef {
@@ -81,6 +98,7 @@ struct Study {
   bool cluster_sized = false;  ///< too large for one machine: use `delam study emit-slurm`
   RunSettings run;
   MeasureSettings measure;
+  PropertiesSettings properties;
   std::vector<Case> cases;
   std::vector<Comparison> comparisons;
   std::filesystem::path file;
