@@ -22,3 +22,20 @@ echo "JUnit: $tests test cases, manifest: $comparisons comparisons"
 [ "$tests" -eq "$comparisons" ] && [ "$tests" -ge 5 ]
 /usr/bin/python3 -c "import xml.dom.minidom,sys; xml.dom.minidom.parse(sys.argv[1])" "$work/junit.xml"
 /usr/bin/python3 "$src/tests/study/check_report.py" "$work/study/report" "$work/report.png"
+# The CG material properties (issue 12 section 5): one `delam properties --models coarse` step for
+# the study's one material, complete, and its table in the report (the default CG parameters give
+# E2D = 4 k_s / sqrt3 = 46.188 eV/A^2, nu = 1/3).
+/usr/bin/python3 - "$work/study/manifest.json" <<'PY'
+import json, sys
+m = json.load(open(sys.argv[1]))
+steps = [s for c in m["cases"] for s in c["steps"] if s["kind"] == "properties"]
+assert len(steps) == 1, f"expected one properties step, got {len(steps)}"
+assert steps[0]["status"] == "complete", steps[0]
+shared = {c["properties"]["output"] for c in m["cases"] if c.get("properties")}
+assert shared == {steps[0]["output"]}, shared
+print(f"properties: {steps[0]['id']} complete in {steps[0]['wall_s']:.1f} s, shared by {len(m['cases'])} cases")
+PY
+grep -q '<h2 id="properties">Material properties</h2>' "$work/study/report/index.html"
+grep -q '<td>E2D (eV/&Aring;<sup>2</sup>)</td><td>46.188</td>' "$work/study/report/index.html"
+grep -q '<td>Poisson ratio &nu;<sub>xy</sub></td><td>0.33333</td>' "$work/study/report/index.html"
+echo "report: material-property table present"
