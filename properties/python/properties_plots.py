@@ -91,7 +91,13 @@ def adhesion(models, out):
     names = [m for m in models if "adhesion" in models[m]]
     if not names:
         return
-    fig, axes = plt.subplots(1, 3, figsize=(15, 4.6), constrained_layout=True)
+    finite = any(models[n]["adhesion"]["finite_work_of_adhesion"] for n in names)
+    # Without a finite well (only the CG's constant-force adhesion) the second, deepest-well panel
+    # would repeat the first on an empty scale: two panels then.
+    fig, axes = plt.subplots(1, 3 if finite else 2, figsize=(15 if finite else 10, 4.6),
+                             constrained_layout=True)
+    near = axes[:2] if finite else axes[:1]
+    work = axes[-1]
     wells = {}
     for name in names:
         a = models[name]["adhesion"]
@@ -104,7 +110,7 @@ def adhesion(models, out):
                    f"h0 = {a['equilibrium_height_A']:.3f} A")
         else:
             lab = f"{LABELS.get(name, name)}: constant force, no finite Gamma"
-        for ax in axes[:2]:
+        for ax in near:
             ax.plot(h, w, "-", color=col, lw=1.4, label=lab)
         if "closed_form_eV_per_A2" in a["curve"]:
             cf = np.array(a["curve"]["closed_form_eV_per_A2"]) * EV_A2_TO_J_M2
@@ -112,36 +118,42 @@ def adhesion(models, out):
         if not a["finite_work_of_adhesion"]:
             hstar = a.get("height_for_model_A_work_A")
             e0 = a["minimum_energy_per_area_eV_per_A2"] * EV_A2_TO_J_M2
-            axes[2].plot(h, w - e0, "-", color=col, lw=1.6, label=f"{LABELS.get(name, name)} (sampled)")
+            work.plot(h, w - e0, "-", color=col, lw=1.6, label=f"{LABELS.get(name, name)} (sampled)")
             if hstar:
                 slope = a["tail_slope_eV_per_A3"] * EV_A2_TO_J_M2
                 hh = np.linspace(h[-1], 1.15 * hstar, 50)
-                axes[2].plot(hh, w[-1] - e0 + slope * (hh - h[-1]), "--", color=col, lw=1.2,
+                work.plot(hh, w[-1] - e0 + slope * (hh - h[-1]), "--", color=col, lw=1.2,
                              label="its straight line continued")
-                axes[2].axvline(hstar, color=col, lw=0.8, ls=":")
-                axes[2].annotate(f"h* = {hstar:.0f} A", (hstar, 0.02), rotation=90, fontsize=8,
+                work.axvline(hstar, color=col, lw=0.8, ls=":")
+                work.annotate(f"h* = {hstar:.0f} A", (hstar, 0.02), rotation=90, fontsize=8,
                                  ha="right", color=col)
     for name, g in wells.items():
         if name != "A":
             continue  # h* is defined against model A's work of adhesion
-        axes[2].axhline(g, color=COLORS.get(name, "k"), lw=1, ls="-.",
+        work.axhline(g, color=COLORS.get(name, "k"), lw=1, ls="-.",
                         label=f"Gamma of {LABELS.get(name, name)}")
-    ga = wells.get("A", 0.3)
     axes[0].set_xlim(0.5, 5)
-    axes[0].set_ylim(-1.4 * ga, 1.2 * ga)
-    axes[0].set_title("near the substrate, model A's scale (B's well is off scale: next panel)", fontsize=9)
-    gb = max(wells.values()) if wells else 1
-    axes[1].set_xlim(0.5, 5)
-    axes[1].set_ylim(-1.2 * gb, 1.0 * gb)
-    axes[1].set_title("near the substrate, the deepest well's scale", fontsize=9)
-    axes[2].set_title("work done lifting the CG sheet from h0: E(h) - E(h0)", fontsize=9)
-    axes[2].set_ylim(0, 1.3 * max([wells.get("A", 0.3)] + [0.01]))
-    for ax in axes[:2]:
+    if finite:
+        ga = wells.get("A", 0.3)
+        axes[0].set_ylim(-1.4 * ga, 1.2 * ga)
+        axes[0].set_title("near the substrate, model A's scale (B's well is off scale: next panel)", fontsize=9)
+        gb = max(wells.values())
+        axes[1].set_xlim(0.5, 5)
+        axes[1].set_ylim(-1.2 * gb, 1.0 * gb)
+        axes[1].set_title("near the substrate, the deepest well's scale", fontsize=9)
+    else:
+        top = max(float(np.max(np.array(models[n]["adhesion"]["curve"]["energy_per_area_eV_per_A2"])[
+            np.array(models[n]["adhesion"]["curve"]["height_A"]) >= 0.5])) for n in names) * EV_A2_TO_J_M2
+        axes[0].set_ylim(-0.05 * top, 1.1 * top)
+        axes[0].set_title("near the substrate (no model with a finite work of adhesion)", fontsize=9)
+    work.set_title("work done lifting the CG sheet from h0: E(h) - E(h0)", fontsize=9)
+    work.set_ylim(0, 1.3 * max([wells.get("A", 0.3)] + [0.01]))
+    for ax in near:
         ax.axhline(0, color="0.6", lw=0.6)
         ax.set_xlabel("height h of the flat sheet above the substrate (A)")
         ax.set_ylabel("energy per area (J/m^2)")
-    axes[2].set_xlabel("height h (A)")
-    axes[2].set_ylabel("energy per area above the minimum (J/m^2)")
+    work.set_xlabel("height h (A)")
+    work.set_ylabel("energy per area above the minimum (J/m^2)")
     for ax in axes:
         ax.legend(fontsize=7)
     fig.suptitle("adhesion: energy per area of a flat sheet at height h above the flat substrate")
