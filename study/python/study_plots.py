@@ -262,8 +262,9 @@ def main():
         plt.close(fig)
         made.append((name, f"{label}: height at the centre of the particle group against the particle spacing s per layer count n" + (", and against s / n^(1/4)" if collapse else "")))
 
-    # Ridges per particle over every measured run.
-    counts = []
+    # Ridges per particle over every measured run, one bar per model (pooling models would mix
+    # e.g. the CG's ridges with the scalar model's none).
+    counts = {}
     for case in m["cases"]:
         for model in case["models"]:
             mf = os.path.join(study_dir, "cases", case["name"], f"measure-{model}", "metrics.json")
@@ -271,18 +272,24 @@ def main():
                 with open(mf) as f:
                     r = find_key(json.load(f), "ridges_per_particle")
                 if isinstance(r, list):
-                    counts += [int(x) for x in r if isinstance(x, (int, float))]
-    if counts and max(counts) > 0:
+                    counts.setdefault(model, []).extend(int(x) for x in r if isinstance(x, (int, float)))
+    top = max((max(c) for c in counts.values() if c), default=0)
+    if top > 0:
         fig, ax = plt.subplots(figsize=(5, 3.5))
-        ax.hist(counts, bins=range(0, max(counts) + 2), align="left", rwidth=0.8)
-        ax.set_xticks(range(0, max(counts) + 1))
+        models = [k for k, c in counts.items() if c]
+        width = 0.8 / len(models)
+        for k, model in enumerate(models):
+            n = [counts[model].count(v) for v in range(top + 1)]
+            ax.bar([v - 0.4 + width * (k + 0.5) for v in range(top + 1)], n, width=width, label=model)
+        ax.set_xticks(range(0, top + 1))
         ax.set_xlabel("ridges leaving a particle")
         ax.set_ylabel("particles")
         ax.set_title("ridges per particle (every measured run)")
+        ax.legend(fontsize=8)
         fig.tight_layout()
         fig.savefig(os.path.join(out, "study-ridges-per-particle.png"), dpi=100)
         plt.close(fig)
-        made.append(("study-ridges-per-particle.png", "number of ridges leaving each particle, over every measured run of the study"))
+        made.append(("study-ridges-per-particle.png", "number of ridges leaving each particle, over every measured run of the study, per model"))
 
     # Nucleus pairs (paper Fig. 2): xi and mu/nu against R, join / avoid against X/Y and R.
     for (group, model), pts in nucleus_pair_points(m, study_dir).items():
