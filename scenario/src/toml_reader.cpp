@@ -143,12 +143,6 @@ std::vector<double> TomlTable::numbers(std::string_view key, std::size_t length)
   return out;
 }
 
-std::optional<std::vector<double>> TomlTable::numbers_opt(std::string_view key,
-                                                          std::size_t length) {
-  if (!has(key)) return std::nullopt;
-  return numbers(key, length);
-}
-
 int TomlTable::choice(std::string_view key, std::initializer_list<std::string_view> choices,
                       int fallback) {
   if (!has(key)) return fallback;

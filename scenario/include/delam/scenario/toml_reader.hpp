@@ -36,7 +36,6 @@ class TomlTable {
   bool boolean(std::string_view key, bool fallback);
   /// A fixed-length array of numbers, e.g. [x, y].
   std::vector<double> numbers(std::string_view key, std::size_t length);
-  std::optional<std::vector<double>> numbers_opt(std::string_view key, std::size_t length);
   /// A string that must be one of `choices`; returns its index.
   int choice(std::string_view key, std::initializer_list<std::string_view> choices, int fallback);
 
