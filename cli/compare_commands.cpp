@@ -185,7 +185,7 @@ void add_compare_commands(CLI::App& app) {
       o.overrides = *overrides;
       o.register_runs = *do_register;
       o.registration = *reg;
-      o.registration.max_shift_A = *shift_nm * 10;
+      o.registration.max_shift_A = *shift_nm * scenario::kAngstromPerNm;
       std::vector<std::filesystem::path> paths(runs->begin(), runs->end());
       std::vector<NamedInput> inputs{{"--scenario", args->scenario}, {"--tolerances", *tolerances}};
       for (const auto& p : paths) inputs.push_back({"RUN", p});

@@ -62,7 +62,7 @@ fvk::DecayReport coarse_decay(const compare::MeasuredRun& r, double step_A, int*
   const double len = std::hypot(ux, uy);
   ux /= len;
   uy /= len;
-  double tx = n.to_nm.x * 10, ty = n.to_nm.y * 10;
+  double tx = n.to_A().x, ty = n.to_A().y;
   const auto& w = r.m.wrinkles;
   if (static_cast<std::size_t>(nk) < w.nuclei.size() && w.nuclei[nk].grown) {
     tx = w.nuclei[nk].tip_x_A;

@@ -8,6 +8,7 @@ add_library(delam_compare
   src/surface.cpp
   src/height.cpp
   src/wrinkles.cpp
+  src/nucleus_wrinkles.cpp
   src/profiles.cpp
   src/registration.cpp
   src/scores.cpp

@@ -343,11 +343,14 @@ std::string format_substrate_lmp(const scenario::Scenario& s, const AtomisticSet
   return fmt::to_string(b);
 }
 
-std::string format_protocol_lmp(const scenario::Scenario& s, const AtomisticSetup& set,
-                                const std::string& dir_name) {
-  const auto& p = s.atomistic.protocol;
+namespace {
+
+/// The deck's opening comment: how to run it, the frame, the sheet, what each stage does and
+/// the outputs (comment lines only).
+void protocol_comment(fmt::memory_buffer& b, const scenario::Scenario& s, const AtomisticSetup& set,
+                      const std::string& dir_name) {
   const bool a = model_a(set);
-  fmt::memory_buffer b;
+  const auto& p = s.atomistic.protocol;
   header(b, s,
          fmt::format("delam atomistic protocol, model {} (Budrikis et al., Appendix C)",
                      to_string(set.model)));
@@ -412,7 +415,12 @@ std::string format_protocol_lmp(const scenario::Scenario& s, const AtomisticSetu
       "#   c_stress[1..6] (bar*A^3: xx yy zz xy xz yz) c_pe_atom), {} (every atom), log.lammps.\n",
       RunFiles::final_data);
   append(b, "# Every parameter below is an index variable: override with -var NAME VALUE.\n\n");
+}
 
+/// The protocol parameters as index variables (overridable with -var NAME VALUE; lengths A,
+/// times ps, forces eV/A), then the include of the system file.
+void protocol_variables(fmt::memory_buffer& b, const scenario::AtomisticProtocol& p,
+                        const AtomisticSetup& set) {
   append(b, "variable        data index {}\n", RunFiles::start_data);
   append(b, "variable        final_dump index {}\nvariable        final_data index {}\n",
          RunFiles::final_dump, RunFiles::final_data);
@@ -440,7 +448,13 @@ std::string format_protocol_lmp(const scenario::Scenario& s, const AtomisticSetu
   append(b, "variable        relax_max_steps index {}\n", p.relax_max_steps);
   append(b, "variable        dump_interval index {}   # steps\n\n", p.dump_interval);
   append(b, "include         {}\n\n", RunFiles::system);
+}
 
+/// The contact criterion: v_contacted = fraction of the sheet atoms farther (in-plane) than
+/// particle_clearance x R from every sphere centre (images follow the box) that are below
+/// z = contact_distance; the thermal temperature compute; thermo_modify.
+void contact_criterion(fmt::memory_buffer& b, const scenario::AtomisticProtocol& p,
+                       const AtomisticSetup& set) {
   append(
       b,
       "# ---- contact criterion (in-plane clearance {} x R; sphere images follow the box) ----\n",
@@ -460,7 +474,12 @@ std::string format_protocol_lmp(const scenario::Scenario& s, const AtomisticSetu
          "compute         temp_thermal sheet temp/com   # temperature without the centre-of-mass "
          "motion\n");
   append(b, "thermo_modify   norm no flush yes lost error\n\n");
+}
 
+/// Stage (i): CG minimisation of the sheet alone (model B: the substrate frozen; periodic
+/// model A: the in-plane box relaxed to zero stress), then the minimised state printed.
+void stage_minimize(fmt::memory_buffer& b, const AtomisticSetup& set) {
+  const bool a = model_a(set);
   append(b, "# ---- (i) CG minimisation of the sheet alone ----\n");
   append(b, "print           \"delam-stage 1 minimize\"\n");
   append(b, "thermo_style    custom step pe c_e_sheet fnorm lx ly\nthermo          100\n");
@@ -479,7 +498,11 @@ std::string format_protocol_lmp(const scenario::Scenario& s, const AtomisticSetu
          "lx $(lx:%.10f) ly $(ly:%.10f) fnorm $(fnorm:%.3e)\"\n");
   append(b, "reset_timestep  0\n");
   append(b, "if              \"${{last_stage}} < 2\" then \"jump SELF finish\"\n\n");
+}
 
+/// Stage (ii): the sheet's lowest atom moved to z = start_height, the substrate included,
+/// Gaussian velocities at T plus -approach_velocity in z, the trajectory dump started.
+void stage_place(fmt::memory_buffer& b, const AtomisticSetup& set) {
   append(b,
          "# ---- (ii) place the sheet just beyond the interaction range, thermal + approach "
          "velocity ----\n");
@@ -502,7 +525,12 @@ std::string format_protocol_lmp(const scenario::Scenario& s, const AtomisticSetu
          RunFiles::trajectory);
   append(b, "dump_modify     trajectory sort id format float %.10g\n");
   append(b, "if              \"${{last_stage}} < 3\" then \"jump SELF finish\"\n\n");
+}
 
+/// Stage (iii): NVE + Berendsen (on the motion relative to the sheet's centre of mass) and the
+/// approach drive, in check_interval chunks until contacted >= contact_fraction or
+/// contact_max_steps.
+void stage_contact(fmt::memory_buffer& b) {
   append(
       b,
       "# ---- (iii) NVE + Berendsen until the sheet is in contact away from the particles ----\n");
@@ -538,7 +566,12 @@ std::string format_protocol_lmp(const scenario::Scenario& s, const AtomisticSetu
   append(b, "label           contact_done\n");
   append(b, "unfix           approach_drive\nunfix           thermostat\n");
   append(b, "if              \"${{last_stage}} < 4\" then \"jump SELF finish\"\n\n");
+}
 
+/// Stage (iv): fix viscous damping in motion_interval chunks until the largest atom
+/// displacement per chunk (relative to the sheet's centre of mass) is below motion_tolerance,
+/// or relax_max_steps.
+void stage_relax(fmt::memory_buffer& b) {
   append(b, "# ---- (iv) damped relaxation until atom motion stops ----\n");
   append(b, "print           \"delam-stage 4 relax\"\n");
   append(b, "fix             damping sheet viscous ${{damping}}\n");
@@ -590,7 +623,11 @@ std::string format_protocol_lmp(const scenario::Scenario& s, const AtomisticSetu
   append(b,
          "print           \"delam-relax met step $(step) max_displacement $(c_max_moved:%.6g) "
          "drift $(v_drift:%.3g)\"\n\n");
+}
 
+/// The outputs after any stage: the final dump (sheet atoms sorted by id), the delam-final
+/// report line, the data file of every atom and the delam-complete marker.
+void final_outputs(fmt::memory_buffer& b) {
   append(b,
          "# ---- outputs: the final state (sheet atoms sorted by id) and every atom as a data file "
          "----\n");
@@ -613,6 +650,22 @@ std::string format_protocol_lmp(const scenario::Scenario& s, const AtomisticSetu
   append(b, "label           write_final_data\n");
   append(b, "write_data      ${{final_data}}\n");
   append(b, "print           \"delam-complete\"\n");
+}
+
+}  // namespace
+
+std::string format_protocol_lmp(const scenario::Scenario& s, const AtomisticSetup& set,
+                                const std::string& dir_name) {
+  const auto& p = s.atomistic.protocol;
+  fmt::memory_buffer b;
+  protocol_comment(b, s, set, dir_name);
+  protocol_variables(b, p, set);
+  contact_criterion(b, p, set);
+  stage_minimize(b, set);
+  stage_place(b, set);
+  stage_contact(b);
+  stage_relax(b);
+  final_outputs(b);
   return fmt::to_string(b);
 }
 

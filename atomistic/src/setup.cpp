@@ -63,14 +63,14 @@ GrapheneLattice graphene_lattice(const scenario::Scenario& s) {
   GrapheneLattice lat;
   lat.d = s.atomistic.bond_length;
   lat.periodic = s.sheet.boundary == scenario::Boundary::periodic;
-  const double lx = s.sheet.size_nm.x * 10, ly = s.sheet.size_nm.y * 10;
+  const double lx = s.sheet.size_A().x, ly = s.sheet.size_A().y;
   // Counted in floating point before any integer is formed (4 atoms per 3d x sqrt3 d cell; the
   // model-B slab: 8 atoms per a^3 under the sheet and its margin).
   double atoms = 4 * (lx / lat.cell_x()) * (ly / lat.cell_y());
   if (s.atomistic.model == AtomisticModel::silicon) {
     const auto& si = s.atomistic.silicon;
-    const double margin = lat.periodic ? 0.0 : 2 * si.margin_nm * 10;
-    atoms += 8 * (lx + margin) * (ly + margin) * (si.thickness_nm * 10) /
+    const double margin = lat.periodic ? 0.0 : 2 * si.margin_nm * scenario::kAngstromPerNm;
+    atoms += 8 * (lx + margin) * (ly + margin) * (si.thickness_nm * scenario::kAngstromPerNm) /
              (si.lattice * si.lattice * si.lattice);
   }
   const double cells_along = std::max(lx / lat.cell_x(), ly / lat.cell_y());
@@ -166,9 +166,9 @@ AtomisticSetup build_setup(const scenario::Scenario& s) {
   const double clearance = at.protocol.particle_clearance;
   for (std::size_t k = 0; k < s.particles.size(); ++k) {
     const auto& p = s.particles[k];
-    const double r = p.diameter_nm * 5;
-    double cx = 10 * p.center_nm.x;
-    double cy = 10 * p.center_nm.y;
+    const double r = p.radius_A();
+    double cx = p.center_A().x;
+    double cy = p.center_A().y;
     const std::string key = fmt::format("particles[{}].center_nm", k);
     const std::string value = fmt::format("[{}, {}]", p.listed_center_nm.x, p.listed_center_nm.y);
     if (lat.periodic) {
@@ -225,7 +225,7 @@ AtomisticSetup build_setup(const scenario::Scenario& s) {
       ox = -lx / 2 + si.ax / 8;  // no atom on a box face
       oy = -ly / 2 + si.ay / 8;
     } else {
-      const double margin = at.silicon.margin_nm * 10;
+      const double margin = at.silicon.margin_nm * scenario::kAngstromPerNm;
       si.ax = si.ay = a;
       si.xlo = sheet_xlo - margin;
       si.xhi = sheet_xhi + margin;
@@ -235,7 +235,7 @@ AtomisticSetup build_setup(const scenario::Scenario& s) {
     }
     si.strain_x = si.ax / a - 1;
     si.strain_y = si.ay / a - 1;
-    const double thickness = at.silicon.thickness_nm * 10;
+    const double thickness = at.silicon.thickness_nm * scenario::kAngstromPerNm;
     const double eps = 1e-9;
     auto lattice_range = [&](double lo, double hi, double o, double cell) {
       return std::pair<int, int>{static_cast<int>(std::floor((lo - o) / cell)) - 1,

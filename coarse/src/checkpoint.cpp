@@ -122,4 +122,20 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
   return c;
 }
 
+void check_checkpoint_matches(const Checkpoint& c, const std::filesystem::path& file,
+                              std::uint64_t scenario_hash, std::string_view integrator,
+                              std::size_t particles) {
+  if (c.scenario_hash != scenario_hash)
+    throw InputError(file.string(), 0,
+                     "the checkpoint belongs to another scenario (its input hash differs)");
+  if (c.integrator != integrator)
+    throw InputError(file.string(), 0,
+                     fmt::format("the checkpoint is of a --integrator {} run, not {}", c.integrator,
+                                 integrator));
+  if (c.x.size() != particles)
+    throw InputError(file.string(), 0,
+                     fmt::format("corrupted checkpoint: {} particles, the scenario has {}",
+                                 c.x.size(), particles));
+}
+
 }  // namespace delam::coarse

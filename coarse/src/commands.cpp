@@ -135,6 +135,159 @@ Ending ending_of(const RunOutcome& res, const RunOptions& options, const scenari
           fmt::format("criterion NOT met: stopped at coarse.max_steps = {}", s.coarse.max_steps)};
 }
 
+/// The --resume preconditions, checked before anything is written (a refused resume leaves
+/// DIR.partial exactly as it was; StagedDirectory never removes a resumed directory): there is
+/// an interrupted run, of this very scenario text, and its checkpoint (if any) continues this
+/// run. Returns the length of the trajectory record at the checkpoint, bytes (0: start afresh).
+std::int64_t check_resume(const scenario::Scenario& s, const fs::path& dir,
+                          const StagedDirectory& staged, const RunOptions& options,
+                          const System& sys) {
+  const fs::path tmp = staged.path();
+  if (!staged.resumed())
+    throw Error(fmt::format("{}: nothing to resume (no {} from an interrupted run)", dir.string(),
+                            tmp.string()));
+  if (read_input_file(tmp / "scenario.toml", "scenario file", kMaxScenarioBytes) != s.text)
+    throw InputError(
+        s.source.string(), 0,
+        fmt::format("differs from the scenario of the interrupted run in {}", tmp.string()));
+  if (!fs::exists(tmp / "checkpoint.bin")) return 0;
+  const Checkpoint ck = read_checkpoint(tmp / "checkpoint.bin");
+  check_checkpoint_matches(ck, tmp / "checkpoint.bin", s.source_hash, to_string(options.integrator),
+                           sys.state.x.size());
+  return ck.trajectory_bytes;
+}
+
+/// The start state (the flat sheet, step 0) as the trajectory's first frame, with its potential
+/// energy (eV) and max |F| (eV/A) from the potential terms only, as ChunkStatus::max_force.
+void record_start_frame(const System& sys, TrajectoryRecorder& recorder) {
+  std::vector<Vec3> start_force(sys.state.x.size());
+  EvalOptions eval_options;
+  eval_options.damping = false;
+  ChunkStatus start;
+  start.step = sys.step;
+  start.energy = evaluate_reference(sys, start_force, eval_options).energy;
+  for (const Vec3& f : start_force) start.max_force = std::max(start.max_force, norm(f));
+  recorder.record(sys, start);
+}
+
+/// The integrator settings of the command-line options; checkpoints record the trajectory
+/// length (recorder.sync()).
+RunSettings run_settings(const RunOptions& options, TrajectoryRecorder& recorder) {
+  RunSettings settings;
+  settings.trajectory_sync = [&recorder] { return recorder.sync(); };
+  settings.integrator = options.integrator;
+  settings.steps = options.steps;
+  settings.threads = options.threads;
+  settings.quiet = options.quiet;
+  settings.checkpoint_steps = options.checkpoint_steps;
+  settings.checkpoint_minutes = options.checkpoint_minutes;
+  if (options.fire_tolerance > 0) settings.fire_tolerance = options.fire_tolerance;
+  return settings;
+}
+
+/// The final state's files in tmp: final.data (LAMMPS data), final.dump (forces, per-particle
+/// energy and stress), the LAMMPS continuation (groups and spring anchors from the start state),
+/// final.vtu (stress trace, GPa) and trajectory.h5 (H5MD: the recorded frames and the final one).
+void write_final_state(const scenario::Scenario& s, const System& sys, const StateReport& state,
+                       const scenario::SheetLattice& lattice, const RunOutcome& res,
+                       TrajectoryRecorder& recorder, const fs::path& tmp, const fs::path& dir) {
+  write_file_atomically(tmp / "final.data",
+                        io::format_lammps_data(to_lammps_data(
+                            sys, fmt::format("delam {} coarse final state, scenario {}, step {}",
+                                             version(), s.name, sys.step))));
+  write_file_atomically(tmp / "final.dump", format_state_dump(sys, state));
+  write_continuation(s, build_flat_sheet(s), sys, tmp, dir.string());
+  std::vector<double> trace(sys.state.x.size());
+  for (std::size_t i = 0; i < trace.size(); ++i)
+    trace[i] =
+        stress_to_GPa(sys.model, state.stress[i][0] + state.stress[i][1] + state.stress[i][2]);
+  write_vtu(tmp / "final.vtu", sys, sheet_triangles(lattice), trace,
+            fmt::format("delam {} coarse final state, scenario {}", version(), s.name));
+  recorder.sync();
+  ChunkStatus final_status{sys.step, res.chunks, res.last_max_displacement, res.max_force,
+                           res.energy};
+  write_run_h5md(tmp / "trajectory.h5", recorder.file(), sys, s, state.force, state.stress,
+                 final_status);
+}
+
+/// summary.json (format delam-coarse-summary, version 1): the scenario identity, integrator and
+/// question answered, lattice, parameters, how the run ended, the criterion, FIRE, energies (eV),
+/// z range (A) and the particles.
+json run_summary(const scenario::Scenario& s, const System& sys, const StateReport& state,
+                 const scenario::SheetLattice& lattice, const RunOutcome& res,
+                 const RunOptions& options, const Ending& ending, double fire_tolerance,
+                 const std::vector<std::string>& resolution_notes) {
+  double zmin = sys.state.x.empty() ? 0 : sys.state.x[0].z, zmax = zmin;
+  for (const Vec3& p : sys.state.x) {
+    zmin = std::min(zmin, p.z);
+    zmax = std::max(zmax, p.z);
+  }
+  const bool paper_protocol = res.integrator != Integrator::fire;
+  return {
+      {"format", "delam-coarse-summary"},
+      {"version", 1},
+      {"delam_version", std::string(version())},
+      {"scenario", scenario::identity_json(s)},
+      {"integrator", to_string(res.integrator)},
+      {"question", paper_protocol
+                       ? "the paper's damped protocol (its stop criterion)"
+                       : "nearest low-energy equilibrium (FIRE 2.0), not the paper's protocol"},
+      {"lattice",
+       {{"nx", lattice.nx},
+        {"ny", lattice.ny},
+        {"particles", lattice.count()},
+        {"size_nm", {lattice.size_x() / 10, lattice.size_y() / 10}}}},
+      {"parameters", parameters_json(s)},
+      {"threads", options.threads},
+      {"steps", res.steps},
+      {"steps_requested", options.steps ? json(*options.steps) : json(nullptr)},
+      {"stopped_by", ending.stopped_by},
+      {"status_message", ending.message},
+      {"simulated_time_ps", static_cast<double>(res.steps) * s.coarse.timestep},
+      {res.integrator == Integrator::fast ? "fast_extrapolations" : "fire_iterations",
+       res.fire_iterations},
+      {"criterion",
+       {{"met", paper_protocol && res.criterion_met},
+        {"snapshot_interval_steps", s.coarse.snapshot_interval},
+        {"tolerance_A", s.coarse.displacement_tolerance},
+        {"last_max_displacement_A", res.last_max_displacement},
+        {"chunks", res.chunks}}},
+      {"fire", {{"converged", res.fire_converged}, {"force_tolerance_eV_per_A", fire_tolerance}}},
+      {"resumed", res.resumed},
+      {"notes", resolution_notes},
+      {"omega_max_dt", max_angular_frequency(s) * s.coarse.timestep},
+      {"wall_seconds", res.wall_seconds},
+      {"max_force_eV_per_A", res.max_force},
+      {"energy_eV", energies_json(res.energy)},
+      {"kinetic_eV", state.kinetic},
+      {"z_range_A", {zmin, zmax}},
+      {"particles", particles_json(s)},
+  };
+}
+
+/// The report's closing lines: the energies, where the results are and, last, how the run ended
+/// (a run that did not meet its criterion says so).
+void print_run_end(std::ostream& report, const scenario::Scenario& s, const fs::path& dir,
+                   const RunOutcome& res, const StateReport& state, const std::string& message,
+                   double fire_tolerance) {
+  const bool paper_protocol = res.integrator != Integrator::fire;
+  print_energies(report, res.energy, state.kinetic);
+  fmt::print(report, "results written to {}\n", fs::absolute(dir).string());
+  if (paper_protocol)
+    fmt::print(report,
+               "{}: {} steps{} in {:.1f} s; {} (last max displacement {:.3g} A per {} steps); "
+               "max |F| {:.3g} eV/A\n",
+               to_string(res.integrator), res.steps,
+               res.integrator == Integrator::fast
+                   ? fmt::format(" ({} extrapolations)", res.fire_iterations)
+                   : "",
+               res.wall_seconds, message, res.last_max_displacement, s.coarse.snapshot_interval,
+               res.max_force);
+  else
+    fmt::print(report, "fire: {} iterations in {:.1f} s; {} (tolerance {:.3g} eV/A)\n",
+               res.fire_iterations, res.wall_seconds, message, fire_tolerance);
+}
+
 }  // namespace
 
 void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOptions& options,
@@ -142,35 +295,10 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
   check_timestep_stability(s);
   StagedDirectory staged(dir, options.resume ? ExistingOutput::resume : ExistingOutput::refuse);
   const fs::path tmp = staged.path();
-  // Everything --resume needs is checked before anything is written: a refused resume leaves
-  // DIR.partial exactly as it was (StagedDirectory never removes a resumed directory).
-  std::int64_t keep_bytes = 0;  // of the trajectory record, at the checkpoint
   System sys = build_flat_sheet(s);
-  if (options.resume) {
-    if (!staged.resumed())
-      throw Error(fmt::format("{}: nothing to resume (no {} from an interrupted run)", dir.string(),
-                              tmp.string()));
-    if (read_input_file(tmp / "scenario.toml", "scenario file", kMaxScenarioBytes) != s.text)
-      throw InputError(
-          s.source.string(), 0,
-          fmt::format("differs from the scenario of the interrupted run in {}", tmp.string()));
-    if (fs::exists(tmp / "checkpoint.bin")) {
-      const Checkpoint ck = read_checkpoint(tmp / "checkpoint.bin");
-      const std::string file = (tmp / "checkpoint.bin").string();
-      if (ck.scenario_hash != s.source_hash)
-        throw InputError(file, 0,
-                         "the checkpoint belongs to another scenario (its input hash differs)");
-      if (ck.integrator != to_string(options.integrator))
-        throw InputError(file, 0,
-                         fmt::format("the checkpoint is of a --integrator {} run, not {}",
-                                     ck.integrator, to_string(options.integrator)));
-      if (ck.x.size() != sys.state.x.size())
-        throw InputError(file, 0,
-                         fmt::format("corrupted checkpoint: {} particles, the scenario has {}",
-                                     ck.x.size(), sys.state.x.size()));
-      keep_bytes = ck.trajectory_bytes;
-    }
-  }
+  // Everything --resume needs is checked before anything is written.
+  const std::int64_t keep_bytes =  // of the trajectory record, at the checkpoint
+      options.resume ? check_resume(s, dir, staged, options, sys) : 0;
   // From here a failure keeps DIR.partial (checkpoint, run.json "failed" with the reason, whatever
   // the exception) for --resume; DIR itself appears only when the run is complete.
   staged.keep_on_failure();
@@ -182,7 +310,6 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
 
   RunOutcome res;
   double fire_tolerance = 0;
-  std::vector<std::string> resolution_notes;
   StateReport state;
   run_with_failure_status(tmp, manifest, [&] {
     // Ctrl-C / kill: run.json says so (kill -9 cannot be caught: run.json then stays "running").
@@ -197,106 +324,25 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
     TrajectoryRecorder recorder(tmp / "trajectory.record", sys.state.x.size(), keep_bytes);
     const auto lattice = scenario::coarse_lattice(s);
     fmt::print(report, "scenario {}: sheet {}\n", s.name, scenario::describe_lattice(s, lattice));
-    resolution_notes = scenario::coarse_resolution_notes(s, lattice);
+    const std::vector<std::string> resolution_notes = scenario::coarse_resolution_notes(s, lattice);
     for (const std::string& note : resolution_notes) fmt::print(report, "  note: {}\n", note);
 
-    if (keep_bytes == 0 && options.trajectory_every > 0) {
-      // The start state (the flat sheet, step 0) is the trajectory's first frame.
-      std::vector<Vec3> start_force(sys.state.x.size());
-      EvalOptions eval_options;
-      eval_options.damping = false;  // potential terms only, as ChunkStatus::max_force
-      ChunkStatus start;
-      start.step = sys.step;
-      start.energy = evaluate_reference(sys, start_force, eval_options).energy;
-      for (const Vec3& f : start_force) start.max_force = std::max(start.max_force, norm(f));
-      recorder.record(sys, start);
-    }
+    if (keep_bytes == 0 && options.trajectory_every > 0) record_start_frame(sys, recorder);
     std::int64_t chunks_seen = 0;
     const FrameSink frames = [&](const System& now, const ChunkStatus& status) {
       if (options.trajectory_every > 0 && chunks_seen++ % options.trajectory_every == 0)
         recorder.record(now, status);
     };
-
-    RunSettings settings;
-    settings.trajectory_sync = [&] { return recorder.sync(); };
-    settings.integrator = options.integrator;
-    settings.steps = options.steps;
-    settings.threads = options.threads;
-    settings.quiet = options.quiet;
-    settings.checkpoint_steps = options.checkpoint_steps;
-    settings.checkpoint_minutes = options.checkpoint_minutes;
-    if (options.fire_tolerance > 0) settings.fire_tolerance = options.fire_tolerance;
+    const RunSettings settings = run_settings(options, recorder);
     fire_tolerance = settings.fire_tolerance;
     res = run_to_state(sys, s.source_hash, s.coarse, settings, tmp / "checkpoint.bin",
                        options.resume, frames);
 
     state = report_state(sys);
-    write_file_atomically(tmp / "final.data",
-                          io::format_lammps_data(to_lammps_data(
-                              sys, fmt::format("delam {} coarse final state, scenario {}, step {}",
-                                               version(), s.name, sys.step))));
-    write_file_atomically(tmp / "final.dump", format_state_dump(sys, state));
-    // What continues this run in LAMMPS exactly (groups and spring anchors from the start state).
-    write_continuation(s, build_flat_sheet(s), sys, tmp, dir.string());
-    std::vector<double> trace(sys.state.x.size());
-    for (std::size_t i = 0; i < trace.size(); ++i)
-      trace[i] =
-          stress_to_GPa(sys.model, state.stress[i][0] + state.stress[i][1] + state.stress[i][2]);
-    write_vtu(tmp / "final.vtu", sys, sheet_triangles(lattice), trace,
-              fmt::format("delam {} coarse final state, scenario {}", version(), s.name));
-    recorder.sync();
-    ChunkStatus final_status{sys.step, res.chunks, res.last_max_displacement, res.max_force,
-                             res.energy};
-    write_run_h5md(tmp / "trajectory.h5", recorder.file(), sys, s, state.force, state.stress,
-                   final_status);
-
-    double zmin = sys.state.x.empty() ? 0 : sys.state.x[0].z, zmax = zmin;
-    for (const Vec3& p : sys.state.x) {
-      zmin = std::min(zmin, p.z);
-      zmax = std::max(zmax, p.z);
-    }
-    const bool paper_protocol = res.integrator != Integrator::fire;
+    write_final_state(s, sys, state, lattice, res, recorder, tmp, dir);
     const Ending ending = ending_of(res, options, s, fire_tolerance);
-    json summary = {
-        {"format", "delam-coarse-summary"},
-        {"version", 1},
-        {"delam_version", std::string(version())},
-        {"scenario", scenario::identity_json(s)},
-        {"integrator", to_string(res.integrator)},
-        {"question", paper_protocol
-                         ? "the paper's damped protocol (its stop criterion)"
-                         : "nearest low-energy equilibrium (FIRE 2.0), not the paper's protocol"},
-        {"lattice",
-         {{"nx", lattice.nx},
-          {"ny", lattice.ny},
-          {"particles", lattice.count()},
-          {"size_nm", {lattice.size_x() / 10, lattice.size_y() / 10}}}},
-        {"parameters", parameters_json(s)},
-        {"threads", options.threads},
-        {"steps", res.steps},
-        {"steps_requested", options.steps ? json(*options.steps) : json(nullptr)},
-        {"stopped_by", ending.stopped_by},
-        {"status_message", ending.message},
-        {"simulated_time_ps", static_cast<double>(res.steps) * s.coarse.timestep},
-        {res.integrator == Integrator::fast ? "fast_extrapolations" : "fire_iterations",
-         res.fire_iterations},
-        {"criterion",
-         {{"met", paper_protocol && res.criterion_met},
-          {"snapshot_interval_steps", s.coarse.snapshot_interval},
-          {"tolerance_A", s.coarse.displacement_tolerance},
-          {"last_max_displacement_A", res.last_max_displacement},
-          {"chunks", res.chunks}}},
-        {"fire", {{"converged", res.fire_converged}, {"force_tolerance_eV_per_A", fire_tolerance}}},
-        {"resumed", res.resumed},
-        {"notes", resolution_notes},
-        {"omega_max_dt", max_angular_frequency(s) * s.coarse.timestep},
-        {"wall_seconds", res.wall_seconds},
-        {"max_force_eV_per_A", res.max_force},
-        {"energy_eV", energies_json(res.energy)},
-        {"kinetic_eV", state.kinetic},
-        {"z_range_A", {zmin, zmax}},
-        {"particles", particles_json(s)},
-    };
+    const json summary =
+        run_summary(s, sys, state, lattice, res, options, ending, fire_tolerance, resolution_notes);
     write_file_atomically(tmp / "summary.json", summary.dump(2) + "\n");
     manifest.outputs = {{"final_data", "final.data"},
                         {"final_dump", "final.dump"},
@@ -314,23 +360,7 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
     interrupt_guard.reset();  // its side directory must not move with DIR
     staged.commit();
   });
-  const bool paper_protocol = res.integrator != Integrator::fire;
-  print_energies(report, res.energy, state.kinetic);
-  fmt::print(report, "results written to {}\n", fs::absolute(dir).string());
-  // The last line says how the run ended (a run that did not meet its criterion says so).
-  if (paper_protocol)
-    fmt::print(report,
-               "{}: {} steps{} in {:.1f} s; {} (last max displacement {:.3g} A per {} steps); "
-               "max |F| {:.3g} eV/A\n",
-               to_string(res.integrator), res.steps,
-               res.integrator == Integrator::fast
-                   ? fmt::format(" ({} extrapolations)", res.fire_iterations)
-                   : "",
-               res.wall_seconds, manifest.message, res.last_max_displacement,
-               s.coarse.snapshot_interval, res.max_force);
-  else
-    fmt::print(report, "fire: {} iterations in {:.1f} s; {} (tolerance {:.3g} eV/A)\n",
-               res.fire_iterations, res.wall_seconds, manifest.message, fire_tolerance);
+  print_run_end(report, s, dir, res, state, manifest.message, fire_tolerance);
 }
 
 void export_lammps(const scenario::Scenario& s, const fs::path& dir, std::ostream& report) {

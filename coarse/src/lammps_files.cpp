@@ -181,9 +181,8 @@ std::string format_model_lmp(const scenario::Scenario& s, const System& sys) {
   }
   for (std::size_t k = 0; k < s.nuclei.size(); ++k) {
     const auto& nu = s.nuclei[k];
-    const double x0 = nu.from_nm.x * 10, y0 = nu.from_nm.y * 10;
-    const double dx = nu.to_nm.x * 10 - x0, dy = nu.to_nm.y * 10 - y0;
-    const double len = std::hypot(dx, dy), ux = dx / len, uy = dy / len;
+    const scenario::NucleusFrame fr = nu.frame_A();
+    const double x0 = fr.x0, y0 = fr.y0, len = fr.length, ux = fr.ux, uy = fr.uy;
     const std::size_t id = k + 1;
     append(b, "# nucleus {}: centre line ({}, {}) -> ({}, {}) nm, {} nm wide\n", id, nu.from_nm.x,
            nu.from_nm.y, nu.to_nm.x, nu.to_nm.y, nu.width_nm);
@@ -195,7 +194,7 @@ std::string format_model_lmp(const scenario::Scenario& s, const System& sys) {
         b,
         "variable        nucleus{0}_in atom \"v_nucleus{0}_along>=0 && v_nucleus{0}_along<={1} && "
         "abs(v_nucleus{0}_across)<={2}\"\n",
-        id, len, nu.width_nm * 5);
+        id, len, fr.half_width);
     append(b, "group           nucleus{0} variable nucleus{0}_in\n", id);
   }
 

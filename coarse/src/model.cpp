@@ -10,7 +10,7 @@ namespace delam::coarse {
 
 double start_height(const scenario::Scenario& s) {
   double tallest = 0;
-  for (const auto& p : s.particles) tallest = std::max(tallest, p.diameter_nm * 10);
+  for (const auto& p : s.particles) tallest = std::max(tallest, 2 * p.radius_A());
   if (s.particles.empty()) tallest = s.coarse.wall_cutoff;
   return tallest + s.coarse.start_gap;
 }
@@ -24,8 +24,9 @@ Model build_model(const scenario::Scenario& s, const scenario::SheetLattice& lat
   m.improper = {static_cast<double>(n) * n * n * c.k_bend, std::numbers::pi, c.bending_kernel};
   m.wall = {c.wall_epsilon, c.wall_cutoff};
   for (const auto& p : s.particles) {
-    const double r = p.diameter_nm * 5;  // radius in A
-    m.indenters.push_back({{p.center_nm.x * 10, p.center_nm.y * 10, r}, r, c.indent_k});
+    const double r = p.radius_A();
+    const scenario::Vec2 centre = p.center_A();
+    m.indenters.push_back({{centre.x, centre.y, r}, r, c.indent_k});
   }
   m.adhesion.kind = c.adhesion;
   m.adhesion.constant.force_z = -c.adhesion_force;
@@ -47,7 +48,7 @@ Model build_model(const scenario::Scenario& s, const scenario::SheetLattice& lat
     m.box = {{lat.xmin() - pad, lat.ymin() - pad, zlo},
              {lat.xmax() + pad, lat.ymax() + pad, zhi},
              false};
-    const double band = c.edge_band_nm * 10;
+    const double band = c.edge_band_nm * scenario::kAngstromPerNm;
     m.inner_xlo = lat.xmin() + band;
     m.inner_xhi = lat.xmax() - band;
     m.inner_ylo = lat.ymin() + band;
@@ -66,10 +67,9 @@ Model build_model(const scenario::Scenario& s, const scenario::SheetLattice& lat
   for (const auto& nu : s.nuclei) {
     ConstantForce f;
     f.force = {0, 0, nu.force};
-    const double x0 = nu.from_nm.x * 10, y0 = nu.from_nm.y * 10;
-    const double dx = nu.to_nm.x * 10 - x0, dy = nu.to_nm.y * 10 - y0;
-    const double length = std::hypot(dx, dy), ux = dx / length, uy = dy / length;
-    const double half_width = nu.width_nm * 5;
+    const scenario::NucleusFrame fr = nu.frame_A();
+    const double x0 = fr.x0, y0 = fr.y0, ux = fr.ux, uy = fr.uy;
+    const double length = fr.length, half_width = fr.half_width;
     // Same arithmetic as the deck's atom-style variables, so membership agrees bit for bit.
     for (std::size_t i = 0; i < x.size(); ++i) {
       const double along = (x[i].x - x0) * ux + (x[i].y - y0) * uy;

@@ -94,35 +94,27 @@ FireState fire_state_from(const Checkpoint& c) {
           c.v};
 }
 
-}  // namespace
+/// Restores the state of an interrupted run from its checkpoint (x, v, step), when resume is
+/// set and the file exists; refuses a checkpoint of another scenario (input hash), another
+/// integrator or another particle count. Returns the checkpoint read (nullopt: fresh start).
+std::optional<Checkpoint> restore_checkpoint(System& sys, std::uint64_t scenario_hash,
+                                             Integrator integrator, const fs::path& checkpoint_file,
+                                             bool resume) {
+  if (!resume || !fs::exists(checkpoint_file)) return std::nullopt;
+  Checkpoint ck = read_checkpoint(checkpoint_file);
+  check_checkpoint_matches(ck, checkpoint_file, scenario_hash, to_string(integrator),
+                           sys.state.x.size());
+  sys.state.x = ck.x;
+  sys.state.v = ck.v;
+  sys.step = ck.step;
+  return ck;
+}
 
-RunOutcome run_to_state(System& sys, std::uint64_t scenario_hash,
-                        const scenario::CoarseParams& params, const RunSettings& settings,
-                        const fs::path& checkpoint_file, bool resume, const FrameSink& frames) {
-  RunOutcome out;
-  out.integrator = settings.integrator;
-  std::optional<Checkpoint> ck;
-  if (resume && fs::exists(checkpoint_file)) {
-    ck = read_checkpoint(checkpoint_file);
-    if (ck->scenario_hash != scenario_hash)
-      throw InputError(checkpoint_file.string(), 0,
-                       "the checkpoint belongs to another scenario (its input hash differs)");
-    if (ck->integrator != to_string(settings.integrator))
-      throw InputError(checkpoint_file.string(), 0,
-                       fmt::format("the checkpoint is of a --integrator {} run, not {}",
-                                   ck->integrator, to_string(settings.integrator)));
-    if (ck->x.size() != sys.state.x.size())
-      throw InputError(checkpoint_file.string(), 0,
-                       fmt::format("corrupted checkpoint: {} particles, the scenario has {}",
-                                   ck->x.size(), sys.state.x.size()));
-    sys.state.x = ck->x;
-    sys.state.v = ck->v;
-    sys.step = ck->step;
-    out.resumed = true;
-  }
-  Checkpointer saver(checkpoint_file, scenario_hash, settings.integrator, settings,
-                     ck ? ck->elapsed_seconds : 0.0);
-
+/// The damped-protocol options of a run: the [coarse] criterion (snapshot_interval steps per
+/// chunk, displacement_tolerance A), max_steps (or exactly --steps, with the criterion reported
+/// but not applied), and the chunk count to continue from after a resume.
+ProtocolOptions protocol_options(const scenario::CoarseParams& params, const RunSettings& settings,
+                                 const std::optional<Checkpoint>& ck) {
   ProtocolOptions popt;
   popt.snapshot_interval = params.snapshot_interval;
   popt.tolerance = params.displacement_tolerance;
@@ -134,144 +126,214 @@ RunOutcome run_to_state(System& sys, std::uint64_t scenario_hash,
   popt.chunks_done = ck ? ck->chunks : 0;
   if (settings.steps)
     popt.tolerance = 0;  // exactly N steps; the criterion is reported, not applied
+  return popt;
+}
 
+/// Everything the phases of one run share: the system, its parameters and settings, the
+/// damped-protocol options (chunks_done carries across phases), the checkpoint writer and the
+/// checkpoint resumed from, the frame sink and the outcome being filled in.
+struct RunContext {
+  System& sys;
+  const scenario::CoarseParams& params;
+  const RunSettings& settings;
+  const std::optional<Checkpoint>& ck;
+  const FrameSink& frames;
+  ProtocolOptions popt;
+  Checkpointer saver;
+  RunOutcome& out;
+};
+
+/// Damped dynamics (the paper's protocol) until the criterion is met, a chunk moves less than
+/// stop_below A (0: never), or the steps run out; checkpoints as `phase`. Fills the outcome's
+/// steps, chunks, last displacement, force, energy and criterion_met (with --steps: judged on
+/// the last whole chunk).
+ProtocolResult damped_phase(RunContext& c, const std::string& phase, double stop_below) {
   std::int64_t last_chunk_steps = 0;  // the criterion is judged on whole chunks only
-  auto damped_phase = [&](const std::string& phase, double stop_below) {
-    popt.stop_below = stop_below;
-    std::int64_t chunk_start = sys.step;
-    popt.on_chunk = [&](const System& s, const ChunkStatus& st) {
-      last_chunk_steps = s.step - chunk_start;
-      chunk_start = s.step;
-      if (frames) frames(s, st);
-      if (saver.due(s.step)) saver.write(s, phase, st.chunks, st.max_displacement);
-    };
-    ProtocolResult r = run_damped_protocol(sys, popt);
-    popt.chunks_done = r.chunks;
-    out.steps = r.steps;
-    out.chunks = r.chunks;
-    out.last_max_displacement = r.last_max_displacement;
-    out.max_force = r.max_force;
-    out.energy = r.energy;
-    out.criterion_met = settings.steps
-                            ? r.chunks > 0 && last_chunk_steps == params.snapshot_interval &&
-                                  r.last_max_displacement < params.displacement_tolerance
-                            : r.criterion_met;
-    return r;
+  c.popt.stop_below = stop_below;
+  std::int64_t chunk_start = c.sys.step;
+  c.popt.on_chunk = [&](const System& s, const ChunkStatus& st) {
+    last_chunk_steps = s.step - chunk_start;
+    chunk_start = s.step;
+    if (c.frames) c.frames(s, st);
+    if (c.saver.due(s.step)) c.saver.write(s, phase, st.chunks, st.max_displacement);
   };
+  ProtocolResult r = run_damped_protocol(c.sys, c.popt);
+  c.popt.chunks_done = r.chunks;
+  c.out.steps = r.steps;
+  c.out.chunks = r.chunks;
+  c.out.last_max_displacement = r.last_max_displacement;
+  c.out.max_force = r.max_force;
+  c.out.energy = r.energy;
+  c.out.criterion_met = c.settings.steps
+                            ? r.chunks > 0 && last_chunk_steps == c.params.snapshot_interval &&
+                                  r.last_max_displacement < c.params.displacement_tolerance
+                            : r.criterion_met;
+  return r;
+}
 
-  auto fire_phase = [&](const std::string& phase, std::int64_t max_iterations) {
-    FireOptions fo;
-    fo.force_tolerance = settings.fire_tolerance;
-    fo.max_iterations = max_iterations;
-    fo.threads = settings.threads;
-    fo.quiet = settings.quiet;
-    if (settings.steps) fo.progress_total = *settings.steps;
-    fo.checkpoint_every = 1000;
-    fo.on_checkpoint = [&](const FireState& st) {
-      if (!saver.due(sys.step)) return;
-      saver.write(sys, phase, popt.chunks_done, out.last_max_displacement,
+/// FIRE minimisation (at most max_iterations, to max |F| < fire_tolerance eV/A), resumed from
+/// the checkpoint's FIRE state when it was written in this phase; checkpoints every 1000
+/// iterations when due. Fills fire_iterations, fire_converged, force and energy; one frame.
+FireResult fire_phase(RunContext& c, const std::string& phase, std::int64_t max_iterations) {
+  FireOptions fo;
+  fo.force_tolerance = c.settings.fire_tolerance;
+  fo.max_iterations = max_iterations;
+  fo.threads = c.settings.threads;
+  fo.quiet = c.settings.quiet;
+  if (c.settings.steps) fo.progress_total = *c.settings.steps;
+  fo.checkpoint_every = 1000;
+  fo.on_checkpoint = [&](const FireState& st) {
+    if (!c.saver.due(c.sys.step)) return;
+    c.saver.write(c.sys, phase, c.popt.chunks_done, c.out.last_max_displacement,
                   {static_cast<double>(st.iteration), st.dt, st.alpha,
                    static_cast<double>(st.positive), static_cast<double>(st.negative)},
                   &st.x, &st.v);
-    };
-    FireState resumed;
-    if (ck && ck->phase == phase) {
-      resumed = fire_state_from(*ck);
-      fo.resume = &resumed;
-    }
-    const FireResult r = minimize_fire(sys, fo);
-    out.fire_iterations = r.iterations;
-    out.fire_converged = r.converged;
-    out.max_force = r.max_force;
-    out.energy = r.energy;
-    if (frames) frames(sys, ChunkStatus{sys.step, popt.chunks_done, 0.0, r.max_force, r.energy});
-    return r;
   };
+  FireState resumed;
+  if (c.ck && c.ck->phase == phase) {
+    resumed = fire_state_from(*c.ck);
+    fo.resume = &resumed;
+  }
+  const FireResult r = minimize_fire(c.sys, fo);
+  c.out.fire_iterations = r.iterations;
+  c.out.fire_converged = r.converged;
+  c.out.max_force = r.max_force;
+  c.out.energy = r.energy;
+  if (c.frames)
+    c.frames(c.sys, ChunkStatus{c.sys.step, c.popt.chunks_done, 0.0, r.max_force, r.energy});
+  return r;
+}
+
+/// The slowest-mode extrapolation of one fast-tail chunk x0 -> x1 -> x2 (= sys.state.x, two
+/// halves): ratio r = (x2-x1).(x1-x0) / |x1-x0|^2 and cosine of the two halves; when they point
+/// the same way (cosine > fast_min_cosine, 0 < r < 0.999), x2 jumps along x2 - x1 by the
+/// geometric series r (1 - r^(2n)) / (1 - r) to where the damped run would be n chunks later, n
+/// = chunks_ahead, one chunk before its displacement d R^n (R = r^2 per chunk) reaches the
+/// tolerance; the largest jump is capped at fast_max_jump A and the velocities are zeroed.
+struct TailJump {
+  double ratio = 0, cosine = 0;
+  double chunks_ahead = 0;  ///< n (< 1: no jump)
+  double jump_max = 0;      ///< largest particle jump, A
+};
+
+TailJump extrapolate_slowest_mode(System& sys, const std::vector<Vec3>& x0,
+                                  const std::vector<Vec3>& x1, double d, double tolerance,
+                                  const RunSettings& settings) {
+  TailJump j;
+  double d11 = 0, d12 = 0, d22 = 0;
+  for (std::size_t i = 0; i < x0.size(); ++i) {
+    const Vec3 a1 = x1[i] - x0[i], a2 = sys.state.x[i] - x1[i];
+    d11 += dot(a1, a1), d12 += dot(a1, a2), d22 += dot(a2, a2);
+  }
+  j.ratio = d11 > 0 ? d12 / d11 : 0;
+  j.cosine = d11 > 0 && d22 > 0 ? d12 / std::sqrt(d11 * d22) : 0;
+  const double ratio = j.ratio;
+  // Jump along the slowest mode, but only to where the damped run would be a chunk before it
+  // meets the criterion (its chunk displacement d R^k falls to the tolerance, R = r^2 per
+  // chunk): the genuine chunk that follows then ends where the damped run ends, not at the
+  // equilibrium it is still creeping toward.
+  if (j.cosine > settings.fast_min_cosine && ratio > 0 && ratio < 0.999)
+    j.chunks_ahead = std::floor(std::log(tolerance / d) / std::log(ratio * ratio)) - 1;
+  if (j.chunks_ahead >= 1) {
+    double scale = ratio * (1 - std::pow(ratio, 2 * j.chunks_ahead)) / (1 - ratio);
+    for (std::size_t i = 0; i < x0.size(); ++i)
+      j.jump_max = std::max(j.jump_max, norm(sys.state.x[i] - x1[i]));
+    j.jump_max *= scale;
+    if (j.jump_max > settings.fast_max_jump)
+      scale *= settings.fast_max_jump / j.jump_max, j.jump_max = settings.fast_max_jump;
+    for (std::size_t i = 0; i < x0.size(); ++i) {
+      sys.state.x[i] += scale * (sys.state.x[i] - x1[i]);
+      sys.state.v[i] = {};
+    }
+  }
+  return j;
+}
+
+/// The fast integrator's creeping tail, accelerated: each criterion chunk is run as two halves
+/// (x0 -> x1 -> x2) of damped dynamics; the criterion is judged on the chunk (|x2 - x0|, so only
+/// ever on damped dynamics), and if it is not met the slowest decaying mode is extrapolated
+/// (extrapolate_slowest_mode; counted in out.fire_iterations). Runs until the criterion or
+/// max_steps; checkpoints as "tail".
+void accelerated_tail(RunContext& c) {
+  System& sys = c.sys;
+  const auto& params = c.params;
+  const auto& settings = c.settings;
+  DampedDynamics md(sys, settings.threads);
+  const std::int64_t half = std::max<std::int64_t>(1, params.snapshot_interval / 2);
+  Progress progress("coarse fast", settings.steps ? *settings.steps : 0, 2.0, settings.quiet,
+                    sys.step);
+  md.on_block = [&](std::int64_t step) {
+    progress.heartbeat(step, fmt::format("inside criterion chunk {}", c.popt.chunks_done + 1));
+  };
+  while (sys.step + 2 * half <= c.popt.max_steps) {
+    const std::vector<Vec3> x0 = sys.state.x;
+    md.run(half);
+    const std::vector<Vec3> x1 = sys.state.x;
+    md.run(params.snapshot_interval - half);
+    ++c.popt.chunks_done;
+    const double d = max_displacement(sys.state.x, x0);
+    ChunkStatus status{sys.step, c.popt.chunks_done, d, 0, {}};
+    status.energy = md.energies(&status.max_force);
+    if (c.frames) c.frames(sys, status);
+    c.out.steps = sys.step;
+    c.out.chunks = c.popt.chunks_done;
+    c.out.last_max_displacement = d;
+    c.out.max_force = status.max_force;
+    c.out.energy = status.energy;
+    if (d < params.displacement_tolerance) {
+      c.out.criterion_met = true;
+      break;
+    }
+    const TailJump j =
+        extrapolate_slowest_mode(sys, x0, x1, d, params.displacement_tolerance, settings);
+    if (j.chunks_ahead >= 1) ++c.out.fire_iterations;  // extrapolations
+    progress.message(fmt::format(
+        "tail: {}, max displacement {:.3e} A per {} steps, max |F| {:.3e} eV/A; "
+        "extrapolated {:.3g} A, {:.0f} chunks ahead (decay ratio {:.4f} per {} steps, "
+        "cosine {:.3f})",
+        progress.total() > 0 ? progress.toward_total(sys.step) : fmt::format("step {}", sys.step),
+        d, params.snapshot_interval, status.max_force, j.jump_max, std::max(0.0, j.chunks_ahead),
+        j.ratio, half, j.cosine));
+    if (c.saver.due(sys.step)) c.saver.write(sys, "tail", c.popt.chunks_done, d);
+  }
+}
+
+}  // namespace
+
+RunOutcome run_to_state(System& sys, std::uint64_t scenario_hash,
+                        const scenario::CoarseParams& params, const RunSettings& settings,
+                        const fs::path& checkpoint_file, bool resume, const FrameSink& frames) {
+  RunOutcome out;
+  out.integrator = settings.integrator;
+  const std::optional<Checkpoint> ck =
+      restore_checkpoint(sys, scenario_hash, settings.integrator, checkpoint_file, resume);
+  out.resumed = ck.has_value();
+  RunContext c{sys,
+               params,
+               settings,
+               ck,
+               frames,
+               protocol_options(params, settings, ck),
+               Checkpointer(checkpoint_file, scenario_hash, settings.integrator, settings,
+                            ck ? ck->elapsed_seconds : 0.0),
+               out};
 
   const std::string start_phase = ck ? ck->phase : "";
   switch (settings.integrator) {
     case Integrator::damped:
-      damped_phase("damped", 0);
+      damped_phase(c, "damped", 0);
       break;
     case Integrator::fire:
-      fire_phase("fire", settings.steps ? *settings.steps : 2000000);
+      fire_phase(c, "fire", settings.steps ? *settings.steps : 2000000);
       break;
     case Integrator::fast: {
       // 1. The damped trajectory itself, until a chunk moves less than the hand-over distance.
       if (start_phase.empty() || start_phase == "head") {
-        const ProtocolResult head = damped_phase("head", settings.fast_handover);
+        const ProtocolResult head = damped_phase(c, "head", settings.fast_handover);
         if (head.criterion_met || !head.stopped_below) break;  // met already, or out of steps
       }
-      // 2. The creeping tail, accelerated. Each criterion chunk is run as two halves (x0 -> x1
-      //    -> x2); the criterion is judged on the chunk (|x2 - x0|), and if it is not met, the
-      //    slowest decaying mode is extrapolated to where it is heading: the geometric series
-      //    x2 + r/(1-r) (x2 - x1), with r = (x2-x1).(x1-x0) / |x1-x0|^2, when successive halves
-      //    point the same way. The criterion is only ever judged on damped dynamics.
-      DampedDynamics md(sys, settings.threads);
-      const std::int64_t half = std::max<std::int64_t>(1, params.snapshot_interval / 2);
-      Progress progress("coarse fast", settings.steps ? *settings.steps : 0, 2.0, settings.quiet,
-                        sys.step);
-      md.on_block = [&](std::int64_t step) {
-        progress.heartbeat(step, fmt::format("inside criterion chunk {}", popt.chunks_done + 1));
-      };
-      while (sys.step + 2 * half <= popt.max_steps) {
-        const std::vector<Vec3> x0 = sys.state.x;
-        md.run(half);
-        const std::vector<Vec3> x1 = sys.state.x;
-        md.run(params.snapshot_interval - half);
-        ++popt.chunks_done;
-        const double d = max_displacement(sys.state.x, x0);
-        ChunkStatus status{sys.step, popt.chunks_done, d, 0, {}};
-        status.energy = md.energies(&status.max_force);
-        if (frames) frames(sys, status);
-        out.steps = sys.step;
-        out.chunks = popt.chunks_done;
-        out.last_max_displacement = d;
-        out.max_force = status.max_force;
-        out.energy = status.energy;
-        if (d < params.displacement_tolerance) {
-          out.criterion_met = true;
-          break;
-        }
-        double d11 = 0, d12 = 0, d22 = 0;
-        for (std::size_t i = 0; i < x0.size(); ++i) {
-          const Vec3 a1 = x1[i] - x0[i], a2 = sys.state.x[i] - x1[i];
-          d11 += dot(a1, a1), d12 += dot(a1, a2), d22 += dot(a2, a2);
-        }
-        const double ratio = d11 > 0 ? d12 / d11 : 0,
-                     cosine = d11 > 0 && d22 > 0 ? d12 / std::sqrt(d11 * d22) : 0;
-        double jump_max = 0;
-        // Jump along the slowest mode, but only to where the damped run would be a chunk before it
-        // meets the criterion (its chunk displacement d R^k falls to the tolerance, R = r^2 per
-        // chunk): the genuine chunk that follows then ends where the damped run ends, not at the
-        // equilibrium it is still creeping toward.
-        double chunks_ahead = 0;
-        if (cosine > settings.fast_min_cosine && ratio > 0 && ratio < 0.999)
-          chunks_ahead =
-              std::floor(std::log(params.displacement_tolerance / d) / std::log(ratio * ratio)) - 1;
-        if (chunks_ahead >= 1) {
-          double scale = ratio * (1 - std::pow(ratio, 2 * chunks_ahead)) / (1 - ratio);
-          for (std::size_t i = 0; i < x0.size(); ++i)
-            jump_max = std::max(jump_max, norm(sys.state.x[i] - x1[i]));
-          jump_max *= scale;
-          if (jump_max > settings.fast_max_jump)
-            scale *= settings.fast_max_jump / jump_max, jump_max = settings.fast_max_jump;
-          for (std::size_t i = 0; i < x0.size(); ++i) {
-            sys.state.x[i] += scale * (sys.state.x[i] - x1[i]);
-            sys.state.v[i] = {};
-          }
-          ++out.fire_iterations;  // extrapolations
-        }
-        progress.message(fmt::format(
-            "tail: {}, max displacement {:.3e} A per {} steps, max |F| {:.3e} eV/A; "
-            "extrapolated {:.3g} A, {:.0f} chunks ahead (decay ratio {:.4f} per {} steps, "
-            "cosine {:.3f})",
-            progress.total() > 0 ? progress.toward_total(sys.step)
-                                 : fmt::format("step {}", sys.step),
-            d, params.snapshot_interval, status.max_force, jump_max, std::max(0.0, chunks_ahead),
-            ratio, half, cosine));
-        if (saver.due(sys.step)) saver.write(sys, "tail", popt.chunks_done, d);
-      }
+      // 2. The creeping tail, accelerated.
+      accelerated_tail(c);
       break;
     }
   }
@@ -279,7 +341,7 @@ RunOutcome run_to_state(System& sys, std::uint64_t scenario_hash,
     out.stopped_by_steps = settings.integrator == Integrator::fire
                                ? !out.fire_converged && out.fire_iterations >= *settings.steps
                                : !out.criterion_met;
-  out.wall_seconds = saver.elapsed();
+  out.wall_seconds = c.saver.elapsed();
   return out;
 }
 

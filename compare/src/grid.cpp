@@ -18,7 +18,7 @@ Grid scenario_grid(const scenario::Scenario& s, const SheetState& sheet, double 
     g.x0 = sheet.box_lo_x;
     g.y0 = sheet.box_lo_y;
   } else {
-    const double hx = s.sheet.size_nm.x * 5.0, hy = s.sheet.size_nm.y * 5.0;  // half sizes, A
+    const double hx = s.sheet.half_size_A().x, hy = s.sheet.half_size_A().y;
     const int kx = static_cast<int>(std::floor(hx / spacing + 1e-9)),
               ky = static_cast<int>(std::floor(hy / spacing + 1e-9));
     g.dx = g.dy = spacing;

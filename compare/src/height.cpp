@@ -49,9 +49,9 @@ ConformedLevel measure_z_conformed(const SheetState& sh, const scenario::Scenari
   for (const Vec3& p : sh.x) {
     bool near = false;
     for (const auto& part : s.particles) {
-      const double R = part.diameter_nm * 5.0;
+      const double R = part.radius_A();
       const double margin = o.particle_margin_A >= 0 ? o.particle_margin_A : std::max(2 * R, 20.0);
-      double dx = p.x - part.center_nm.x * 10, dy = p.y - part.center_nm.y * 10;
+      double dx = p.x - part.center_A().x, dy = p.y - part.center_A().y;
       if (sh.periodic) {
         dx -= sh.box_lx * std::round(dx / sh.box_lx);
         dy -= sh.box_ly * std::round(dy / sh.box_ly);
@@ -152,8 +152,8 @@ EdgeReport measure_edges(const SheetState& sh, const scenario::Scenario& s) {
     cy /= static_cast<double>(sh.reference.size());
     e.reference = sh.reference_source;
   } else {
-    xmax = s.sheet.size_nm.x * 5;
-    ymax = s.sheet.size_nm.y * 5;
+    xmax = s.sheet.half_size_A().x;
+    ymax = s.sheet.half_size_A().y;
     xmin = -xmax;
     ymin = -ymax;
     e.nominal_A = {xmin, xmax, ymin, ymax};

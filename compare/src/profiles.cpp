@@ -16,9 +16,15 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 ProfileLine line_from_points_nm(const std::string& name, double x0, double y0, double x1,
                                 double y1) {
-  const double dx = (x1 - x0) * 10, dy = (y1 - y0) * 10, L = std::hypot(dx, dy);
+  const double dx = (x1 - x0) * scenario::kAngstromPerNm, dy = (y1 - y0) * scenario::kAngstromPerNm;
+  const double L = std::hypot(dx, dy);
   if (!(L > 0)) throw Error(fmt::format("profile line {}: the two points coincide", name));
-  return {name, (x0 + x1) * 5, (y0 + y1) * 5, dx / L, dy / L, L / 2};
+  return {name,
+          (x0 + x1) / 2 * scenario::kAngstromPerNm,
+          (y0 + y1) / 2 * scenario::kAngstromPerNm,
+          dx / L,
+          dy / L,
+          L / 2};
 }
 
 ProfileLine span_grid(ProfileLine l, const Grid& g) {
@@ -56,18 +62,19 @@ std::vector<ProfileLine> default_profile_lines(const scenario::Scenario& s, cons
     const auto [i, j] = pair.value_or(std::pair<int, int>{0, 1});
     const auto& a = P[static_cast<std::size_t>(i)];
     const auto& b = P[static_cast<std::size_t>(j)];
-    double dx = (b.center_nm.x - a.center_nm.x) * 10, dy = (b.center_nm.y - a.center_nm.y) * 10;
+    double dx = (b.center_nm.x - a.center_nm.x) * scenario::kAngstromPerNm,
+           dy = (b.center_nm.y - a.center_nm.y) * scenario::kAngstromPerNm;
     if (g.periodic) {
       dx -= g.period_x() * std::round(dx / g.period_x());
       dy -= g.period_y() * std::round(dy / g.period_y());
     }
     const double L = std::hypot(dx, dy);
-    const double cx = a.center_nm.x * 10 + dx / 2, cy = a.center_nm.y * 10 + dy / 2;
+    const double cx = a.center_A().x + dx / 2, cy = a.center_A().y + dy / 2;
     out.push_back(span_grid({fmt::format("parallel_{}_{}", i, j), cx, cy, dx / L, dy / L, 0}, g));
     out.push_back(
         span_grid({fmt::format("perpendicular_{}_{}", i, j), cx, cy, -dy / L, dx / L, 0}, g));
   } else if (P.size() == 1) {
-    const double cx = P[0].center_nm.x * 10, cy = P[0].center_nm.y * 10;
+    const double cx = P[0].center_A().x, cy = P[0].center_A().y;
     out.push_back(span_grid({"x_through_particle_0", cx, cy, 1, 0, 0}, g));
     out.push_back(span_grid({"y_through_particle_0", cx, cy, 0, 1, 0}, g));
   } else {

@@ -352,7 +352,7 @@ void check_atomistic_count(const SheetState& s, const scenario::Scenario& sc, in
 void check_particles(const SheetState& s, const scenario::Scenario& sc) {
   for (std::size_t p = 0; p < sc.particles.size(); ++p) {
     const auto& part = sc.particles[p];
-    const double R = part.diameter_nm * 5.0, cx = part.center_nm.x * 10, cy = part.center_nm.y * 10;
+    const double R = part.radius_A(), cx = part.center_A().x, cy = part.center_A().y;
     const double depth_limit = std::max(3.0, 0.25 * R);
     for (std::size_t k = 0; k < s.x.size(); ++k) {
       double dx = s.x[k].x - cx, dy = s.x[k].y - cy;

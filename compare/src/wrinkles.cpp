@@ -13,38 +13,16 @@
 #include <queue>
 #include <set>
 
+#include "wrinkle_grid.hpp"
+
 namespace delam::compare {
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr int kDi[8] = {1, 1, 0, -1, -1, -1, 0, 1};
-constexpr int kDj[8] = {0, 1, 1, 1, 0, -1, -1, -1};
-
-/// Grid topology helpers: neighbours with wrap on periodic grids.
-struct Topo {
-  const Grid& g;
-  template <class F>
-  void neighbours(int i, int j, F&& f) const {
-    for (int k = 0; k < 8; ++k) {
-      int ni = i + kDi[k], nj = j + kDj[k];
-      if (!g.wrap(ni, nj)) continue;
-      f(ni, nj, k);
-    }
-  }
-  std::size_t idx(int i, int j) const { return g.index(i, j); }
-  /// Physical step between neighbouring cells along direction k, A.
-  double step(int k) const { return std::hypot(kDi[k] * g.dx, kDj[k] * g.dy); }
-  /// Displacement from cell a to cell b (minimum image), A.
-  void delta(int ai, int aj, int bi, int bj, double& dx, double& dy) const {
-    int di = bi - ai, dj = bj - aj;
-    if (g.periodic) {
-      di -= g.nx * static_cast<int>(std::lround(static_cast<double>(di) / g.nx));
-      dj -= g.ny * static_cast<int>(std::lround(static_cast<double>(dj) / g.ny));
-    }
-    dx = di * g.dx;
-    dy = dj * g.dy;
-  }
-};
+using detail::kDi;
+using detail::kDj;
+using detail::Topo;
+using detail::UnionFind;
 
 /// Zhang-Suen thinning (OpenCV ximgproc); periodic grids are padded with their wrapped copy so
 /// that the skeleton is continuous across the seams.
@@ -479,40 +457,30 @@ double principal_angle(const std::vector<std::array<double, 2>>& p) {
   return a;
 }
 
-struct UnionFind {
-  std::vector<int> p;
-  explicit UnionFind(std::size_t n) : p(n) { std::iota(p.begin(), p.end(), 0); }
-  int find(int a) {
-    return p[static_cast<std::size_t>(a)] == a
-               ? a
-               : p[static_cast<std::size_t>(a)] = find(p[static_cast<std::size_t>(a)]);
-  }
-  void unite(int a, int b) { p[static_cast<std::size_t>(find(a))] = find(b); }
-};
-
-}  // namespace
-
-WrinkleMetrics measure_wrinkles(const HeightField& f, const scenario::Scenario& s,
-                                const WrinkleOptions& o) {
-  const Grid& g = f.grid;
-  const Topo t{g};
-  WrinkleMetrics w;
-  w.threshold_A = o.threshold_A;
-  const std::size_t N = g.size();
-  const double cell = std::max(g.dx, g.dy);
-
-  // Particle caps: cells within R of a particle centre (in-plane).
-  w.caps.assign(N, 0);
+/// Particle caps: 1 for the cells within R of a particle centre (in-plane, minimum image), else
+/// 0 (grid size).
+std::vector<std::uint8_t> particle_caps(const Grid& g, const scenario::Scenario& s) {
+  std::vector<std::uint8_t> caps(g.size(), 0);
   for (const auto& part : s.particles) {
-    const double R = part.diameter_nm * 5.0, cx = part.center_nm.x * 10, cy = part.center_nm.y * 10;
+    const double R = part.radius_A(), cx = part.center_A().x, cy = part.center_A().y;
     for (int j = 0; j < g.ny; ++j)
       for (int i = 0; i < g.nx; ++i) {
         double dx, dy;
         g.delta(cx, cy, g.x(i), g.y(j), dx, dy);
-        if (dx * dx + dy * dy <= R * R) w.caps[g.index(i, j)] = 1;
+        if (dx * dx + dy * dy <= R * R) caps[g.index(i, j)] = 1;
       }
   }
+  return caps;
+}
 
+/// The delaminated cells: returns full[q] = 1 where h > threshold_A, caps included (NaN cells
+/// 0; grid size). Sets w.max_height_A (over the valid cells, NaN when none), w.delaminated (full
+/// outside the caps), w.delaminated_fraction (of the valid cells outside the caps) and
+/// w.delaminated_area_nm2. Needs w.caps.
+std::vector<std::uint8_t> delaminated_cells(const HeightField& f, double threshold_A,
+                                            WrinkleMetrics& w) {
+  const Grid& g = f.grid;
+  const std::size_t N = g.size();
   std::vector<std::uint8_t> full(N, 0);
   w.delaminated.assign(N, 0);
   std::size_t sheet_cells = 0, delam_cells = 0;
@@ -521,7 +489,7 @@ WrinkleMetrics measure_wrinkles(const HeightField& f, const scenario::Scenario& 
     const double h = f.h[k];
     if (std::isnan(h)) continue;
     if (std::isnan(w.max_height_A) || h > w.max_height_A) w.max_height_A = h;
-    full[k] = h > o.threshold_A ? 1 : 0;
+    full[k] = h > threshold_A ? 1 : 0;
     if (w.caps[k]) continue;
     ++sheet_cells;
     if (full[k]) {
@@ -532,24 +500,36 @@ WrinkleMetrics measure_wrinkles(const HeightField& f, const scenario::Scenario& 
   w.delaminated_fraction =
       sheet_cells ? static_cast<double>(delam_cells) / static_cast<double>(sheet_cells) : 0;
   w.delaminated_area_nm2 = static_cast<double>(delam_cells) * g.cell_area() / 100.0;
+  return full;
+}
 
+/// The particles' mean centre (w.center_x_A, w.center_y_A; 0 without particles) and the
+/// height there (w.center_height_A, NaN off the sheet), A.
+void particles_centre(const HeightField& f, const scenario::Scenario& s, WrinkleMetrics& w) {
   if (!s.particles.empty()) {
     for (const auto& p : s.particles) {
-      w.center_x_A += p.center_nm.x * 10;
-      w.center_y_A += p.center_nm.y * 10;
+      w.center_x_A += p.center_A().x;
+      w.center_y_A += p.center_A().y;
     }
     w.center_x_A /= static_cast<double>(s.particles.size());
     w.center_y_A /= static_cast<double>(s.particles.size());
   }
   double hc;
   w.center_height_A = f.at(w.center_x_A, w.center_y_A, hc) ? hc : kNaN;
+}
 
-  // Footprints for the skeleton: the cap plus one cell; branches are cut inside and attached to
-  // the particle within 1.5 cells beyond (or when they run on into it, see free_end_extension).
-  std::vector<int> cut(N, -1), attach(N, -1);
+/// Footprints of the particles for the skeleton (grid size, particle index or -1, the lowest
+/// index where footprints overlap): cut = within R + 1 cell (skeleton removed there), attach =
+/// within 1.5 cells beyond (a branch ending there is attached to the particle).
+struct Footprints {
+  std::vector<int> cut, attach;
+};
+
+Footprints particle_footprints(const Grid& g, const scenario::Scenario& s, double cell) {
+  Footprints fp{std::vector<int>(g.size(), -1), std::vector<int>(g.size(), -1)};
   for (std::size_t p = 0; p < s.particles.size(); ++p) {
-    const double R = s.particles[p].diameter_nm * 5.0, cx = s.particles[p].center_nm.x * 10,
-                 cy = s.particles[p].center_nm.y * 10;
+    const double R = s.particles[p].radius_A(), cx = s.particles[p].center_A().x,
+                 cy = s.particles[p].center_A().y;
     const double r_cut = R + cell, r_attach = r_cut + 1.5 * cell;
     for (int j = 0; j < g.ny; ++j)
       for (int i = 0; i < g.nx; ++i) {
@@ -557,20 +537,25 @@ WrinkleMetrics measure_wrinkles(const HeightField& f, const scenario::Scenario& 
         g.delta(cx, cy, g.x(i), g.y(j), dx, dy);
         const double r = std::hypot(dx, dy);
         const std::size_t k = g.index(i, j);
-        if (r <= r_cut && cut[k] < 0) cut[k] = static_cast<int>(p);
-        if (r <= r_attach && attach[k] < 0) attach[k] = static_cast<int>(p);
+        if (r <= r_cut && fp.cut[k] < 0) fp.cut[k] = static_cast<int>(p);
+        if (r <= r_attach && fp.attach[k] < 0) fp.attach[k] = static_cast<int>(p);
       }
   }
+  return fp;
+}
 
-  // Skeleton of the whole delaminated region (caps included, so that branches run into the
-  // particles), cut at the footprints; prune short spurs and fragments until stable.
-  std::vector<std::uint8_t> skel = skeletonize(g, full);
-  for (std::size_t k = 0; k < N; ++k)
-    if (cut[k] >= 0) skel[k] = 0;
-  const double min_len = o.min_ridge_length_nm * 10.0;
+/// The ridge graph: the skeleton of the whole delaminated region (caps included, so that
+/// branches run into the particles), cut at the footprints, split into segments; short (below
+/// min_length_A) spurs, loops, self-stubs and fragments, and junctions left with no segment, are
+/// pruned until stable (at most 50 passes).
+Graph pruned_ridge_graph(const Topo& t, const std::vector<std::uint8_t>& full, const Footprints& fp,
+                         double min_length_A) {
+  std::vector<std::uint8_t> skel = skeletonize(t.g, full);
+  for (std::size_t k = 0; k < skel.size(); ++k)
+    if (fp.cut[k] >= 0) skel[k] = 0;
   Graph G;
   for (int pass = 0; pass < 50; ++pass) {
-    G = build_graph(t, skel, attach);
+    G = build_graph(t, skel, fp.attach);
     dissolve_two_way_junctions(t, G);
     bool pruned = false;
     for (const Segment& S : G.segments) {
@@ -580,7 +565,7 @@ WrinkleMetrics measure_wrinkles(const HeightField& f, const scenario::Scenario& 
       const bool self = S.particle[0] >= 0 && S.particle[0] == S.particle[1];
       const bool same_junction = S.node[0] >= 0 && S.node[0] == S.node[1];
       if (!(S.loop || free0 || free1 || self || same_junction)) continue;
-      if (segment_length(t, G, S) >= min_len) continue;
+      if (segment_length(t, G, S) >= min_length_A) continue;
       for (const auto& c : S.cells) skel[t.idx(c[0], c[1])] = 0;
       pruned = true;
     }
@@ -596,70 +581,97 @@ WrinkleMetrics measure_wrinkles(const HeightField& f, const scenario::Scenario& 
       }
     if (!pruned) break;
   }
+  return G;
+}
 
-  w.skeleton.assign(N, 0);
+/// One ridge from its graph segment: length (free ends extended to where the medial axis ends;
+/// a free end that runs into a footprint is attached to that particle, updating S.particle),
+/// crest heights (max and mean of the cross-section peaks, else of the skeleton cells), median
+/// FWHM and principal angle. Lengths nm, heights A.
+Ridge measure_ridge(const HeightField& f, const Topo& t, const Graph& G, Segment& S,
+                    double threshold_A, const std::vector<int>& cut) {
+  Ridge r;
+  r.cells = S.cells;
+  r.loop = S.loop;
+  r.junction = S.node;
+  r.particle = S.particle;
+  const auto pos = unwrapped_positions(t, S.cells);
+  double length = segment_length(t, G, S);
+  r.start_A = pos.front();
+  r.end_A = pos.back();
+  if (!S.loop) {
+    std::array<double, 2>* ends[2] = {&r.start_A, &r.end_A};
+    for (int e = 0; e < 2; ++e) {
+      if (S.node[static_cast<std::size_t>(e)] >= 0 || S.particle[static_cast<std::size_t>(e)] >= 0)
+        continue;
+      int reaches = -1;
+      length += free_end_extension(f, threshold_A, pos, e, *ends[e], cut, reaches);
+      if (reaches >= 0) S.particle[static_cast<std::size_t>(e)] = reaches;
+    }
+    r.particle = S.particle;
+  }
+  r.length_nm = length / 10.0;
+  double hmax = -1e300, hsum = 0;
+  for (const auto& c : S.cells) {
+    const double h = f.h[t.idx(c[0], c[1])];
+    hmax = std::max(hmax, h);
+    hsum += h;
+  }
+  const Sections sec = cross_sections(f, pos);
+  for (double pk : sec.peaks) hmax = std::max(hmax, pk);
+  r.max_height_A = hmax;
+  if (sec.peaks.empty()) {
+    r.mean_height_A = hsum / static_cast<double>(S.cells.size());
+  } else {
+    double psum = 0;
+    for (double pk : sec.peaks) psum += pk;
+    r.mean_height_A = psum / static_cast<double>(sec.peaks.size());
+  }
+  r.fwhm_samples = static_cast<int>(sec.widths.size());
+  r.fwhm_nm = median(sec.widths) / 10.0;
+  r.angle_deg = principal_angle(pos);
+  return r;
+}
+
+/// Every segment of G as a ridge (w.ridges, in segment order), the labelled skeleton
+/// (w.skeleton: ridge index + 1, -1 on junctions, 0 elsewhere; grid size) and the ridge ends on
+/// each particle (w.ridges_per_particle). Updates the segments' particle ends (measure_ridge).
+void measure_ridges(const HeightField& f, const Topo& t, Graph& G, double threshold_A,
+                    const std::vector<int>& cut, std::size_t particles, WrinkleMetrics& w) {
+  w.skeleton.assign(t.g.size(), 0);
   for (const auto& J : G.junctions)
     for (const auto& c : J) w.skeleton[t.idx(c[0], c[1])] = -1;
-  w.ridges_per_particle.assign(s.particles.size(), 0);
-  UnionFind uf(G.junctions.size());
-  std::set<std::array<int, 2>> pairs;
-  std::vector<std::set<int>> particle_nodes(s.particles.size());
+  w.ridges_per_particle.assign(particles, 0);
   for (Segment& S : G.segments) {
-    Ridge r;
-    r.cells = S.cells;
-    r.loop = S.loop;
-    r.junction = S.node;
-    r.particle = S.particle;
-    const auto pos = unwrapped_positions(t, S.cells);
-    double length = segment_length(t, G, S);
-    r.start_A = pos.front();
-    r.end_A = pos.back();
-    if (!S.loop) {
-      std::array<double, 2>* ends[2] = {&r.start_A, &r.end_A};
-      for (int e = 0; e < 2; ++e) {
-        if (S.node[static_cast<std::size_t>(e)] >= 0 ||
-            S.particle[static_cast<std::size_t>(e)] >= 0)
-          continue;
-        int reaches = -1;
-        length += free_end_extension(f, o.threshold_A, pos, e, *ends[e], cut, reaches);
-        if (reaches >= 0) S.particle[static_cast<std::size_t>(e)] = reaches;
-      }
-      r.particle = S.particle;
-    }
-    r.length_nm = length / 10.0;
-    double hmax = -1e300, hsum = 0;
-    for (const auto& c : S.cells) {
-      const double h = f.h[t.idx(c[0], c[1])];
-      hmax = std::max(hmax, h);
-      hsum += h;
-    }
-    const Sections sec = cross_sections(f, pos);
-    for (double pk : sec.peaks) hmax = std::max(hmax, pk);
-    r.max_height_A = hmax;
-    if (sec.peaks.empty()) {
-      r.mean_height_A = hsum / static_cast<double>(S.cells.size());
-    } else {
-      double psum = 0;
-      for (double pk : sec.peaks) psum += pk;
-      r.mean_height_A = psum / static_cast<double>(sec.peaks.size());
-    }
-    r.fwhm_samples = static_cast<int>(sec.widths.size());
-    r.fwhm_nm = median(sec.widths) / 10.0;
-    r.angle_deg = principal_angle(pos);
+    Ridge r = measure_ridge(f, t, G, S, threshold_A, cut);
     for (int e = 0; e < 2; ++e) {
       const int p = S.particle[static_cast<std::size_t>(e)];
       if (p >= 0) ++w.ridges_per_particle[static_cast<std::size_t>(p)];
     }
-    // Joins: junction components, with particles as terminals.
-    const int n0 = S.node[0], n1 = S.node[1], p0 = S.particle[0], p1 = S.particle[1];
-    if (n0 >= 0 && n1 >= 0) uf.unite(n0, n1);
-    if (p0 >= 0 && p1 >= 0 && p0 != p1 && n0 < 0 && n1 < 0)
-      pairs.insert({std::min(p0, p1), std::max(p0, p1)});
     const int idx = static_cast<int>(w.ridges.size()) + 1;
     for (const auto& c : S.cells) w.skeleton[t.idx(c[0], c[1])] = idx;
     w.ridges.push_back(std::move(r));
   }
+}
+
+/// The joined particle pairs (w.joined_pairs, sorted, a < b): two particles are joined when one
+/// ridge runs between them, when their ridges (or junctions) reach one junction component (the
+/// junctions linked by ridges, particles as terminals), or when their footprints touch (centre
+/// distance <= R_a + R_b + 2 cells) through the delaminated region (h > threshold_A all along
+/// the centre line, sampled every quarter cell).
+void join_particles(const HeightField& f, const scenario::Scenario& s, const Graph& G, double cell,
+                    double threshold_A, WrinkleMetrics& w) {
+  const Grid& g = f.grid;
+  UnionFind uf(G.junctions.size());
+  std::set<std::array<int, 2>> pairs;
+  for (const Segment& S : G.segments) {
+    const int n0 = S.node[0], n1 = S.node[1], p0 = S.particle[0], p1 = S.particle[1];
+    if (n0 >= 0 && n1 >= 0) uf.unite(n0, n1);
+    if (p0 >= 0 && p1 >= 0 && p0 != p1 && n0 < 0 && n1 < 0)
+      pairs.insert({std::min(p0, p1), std::max(p0, p1)});
+  }
   // A particle is connected to the junction components its ridges (or its junctions) reach.
+  std::vector<std::set<int>> particle_nodes(s.particles.size());
   for (const Segment& S : G.segments)
     for (int e = 0; e < 2; ++e) {
       const int p = S.particle[static_cast<std::size_t>(e)],
@@ -678,202 +690,38 @@ WrinkleMetrics measure_wrinkles(const HeightField& f, const scenario::Scenario& 
     for (std::size_t b = a + 1; b < s.particles.size(); ++b) {
       const auto& A = s.particles[a];
       const auto& B = s.particles[b];
+      const scenario::Vec2 ca = A.center_A(), cb = B.center_A();
       double dx, dy;
-      g.delta(A.center_nm.x * 10, A.center_nm.y * 10, B.center_nm.x * 10, B.center_nm.y * 10, dx,
-              dy);
+      g.delta(ca.x, ca.y, cb.x, cb.y, dx, dy);
       const double d = std::hypot(dx, dy);
       if (d > (A.diameter_nm + B.diameter_nm) * 5.0 + 2 * cell) continue;
       bool inside = true;
       for (double u = 0; u <= 1.0 && inside; u += 0.25 * cell / std::max(d, 1e-9)) {
         double h;
-        inside =
-            f.at(A.center_nm.x * 10 + u * dx, A.center_nm.y * 10 + u * dy, h) && h > o.threshold_A;
+        inside = f.at(ca.x + u * dx, ca.y + u * dy, h) && h > threshold_A;
       }
       if (inside) pairs.insert({static_cast<int>(a), static_cast<int>(b)});
     }
   w.joined_pairs.assign(pairs.begin(), pairs.end());
+}
 
-  // ---- nuclei: the wrinkle each grows beyond its end ----
-  const std::size_t K = s.nuclei.size();
-  w.nuclei.resize(K);
-  w.nucleus_region.assign(N, 0);
-  if (K > 0) {
-    struct Frame {
-      double ox, oy, ux, uy, L, half_w;
-    };
-    std::vector<Frame> fr(K);
-    std::vector<int> excluded(N, 0);  // nucleus zone index + 1
-    for (std::size_t k = 0; k < K; ++k) {
-      const auto& n = s.nuclei[k];
-      Frame F{n.from_nm.x * 10, n.from_nm.y * 10, 0, 0, 0, n.width_nm * 5};
-      const double dx = n.to_nm.x * 10 - F.ox, dy = n.to_nm.y * 10 - F.oy;
-      F.L = std::hypot(dx, dy);
-      F.ux = dx / F.L;
-      F.uy = dy / F.L;
-      fr[k] = F;
-      NucleusResult& R = w.nuclei[k];
-      R.base_x_A = n.to_nm.x * 10;
-      R.base_y_A = n.to_nm.y * 10;
-      // Lateral halo: how far the delaminated region extends sideways at the nucleus middle.
-      double margin = o.nucleus_margin_nm * 10;
-      if (margin < 0) {
-        const double mx = F.ox + 0.5 * F.L * F.ux, my = F.oy + 0.5 * F.L * F.uy;
-        double ext = 0;
-        for (int side : {-1, 1}) {
-          double sdist = 0;
-          for (double d = 0; d < 2000; d += 0.5 * cell) {
-            auto h = bilinear(g, f.h, mx - side * d * F.uy, my + side * d * F.ux);
-            if (!h || *h <= o.threshold_A) break;
-            sdist = d;
-          }
-          ext = std::max(ext, sdist);
-        }
-        margin = std::max(0.0, ext - F.half_w) + cell;
-      }
-      R.margin_nm = margin / 10;
-      for (int j = 0; j < g.ny; ++j)
-        for (int i = 0; i < g.nx; ++i) {
-          double ddx, ddy;
-          g.delta(F.ox, F.oy, g.x(i), g.y(j), ddx, ddy);
-          const double along = ddx * F.ux + ddy * F.uy, across = -ddx * F.uy + ddy * F.ux;
-          if (along <= F.L && along >= -(F.half_w + margin) &&
-              std::abs(across) <= F.half_w + margin && !excluded[g.index(i, j)])
-            excluded[g.index(i, j)] = static_cast<int>(k) + 1;
-        }
-    }
-    // Domain: delaminated cells outside every nucleus zone. Seeds: domain cells next to the zone
-    // of nucleus k near its end.
-    std::vector<double> dist(N, std::numeric_limits<double>::infinity());
-    std::vector<int> owner(N, -1);
-    using Item = std::pair<double, std::size_t>;
-    std::priority_queue<Item, std::vector<Item>, std::greater<>> pq;
-    for (std::size_t k = 0; k < K; ++k) {
-      const Frame& F = fr[k];
-      for (int j = 0; j < g.ny; ++j)
-        for (int i = 0; i < g.nx; ++i) {
-          const std::size_t q = g.index(i, j);
-          if (!full[q] || excluded[q]) continue;
-          double ddx, ddy;
-          g.delta(F.ox, F.oy, g.x(i), g.y(j), ddx, ddy);
-          const double along = ddx * F.ux + ddy * F.uy, across = -ddx * F.uy + ddy * F.ux;
-          if (along < F.L - 2 * cell || along > F.L + 2 * cell ||
-              std::abs(across) > F.half_w + 2 * cell + w.nuclei[k].margin_nm * 10)
-            continue;
-          bool touches = false;
-          t.neighbours(i, j,
-                       [&](int a, int b, int) { touches = touches || excluded[g.index(a, b)]; });
-          if (!touches) continue;
-          double bx, by;
-          g.delta(w.nuclei[k].base_x_A, w.nuclei[k].base_y_A, g.x(i), g.y(j), bx, by);
-          const double d0 = std::hypot(bx, by);
-          if (d0 < dist[q]) {
-            dist[q] = d0;
-            owner[q] = static_cast<int>(k);
-            pq.push({d0, q});
-          }
-        }
-    }
-    while (!pq.empty()) {
-      auto [d, q] = pq.top();
-      pq.pop();
-      if (d > dist[q]) continue;
-      const int i = static_cast<int>(q % static_cast<std::size_t>(g.nx)),
-                j = static_cast<int>(q / static_cast<std::size_t>(g.nx));
-      t.neighbours(i, j, [&](int a, int b, int dir) {
-        const std::size_t r = g.index(a, b);
-        if (!full[r] || excluded[r]) return;
-        const double nd = d + t.step(dir);
-        if (nd < dist[r]) {
-          dist[r] = nd;
-          owner[r] = owner[q];
-          pq.push({nd, r});
-        }
-      });
-    }
-    // Connected components of the domain decide joined vs avoiding.
-    std::vector<int> comp(N, -1);
-    int ncomp = 0;
-    for (std::size_t q = 0; q < N; ++q) {
-      if (!full[q] || excluded[q] || comp[q] >= 0) continue;
-      std::vector<std::size_t> stack{q};
-      comp[q] = ncomp;
-      while (!stack.empty()) {
-        const std::size_t c = stack.back();
-        stack.pop_back();
-        const int i = static_cast<int>(c % static_cast<std::size_t>(g.nx)),
-                  j = static_cast<int>(c / static_cast<std::size_t>(g.nx));
-        t.neighbours(i, j, [&](int a, int b, int) {
-          const std::size_t r = g.index(a, b);
-          if (full[r] && !excluded[r] && comp[r] < 0) {
-            comp[r] = ncomp;
-            stack.push_back(r);
-          }
-        });
-      }
-      ++ncomp;
-    }
-    std::vector<std::set<int>> comps_of(K);
-    std::vector<double> tip_dist(K, -1);
-    for (std::size_t q = 0; q < N; ++q) {
-      if (owner[q] < 0) continue;
-      const auto k = static_cast<std::size_t>(owner[q]);
-      comps_of[k].insert(comp[q]);
-      w.nucleus_region[q] = owner[q] + 1;
-      NucleusResult& R = w.nuclei[k];
-      ++R.cells;
-      // Tip: the cell of the wrinkle farthest (geodesically) from the base.
-      if (dist[q] > tip_dist[k]) {
-        R.grown = true;
-        tip_dist[k] = dist[q];
-        R.tip_x_A = g.x(static_cast<int>(q % static_cast<std::size_t>(g.nx)));
-        R.tip_y_A = g.y(static_cast<int>(q / static_cast<std::size_t>(g.nx)));
-      }
-    }
-    // Which nucleus zones (their delaminated cells) each domain component touches.
-    std::vector<std::set<int>> zones_touched(static_cast<std::size_t>(ncomp));
-    for (int j = 0; j < g.ny; ++j)
-      for (int i = 0; i < g.nx; ++i) {
-        const std::size_t q = g.index(i, j);
-        if (comp[q] < 0) continue;
-        t.neighbours(i, j, [&](int a, int b, int) {
-          const std::size_t r = g.index(a, b);
-          if (excluded[r] && full[r])
-            zones_touched[static_cast<std::size_t>(comp[q])].insert(excluded[r] - 1);
-        });
-      }
-    for (std::size_t k = 0; k < K; ++k) {
-      NucleusResult& R = w.nuclei[k];
-      if (!R.grown) {
-        R.tip_x_A = R.base_x_A;
-        R.tip_y_A = R.base_y_A;
-        continue;
-      }
-      double dx, dy;
-      g.delta(R.base_x_A, R.base_y_A, R.tip_x_A, R.tip_y_A, dx, dy);
-      R.mu_nm = (dx * fr[k].ux + dy * fr[k].uy) / 10;
-      R.nu_signed_nm = (-dx * fr[k].uy + dy * fr[k].ux) / 10;
-      R.nu_nm = std::abs(R.nu_signed_nm);
-      R.xi_nm = std::hypot(R.mu_nm, R.nu_nm);
-    }
-    // Joined: the wrinkles of two nuclei lie in one connected delaminated region.
-    UnionFind nu(K);
-    for (std::size_t a = 0; a < K; ++a)
-      for (std::size_t b = a + 1; b < K; ++b) {
-        bool joined = false;
-        for (int c : comps_of[a])
-          joined = joined || comps_of[b].count(c) ||
-                   zones_touched[static_cast<std::size_t>(c)].count(static_cast<int>(b));
-        for (int c : comps_of[b])
-          joined = joined || zones_touched[static_cast<std::size_t>(c)].count(static_cast<int>(a));
-        if (joined) {
-          w.nuclei_joined_pairs.push_back({static_cast<int>(a), static_cast<int>(b)});
-          nu.unite(static_cast<int>(a), static_cast<int>(b));
-        }
-      }
-    w.nuclei_joined = K >= 2;
-    for (std::size_t k = 1; k < K; ++k)
-      w.nuclei_joined = w.nuclei_joined && nu.find(0) == nu.find(static_cast<int>(k));
-  }
+}  // namespace
+
+WrinkleMetrics measure_wrinkles(const HeightField& f, const scenario::Scenario& s,
+                                const WrinkleOptions& o) {
+  const Grid& g = f.grid;
+  const Topo t{g};
+  const double cell = std::max(g.dx, g.dy);
+  WrinkleMetrics w;
+  w.threshold_A = o.threshold_A;
+  w.caps = particle_caps(g, s);
+  const std::vector<std::uint8_t> full = delaminated_cells(f, o.threshold_A, w);
+  particles_centre(f, s, w);
+  const Footprints fp = particle_footprints(g, s, cell);
+  Graph G = pruned_ridge_graph(t, full, fp, o.min_ridge_length_nm * 10.0);
+  measure_ridges(f, t, G, o.threshold_A, fp.cut, s.particles.size(), w);
+  join_particles(f, s, G, cell, o.threshold_A, w);
+  detail::measure_nuclei(f, s, o, full, w);
   return w;
 }
 

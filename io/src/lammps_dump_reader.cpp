@@ -455,31 +455,36 @@ DumpFrame parse_frame(const std::string& file, std::string_view text, const Head
   return fr;
 }
 
+/// The one scan of a dump's frame headers: calls on_frame(header) for every frame in file
+/// order, each after its header was parsed and its atom rows were found (skip_atoms), so that a
+/// caller may parse the frame at once. Throws at the first malformed header or short frame, and
+/// when the file has no frame.
+template <class OnFrame>
+void for_each_frame_header(const std::string& file, std::string_view text, OnFrame&& on_frame) {
+  Cursor cur{text, 0, 0};
+  Header h;
+  bool any = false;
+  while (parse_header(file, cur, h)) {
+    skip_atoms(file, cur, h);
+    any = true;
+    on_frame(h);
+  }
+  if (!any) throw InputError(file, 0, "no frames in dump file (empty file?)");
+}
+
 }  // namespace
 
 std::vector<DumpFrameInfo> scan_dump(const std::string& file) {
   MappedFile map(file, "LAMMPS dump file");
-  Cursor cur{map.text(), 0, 0};
   std::vector<DumpFrameInfo> frames;
-  Header h;
-  while (parse_header(file, cur, h)) {
-    skip_atoms(file, cur, h);
-    frames.push_back(h.info);
-  }
-  if (frames.empty()) throw InputError(file, 0, "no frames in dump file (empty file?)");
+  for_each_frame_header(file, map.text(), [&](const Header& h) { frames.push_back(h.info); });
   return frames;
 }
 
 DumpFrame read_dump_frame(const std::string& file, const DumpReadOptions& options) {
   MappedFile map(file, "LAMMPS dump file");
-  Cursor cur{map.text(), 0, 0};
   std::vector<Header> headers;
-  Header h;
-  while (parse_header(file, cur, h)) {
-    skip_atoms(file, cur, h);
-    headers.push_back(h);
-  }
-  if (headers.empty()) throw InputError(file, 0, "no frames in dump file (empty file?)");
+  for_each_frame_header(file, map.text(), [&](const Header& h) { headers.push_back(h); });
   const auto nf = static_cast<std::int64_t>(headers.size());
   const std::int64_t index = options.frame < 0 ? nf + options.frame : options.frame;
   if (index < 0 || index >= nf)
@@ -491,14 +496,10 @@ DumpFrame read_dump_frame(const std::string& file, const DumpReadOptions& option
 
 std::vector<DumpFrame> read_dump(const std::string& file) {
   MappedFile map(file, "LAMMPS dump file");
-  Cursor cur{map.text(), 0, 0};
   std::vector<DumpFrame> frames;
-  Header h;
-  while (parse_header(file, cur, h)) {
-    skip_atoms(file, cur, h);
+  for_each_frame_header(file, map.text(), [&](const Header& h) {
     frames.push_back(parse_frame(file, map.text(), h, {}, 1));
-  }
-  if (frames.empty()) throw InputError(file, 0, "no frames in dump file (empty file?)");
+  });
   return frames;
 }
 

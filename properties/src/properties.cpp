@@ -188,8 +188,8 @@ json adhesion_json(const AdhesionExperiment& e) {
 }
 
 double particle_radius(const scenario::Scenario& s) {
-  if (!s.particles.empty()) return s.particles.front().diameter_nm * 5;
-  if (s.particle_field) return s.particle_field->diameter_nm * 5;
+  if (!s.particles.empty()) return s.particles.front().radius_A();
+  if (s.particle_field) return s.particle_field->radius_A();
   return 0;
 }
 

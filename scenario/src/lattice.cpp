@@ -58,7 +58,7 @@ SheetLattice coarse_lattice(const Scenario& s) {
   SheetLattice lat;
   lat.a = s.coarse.lattice;
   lat.periodic = s.sheet.boundary == Boundary::periodic;
-  double lx = s.sheet.size_nm.x * 10, ly = s.sheet.size_nm.y * 10;
+  double lx = s.sheet.size_A().x, ly = s.sheet.size_A().y;
   lat.nx = static_cast<int>(std::lround(lx / lat.a));
   double rows = ly / lat.row_spacing();
   lat.ny = lat.periodic ? 2 * static_cast<int>(std::lround(rows / 2))
@@ -91,7 +91,7 @@ std::vector<std::string> coarse_resolution_notes(const Scenario& s, const SheetL
         "({} nm): the coarse model does not resolve them and its sheet may sag past them",
         narrow, s.particles.size(), smallest, kResolvedDiameterSpacings, min_nm));
   for (std::size_t k = 0; k < s.nuclei.size(); ++k)
-    if (s.nuclei[k].width_nm * 10 < lattice.a)
+    if (2 * s.nuclei[k].half_width_A() < lattice.a)
       notes.push_back(fmt::format(
           "nucleus {} is {} nm wide, less than one lattice spacing ({} nm): it may hold no or few "
           "particles",
@@ -115,7 +115,7 @@ int ScalarLattice::site(int i, int j) const {
 
 ScalarLattice scalar_lattice(const Scenario& s) {
   ScalarLattice lat;
-  lat.a = s.scalar.lattice_nm * 10.0;
+  lat.a = s.scalar.lattice_nm * kAngstromPerNm;
   lat.periodic = s.sheet.boundary == Boundary::periodic;
   lat.nx = std::max(1, static_cast<int>(std::lround(s.sheet.size_nm.x / s.scalar.lattice_nm)));
   lat.ny = std::max(1, static_cast<int>(std::lround(s.sheet.size_nm.y / s.scalar.lattice_nm)));

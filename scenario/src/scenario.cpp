@@ -171,7 +171,7 @@ void read_atomistic(TomlTable t, AtomisticParams& a) {
                          model_name));
     pos(*si, "lattice", a.silicon.lattice);
     pos(*si, "thickness_nm", a.silicon.thickness_nm);
-    if (a.silicon.thickness_nm * 10 < a.silicon.lattice)
+    if (a.silicon.thickness_nm * kAngstromPerNm < a.silicon.lattice)
       si->fail("thickness_nm", "the slab must be at least one lattice constant thick");
     nonneg(*si, "margin_nm", a.silicon.margin_nm);
     pos(*si, "max_strain", a.silicon.max_strain);
@@ -243,7 +243,7 @@ Vec2 rotated(const Vec2& c, double deg) {
 
 /// In-plane distance between two points, minimum image across periodic seams.
 double distance(const Vec2& a, const Vec2& b, const SheetLattice& lat) {
-  double dx = (a.x - b.x) * 10.0, dy = (a.y - b.y) * 10.0;
+  double dx = (a.x - b.x) * kAngstromPerNm, dy = (a.y - b.y) * kAngstromPerNm;
   if (lat.periodic) {
     dx -= lat.size_x() * std::round(dx / lat.size_x());
     dy -= lat.size_y() * std::round(dy / lat.size_y());
@@ -285,8 +285,9 @@ void check_lattice_size(const Scenario& s, TomlTable& sheet, std::optional<TomlT
   // overflow before its 4 x 4 check).
   auto too_large = [&](double a) -> std::string {
     const double rows = a * std::sqrt(3.0) / 2;
-    const double count = (s.sheet.size_nm.x * 10 / a) * (s.sheet.size_nm.y * 10 / rows);
-    const double longest = std::max(s.sheet.size_nm.x * 10 / a, s.sheet.size_nm.y * 10 / rows);
+    const Vec2 size = s.sheet.size_A();
+    const double count = (size.x / a) * (size.y / rows);
+    const double longest = std::max(size.x / a, size.y / rows);
     if (!(longest <= limit))
       return fmt::format(
           "the coarse lattice (a = {} A) would have {:.3g} particles along one "
@@ -386,7 +387,7 @@ Scenario parse_scenario(std::string_view text, const std::string& origin) {
                                        "4 x 4 particles, got {} x {})",
                                        s.coarse.lattice, lat.nx, lat.ny));
   if (!lat.periodic) {
-    double band = s.coarse.edge_band_nm * 10;  // A
+    double band = s.coarse.edge_band_nm * kAngstromPerNm;
     if (2 * band >= lat.xmax() - lat.xmin() || 2 * band >= lat.ymax() - lat.ymin()) {
       const std::string why = fmt::format(
           "the edge band leaves no interior on the {:.2f} x {:.2f} "

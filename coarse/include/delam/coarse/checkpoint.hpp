@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "delam/common/vec3.hpp"
@@ -28,5 +29,11 @@ struct Checkpoint {
 void write_checkpoint(const std::filesystem::path& file, const Checkpoint& c);
 /// Read and verify (magic, version, sizes, checksum); throws delam::InputError naming the file.
 Checkpoint read_checkpoint(const std::filesystem::path& file);
+/// Refuses (delam::InputError naming `file`) a checkpoint that cannot continue this run: of
+/// another scenario (scenario_hash), another integrator ("damped", "fast", "fire") or another
+/// particle count.
+void check_checkpoint_matches(const Checkpoint& c, const std::filesystem::path& file,
+                              std::uint64_t scenario_hash, std::string_view integrator,
+                              std::size_t particles);
 
 }  // namespace delam::coarse

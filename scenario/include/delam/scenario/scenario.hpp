@@ -3,6 +3,7 @@
 // every model run on it. Read from a versioned TOML file (schema 1); see README "Scenario format".
 // Geometry is in nm with x, y measured from the sheet centre; model parameters are in LAMMPS
 // metal units (A, eV, ps, g/mol) as the paper (Appendix A) gives them.
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -30,6 +31,9 @@ struct Vec2 {
   double x = 0, y = 0;
 };
 
+/// Angstrom per nanometre: scenario files give lengths in nm, every model works in A.
+inline constexpr double kAngstromPerNm = 10.0;
+
 enum class Boundary { open, periodic };
 enum class BendingKernel {
   lammps,  ///< improper_style harmonic exactly, including its sin clamp at 0.001
@@ -45,6 +49,11 @@ struct Sheet {
   Vec2 size_nm;    ///< requested in-plane size [Lx, Ly], nm
   int layers = 1;  ///< n: number of graphene layers
   Boundary boundary = Boundary::open;
+
+  /// Requested in-plane size [Lx, Ly], A.
+  Vec2 size_A() const { return {size_nm.x * kAngstromPerNm, size_nm.y * kAngstromPerNm}; }
+  /// Half the requested size [Lx/2, Ly/2], A: the sheet spans [-Lx/2, Lx/2] x [-Ly/2, Ly/2].
+  Vec2 half_size_A() const { return {size_nm.x * 5.0, size_nm.y * 5.0}; }
 };
 
 /// A sphere resting on the substrate plane z = 0 (centre at z = R).
@@ -55,6 +64,11 @@ struct Particle {
   Vec2 center_nm;
   double diameter_nm = 0;
   Vec2 listed_center_nm;  ///< the centre as the scenario file lists it (messages only)
+
+  /// center_nm in A.
+  Vec2 center_A() const { return {center_nm.x * kAngstromPerNm, center_nm.y * kAngstromPerNm}; }
+  /// Sphere radius R = diameter / 2, A.
+  double radius_A() const { return diameter_nm * 5.0; }
 };
 
 /// Random particle field: Poisson-disc-like random sequential placement.
@@ -64,6 +78,20 @@ struct ParticleField {
   std::uint64_t seed = 1;
   double min_separation_nm = 0;  ///< minimum centre-to-centre distance (>= diameter)
   double margin_nm = 0;          ///< extra distance of every footprint from the sheet edge
+
+  /// Sphere radius R = diameter / 2, A.
+  double radius_A() const { return diameter_nm * 5.0; }
+};
+
+/// A nucleus rectangle in A, in the one arithmetic every model uses to test membership (so the
+/// coarse model, its LAMMPS deck and compare agree bit for bit): a point (x, y) is inside when
+/// 0 <= along <= length and |across| <= half_width, with along = (x - x0) ux + (y - y0) uy and
+/// across = -(x - x0) uy + (y - y0) ux.
+struct NucleusFrame {
+  double x0 = 0, y0 = 0;  ///< start of the centre line (from), A
+  double ux = 0, uy = 0;  ///< unit vector from -> to
+  double length = 0;      ///< |to - from|, A
+  double half_width = 0;  ///< A
 };
 
 /// Rectangle around the centre line from_nm -> to_nm, width_nm wide; the sheet particles
@@ -72,6 +100,25 @@ struct Nucleus {
   Vec2 from_nm, to_nm;
   double width_nm = 0;
   double force = 0.01;  ///< eV/A, upward (+z)
+
+  /// Start of the centre line, A.
+  Vec2 from_A() const { return {from_nm.x * kAngstromPerNm, from_nm.y * kAngstromPerNm}; }
+  /// End of the centre line, A.
+  Vec2 to_A() const { return {to_nm.x * kAngstromPerNm, to_nm.y * kAngstromPerNm}; }
+  /// Half the rectangle's width (distance from the centre line to its long sides), A.
+  double half_width_A() const { return width_nm * 5.0; }
+  /// The rectangle's frame in A (see NucleusFrame).
+  NucleusFrame frame_A() const {
+    NucleusFrame f;
+    f.x0 = from_nm.x * kAngstromPerNm;
+    f.y0 = from_nm.y * kAngstromPerNm;
+    const double dx = to_nm.x * kAngstromPerNm - f.x0, dy = to_nm.y * kAngstromPerNm - f.y0;
+    f.length = std::hypot(dx, dy);
+    f.ux = dx / f.length;
+    f.uy = dy / f.length;
+    f.half_width = half_width_A();
+    return f;
+  }
 };
 
 /// Every Appendix A parameter of the coarse-grained model. Defaults are the paper's values.
