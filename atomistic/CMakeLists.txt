@@ -2,6 +2,7 @@ find_package(nlohmann_json CONFIG REQUIRED)
 add_library(delam_atomistic
   src/setup.cpp
   src/deck.cpp
+  src/protocol_lmp.cpp
   src/run_monitor.cpp
   src/commands.cpp)
 add_library(delam::atomistic ALIAS delam_atomistic)

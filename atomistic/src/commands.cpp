@@ -171,29 +171,30 @@ void remove_quietly(const fs::path& p) {
   fs::remove(p, ec);
 }
 
-}  // namespace
+/// LAMMPS writes the final dump and data file under these names; they are moved into place
+/// only after the run completed and the dump was read back whole.
+const std::string kPartialDump = std::string(RunFiles::final_dump) + ".partial";
+const std::string kPartialData = std::string(RunFiles::final_data) + ".partial";
 
-RunResult run(const fs::path& dir, const RunOptions& opt, std::ostream& report) {
-  const auto t0 = clock::now();
-  RunDirectory rd = open_run_directory(dir);
-  const bool b = rd.manifest.model == "atomistic-B";
-  const fs::path log = dir / RunFiles::log;
-  if (rd.manifest.status == "complete" && !opt.force)
-    throw Error(fmt::format(
-        "{}: already complete (run.json); --force runs it again and replaces its results",
-        dir.string()));
-
-  // everything the deck reads must be there before anything starts
+/// Refuses (run.json "failed") a run directory that lacks a file the deck reads (the input,
+/// system, substrate, start data, the AIREBO potential and for model B the Tersoff one).
+void check_deck_files(RunDirectory& rd, bool model_b) {
   std::vector<std::string> needed{RunFiles::input, RunFiles::system, RunFiles::substrate,
                                   RunFiles::start_data, RunFiles::airebo};
-  if (b) needed.emplace_back(RunFiles::tersoff);
+  if (model_b) needed.emplace_back(RunFiles::tersoff);
   for (const auto& f : needed) {
     std::error_code ec;
-    if (!fs::is_regular_file(dir / f, ec))
+    if (!fs::is_regular_file(rd.dir / f, ec))
       rd.fail(fmt::format(
-          "{}: missing{} (regenerate with delam atomistic generate)", (dir / f).string(),
+          "{}: missing{} (regenerate with delam atomistic generate)", (rd.dir / f).string(),
           f == RunFiles::airebo || f == RunFiles::tersoff ? " potential file" : ""));
   }
+}
+
+/// The LAMMPS command line: [mpirun -np N] lmp -in the deck -log the log -nocite, the final
+/// outputs redirected to their .partial names, then the user's -var NAME VALUE pairs; refuses
+/// (run.json "failed") when lmp or, for --np > 1, the MPI launcher is not found.
+std::vector<std::string> lammps_command(RunDirectory& rd, const RunOptions& opt) {
   const auto lmp = find_executable(opt.lmp);
   if (!lmp)
     rd.fail(fmt::format("LAMMPS executable '{}' not found (install lammps or pass --lmp PATH)",
@@ -205,17 +206,142 @@ RunResult run(const fs::path& dir, const RunOptions& opt, std::ostream& report) 
       rd.fail(fmt::format("MPI launcher '{}' not found (needed for --np {})", opt.mpirun, opt.np));
     argv = {mpirun->string(), "-np", std::to_string(opt.np)};
   }
-  const std::string partial_dump = std::string(RunFiles::final_dump) + ".partial";
-  const std::string partial_data = std::string(RunFiles::final_data) + ".partial";
   argv.insert(argv.end(), {lmp->string(), "-in", RunFiles::input, "-log", RunFiles::log, "-nocite",
-                           "-var", "final_dump", partial_dump, "-var", "final_data", partial_data});
+                           "-var", "final_dump", kPartialDump, "-var", "final_data", kPartialData});
   for (const auto& [name, value] : opt.vars) argv.insert(argv.end(), {"-var", name, value});
+  return argv;
+}
 
+/// Removes the outputs of an earlier run (log, trajectory, final dump and data, summary and
+/// their .partial names), so that nothing stale is taken for this run's.
+void remove_previous_outputs(const fs::path& dir) {
   for (const char* f : {RunFiles::log, RunFiles::trajectory, RunFiles::final_dump,
                         RunFiles::final_data, RunFiles::summary})
     remove_quietly(dir / f);
-  remove_quietly(dir / partial_dump);
-  remove_quietly(dir / partial_data);
+  remove_quietly(dir / kPartialDump);
+  remove_quietly(dir / kPartialData);
+}
+
+/// A failed run: the .partial outputs removed, run.json "failed" with why and the log's path.
+[[noreturn]] void fail_run(RunDirectory& rd, const std::string& why) {
+  remove_quietly(rd.dir / kPartialDump);
+  remove_quietly(rd.dir / kPartialData);
+  rd.fail(fmt::format("{} (log: {})", why, (rd.dir / RunFiles::log).string()));
+}
+
+/// Fails the run unless LAMMPS ended cleanly: no error line, exit status 0, the log complete
+/// ("Total wall time" and "delam-complete"); says where it stopped (stage, step).
+void check_lammps_ended(RunDirectory& rd, const RunMonitor& monitor, const ProcessResult& result) {
+  const std::string where =
+      monitor.stage() == 0 ? std::string("before stage 1 (reading the setup)")
+                           : fmt::format("at stage {}, step {}", monitor.stage(), monitor.step());
+  if (monitor.error()) fail_run(rd, fmt::format("LAMMPS failed {}: {}", where, *monitor.error()));
+  if (!result.ok()) fail_run(rd, fmt::format("LAMMPS {} {}", result.describe(), where));
+  if (!monitor.finished() || !monitor.complete())
+    fail_run(rd,
+             fmt::format("LAMMPS output ends without {} (truncated run) {}",
+                         monitor.finished() ? "\"delam-complete\"" : "\"Total wall time\"", where));
+}
+
+/// Moves the final dump and data file into place after checking them: the dump must be one
+/// non-empty frame (every sheet atom), the data file must exist. Returns the dump's atom count.
+std::int64_t accept_final_outputs(RunDirectory& rd) {
+  const fs::path& dir = rd.dir;
+  std::int64_t sheet_atoms = 0;
+  try {
+    const auto frames = io::read_dump((dir / kPartialDump).string());
+    sheet_atoms = static_cast<std::int64_t>(frames.back().ids.size());
+    if (frames.size() != 1 || sheet_atoms == 0)
+      fail_run(rd, fmt::format("{}: expected one non-empty frame", kPartialDump));
+  } catch (const InputError& e) {
+    fail_run(rd, fmt::format("final dump unreadable: {}", e.what()));
+  }
+  std::error_code ec;
+  if (!fs::is_regular_file(dir / kPartialData, ec))
+    fail_run(rd, fmt::format("{}: not written", kPartialData));
+  fs::rename(dir / kPartialDump, dir / RunFiles::final_dump, ec);
+  if (!ec) fs::rename(dir / kPartialData, dir / RunFiles::final_data, ec);
+  if (ec) fail_run(rd, fmt::format("cannot move the final outputs into place: {}", ec.message()));
+  return sheet_atoms;
+}
+
+/// summary.json (format delam-atomistic-summary, version 1): the command, ranks, wall time, the
+/// minimised sheet, contact, relaxation and final state as the log reported them (A, eV, ps).
+nlohmann::json run_summary(const RunDirectory& rd, const RunOptions& opt,
+                           const std::vector<std::string>& argv, const RunMonitor& monitor,
+                           const RunResult& r, std::int64_t sheet_atoms) {
+  const auto& p = rd.scenario.atomistic.protocol;
+  return {{"format", "delam-atomistic-summary"},
+          {"version", 1},
+          {"delam_version", std::string(version())},
+          {"model", rd.manifest.model},
+          {"command", argv},
+          {"ranks", opt.np},
+          {"wall_seconds", r.seconds},
+          {"final_step", r.final_step},
+          {"sheet_atoms_in_final_dump", sheet_atoms},
+          {"minimized",
+           {{"sheet_energy_per_atom_eV", monitor.minimized_energy_per_atom},
+            {"lx_A", monitor.minimized_lx},
+            {"ly_A", monitor.minimized_ly}}},
+          {"contact",
+           {{"reached", r.contact_reached},
+            {"step", monitor.contact_step},
+            {"target_fraction", p.contact_fraction},
+            {"contact_distance_A", p.contact_distance},
+            {"particle_clearance_radii", p.particle_clearance}}},
+          {"relax",
+           {{"met", r.relax_met},
+            {"step", monitor.relax_step},
+            {"max_displacement_A", r.max_displacement},
+            {"sheet_drift_A_per_ps", monitor.drift},
+            {"displacement_relative_to", "sheet centre of mass"},
+            {"motion_interval_steps", p.motion_interval},
+            {"motion_tolerance_A", p.motion_tolerance}}},
+          {"final",
+           {{"contacted_fraction", r.contacted},
+            {"away_atoms", r.away_atoms},
+            {"substrate_energy_eV", monitor.e_substrate},
+            {"potential_energy_eV", monitor.potential_energy}}}};
+}
+
+/// run.json's message and the report's last line: the final step, whether contact was reached
+/// and the relaxation met, the contacted fraction and the frame; says so when the deck stopped
+/// before stage 4 (last_stage).
+std::string completion_message(const RunDirectory& rd, const RunMonitor& monitor,
+                               const RunResult& r) {
+  const auto& p = rd.scenario.atomistic.protocol;
+  const std::string partial =
+      monitor.stage() < 4 ? fmt::format(
+                                " (stopped after stage {} by the deck variable last_stage: not the "
+                                "protocol's final state)",
+                                monitor.stage())
+                          : std::string();
+  return fmt::format(
+      "complete at step {}{}: contact {} (step {}), relaxation {} (max displacement {:.3g} A per "
+      "{} steps, "
+      "tolerance {}; sheet sliding at {:.2g} A/ps); contacted fraction {:.4f} of {} sheet atoms "
+      "away from the particles (below z = {} A); {}",
+      r.final_step, partial, r.contact_reached ? "reached" : "NOT reached", monitor.contact_step,
+      r.relax_met ? "met" : "NOT met", r.max_displacement, p.motion_interval, p.motion_tolerance,
+      monitor.drift, r.contacted, r.away_atoms, p.contact_distance, frame_note(rd.scenario));
+}
+
+}  // namespace
+
+RunResult run(const fs::path& dir, const RunOptions& opt, std::ostream& report) {
+  const auto t0 = clock::now();
+  RunDirectory rd = open_run_directory(dir);
+  const bool b = rd.manifest.model == "atomistic-B";
+  if (rd.manifest.status == "complete" && !opt.force)
+    throw Error(fmt::format(
+        "{}: already complete (run.json); --force runs it again and replaces its results",
+        dir.string()));
+
+  // everything the deck reads must be there before anything starts
+  check_deck_files(rd, b);
+  const std::vector<std::string> argv = lammps_command(rd, opt);
+  remove_previous_outputs(dir);
 
   std::string command;
   for (const auto& a : argv) command += (command.empty() ? "" : " ") + a;
@@ -247,36 +373,8 @@ RunResult run(const fs::path& dir, const RunOptions& opt, std::ostream& report) 
     } catch (const Error& e) {
       rd.fail(e.what());
     }
-
-    auto failed = [&](const std::string& why) {
-      remove_quietly(dir / partial_dump);
-      remove_quietly(dir / partial_data);
-      rd.fail(fmt::format("{} (log: {})", why, log.string()));
-    };
-    const std::string where =
-        monitor.stage() == 0 ? std::string("before stage 1 (reading the setup)")
-                             : fmt::format("at stage {}, step {}", monitor.stage(), monitor.step());
-    if (monitor.error()) failed(fmt::format("LAMMPS failed {}: {}", where, *monitor.error()));
-    if (!result.ok()) failed(fmt::format("LAMMPS {} {}", result.describe(), where));
-    if (!monitor.finished() || !monitor.complete())
-      failed(fmt::format("LAMMPS output ends without {} (truncated run) {}",
-                         monitor.finished() ? "\"delam-complete\"" : "\"Total wall time\"", where));
-    // the final dump must be whole: one frame with every sheet atom
-    std::int64_t sheet_atoms = 0;
-    try {
-      const auto frames = io::read_dump((dir / partial_dump).string());
-      sheet_atoms = static_cast<std::int64_t>(frames.back().ids.size());
-      if (frames.size() != 1 || sheet_atoms == 0)
-        failed(fmt::format("{}: expected one non-empty frame", partial_dump));
-    } catch (const InputError& e) {
-      failed(fmt::format("final dump unreadable: {}", e.what()));
-    }
-    std::error_code ec;
-    if (!fs::is_regular_file(dir / partial_data, ec))
-      failed(fmt::format("{}: not written", partial_data));
-    fs::rename(dir / partial_dump, dir / RunFiles::final_dump, ec);
-    if (!ec) fs::rename(dir / partial_data, dir / RunFiles::final_data, ec);
-    if (ec) failed(fmt::format("cannot move the final outputs into place: {}", ec.message()));
+    check_lammps_ended(rd, monitor, result);
+    const std::int64_t sheet_atoms = accept_final_outputs(rd);
 
     r.final_step = monitor.final_step;
     r.contact_reached = monitor.contact_reached;
@@ -285,55 +383,9 @@ RunResult run(const fs::path& dir, const RunOptions& opt, std::ostream& report) 
     r.away_atoms = monitor.away_atoms;
     r.max_displacement = monitor.max_displacement;
     r.seconds = seconds_since(t0);
-    const auto& p = rd.scenario.atomistic.protocol;
-    nlohmann::json summary = {{"format", "delam-atomistic-summary"},
-                              {"version", 1},
-                              {"delam_version", std::string(version())},
-                              {"model", rd.manifest.model},
-                              {"command", argv},
-                              {"ranks", opt.np},
-                              {"wall_seconds", r.seconds},
-                              {"final_step", r.final_step},
-                              {"sheet_atoms_in_final_dump", sheet_atoms},
-                              {"minimized",
-                               {{"sheet_energy_per_atom_eV", monitor.minimized_energy_per_atom},
-                                {"lx_A", monitor.minimized_lx},
-                                {"ly_A", monitor.minimized_ly}}},
-                              {"contact",
-                               {{"reached", r.contact_reached},
-                                {"step", monitor.contact_step},
-                                {"target_fraction", p.contact_fraction},
-                                {"contact_distance_A", p.contact_distance},
-                                {"particle_clearance_radii", p.particle_clearance}}},
-                              {"relax",
-                               {{"met", r.relax_met},
-                                {"step", monitor.relax_step},
-                                {"max_displacement_A", r.max_displacement},
-                                {"sheet_drift_A_per_ps", monitor.drift},
-                                {"displacement_relative_to", "sheet centre of mass"},
-                                {"motion_interval_steps", p.motion_interval},
-                                {"motion_tolerance_A", p.motion_tolerance}}},
-                              {"final",
-                               {{"contacted_fraction", r.contacted},
-                                {"away_atoms", r.away_atoms},
-                                {"substrate_energy_eV", monitor.e_substrate},
-                                {"potential_energy_eV", monitor.potential_energy}}}};
-    write_file_atomically(dir / RunFiles::summary, summary.dump(2) + "\n");
-    const std::string partial =
-        monitor.stage() < 4
-            ? fmt::format(
-                  " (stopped after stage {} by the deck variable last_stage: not the "
-                  "protocol's final state)",
-                  monitor.stage())
-            : std::string();
-    message = fmt::format(
-        "complete at step {}{}: contact {} (step {}), relaxation {} (max displacement {:.3g} A per "
-        "{} steps, "
-        "tolerance {}; sheet sliding at {:.2g} A/ps); contacted fraction {:.4f} of {} sheet atoms "
-        "away from the particles (below z = {} A); {}",
-        r.final_step, partial, r.contact_reached ? "reached" : "NOT reached", monitor.contact_step,
-        r.relax_met ? "met" : "NOT met", r.max_displacement, p.motion_interval, p.motion_tolerance,
-        monitor.drift, r.contacted, r.away_atoms, p.contact_distance, frame_note(rd.scenario));
+    write_file_atomically(dir / RunFiles::summary,
+                          run_summary(rd, opt, argv, monitor, r, sheet_atoms).dump(2) + "\n");
+    message = completion_message(rd, monitor, r);
     rd.mark("complete", message);
   });
   fmt::print(report, "{}\nresults in {} ({:.1f} s)\n", message, dir.string(), r.seconds);

@@ -116,23 +116,19 @@ std::string describe_lattice(const scenario::Scenario& s, const GrapheneLattice&
   return text;
 }
 
-AtomisticSetup build_setup(const scenario::Scenario& s) {
-  const auto& at = s.atomistic;
-  if (s.sheet.layers != 1)
-    fail(s, "sheet.layers", std::to_string(s.sheet.layers),
-         "the atomistic setups are monolayer graphene (paper, Appendix C)");
-  AtomisticSetup set;
-  set.model = at.model;
-  set.lattice = graphene_lattice(s);
-  const GrapheneLattice& lat = set.lattice;
-  set.periodic = lat.periodic;
+namespace {
+
+/// In-plane extent of the sheet atoms, A (periodic: the box).
+struct SheetExtent {
+  double xlo = 0, xhi = 0, ylo = 0, yhi = 0;
+};
+
+/// The graphene sheet atoms, ids 1..sheet_atoms (set.x, z = 0): the lattice's 4-atom cells
+/// (zigzag along y, x = armchair), centred on the origin; open sheets drop their one-bond atoms.
+/// Returns the sheet's extent.
+SheetExtent place_graphene(const GrapheneLattice& lat, AtomisticSetup& set) {
   const double d = lat.d, ax = lat.cell_x(), ay = lat.cell_y();
   const double lx = lat.size_x(), ly = lat.size_y();
-  if (lat.nx < 2 || lat.ny < 2 || (lat.periodic && (lx < 20.0 || ly < 20.0)))
-    fail(s, "sheet.size_nm", fmt::format("[{}, {}]", s.sheet.size_nm.x, s.sheet.size_nm.y),
-         "too small for an atomistic sheet (at least 2 x 2 nm)");
-
-  // ---- graphene: sheet atoms first, ids 1..n ----
   const std::array<std::array<double, 2>, 4> basis{
       {{0, 0}, {d, 0}, {1.5 * d, ay / 2}, {2.5 * d, ay / 2}}};
   double x0, y0;
@@ -157,13 +153,22 @@ AtomisticSetup build_setup(const scenario::Scenario& s) {
       }
   if (static_cast<std::int64_t>(set.x.size()) != set.sheet_atoms)
     throw Error("graphene lattice: atom count mismatch");
-  const double sheet_xlo = lat.periodic ? -lx / 2 : x0 + d,
-               sheet_xhi = lat.periodic ? lx / 2 : -(x0 + d);
-  const double sheet_ylo = lat.periodic ? -ly / 2 : y0, sheet_yhi = lat.periodic ? ly / 2 : -y0;
+  SheetExtent e;
+  e.xlo = lat.periodic ? -lx / 2 : x0 + d;
+  e.xhi = lat.periodic ? lx / 2 : -(x0 + d);
+  e.ylo = lat.periodic ? -ly / 2 : y0;
+  e.yhi = lat.periodic ? ly / 2 : -y0;
+  return e;
+}
 
-  // ---- particles: the scenario's layout (already rotated by particle_rotation_deg: one layout
-  // for every model), periodic images that reach into the box ----
-  const double clearance = at.protocol.particle_clearance;
+/// The scenario's particles as spheres on z = 0 (centre at z = R, A), in the scenario's layout
+/// (already rotated by particle_rotation_deg: one layout for every model); periodic sheets wrap
+/// the centres into the box and refuse a particle wider than it, open sheets refuse a particle
+/// that is off the sheet.
+void place_particles(const scenario::Scenario& s, const SheetExtent& e, AtomisticSetup& set) {
+  const auto& at = s.atomistic;
+  const GrapheneLattice& lat = set.lattice;
+  const double lx = lat.size_x(), ly = lat.size_y();
   for (std::size_t k = 0; k < s.particles.size(); ++k) {
     const auto& p = s.particles[k];
     const double r = p.radius_A();
@@ -177,135 +182,145 @@ AtomisticSetup build_setup(const scenario::Scenario& s) {
              "the particle does not fit in the periodic box");
       cx -= lx * std::floor(cx / lx + 0.5);
       cy -= ly * std::floor(cy / ly + 0.5);
-    } else if (cx - r < sheet_xlo || cx + r > sheet_xhi || cy - r < sheet_ylo ||
-               cy + r > sheet_yhi) {
+    } else if (cx - r < e.xlo || cx + r > e.xhi || cy - r < e.ylo || cy + r > e.yhi) {
       fail(
           s, key, value,
           fmt::format("rotated by atomistic.particle_rotation_deg = {} to ({:.3f}, {:.3f}) nm, the "
                       "particle (diameter {} nm) is off the {:.2f} x {:.2f} nm atomistic sheet",
                       at.particle_rotation_deg, cx / 10, cy / 10, p.diameter_nm,
-                      (sheet_xhi - sheet_xlo) / 10, (sheet_yhi - sheet_ylo) / 10));
+                      (e.xhi - e.xlo) / 10, (e.yhi - e.ylo) / 10));
     }
     set.spheres.push_back({{cx, cy, r}, r, static_cast<int>(k), false});
   }
-  set.interaction_range = at.model == AtomisticModel::lj_wall ? at.lj.cutoff : kCSiTersoffRange;
+}
+
+/// Periodic sheets: the images (of the 8 neighbouring cells) of every primary sphere that reach
+/// within its interaction reach, max(R + interaction_range, clearance R) + 1 A, of the box.
+void add_periodic_images(AtomisticSetup& set, double clearance) {
+  const double lx = set.lattice.size_x(), ly = set.lattice.size_y();
+  const std::size_t primaries = set.spheres.size();
+  for (std::size_t k = 0; k < primaries; ++k) {
+    const Sphere sp = set.spheres[k];
+    const double reach = std::max(sp.radius + set.interaction_range, clearance * sp.radius) + 1.0;
+    for (int i = -1; i <= 1; ++i)
+      for (int j = -1; j <= 1; ++j) {
+        if (i == 0 && j == 0) continue;
+        const double cx = sp.center.x + i * lx, cy = sp.center.y + j * ly;
+        const double dx = std::max(0.0, std::abs(cx) - lx / 2),
+                     dy = std::max(0.0, std::abs(cy) - ly / 2);
+        if (std::hypot(dx, dy) < reach)
+          set.spheres.push_back({{cx, cy, sp.center.z}, sp.radius, sp.particle, true, i, j});
+      }
+  }
+}
+
+/// Cells [first, second] of a lattice with origin o and spacing `cell` that cover [lo, hi] with
+/// one cell to spare on each side.
+std::pair<int, int> lattice_range(double lo, double hi, double o, double cell) {
+  return {static_cast<int>(std::floor((lo - o) / cell)) - 1,
+          static_cast<int>(std::ceil((hi - o) / cell)) + 1};
+}
+
+/// Model B: the frozen diamond Si slab (-thickness < z <= 0, the top atomic layer at z = 0;
+/// periodic: strained to the box, open: the sheet plus margin) and each particle carved from
+/// the same crystal (its atoms inside the sphere, z > 0); appended to set.x with their types
+/// (sheet atoms C). Returns the slab's lowest atom z, A.
+double build_silicon(const scenario::Scenario& s, const SheetExtent& e, AtomisticSetup& set) {
+  const auto& at = s.atomistic;
+  const GrapheneLattice& lat = set.lattice;
+  const double lx = lat.size_x(), ly = lat.size_y();
+  SiliconSlab& si = set.silicon;
+  si.a = at.silicon.lattice;
+  const double a = si.a;
+  double ox, oy;  // lattice origin in-plane
   if (lat.periodic) {
-    const std::size_t primaries = set.spheres.size();
-    for (std::size_t k = 0; k < primaries; ++k) {
-      const Sphere sp = set.spheres[k];
-      const double reach = std::max(sp.radius + set.interaction_range, clearance * sp.radius) + 1.0;
-      for (int i = -1; i <= 1; ++i)
-        for (int j = -1; j <= 1; ++j) {
-          if (i == 0 && j == 0) continue;
-          const double cx = sp.center.x + i * lx, cy = sp.center.y + j * ly;
-          const double dx = std::max(0.0, std::abs(cx) - lx / 2),
-                       dy = std::max(0.0, std::abs(cy) - ly / 2);
-          if (std::hypot(dx, dy) < reach)
-            set.spheres.push_back({{cx, cy, sp.center.z}, sp.radius, sp.particle, true, i, j});
-        }
-    }
-  }
-
-  // ---- model B: the frozen Si crystal ----
-  double substrate_bottom = 0;
-  if (at.model == AtomisticModel::silicon) {
-    SiliconSlab& si = set.silicon;
-    si.a = at.silicon.lattice;
-    const double a = si.a;
-    double ox, oy;  // lattice origin in-plane
-    if (lat.periodic) {
-      si.cells_x = std::max(1, static_cast<int>(std::lround(lx / a)));
-      si.cells_y = std::max(1, static_cast<int>(std::lround(ly / a)));
-      si.ax = lx / si.cells_x;
-      si.ay = ly / si.cells_y;
-      si.xlo = -lx / 2;
-      si.xhi = lx / 2;
-      si.ylo = -ly / 2;
-      si.yhi = ly / 2;
-      ox = -lx / 2 + si.ax / 8;  // no atom on a box face
-      oy = -ly / 2 + si.ay / 8;
-    } else {
-      const double margin = at.silicon.margin_nm * scenario::kAngstromPerNm;
-      si.ax = si.ay = a;
-      si.xlo = sheet_xlo - margin;
-      si.xhi = sheet_xhi + margin;
-      si.ylo = sheet_ylo - margin;
-      si.yhi = sheet_yhi + margin;
-      ox = oy = 0;
-    }
-    si.strain_x = si.ax / a - 1;
-    si.strain_y = si.ay / a - 1;
-    const double thickness = at.silicon.thickness_nm * scenario::kAngstromPerNm;
-    const double eps = 1e-9;
-    auto lattice_range = [&](double lo, double hi, double o, double cell) {
-      return std::pair<int, int>{static_cast<int>(std::floor((lo - o) / cell)) - 1,
-                                 static_cast<int>(std::ceil((hi - o) / cell)) + 1};
-    };
-    // slab: -thickness < z <= 0, the top atomic layer exactly at z = 0
-    const int kz_lo = -static_cast<int>(std::ceil(thickness / a)) - 1;
-    std::pair<int, int> rx, ry;
-    if (lat.periodic) {
-      rx = {0, si.cells_x - 1};
-      ry = {0, si.cells_y - 1};
-    } else {
-      rx = lattice_range(si.xlo, si.xhi, ox, si.ax);
-      ry = lattice_range(si.ylo, si.yhi, oy, si.ay);
-    }
-    const std::size_t before = set.x.size();
-    set.x.reserve(before +
-                  static_cast<std::size_t>(8.0 * (rx.second - rx.first + 1) *
-                                           (ry.second - ry.first + 1) * (thickness / a + 1)));
-    for (int kz = kz_lo; kz <= 0; ++kz)
-      for (int j = ry.first; j <= ry.second; ++j)
-        for (int i = rx.first; i <= rx.second; ++i)
-          for (const auto& b : kDiamondBasis) {
-            const Vec3 p{ox + (i + b[0]) * si.ax, oy + (j + b[1]) * si.ay, (kz + b[2]) * a};
-            if (p.z > eps || p.z <= -thickness) continue;
-            if (!lat.periodic && (p.x < si.xlo || p.x >= si.xhi || p.y < si.ylo || p.y >= si.yhi))
-              continue;
-            set.x.push_back(p);
-          }
-    set.slab_atoms = static_cast<std::int64_t>(set.x.size() - before);
-    // particles: the crystal's own atoms inside each sphere (z > 0); periodic ones wrapped
-    for (const Sphere& sp : set.spheres) {
-      if (sp.image) continue;
-      const auto qx = lattice_range(sp.center.x - sp.radius, sp.center.x + sp.radius, ox, si.ax);
-      const auto qy = lattice_range(sp.center.y - sp.radius, sp.center.y + sp.radius, oy, si.ay);
-      const int qz = static_cast<int>(std::ceil(2 * sp.radius / a)) + 1;
-      for (int kz = 0; kz <= qz; ++kz)
-        for (int j = qy.first; j <= qy.second; ++j)
-          for (int i = qx.first; i <= qx.second; ++i)
-            for (const auto& b : kDiamondBasis) {
-              Vec3 p{ox + (i + b[0]) * si.ax, oy + (j + b[1]) * si.ay, (kz + b[2]) * a};
-              if (p.z <= eps) continue;
-              const Vec3 r = p - sp.center;
-              if (dot(r, r) > sp.radius * sp.radius) continue;
-              if (lat.periodic) {
-                p.x -= lx * std::floor((p.x + lx / 2) / lx);
-                p.y -= ly * std::floor((p.y + ly / 2) / ly);
-              }
-              set.x.push_back(p);
-              ++set.particle_atoms;
-            }
-    }
-    set.type.assign(set.x.size(), kSiliconType);
-    std::fill(set.type.begin(), set.type.begin() + set.sheet_atoms, kCarbonType);
-    substrate_bottom = -thickness;
-    si.bottom = 0;
-    set.substrate_top = 0;
-    for (std::size_t n = static_cast<std::size_t>(set.sheet_atoms); n < set.x.size(); ++n) {
-      si.bottom = std::min(si.bottom, set.x[n].z);
-      set.substrate_top = std::max(set.substrate_top, set.x[n].z);
-    }
-    substrate_bottom = si.bottom;
+    si.cells_x = std::max(1, static_cast<int>(std::lround(lx / a)));
+    si.cells_y = std::max(1, static_cast<int>(std::lround(ly / a)));
+    si.ax = lx / si.cells_x;
+    si.ay = ly / si.cells_y;
+    si.xlo = -lx / 2;
+    si.xhi = lx / 2;
+    si.ylo = -ly / 2;
+    si.yhi = ly / 2;
+    ox = -lx / 2 + si.ax / 8;  // no atom on a box face
+    oy = -ly / 2 + si.ay / 8;
   } else {
-    set.type.assign(set.x.size(), kCarbonType);
-    for (const Sphere& sp : set.spheres)
-      set.substrate_top = std::max(set.substrate_top, 2 * sp.radius);
+    const double margin = at.silicon.margin_nm * scenario::kAngstromPerNm;
+    si.ax = si.ay = a;
+    si.xlo = e.xlo - margin;
+    si.xhi = e.xhi + margin;
+    si.ylo = e.ylo - margin;
+    si.yhi = e.yhi + margin;
+    ox = oy = 0;
   }
+  si.strain_x = si.ax / a - 1;
+  si.strain_y = si.ay / a - 1;
+  const double thickness = at.silicon.thickness_nm * scenario::kAngstromPerNm;
+  const double eps = 1e-9;
+  // slab: -thickness < z <= 0, the top atomic layer exactly at z = 0
+  const int kz_lo = -static_cast<int>(std::ceil(thickness / a)) - 1;
+  std::pair<int, int> rx, ry;
+  if (lat.periodic) {
+    rx = {0, si.cells_x - 1};
+    ry = {0, si.cells_y - 1};
+  } else {
+    rx = lattice_range(si.xlo, si.xhi, ox, si.ax);
+    ry = lattice_range(si.ylo, si.yhi, oy, si.ay);
+  }
+  const std::size_t before = set.x.size();
+  set.x.reserve(before +
+                static_cast<std::size_t>(8.0 * (rx.second - rx.first + 1) *
+                                         (ry.second - ry.first + 1) * (thickness / a + 1)));
+  for (int kz = kz_lo; kz <= 0; ++kz)
+    for (int j = ry.first; j <= ry.second; ++j)
+      for (int i = rx.first; i <= rx.second; ++i)
+        for (const auto& b : kDiamondBasis) {
+          const Vec3 p{ox + (i + b[0]) * si.ax, oy + (j + b[1]) * si.ay, (kz + b[2]) * a};
+          if (p.z > eps || p.z <= -thickness) continue;
+          if (!lat.periodic && (p.x < si.xlo || p.x >= si.xhi || p.y < si.ylo || p.y >= si.yhi))
+            continue;
+          set.x.push_back(p);
+        }
+  set.slab_atoms = static_cast<std::int64_t>(set.x.size() - before);
+  // particles: the crystal's own atoms inside each sphere (z > 0); periodic ones wrapped
+  for (const Sphere& sp : set.spheres) {
+    if (sp.image) continue;
+    const auto qx = lattice_range(sp.center.x - sp.radius, sp.center.x + sp.radius, ox, si.ax);
+    const auto qy = lattice_range(sp.center.y - sp.radius, sp.center.y + sp.radius, oy, si.ay);
+    const int qz = static_cast<int>(std::ceil(2 * sp.radius / a)) + 1;
+    for (int kz = 0; kz <= qz; ++kz)
+      for (int j = qy.first; j <= qy.second; ++j)
+        for (int i = qx.first; i <= qx.second; ++i)
+          for (const auto& b : kDiamondBasis) {
+            Vec3 p{ox + (i + b[0]) * si.ax, oy + (j + b[1]) * si.ay, (kz + b[2]) * a};
+            if (p.z <= eps) continue;
+            const Vec3 r = p - sp.center;
+            if (dot(r, r) > sp.radius * sp.radius) continue;
+            if (lat.periodic) {
+              p.x -= lx * std::floor((p.x + lx / 2) / lx);
+              p.y -= ly * std::floor((p.y + ly / 2) / ly);
+            }
+            set.x.push_back(p);
+            ++set.particle_atoms;
+          }
+  }
+  set.type.assign(set.x.size(), kSiliconType);
+  std::fill(set.type.begin(), set.type.begin() + set.sheet_atoms, kCarbonType);
+  si.bottom = 0;
+  set.substrate_top = 0;
+  for (std::size_t n = static_cast<std::size_t>(set.sheet_atoms); n < set.x.size(); ++n) {
+    si.bottom = std::min(si.bottom, set.x[n].z);
+    set.substrate_top = std::max(set.substrate_top, set.x[n].z);
+  }
+  return si.bottom;
+}
 
-  // ---- stage (ii) height, contact criterion population, box ----
-  set.start_height = set.substrate_top + set.interaction_range + at.protocol.start_gap;
+/// Stage (ii): every sheet atom at z = start_height (substrate top + interaction range +
+/// start_gap, A), and the contact criterion's population: sheet atoms farther (in-plane) than
+/// clearance x R from every sphere; refuses a setup with none.
+void place_sheet_and_count_away(const scenario::Scenario& s, AtomisticSetup& set,
+                                double clearance) {
+  set.start_height = set.substrate_top + set.interaction_range + s.atomistic.protocol.start_gap;
   for (std::int64_t n = 0; n < set.sheet_atoms; ++n)
     set.x[static_cast<std::size_t>(n)].z = set.start_height;
   for (std::int64_t n = 0; n < set.sheet_atoms; ++n) {
@@ -319,14 +334,20 @@ AtomisticSetup build_setup(const scenario::Scenario& s) {
     fail(s, "atomistic.protocol.particle_clearance", fmt::format("{}", clearance),
          "no sheet atom is that many particle radii from every particle: the contact criterion "
          "would measure nothing (use a larger sheet or a smaller clearance)");
+}
 
+/// The data-file box, A: periodic, the sheet's cell; open, the sheet (and model B's slab) plus
+/// 1 A; in z from below the substrate (substrate_bottom) to above the sheet.
+void set_box(const SheetExtent& e, double substrate_bottom, AtomisticSetup& set) {
+  const GrapheneLattice& lat = set.lattice;
+  const double lx = lat.size_x(), ly = lat.size_y();
   if (lat.periodic) {
     set.box_lo = {-lx / 2, -ly / 2, 0};
     set.box_hi = {lx / 2, ly / 2, 0};
   } else {
-    set.box_lo = {sheet_xlo - 1, sheet_ylo - 1, 0};
-    set.box_hi = {sheet_xhi + 1, sheet_yhi + 1, 0};
-    if (at.model == AtomisticModel::silicon) {
+    set.box_lo = {e.xlo - 1, e.ylo - 1, 0};
+    set.box_hi = {e.xhi + 1, e.yhi + 1, 0};
+    if (set.model == AtomisticModel::silicon) {
       set.box_lo.x = std::min(set.box_lo.x, set.silicon.xlo - 1);
       set.box_lo.y = std::min(set.box_lo.y, set.silicon.ylo - 1);
       set.box_hi.x = std::max(set.box_hi.x, set.silicon.xhi + 1);
@@ -335,6 +356,40 @@ AtomisticSetup build_setup(const scenario::Scenario& s) {
   }
   set.box_lo.z = std::min(0.0, substrate_bottom) - 1;
   set.box_hi.z = set.start_height + 1;
+}
+
+}  // namespace
+
+AtomisticSetup build_setup(const scenario::Scenario& s) {
+  const auto& at = s.atomistic;
+  if (s.sheet.layers != 1)
+    fail(s, "sheet.layers", std::to_string(s.sheet.layers),
+         "the atomistic setups are monolayer graphene (paper, Appendix C)");
+  AtomisticSetup set;
+  set.model = at.model;
+  set.lattice = graphene_lattice(s);
+  const GrapheneLattice& lat = set.lattice;
+  set.periodic = lat.periodic;
+  if (lat.nx < 2 || lat.ny < 2 || (lat.periodic && (lat.size_x() < 20.0 || lat.size_y() < 20.0)))
+    fail(s, "sheet.size_nm", fmt::format("[{}, {}]", s.sheet.size_nm.x, s.sheet.size_nm.y),
+         "too small for an atomistic sheet (at least 2 x 2 nm)");
+
+  const SheetExtent sheet = place_graphene(lat, set);
+  const double clearance = at.protocol.particle_clearance;
+  place_particles(s, sheet, set);
+  set.interaction_range = at.model == AtomisticModel::lj_wall ? at.lj.cutoff : kCSiTersoffRange;
+  if (lat.periodic) add_periodic_images(set, clearance);
+
+  double substrate_bottom = 0;
+  if (at.model == AtomisticModel::silicon) {
+    substrate_bottom = build_silicon(s, sheet, set);
+  } else {
+    set.type.assign(set.x.size(), kCarbonType);
+    for (const Sphere& sp : set.spheres)
+      set.substrate_top = std::max(set.substrate_top, 2 * sp.radius);
+  }
+  place_sheet_and_count_away(s, set, clearance);
+  set_box(sheet, substrate_bottom, set);
   return set;
 }
 

@@ -17,6 +17,7 @@
 #include "delam/common/version.hpp"
 #include "delam/io/hdf5.hpp"
 #include "delam/scenario/identity.hpp"
+#include "measure_files.hpp"
 
 #ifndef DELAM_COMPARE_PYTHON_DIR
 #define DELAM_COMPARE_PYTHON_DIR ""
@@ -248,256 +249,16 @@ json metrics_object(const MeasuredRun& r) {
 
 std::string metrics_json_text(const MeasuredRun& r) { return metrics_object(r).dump(2) + "\n"; }
 
-// ---------------------------------------------------------------------------------------------
-// HDF5
-
 namespace {
 
-std::vector<std::uint8_t> valid_mask(const Field& h) {
-  std::vector<std::uint8_t> v(h.size());
-  for (std::size_t k = 0; k < h.size(); ++k) v[k] = std::isnan(h[k]) ? 0 : 1;
-  return v;
-}
-
-void write_profile(io::h5::Node& parent, const Profile& p) {
-  io::h5::Node g = parent.create_group(p.line.name);
-  const std::uint64_t n = p.s_nm.size();
-  g.write("s_nm", std::span<const double>(p.s_nm), {n});
-  g.write("x_nm", std::span<const double>(p.x_nm), {n});
-  g.write("y_nm", std::span<const double>(p.y_nm), {n});
-  g.write("h_A", std::span<const double>(p.h_A), {n});
-  g.write("trace_GPa", std::span<const double>(p.trace_GPa), {n});
-  g.attr("center_nm_x", p.line.cx / 10);
-  g.attr("center_nm_y", p.line.cy / 10);
-  g.attr("direction_x", p.line.ux);
-  g.attr("direction_y", p.line.uy);
-}
-
-void write_grid(io::h5::Node& root, const Grid& g) {
-  io::h5::Node grid = root.create_group("grid");
-  std::vector<double> xs, ys;
-  for (int i = 0; i < g.nx; ++i) xs.push_back(g.x(i));
-  for (int j = 0; j < g.ny; ++j) ys.push_back(g.y(j));
-  grid.write("x_A", std::span<const double>(xs), {xs.size()});
-  grid.write("y_A", std::span<const double>(ys), {ys.size()});
-  grid.attr("x0_A", g.x0);
-  grid.attr("y0_A", g.y0);
-  grid.attr("dx_A", g.dx);
-  grid.attr("dy_A", g.dy);
-  grid.attr("nx", static_cast<std::int64_t>(g.nx));
-  grid.attr("ny", static_cast<std::int64_t>(g.ny));
-  grid.attr("periodic", static_cast<std::int64_t>(g.periodic));
-}
-
-void write_run(io::h5::Node& parent, const std::string& name, const MeasuredRun& r) {
-  const RunMeasurement& m = r.m;
-  const WrinkleMetrics& w = m.wrinkles;
-  const SheetState& sh = r.run.sheet;
-  const scenario::Scenario& s = r.run.scenario;
-  const Grid& g = m.field.grid;
-  const std::vector<std::uint64_t> shape{static_cast<std::uint64_t>(g.ny),
-                                         static_cast<std::uint64_t>(g.nx)};
-  io::h5::Node run = parent.create_group(name);
-  run.attr("label", sh.label);
-  run.attr("model", sh.model);
-  run.attr("source", sh.source);
-  run.attr("step", static_cast<std::int64_t>(sh.step));
-  run.attr("coordinates", sh.coordinates);
-  run.attr("triangulation", r.triangulation);
-  run.attr("z_conformed_A", m.field.z_conformed_A);
-  run.attr("z_conformed_method", r.conformed.method);
-  run.attr("threshold_A", w.threshold_A);
-  run.attr("sheet_attached", static_cast<std::int64_t>(r.conformed.attached));
-  run.attr("lowest_point_A", r.conformed.lowest_A);
-  run.write("height_A", std::span<const double>(m.field.h), shape);
-  run.attr("unit", std::string_view("angstrom"), "height_A");
-  run.attr("description", std::string_view("h = z - z_conformed; NaN outside the sheet"),
-           "height_A");
-  const auto valid = valid_mask(m.field.h);
-  run.write("valid", std::span<const std::uint8_t>(valid), shape);
-  run.write("delaminated", std::span<const std::uint8_t>(w.delaminated), shape);
-  run.write("caps", std::span<const std::uint8_t>(w.caps), shape);
-  run.write("skeleton", std::span<const std::int32_t>(w.skeleton), shape);
-  run.attr("description",
-           std::string_view("ridge index + 1 on skeleton cells, -1 on junctions, 0 elsewhere"),
-           "skeleton");
-  run.write("nucleus_region", std::span<const std::int32_t>(w.nucleus_region), shape);
-  if (m.field.has_stress) {
-    run.write("stress_trace_GPa", std::span<const double>(m.field.trace_GPa), shape);
-    run.write("sigma_zz_GPa", std::span<const double>(m.field.szz_GPa), shape);
-    run.attr("atom_volume_A3", sh.atom_volume_A3);
-    run.attr("atom_volume", sh.atom_volume_note);
-  }
-  {
-    io::h5::Node rg = run.create_group("ridges");
-    const std::size_t R = w.ridges.size();
-    std::vector<double> length, hmax, hmean, fwhm, angle, start, end;
-    std::vector<std::int32_t> ends, offsets{0}, ci, cj;
-    for (const Ridge& q : w.ridges) {
-      length.push_back(q.length_nm);
-      hmax.push_back(q.max_height_A);
-      hmean.push_back(q.mean_height_A);
-      fwhm.push_back(q.fwhm_nm);
-      angle.push_back(q.angle_deg);
-      start.insert(start.end(), {q.start_A[0] / 10, q.start_A[1] / 10});
-      end.insert(end.end(), {q.end_A[0] / 10, q.end_A[1] / 10});
-      ends.insert(ends.end(), {q.particle[0], q.particle[1]});
-      for (const auto& c : q.cells) {
-        ci.push_back(c[0]);
-        cj.push_back(c[1]);
-      }
-      offsets.push_back(static_cast<std::int32_t>(ci.size()));
-    }
-    rg.write("length_nm", std::span<const double>(length), {R});
-    rg.write("max_height_A", std::span<const double>(hmax), {R});
-    rg.write("mean_height_A", std::span<const double>(hmean), {R});
-    rg.write("fwhm_nm", std::span<const double>(fwhm), {R});
-    rg.write("angle_deg", std::span<const double>(angle), {R});
-    rg.write("start_nm", std::span<const double>(start), {R, 2});
-    rg.write("end_nm", std::span<const double>(end), {R, 2});
-    rg.write("particle_at_ends", std::span<const std::int32_t>(ends), {R, 2});
-    rg.write("cells_i", std::span<const std::int32_t>(ci), {ci.size()});
-    rg.write("cells_j", std::span<const std::int32_t>(cj), {cj.size()});
-    rg.write("cells_offset", std::span<const std::int32_t>(offsets), {offsets.size()});
-  }
-  {
-    io::h5::Node pg = run.create_group("particles");
-    const std::size_t P = s.particles.size();
-    std::vector<double> centers, diameters;
-    for (const auto& p : s.particles) {
-      centers.insert(centers.end(), {p.center_nm.x, p.center_nm.y});
-      diameters.push_back(p.diameter_nm);
-    }
-    std::vector<std::int32_t> rpp(w.ridges_per_particle.begin(), w.ridges_per_particle.end()),
-        pairs;
-    for (const auto& q : w.joined_pairs) pairs.insert(pairs.end(), {q[0], q[1]});
-    pg.write("center_nm", std::span<const double>(centers), {P, 2});
-    pg.write("diameter_nm", std::span<const double>(diameters), {P});
-    pg.write("ridges", std::span<const std::int32_t>(rpp), {P});
-    pg.write("joined_pairs", std::span<const std::int32_t>(pairs), {w.joined_pairs.size(), 2});
-  }
-  {
-    io::h5::Node ng = run.create_group("nuclei");
-    const std::size_t K = w.nuclei.size();
-    std::vector<double> mu, nu, nus, xi, base, tip;
-    std::vector<std::int32_t> grown;
-    for (const NucleusResult& n : w.nuclei) {
-      mu.push_back(n.mu_nm);
-      nu.push_back(n.nu_nm);
-      nus.push_back(n.nu_signed_nm);
-      xi.push_back(n.xi_nm);
-      base.insert(base.end(), {n.base_x_A / 10, n.base_y_A / 10});
-      tip.insert(tip.end(), {n.tip_x_A / 10, n.tip_y_A / 10});
-      grown.push_back(n.grown ? 1 : 0);
-    }
-    ng.write("mu_nm", std::span<const double>(mu), {K});
-    ng.write("nu_nm", std::span<const double>(nu), {K});
-    ng.write("nu_signed_nm", std::span<const double>(nus), {K});
-    ng.write("xi_nm", std::span<const double>(xi), {K});
-    ng.write("base_nm", std::span<const double>(base), {K, 2});
-    ng.write("tip_nm", std::span<const double>(tip), {K, 2});
-    ng.write("grown", std::span<const std::int32_t>(grown), {K});
-    ng.attr("joined", static_cast<std::int64_t>(w.nuclei_joined));
-  }
-  {
-    io::h5::Node pr = run.create_group("profiles");
-    for (const Profile& p : m.profiles) write_profile(pr, p);
-  }
-  if (m.stress.available && m.stress.ridge >= 0) {
-    io::h5::Node sl = run.create_group("stress_slices");
-    write_profile(sl, m.stress.along);
-    write_profile(sl, m.stress.across);
-  }
-  run.write_string("metrics_json", metrics_json_text(r));
-}
-
-// ---------------------------------------------------------------------------------------------
-// CSV
-
-std::string csv_num(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : ""; }
-
-std::string ridges_csv(const std::vector<const MeasuredRun*>& runs) {
-  std::string s =
-      "run,ridge,length_nm,max_height_A,mean_height_A,fwhm_nm,angle_deg,start_x_nm,start_y_nm,end_"
-      "x_nm,end_y_nm,"
-      "particle_start,particle_end\n";
-  for (const MeasuredRun* r : runs)
-    for (std::size_t k = 0; k < r->m.wrinkles.ridges.size(); ++k) {
-      const Ridge& q = r->m.wrinkles.ridges[k];
-      s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r->m.label, k,
-                       csv_num(q.length_nm), csv_num(q.max_height_A), csv_num(q.mean_height_A),
-                       csv_num(q.fwhm_nm), csv_num(q.angle_deg), csv_num(q.start_A[0] / 10),
-                       csv_num(q.start_A[1] / 10), csv_num(q.end_A[0] / 10),
-                       csv_num(q.end_A[1] / 10), q.particle[0], q.particle[1]);
-    }
-  return s;
-}
-
-std::string particles_csv(const std::vector<const MeasuredRun*>& runs) {
-  std::string s = "run,particle,x_nm,y_nm,diameter_nm,ridges,joined_with\n";
-  for (const MeasuredRun* r : runs) {
-    const auto& P = r->run.scenario.particles;
-    for (std::size_t k = 0; k < P.size(); ++k) {
-      std::vector<int> with;
-      for (const auto& q : r->m.wrinkles.joined_pairs) {
-        if (q[0] == static_cast<int>(k)) with.push_back(q[1]);
-        if (q[1] == static_cast<int>(k)) with.push_back(q[0]);
-      }
-      s +=
-          fmt::format("{},{},{},{},{},{},{}\n", r->m.label, k, P[k].center_nm.x, P[k].center_nm.y,
-                      P[k].diameter_nm, r->m.wrinkles.ridges_per_particle[k], fmt::join(with, " "));
-    }
-  }
-  return s;
-}
-
-std::string nuclei_csv(const std::vector<const MeasuredRun*>& runs) {
-  std::string s =
-      "run,nucleus,grown,mu_nm,nu_nm,nu_signed_nm,xi_nm,mu_over_nu,base_x_nm,base_y_nm,tip_x_nm,"
-      "tip_y_nm,joined\n";
-  for (const MeasuredRun* r : runs)
-    for (std::size_t k = 0; k < r->m.wrinkles.nuclei.size(); ++k) {
-      const NucleusResult& n = r->m.wrinkles.nuclei[k];
-      s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r->m.label, k, n.grown ? 1 : 0,
-                       csv_num(n.mu_nm), csv_num(n.nu_nm), csv_num(n.nu_signed_nm),
-                       csv_num(n.xi_nm), csv_num(n.nu_nm > 0 ? n.mu_nm / n.nu_nm : kNaN),
-                       csv_num(n.base_x_A / 10), csv_num(n.base_y_A / 10), csv_num(n.tip_x_A / 10),
-                       csv_num(n.tip_y_A / 10), r->m.wrinkles.nuclei_joined ? 1 : 0);
-    }
-  return s;
-}
-
-/// Profiles side by side: one row per sample, one h (and trace) column per run.
-std::string profiles_csv(const std::vector<const MeasuredRun*>& runs) {
-  std::string s = "profile,s_nm,x_nm,y_nm";
-  for (const MeasuredRun* r : runs) s += fmt::format(",h_A:{0},trace_GPa:{0}", r->m.label);
-  s += "\n";
-  const auto& ref = runs.front()->m.profiles;
-  for (std::size_t p = 0; p < ref.size(); ++p)
-    for (std::size_t k = 0; k < ref[p].s_nm.size(); ++k) {
-      s += fmt::format("{},{},{},{}", ref[p].line.name, csv_num(ref[p].s_nm[k]),
-                       csv_num(ref[p].x_nm[k]), csv_num(ref[p].y_nm[k]));
-      for (const MeasuredRun* r : runs) {
-        const auto& q = r->m.profiles[p];
-        s += fmt::format(",{},{}", csv_num(q.h_A[k]), csv_num(q.trace_GPa[k]));
-      }
-      s += "\n";
-    }
-  return s;
-}
-
-std::string stress_csv(const std::vector<const MeasuredRun*>& runs) {
-  std::string s = "run,slice,s_nm,x_nm,y_nm,h_A,trace_GPa\n";
-  for (const MeasuredRun* r : runs) {
-    if (!r->m.stress.available || r->m.stress.ridge < 0) continue;
-    for (const Profile* p : {&r->m.stress.along, &r->m.stress.across})
-      for (std::size_t k = 0; k < p->s_nm.size(); ++k)
-        s += fmt::format("{},{},{},{},{},{},{}\n", r->m.label, p->line.name, csv_num(p->s_nm[k]),
-                         csv_num(p->x_nm[k]), csv_num(p->y_nm[k]), csv_num(p->h_A[k]),
-                         csv_num(p->trace_GPa[k]));
-  }
-  return s;
-}
+using detail::csv_num;
+using detail::nuclei_csv;
+using detail::particles_csv;
+using detail::profiles_csv;
+using detail::ridges_csv;
+using detail::stress_csv;
+using detail::write_grid;
+using detail::write_run;
 
 // ---------------------------------------------------------------------------------------------
 // plots
@@ -626,64 +387,64 @@ void run_measure(const fs::path& run, const fs::path& dir, const MeasureOptions&
   fmt::print(report, "results written to {}\n", fs::absolute(dir).string());
 }
 
-CompareResult run_compare(const std::vector<fs::path>& paths, const fs::path& dir,
-                          const CompareOptions& o, std::ostream& report) {
-  if (paths.size() < 2) throw Error("compare needs at least two runs");
-  Tolerances tol = o.tolerances.empty() ? default_tolerances() : read_tolerances(o.tolerances);
-  for (const std::string& a : o.overrides) apply_tolerance_override(tol, a);
-  StagedDirectory staged(dir, ExistingOutput::refuse);
-  std::ostream* log = o.measure.quiet ? nullptr : &std::cerr;
+namespace {
 
-  std::vector<MeasuredRun> runs;
-  runs.reserve(paths.size());  // ref_s below refers into runs[0]
-  runs.push_back(measure_run(paths[0], o.measure, nullptr, log));
-  const Grid grid = runs[0].m.field.grid;
-  if (o.register_runs) check_registration_options(grid, o.registration);  // before the work
-  const scenario::Scenario& ref_s = runs[0].run.scenario;
-  std::set<std::string> labels{runs[0].m.label};
-  for (std::size_t k = 1; k < paths.size(); ++k) {
-    MeasureOptions mo = o.measure;
-    MeasuredRun r;
-    log_line(log, fmt::format("reading {}", paths[k].string()));
-    r.run = load_run(paths[k], mo.load);
-    const scenario::Scenario& s = r.run.scenario;
-    // One scenario: the same name, sheet, particles and nuclei (model parameters may differ).
-    bool same =
-        s.name == ref_s.name && s.sheet.size_nm.x == ref_s.sheet.size_nm.x &&
-        s.sheet.size_nm.y == ref_s.sheet.size_nm.y && s.sheet.boundary == ref_s.sheet.boundary &&
-        s.particles.size() == ref_s.particles.size() && s.nuclei.size() == ref_s.nuclei.size();
-    for (std::size_t p = 0; same && p < s.particles.size(); ++p)
-      // Centres as each run records them (A in setup.json, nm in summary.json): 1e-6 nm.
-      same = std::abs(s.particles[p].center_nm.x - ref_s.particles[p].center_nm.x) < 1e-6 &&
-             std::abs(s.particles[p].center_nm.y - ref_s.particles[p].center_nm.y) < 1e-6 &&
-             s.particles[p].diameter_nm == ref_s.particles[p].diameter_nm;
-    if (!same)
-      throw InputError(
-          s.source.string(), 0,
-          fmt::format(
-              "scenario \"{}\" of {} is not scenario \"{}\" of {} (compare runs of one scenario)",
-              s.name, paths[k].string(), ref_s.name, paths[0].string()));
-    std::string label = r.run.sheet.label;
-    for (int n = 2; labels.count(label); ++n) label = fmt::format("{}_{}", r.run.sheet.label, n);
-    labels.insert(label);
-    r.run.sheet.label = label;
-    log_line(log, fmt::format("  {}: {} {} atoms from {} (step {}, {})", label,
-                              r.run.sheet.ids.size(), r.run.sheet.model, r.run.sheet.source,
-                              r.run.sheet.step, r.run.sheet.coordinates));
+/// Refuses a run of another scenario than the reference's: compare needs the same name, sheet
+/// (size, boundary), particles (centres within 1e-6 nm, as each run records them: A in
+/// setup.json, nm in summary.json; diameters) and nucleus count; model parameters may differ.
+void check_same_scenario(const scenario::Scenario& s, const fs::path& path,
+                         const scenario::Scenario& ref_s, const fs::path& ref_path) {
+  bool same =
+      s.name == ref_s.name && s.sheet.size_nm.x == ref_s.sheet.size_nm.x &&
+      s.sheet.size_nm.y == ref_s.sheet.size_nm.y && s.sheet.boundary == ref_s.sheet.boundary &&
+      s.particles.size() == ref_s.particles.size() && s.nuclei.size() == ref_s.nuclei.size();
+  for (std::size_t p = 0; same && p < s.particles.size(); ++p)
+    same = std::abs(s.particles[p].center_nm.x - ref_s.particles[p].center_nm.x) < 1e-6 &&
+           std::abs(s.particles[p].center_nm.y - ref_s.particles[p].center_nm.y) < 1e-6 &&
+           s.particles[p].diameter_nm == ref_s.particles[p].diameter_nm;
+  if (!same)
+    throw InputError(
+        s.source.string(), 0,
+        fmt::format(
+            "scenario \"{}\" of {} is not scenario \"{}\" of {} (compare runs of one scenario)",
+            s.name, path.string(), ref_s.name, ref_path.string()));
+}
+
+/// Loads and measures one more run on the reference's grid: of the reference's scenario, with
+/// a label unique among `labels` (suffix _2, _3, ...), registered onto the reference (rigid
+/// in-plane transform, then measured again) when o.register_runs.
+MeasuredRun measure_other_run(const fs::path& path, const fs::path& ref_path,
+                              const MeasuredRun& ref, const CompareOptions& o,
+                              std::set<std::string>& labels, std::ostream* log) {
+  const Grid& grid = ref.m.field.grid;
+  MeasureOptions mo = o.measure;
+  MeasuredRun r;
+  log_line(log, fmt::format("reading {}", path.string()));
+  r.run = load_run(path, mo.load);
+  check_same_scenario(r.run.scenario, path, ref.run.scenario, ref_path);
+  std::string label = r.run.sheet.label;
+  for (int n = 2; labels.count(label); ++n) label = fmt::format("{}_{}", r.run.sheet.label, n);
+  labels.insert(label);
+  r.run.sheet.label = label;
+  log_line(log, fmt::format("  {}: {} {} atoms from {} (step {}, {})", label,
+                            r.run.sheet.ids.size(), r.run.sheet.model, r.run.sheet.source,
+                            r.run.sheet.step, r.run.sheet.coordinates));
+  measure_loaded(r, mo, grid, log);
+  if (o.register_runs) {
+    const RigidTransform t = register_fields(ref.m.field, r.m.field, o.registration);
+    log_line(log, fmt::format("  {}: registered onto {}: x' = R({:.4f} deg) x + ({:.3f}, {:.3f}) "
+                              "A; RMS dh {:.3f} -> {:.3f} A",
+                              label, ref.m.label, t.theta_deg, t.tx_A, t.ty_A, t.rms_before_A,
+                              t.rms_after_A));
+    apply_transform(r.run.sheet, t);
     measure_loaded(r, mo, grid, log);
-    if (o.register_runs) {
-      const RigidTransform t = register_fields(runs[0].m.field, r.m.field, o.registration);
-      log_line(log, fmt::format("  {}: registered onto {}: x' = R({:.4f} deg) x + ({:.3f}, {:.3f}) "
-                                "A; RMS dh {:.3f} -> {:.3f} A",
-                                label, runs[0].m.label, t.theta_deg, t.tx_A, t.ty_A, t.rms_before_A,
-                                t.rms_after_A));
-      apply_transform(r.run.sheet, t);
-      measure_loaded(r, mo, grid, log);
-      r.registration = t;
-    }
-    runs.push_back(std::move(r));
+    r.registration = t;
   }
+  return r;
+}
 
+/// Every run scored against the first (score_pair); pass when every pair passes.
+CompareResult score_runs(const std::vector<MeasuredRun>& runs, const Tolerances& tol) {
   CompareResult result;
   for (std::size_t k = 1; k < runs.size(); ++k) {
     PairScores p = score_pair(runs[0].m, runs[k].m, tol);
@@ -691,8 +452,12 @@ CompareResult run_compare(const std::vector<fs::path>& paths, const fs::path& di
     result.failures.insert(result.failures.end(), p.failures.begin(), p.failures.end());
     result.pairs.push_back(std::move(p));
   }
+  return result;
+}
 
-  const fs::path tmp = staged.path();
+/// scores.json (format delam-scores, version 1): the tolerances, verdict, failures and, per
+/// pair, the field scores (A), profile RMSEs (A) and every check.
+json scores_json(const Tolerances& tol, const CompareResult& result) {
   json scores = {{"format", "delam-scores"},
                  {"version", 1},
                  {"delam_version", std::string(version())},
@@ -703,10 +468,9 @@ CompareResult run_compare(const std::vector<fs::path>& paths, const fs::path& di
   for (const auto& [k, v] : tol.value) tj[k] = std::isinf(v) ? json("inf") : json(v);
   scores["tolerances"] = tj;
   json pairs = json::array();
-  std::string scores_csv = "reference,other,check,a,b,value,kind,tolerance,pass,note\n";
   for (const PairScores& p : result.pairs) {
     json checks = json::array();
-    for (const Check& c : p.checks) {
+    for (const Check& c : p.checks)
       checks.push_back({{"name", c.name},
                         {"a", num(c.a)},
                         {"b", num(c.b)},
@@ -715,11 +479,6 @@ CompareResult run_compare(const std::vector<fs::path>& paths, const fs::path& di
                         {"tolerance", std::isinf(c.tolerance) ? json("inf") : json(c.tolerance)},
                         {"pass", c.pass},
                         {"note", c.note}});
-      scores_csv += fmt::format("{},{},{},{},{},{},{},{},{},\"{}\"\n", p.reference, p.other, c.name,
-                                csv_num(c.a), csv_num(c.b), csv_num(c.value), c.kind,
-                                std::isinf(c.tolerance) ? "inf" : csv_num(c.tolerance),
-                                c.pass ? "pass" : "FAIL", c.note);
-    }
     json profiles = json::array();
     for (const ProfileScore& ps : p.profiles)
       profiles.push_back({{"name", ps.name}, {"samples", ps.samples}, {"rmse_A", num(ps.rmse_A)}});
@@ -738,48 +497,55 @@ CompareResult run_compare(const std::vector<fs::path>& paths, const fs::path& di
                      {"failures", p.failures}});
   }
   scores["pairs"] = pairs;
-  {
-    io::h5::Node f = io::h5::create_file(tmp / "compare.h5");
-    f.attr("format", std::string_view("delam-compare"));
-    f.attr("format_version", static_cast<std::int64_t>(kMeasureFormatVersion));
-    f.attr("delam_version", std::string(version()));
-    f.attr("scenario_name", ref_s.name);
-    f.attr("scenario", ref_s.text);
-    std::vector<std::string> order;
-    for (const MeasuredRun& r : runs) order.push_back(r.m.label);
-    f.attr("runs", order);
-    write_grid(f, grid);
-    io::h5::Node rg = f.create_group("runs");
-    for (const MeasuredRun& r : runs) write_run(rg, r.m.label, r);
-    io::h5::Node dg = f.create_group("differences");
-    const std::vector<std::uint64_t> shape{static_cast<std::uint64_t>(grid.ny),
-                                           static_cast<std::uint64_t>(grid.nx)};
-    for (const PairScores& p : result.pairs) {
-      const std::string name = p.other + "_minus_" + p.reference;
-      dg.write(name, std::span<const double>(p.field.dh), shape);
-      dg.attr("unit", std::string_view("angstrom"), name);
-      dg.attr("reference", p.reference, name);
-      dg.attr("other", p.other, name);
-    }
-    f.write_string("scores_json", scores.dump(2));
-  }
-  json metrics = {{"format", "delam-compare-metrics"},
-                  {"version", kMeasureFormatVersion},
-                  {"runs", json::array()}};
-  for (const MeasuredRun& r : runs) metrics["runs"].push_back(json::parse(metrics_json_text(r)));
-  write_file_atomically(tmp / "metrics.json", metrics.dump(2) + "\n");
-  write_file_atomically(tmp / "scores.json", scores.dump(2) + "\n");
-  write_file_atomically(tmp / "scores.csv", scores_csv);
-  std::vector<const MeasuredRun*> list;
-  for (const MeasuredRun& r : runs) list.push_back(&r);
-  write_file_atomically(tmp / "ridges.csv", ridges_csv(list));
-  write_file_atomically(tmp / "particles.csv", particles_csv(list));
-  write_file_atomically(tmp / "nuclei.csv", nuclei_csv(list));
-  write_file_atomically(tmp / "profiles.csv", profiles_csv(list));
-  write_file_atomically(tmp / "stress_slices.csv", stress_csv(list));
-  if (o.measure.plots) make_plots("compare", tmp / "compare.h5", tmp, log);
-  staged.commit();
+  return scores;
+}
 
+/// scores.csv: one row per check of every pair.
+std::string scores_csv(const CompareResult& result) {
+  std::string csv = "reference,other,check,a,b,value,kind,tolerance,pass,note\n";
+  for (const PairScores& p : result.pairs)
+    for (const Check& c : p.checks)
+      csv += fmt::format("{},{},{},{},{},{},{},{},{},\"{}\"\n", p.reference, p.other, c.name,
+                         csv_num(c.a), csv_num(c.b), csv_num(c.value), c.kind,
+                         std::isinf(c.tolerance) ? "inf" : csv_num(c.tolerance),
+                         c.pass ? "pass" : "FAIL", c.note);
+  return csv;
+}
+
+/// compare.h5 (format delam-compare): the scenario, the grid, every run's measurement, the
+/// height differences other - reference per pair ([ny, nx], A) and scores.json as text.
+void write_compare_h5(const fs::path& file, const scenario::Scenario& ref_s, const Grid& grid,
+                      const std::vector<MeasuredRun>& runs, const CompareResult& result,
+                      const json& scores) {
+  io::h5::Node f = io::h5::create_file(file);
+  f.attr("format", std::string_view("delam-compare"));
+  f.attr("format_version", static_cast<std::int64_t>(kMeasureFormatVersion));
+  f.attr("delam_version", std::string(version()));
+  f.attr("scenario_name", ref_s.name);
+  f.attr("scenario", ref_s.text);
+  std::vector<std::string> order;
+  for (const MeasuredRun& r : runs) order.push_back(r.m.label);
+  f.attr("runs", order);
+  write_grid(f, grid);
+  io::h5::Node rg = f.create_group("runs");
+  for (const MeasuredRun& r : runs) write_run(rg, r.m.label, r);
+  io::h5::Node dg = f.create_group("differences");
+  const std::vector<std::uint64_t> shape{static_cast<std::uint64_t>(grid.ny),
+                                         static_cast<std::uint64_t>(grid.nx)};
+  for (const PairScores& p : result.pairs) {
+    const std::string name = p.other + "_minus_" + p.reference;
+    dg.write(name, std::span<const double>(p.field.dh), shape);
+    dg.attr("unit", std::string_view("angstrom"), name);
+    dg.attr("reference", p.reference, name);
+    dg.attr("other", p.other, name);
+  }
+  f.write_string("scores_json", scores.dump(2));
+}
+
+/// The report: each run's summary, each pair's field scores and verdict, the failures and the
+/// overall verdict.
+void print_comparison(std::ostream& report, const std::vector<MeasuredRun>& runs,
+                      const CompareResult& result, const fs::path& dir) {
   for (const MeasuredRun& r : runs) print_summary(report, r);
   for (const PairScores& p : result.pairs)
     fmt::print(report,
@@ -790,6 +556,49 @@ CompareResult run_compare(const std::vector<fs::path>& paths, const fs::path& di
   for (const std::string& f : result.failures) fmt::print(report, "  failed: {}\n", f);
   fmt::print(report, "verdict: {}\nresults written to {}\n", result.pass ? "PASS" : "FAIL",
              fs::absolute(dir).string());
+}
+
+}  // namespace
+
+CompareResult run_compare(const std::vector<fs::path>& paths, const fs::path& dir,
+                          const CompareOptions& o, std::ostream& report) {
+  if (paths.size() < 2) throw Error("compare needs at least two runs");
+  Tolerances tol = o.tolerances.empty() ? default_tolerances() : read_tolerances(o.tolerances);
+  for (const std::string& a : o.overrides) apply_tolerance_override(tol, a);
+  StagedDirectory staged(dir, ExistingOutput::refuse);
+  std::ostream* log = o.measure.quiet ? nullptr : &std::cerr;
+
+  std::vector<MeasuredRun> runs;
+  runs.reserve(paths.size());  // ref_s below refers into runs[0]
+  runs.push_back(measure_run(paths[0], o.measure, nullptr, log));
+  const Grid grid = runs[0].m.field.grid;
+  if (o.register_runs) check_registration_options(grid, o.registration);  // before the work
+  const scenario::Scenario& ref_s = runs[0].run.scenario;
+  std::set<std::string> labels{runs[0].m.label};
+  for (std::size_t k = 1; k < paths.size(); ++k)
+    runs.push_back(measure_other_run(paths[k], paths[0], runs[0], o, labels, log));
+
+  const CompareResult result = score_runs(runs, tol);
+  const fs::path tmp = staged.path();
+  const json scores = scores_json(tol, result);
+  write_compare_h5(tmp / "compare.h5", ref_s, grid, runs, result, scores);
+  json metrics = {{"format", "delam-compare-metrics"},
+                  {"version", kMeasureFormatVersion},
+                  {"runs", json::array()}};
+  for (const MeasuredRun& r : runs) metrics["runs"].push_back(json::parse(metrics_json_text(r)));
+  write_file_atomically(tmp / "metrics.json", metrics.dump(2) + "\n");
+  write_file_atomically(tmp / "scores.json", scores.dump(2) + "\n");
+  write_file_atomically(tmp / "scores.csv", scores_csv(result));
+  std::vector<const MeasuredRun*> list;
+  for (const MeasuredRun& r : runs) list.push_back(&r);
+  write_file_atomically(tmp / "ridges.csv", ridges_csv(list));
+  write_file_atomically(tmp / "particles.csv", particles_csv(list));
+  write_file_atomically(tmp / "nuclei.csv", nuclei_csv(list));
+  write_file_atomically(tmp / "profiles.csv", profiles_csv(list));
+  write_file_atomically(tmp / "stress_slices.csv", stress_csv(list));
+  if (o.measure.plots) make_plots("compare", tmp / "compare.h5", tmp, log);
+  staged.commit();
+  print_comparison(report, runs, result, dir);
   return result;
 }
 

@@ -167,20 +167,23 @@ FieldScores score_fields(const HeightField& a, const HeightField& b) {
   return s;
 }
 
-PairScores score_pair(const RunMeasurement& A, const RunMeasurement& B, const Tolerances& t) {
-  PairScores p;
-  p.reference = A.label;
-  p.other = B.label;
-  p.field = score_fields(A.field, B.field);
-  auto tol = [&](const std::string& k) { return t.value.at(k); };
-  auto add = [&](const std::string& key, double a, double b, double value, const std::string& kind,
-                 std::string note = {}) {
+namespace {
+
+/// Appends checks to a pair's list: each compares `value` with the tolerance of its key ("min":
+/// value >= tolerance passes, "max": value <= tolerance); an infinite tolerance always passes, a
+/// NaN value (not measurable in a run) fails. a, b: the two runs' values (NaN: not shown).
+struct CheckList {
+  const Tolerances& t;
+  std::vector<Check>& checks;
+
+  void add(const std::string& key, double a, double b, double value, const std::string& kind,
+           std::string note = {}) {
     Check c;
     c.name = key;
     c.a = a;
     c.b = b;
     c.value = value;
-    c.tolerance = tol(key);
+    c.tolerance = t.value.at(key);
     c.kind = kind;
     c.note = std::move(note);
     if (std::isinf(c.tolerance)) {
@@ -191,15 +194,25 @@ PairScores score_pair(const RunMeasurement& A, const RunMeasurement& B, const To
     } else {
       c.pass = kind == "min" ? value >= c.tolerance : value <= c.tolerance;
     }
-    p.checks.push_back(c);
-  };
-  const auto& F = p.field;
-  add("height.common_fraction_min", kNaN, kNaN, F.common_fraction, "min");
-  add("height.rmse_A", kNaN, kNaN, F.rmse_A, "max");
-  add("height.max_abs_dh_A", kNaN, kNaN, F.max_abs_dh_A, "max");
-  add("height.pearson_r_min", kNaN, kNaN, F.pearson_r, "min");
+    checks.push_back(c);
+  }
+  /// |b - a| against a "max" tolerance.
+  void diff(const std::string& key, double a, double b) { add(key, a, b, std::abs(b - a), "max"); }
+};
 
-  // Profiles: same lines in both runs (same scenario and options).
+/// The height-field checks: common fraction, RMSE (A), max |dh| (A), Pearson r.
+void height_checks(CheckList& checks, const FieldScores& F) {
+  checks.add("height.common_fraction_min", kNaN, kNaN, F.common_fraction, "min");
+  checks.add("height.rmse_A", kNaN, kNaN, F.rmse_A, "max");
+  checks.add("height.max_abs_dh_A", kNaN, kNaN, F.max_abs_dh_A, "max");
+  checks.add("height.pearson_r_min", kNaN, kNaN, F.pearson_r, "min");
+}
+
+/// The RMSE (A) of every profile (same lines in both runs: same scenario and options, samples
+/// valid in both) into `profiles`, and the check on the worst one (NaN when a profile has no
+/// common sample or there are no profiles).
+void profile_checks(CheckList& checks, const RunMeasurement& A, const RunMeasurement& B,
+                    std::vector<ProfileScore>& profiles) {
   double worst_profile = 0;
   bool profile_missing = false;
   std::string worst_name;
@@ -222,99 +235,127 @@ PairScores score_pair(const RunMeasurement& A, const RunMeasurement& B, const To
       worst_profile = ps.rmse_A;
       worst_name = ps.name;
     }
-    p.profiles.push_back(ps);
+    profiles.push_back(ps);
   }
-  add("height.profile_rmse_A", kNaN, kNaN,
-      p.profiles.empty() || profile_missing ? kNaN : worst_profile, "max",
-      p.profiles.empty() ? "no profiles" : "worst profile: " + worst_name);
+  checks.add("height.profile_rmse_A", kNaN, kNaN,
+             profiles.empty() || profile_missing ? kNaN : worst_profile, "max",
+             profiles.empty() ? "no profiles" : "worst profile: " + worst_name);
+}
 
-  const WrinkleMetrics& wa = A.wrinkles;
-  const WrinkleMetrics& wb = B.wrinkles;
-  auto diff = [&](const std::string& key, double a, double b) {
-    add(key, a, b, std::abs(b - a), "max");
-  };
-  diff("metrics.z_conformed_A", A.field.z_conformed_A, B.field.z_conformed_A);
-  diff("metrics.delaminated_fraction", wa.delaminated_fraction, wb.delaminated_fraction);
-  diff("metrics.max_height_A", wa.max_height_A, wb.max_height_A);
-  diff("metrics.center_height_A", wa.center_height_A, wb.center_height_A);
-  diff("metrics.ridge_count", static_cast<double>(wa.ridges.size()),
-       static_cast<double>(wb.ridges.size()));
-  auto total_length = [](const WrinkleMetrics& w) {
-    double s = 0;
-    for (const Ridge& r : w.ridges) s += r.length_nm;
-    return s;
-  };
-  auto mean_fwhm = [](const WrinkleMetrics& w) {
-    double s = 0;
-    int n = 0;
-    for (const Ridge& r : w.ridges)
-      if (!std::isnan(r.fwhm_nm)) {
-        s += r.fwhm_nm;
-        ++n;
-      }
-    return n ? s / n : kNaN;
-  };
-  diff("metrics.total_ridge_length_nm", total_length(wa), total_length(wb));
-  diff("metrics.mean_ridge_fwhm_nm", mean_fwhm(wa), mean_fwhm(wb));
-  {
-    double worst = 0;
-    for (std::size_t k = 0;
-         k < std::min(wa.ridges_per_particle.size(), wb.ridges_per_particle.size()); ++k)
-      worst = std::max(worst, std::abs(static_cast<double>(wa.ridges_per_particle[k] -
-                                                           wb.ridges_per_particle[k])));
-    add("metrics.ridges_per_particle", kNaN, kNaN, worst, "max",
-        "largest difference over the particles");
-  }
-  {
-    std::set<std::array<int, 2>> sa(wa.joined_pairs.begin(), wa.joined_pairs.end()),
-        sb(wb.joined_pairs.begin(), wb.joined_pairs.end());
-    std::vector<std::array<int, 2>> only;
-    std::set_symmetric_difference(sa.begin(), sa.end(), sb.begin(), sb.end(),
-                                  std::back_inserter(only));
-    std::string note;
-    for (const auto& q : only) note += fmt::format("({},{}) ", q[0], q[1]);
-    add("metrics.joined_particle_pairs", static_cast<double>(sa.size()),
-        static_cast<double>(sb.size()), static_cast<double>(only.size()), "max",
-        note.empty() ? "" : "joined in only one run: " + note);
-  }
-  {
-    double mu = 0, nu = 0, xi = 0;
-    for (std::size_t k = 0; k < std::min(wa.nuclei.size(), wb.nuclei.size()); ++k) {
-      mu = std::max(mu, std::abs(wa.nuclei[k].mu_nm - wb.nuclei[k].mu_nm));
-      nu = std::max(nu, std::abs(wa.nuclei[k].nu_nm - wb.nuclei[k].nu_nm));
-      xi = std::max(xi, std::abs(wa.nuclei[k].xi_nm - wb.nuclei[k].xi_nm));
-    }
-    if (!wa.nuclei.empty()) {
-      add("metrics.nuclei_mu_nm", kNaN, kNaN, mu, "max", "largest difference over the nuclei");
-      add("metrics.nuclei_nu_nm", kNaN, kNaN, nu, "max", "largest difference over the nuclei");
-      add("metrics.nuclei_xi_nm", kNaN, kNaN, xi, "max", "largest difference over the nuclei");
-      add("metrics.nuclei_joined", wa.nuclei_joined, wb.nuclei_joined,
-          wa.nuclei_joined == wb.nuclei_joined ? 0 : 1, "max");
-    }
-  }
-  if (A.edges.applicable && B.edges.applicable) {
-    double worst = 0;
-    for (std::size_t k = 0; k < 4; ++k)
-      worst = std::max(worst, std::abs(A.edges.contraction_nm[k] - B.edges.contraction_nm[k]));
-    add("metrics.edge_contraction_nm", kNaN, kNaN, worst, "max",
-        "largest difference over the four edges");
-    add("metrics.centroid_drift_nm", kNaN, kNaN,
-        std::hypot(A.edges.centroid_drift_x_nm - B.edges.centroid_drift_x_nm,
-                   A.edges.centroid_drift_y_nm - B.edges.centroid_drift_y_nm),
-        "max");
-  }
-  if (A.field.has_stress && B.field.has_stress) {
-    double sum = 0;
-    std::size_t n = 0;
-    for (std::size_t k = 0; k < A.field.trace_GPa.size(); ++k) {
-      const double x = A.field.trace_GPa[k], y = B.field.trace_GPa[k];
-      if (std::isnan(x) || std::isnan(y)) continue;
-      sum += (x - y) * (x - y);
+double total_ridge_length_nm(const WrinkleMetrics& w) {
+  double s = 0;
+  for (const Ridge& r : w.ridges) s += r.length_nm;
+  return s;
+}
+
+/// Mean FWHM of the ridges whose FWHM resolves, nm (NaN: none).
+double mean_ridge_fwhm_nm(const WrinkleMetrics& w) {
+  double s = 0;
+  int n = 0;
+  for (const Ridge& r : w.ridges)
+    if (!std::isnan(r.fwhm_nm)) {
+      s += r.fwhm_nm;
       ++n;
     }
-    add("stress.trace_rmse_GPa", kNaN, kNaN, n ? std::sqrt(sum / static_cast<double>(n)) : kNaN,
-        "max");
+  return n ? s / n : kNaN;
+}
+
+/// The wrinkle-metric checks (differences): z_conformed (A), delaminated fraction, max and
+/// centre height (A), ridge count, total length and mean FWHM (nm), ridges per particle (the
+/// largest difference) and the particle pairs joined in only one run.
+void wrinkle_checks(CheckList& checks, const RunMeasurement& A, const RunMeasurement& B) {
+  const WrinkleMetrics& wa = A.wrinkles;
+  const WrinkleMetrics& wb = B.wrinkles;
+  checks.diff("metrics.z_conformed_A", A.field.z_conformed_A, B.field.z_conformed_A);
+  checks.diff("metrics.delaminated_fraction", wa.delaminated_fraction, wb.delaminated_fraction);
+  checks.diff("metrics.max_height_A", wa.max_height_A, wb.max_height_A);
+  checks.diff("metrics.center_height_A", wa.center_height_A, wb.center_height_A);
+  checks.diff("metrics.ridge_count", static_cast<double>(wa.ridges.size()),
+              static_cast<double>(wb.ridges.size()));
+  checks.diff("metrics.total_ridge_length_nm", total_ridge_length_nm(wa),
+              total_ridge_length_nm(wb));
+  checks.diff("metrics.mean_ridge_fwhm_nm", mean_ridge_fwhm_nm(wa), mean_ridge_fwhm_nm(wb));
+  double worst = 0;
+  for (std::size_t k = 0;
+       k < std::min(wa.ridges_per_particle.size(), wb.ridges_per_particle.size()); ++k)
+    worst = std::max(worst, std::abs(static_cast<double>(wa.ridges_per_particle[k] -
+                                                         wb.ridges_per_particle[k])));
+  checks.add("metrics.ridges_per_particle", kNaN, kNaN, worst, "max",
+             "largest difference over the particles");
+  std::set<std::array<int, 2>> sa(wa.joined_pairs.begin(), wa.joined_pairs.end()),
+      sb(wb.joined_pairs.begin(), wb.joined_pairs.end());
+  std::vector<std::array<int, 2>> only;
+  std::set_symmetric_difference(sa.begin(), sa.end(), sb.begin(), sb.end(),
+                                std::back_inserter(only));
+  std::string note;
+  for (const auto& q : only) note += fmt::format("({},{}) ", q[0], q[1]);
+  checks.add("metrics.joined_particle_pairs", static_cast<double>(sa.size()),
+             static_cast<double>(sb.size()), static_cast<double>(only.size()), "max",
+             note.empty() ? "" : "joined in only one run: " + note);
+}
+
+/// With nuclei: the largest differences of the tip offsets mu, nu, xi (nm) and whether the
+/// nuclei's wrinkles are joined in both runs alike.
+void nucleus_checks(CheckList& checks, const WrinkleMetrics& wa, const WrinkleMetrics& wb) {
+  double mu = 0, nu = 0, xi = 0;
+  for (std::size_t k = 0; k < std::min(wa.nuclei.size(), wb.nuclei.size()); ++k) {
+    mu = std::max(mu, std::abs(wa.nuclei[k].mu_nm - wb.nuclei[k].mu_nm));
+    nu = std::max(nu, std::abs(wa.nuclei[k].nu_nm - wb.nuclei[k].nu_nm));
+    xi = std::max(xi, std::abs(wa.nuclei[k].xi_nm - wb.nuclei[k].xi_nm));
   }
+  if (wa.nuclei.empty()) return;
+  checks.add("metrics.nuclei_mu_nm", kNaN, kNaN, mu, "max", "largest difference over the nuclei");
+  checks.add("metrics.nuclei_nu_nm", kNaN, kNaN, nu, "max", "largest difference over the nuclei");
+  checks.add("metrics.nuclei_xi_nm", kNaN, kNaN, xi, "max", "largest difference over the nuclei");
+  checks.add("metrics.nuclei_joined", wa.nuclei_joined, wb.nuclei_joined,
+             wa.nuclei_joined == wb.nuclei_joined ? 0 : 1, "max");
+}
+
+/// Open sheets in both runs: the largest edge-contraction difference over the four edges and
+/// the centroid drift difference, nm.
+void edge_checks(CheckList& checks, const RunMeasurement& A, const RunMeasurement& B) {
+  if (!(A.edges.applicable && B.edges.applicable)) return;
+  double worst = 0;
+  for (std::size_t k = 0; k < 4; ++k)
+    worst = std::max(worst, std::abs(A.edges.contraction_nm[k] - B.edges.contraction_nm[k]));
+  checks.add("metrics.edge_contraction_nm", kNaN, kNaN, worst, "max",
+             "largest difference over the four edges");
+  checks.add("metrics.centroid_drift_nm", kNaN, kNaN,
+             std::hypot(A.edges.centroid_drift_x_nm - B.edges.centroid_drift_x_nm,
+                        A.edges.centroid_drift_y_nm - B.edges.centroid_drift_y_nm),
+             "max");
+}
+
+/// Both runs with per-atom stress: the RMSE of the stress trace over the cells valid in both,
+/// GPa.
+void stress_check(CheckList& checks, const RunMeasurement& A, const RunMeasurement& B) {
+  if (!(A.field.has_stress && B.field.has_stress)) return;
+  double sum = 0;
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < A.field.trace_GPa.size(); ++k) {
+    const double x = A.field.trace_GPa[k], y = B.field.trace_GPa[k];
+    if (std::isnan(x) || std::isnan(y)) continue;
+    sum += (x - y) * (x - y);
+    ++n;
+  }
+  checks.add("stress.trace_rmse_GPa", kNaN, kNaN,
+             n ? std::sqrt(sum / static_cast<double>(n)) : kNaN, "max");
+}
+
+}  // namespace
+
+PairScores score_pair(const RunMeasurement& A, const RunMeasurement& B, const Tolerances& t) {
+  PairScores p;
+  p.reference = A.label;
+  p.other = B.label;
+  p.field = score_fields(A.field, B.field);
+  CheckList checks{t, p.checks};
+  height_checks(checks, p.field);
+  profile_checks(checks, A, B, p.profiles);
+  wrinkle_checks(checks, A, B);
+  nucleus_checks(checks, A.wrinkles, B.wrinkles);
+  edge_checks(checks, A, B);
+  stress_check(checks, A, B);
   for (const Check& c : p.checks)
     if (!c.pass) {
       p.pass = false;

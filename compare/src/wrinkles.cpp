@@ -694,6 +694,7 @@ void join_particles(const HeightField& f, const scenario::Scenario& s, const Gra
       double dx, dy;
       g.delta(ca.x, ca.y, cb.x, cb.y, dx, dy);
       const double d = std::hypot(dx, dy);
+      // (d_a + d_b) / 2 in A, summed before the conversion as it always was (bit for bit).
       if (d > (A.diameter_nm + B.diameter_nm) * 5.0 + 2 * cell) continue;
       bool inside = true;
       for (double u = 0; u <= 1.0 && inside; u += 0.25 * cell / std::max(d, 1e-9)) {
@@ -718,7 +719,7 @@ WrinkleMetrics measure_wrinkles(const HeightField& f, const scenario::Scenario& 
   const std::vector<std::uint8_t> full = delaminated_cells(f, o.threshold_A, w);
   particles_centre(f, s, w);
   const Footprints fp = particle_footprints(g, s, cell);
-  Graph G = pruned_ridge_graph(t, full, fp, o.min_ridge_length_nm * 10.0);
+  Graph G = pruned_ridge_graph(t, full, fp, o.min_ridge_length_nm * scenario::kAngstromPerNm);
   measure_ridges(f, t, G, o.threshold_A, fp.cut, s.particles.size(), w);
   join_particles(f, s, G, cell, o.threshold_A, w);
   detail::measure_nuclei(f, s, o, full, w);
