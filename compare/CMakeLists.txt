@@ -9,6 +9,7 @@ add_library(delam_compare
   src/height.cpp
   src/wrinkles.cpp
   src/nucleus_wrinkles.cpp
+  src/ridge_graph.cpp
   src/profiles.cpp
   src/registration.cpp
   src/scores.cpp
