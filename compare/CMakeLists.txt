@@ -14,7 +14,8 @@ add_library(delam_compare
   src/registration.cpp
   src/scores.cpp
   src/report.cpp
-  src/measure_files.cpp)
+  src/measure_files.cpp
+  src/compare_runs.cpp)
 add_library(delam::compare ALIAS delam_compare)
 target_include_directories(delam_compare PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(delam_compare
