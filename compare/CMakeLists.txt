@@ -8,10 +8,14 @@ add_library(delam_compare
   src/surface.cpp
   src/height.cpp
   src/wrinkles.cpp
+  src/nucleus_wrinkles.cpp
+  src/ridge_graph.cpp
   src/profiles.cpp
   src/registration.cpp
   src/scores.cpp
-  src/report.cpp)
+  src/report.cpp
+  src/measure_files.cpp
+  src/compare_runs.cpp)
 add_library(delam::compare ALIAS delam_compare)
 target_include_directories(delam_compare PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(delam_compare
