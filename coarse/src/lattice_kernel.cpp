@@ -162,8 +162,12 @@ inline void quad_of(const Row& row, int i, int idx[4]) {
 /// offsets) are computed by a SIMD loop into scratch s (15 x nx) and then added to f; the two
 /// seam columns of periodic sheets are done one by one.
 template <int D, bool Periodic>
-void row_direction(const Geometry& g, const Row& row, const Params& prm, bool with_quad, double* fx,
-                   double* fy, double* fz, double* s, double& e_bond, double& e_quad) {
+void row_direction(const Geometry& geometry, const Row& row_in, const Params& prm, bool with_quad,
+                   double* fx, double* fy, double* fz, double* s, double& e_bond, double& e_quad) {
+  // Local copies: with the row's offsets and the coordinate pointers in registers the compiler
+  // sees every partner index as affine in i and loads rows contiguously instead of gathering.
+  const Geometry g = geometry;
+  const Row row = row_in;
   const int nx = row.nx;
   constexpr bool periodic = Periodic;
   int lo = 0, hi = nx;  // bond columns [lo, hi)
