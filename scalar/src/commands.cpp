@@ -145,9 +145,20 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
   Progress progress("scalar", 0, 0.0, options.quiet);
   SolveOptions opt;
   opt.max_iterations = s.scalar.max_iterations;
+  std::vector<std::int64_t> changes;
   opt.progress = [&](std::int64_t it, std::int64_t changed) {
-    progress.message(fmt::format("iteration {}: {} sites changed branch ({:.1f} s)", it, changed,
-                                 progress.elapsed_s()),
+    changes.push_back(changed);
+    const double elapsed = progress.elapsed_s();
+    const auto left = remaining_iterations(changes, opt.max_iterations - it);
+    std::string eta = "ETA unknown (the changes are not decreasing yet)";
+    if (left && *left == 0)
+      eta = "done";
+    else if (left)
+      eta = fmt::format("{}, about {} more solve{} (extrapolated from the decay of the changes)",
+                        eta_text(elapsed / static_cast<double>(it) * static_cast<double>(*left)),
+                        *left, *left == 1 ? "" : "s");
+    progress.message(fmt::format("iteration {}: {} sites changed branch ({:.1f} s); {}", it,
+                                 changed, elapsed, eta),
                      true);
   };
   const Solution sol = solve(g, m, sub, opt);

@@ -299,4 +299,21 @@ Solution solve(const Grid& g, const Material& m, const std::vector<double>& s,
   return sol;
 }
 
+std::optional<std::int64_t> remaining_iterations(const std::vector<std::int64_t>& changes,
+                                                 std::int64_t max_remaining) {
+  const std::size_t k = changes.size();
+  if (k > 0 && changes.back() == 0) return 0;
+  if (k < 2 || changes[k - 2] <= 0) return std::nullopt;
+  double ratio = static_cast<double>(changes[k - 1]) / static_cast<double>(changes[k - 2]);
+  if (k >= 3 && changes[k - 3] > 0)
+    ratio = std::sqrt(ratio * static_cast<double>(changes[k - 2]) /
+                      static_cast<double>(changes[k - 3]));
+  if (!(ratio > 0) || ratio >= 1) return std::nullopt;
+  // The j-th solve from now is the one that changes nothing when c_k r^j < 1, i.e. the smallest
+  // j > ln c_k / -ln r.
+  const double solves =
+      std::floor(std::log(static_cast<double>(changes.back())) / -std::log(ratio)) + 1;
+  return std::min(max_remaining, static_cast<std::int64_t>(solves));
+}
+
 }  // namespace delam::scalar

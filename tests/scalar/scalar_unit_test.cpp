@@ -207,6 +207,26 @@ TEST(ScalarModel, SubstrateIsTheUpperHemisphere) {
 }
 
 // inputs/scalar-reference.toml lists every [scalar] key with its default: keep it true.
+TEST(ScalarModel, RemainingIterationsExtrapolateTheDecayOfTheChanges) {
+  using scalar::remaining_iterations;
+  // Too little history, or changes not decreasing: unknown.
+  EXPECT_FALSE(remaining_iterations({}, 100));
+  EXPECT_FALSE(remaining_iterations({50}, 100));
+  EXPECT_FALSE(remaining_iterations({10, 20}, 100));
+  EXPECT_FALSE(remaining_iterations({10, 10}, 100));
+  // The last solve changed nothing: the run is done.
+  EXPECT_EQ(remaining_iterations({7, 0}, 100), 0);
+  // 1000 -> 100 (r = 0.1): 10, then 1, then 0: three more solves.
+  EXPECT_EQ(remaining_iterations({1000, 100}, 100), 3);
+  // r = 1/2 from 64: 32, 16, 8, 4, 2, 1, 0: seven more; the geometric mean of the last two
+  // ratios (1/2 and 1/2) is the same.
+  EXPECT_EQ(remaining_iterations({256, 128, 64}, 100), 7);
+  // Ratios 1/8 then 1/2: their geometric mean 1/4 from 64 gives 16, 4, 1, 0.
+  EXPECT_EQ(remaining_iterations({1024, 128, 64}, 100), 4);
+  // Capped by the iterations the run has left.
+  EXPECT_EQ(remaining_iterations({256, 128, 64}, 5), 5);
+}
+
 TEST(ScalarScenario, ReferenceFileSpellsOutTheDefaults) {
   const std::string file = std::string(DELAM_SOURCE_DIR) + "/inputs/scalar-reference.toml";
   const auto doc = scenario::read_scenario(file);

@@ -13,6 +13,7 @@
 #include <Eigen/SparseCore>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -81,6 +82,15 @@ struct SolveOptions {
   /// Progress after each iteration: (iteration, sites that changed branch).
   std::function<void(std::int64_t, std::int64_t)> progress;
 };
+
+/// Iterations still to come, estimated from the sites that changed branch after each solve so
+/// far (`changes`, one entry per solve): the changes are extrapolated geometrically with the
+/// ratio r of the last two (the geometric mean of the last two ratios when there are three) to
+/// the first solve with less than one change (the last one: it changes nothing). Empty (unknown)
+/// when there are fewer than two entries or the changes did not decrease (r >= 1); 0 when the last
+/// solve changed nothing. Capped at `max_remaining`. An estimate for progress lines, never a bound.
+std::optional<std::int64_t> remaining_iterations(const std::vector<std::int64_t>& changes,
+                                                 std::int64_t max_remaining);
 
 /// Energy terms of a state, eV: bending, tension, substrate (kappa/2 d^2 on contact,
 /// k/2 d^2 on adhered, k/2 z*^2 on free sites: V is continuous), load p z; per-site area a^2.
