@@ -2,7 +2,7 @@
 // The fast force path for sheets on their own lattice: topology implicit in the lattice (no index
 // lists), structure-of-arrays state, SIMD loops over rows, threads over fixed row blocks.
 // It calls the same evaluators (terms/*.hpp) as the reference driver, whose evaluate_reference()
-// is its oracle (tests/unit/lattice_kernel_test.cpp, tests/unit/force_field_test.cpp).
+// is its oracle (tests/coarse/unit/{lattice_kernel,force_field,terms}_test.cpp).
 #include <cstdint>
 #include <span>
 #include <vector>

@@ -171,7 +171,7 @@ void check_box(const std::string& tag, bool triclinic, const fs::path& dir) {
   }
   write_text(dir / (tag + "_spec.json"), spec.dump());
   const CommandOutput py =
-      run_command({"/usr/bin/python3", DELAM_SOURCE_DIR "/tests/compare_xval/reference_readers.py",
+      run_command({"/usr/bin/python3", DELAM_SOURCE_DIR "/tests/io/xval/reference_readers.py",
                    (dir / (tag + "_spec.json")).string(), (dir / (tag + "_ref.json")).string()});
   ASSERT_TRUE(py.result.ok()) << py.output;
   const json ref = json::parse(read_text(dir / (tag + "_ref.json")));

@@ -135,7 +135,7 @@ TEST(AtomisticSmoke, ModelAOpenSheetEndsInContactAwayFromTheParticles) {
   EXPECT_NEAR(c.mean_height, std::pow(2.0, 1.0 / 6.0), 0.1);  // the LJ minimum, sigma = 1 A
   EXPECT_GT(c.max_height, 6.0);                               // draped over the 0.6 nm particles
   // ctest keeps this run as the fixture of the coarse-vs-atomistic comparison
-  // (tests/CMakeLists.txt).
+  // (tests/CMakeLists.txt, tests/atomistic/CMakeLists.txt).
   if (const char* keep = std::getenv("DELAM_ATOMISTIC_KEEP_RUN"); keep && *keep && !HasFailure()) {
     const fs::path target(keep);
     fs::remove_all(target);

@@ -26,7 +26,7 @@ const std::string kSmoke = std::string(DELAM_SOURCE_DIR) + "/inputs/smoke-two-pa
 
 nlohmann::json h5md_report(const fs::path& file) {
   const CommandOutput out = run_command(
-      {"/usr/bin/python3", std::string(DELAM_SOURCE_DIR) + "/tests/compare_xval/h5md_check.py",
+      {"/usr/bin/python3", std::string(DELAM_SOURCE_DIR) + "/tests/python/h5md_check.py",
        file.string()});
   EXPECT_TRUE(out.result.ok()) << out.output;
   const auto start = out.output.find("[{");

@@ -21,7 +21,7 @@ comparisons=$(/usr/bin/python3 -c "import json,sys; print(len(json.load(open(sys
 echo "JUnit: $tests test cases, manifest: $comparisons comparisons"
 [ "$tests" -eq "$comparisons" ] && [ "$tests" -ge 5 ]
 /usr/bin/python3 -c "import xml.dom.minidom,sys; xml.dom.minidom.parse(sys.argv[1])" "$work/junit.xml"
-/usr/bin/python3 "$src/tests/study/check_report.py" "$work/study/report" "$work/report.png"
+/usr/bin/python3 "$src/tests/study/smoke/check_report.py" "$work/study/report" "$work/report.png"
 # The CG material properties (issue 12 section 5): one `delam properties --models coarse` step for
 # the study's one material, complete, and its table in the report (the default CG parameters give
 # E2D = 4 k_s / sqrt3 = 46.188 eV/A^2, nu = 1/3).

@@ -26,7 +26,7 @@ std::vector<std::string> lines_of(const std::string& text) {
   return out;
 }
 
-/// Expected positions (id,x,y,z) of a dump's last frame, for tests/python/check_readers.py.
+/// Expected positions (id,x,y,z) of a dump's last frame, for tests/coarse/smoke/check_readers.py.
 void write_expected_csv(const fs::path& dump, const fs::path& csv) {
   const auto frames = io::read_dump(dump.string());
   const auto& f = frames.back();
@@ -39,7 +39,7 @@ void write_expected_csv(const fs::path& dump, const fs::path& csv) {
 
 void expect_python_readers(const fs::path& csv, const fs::path& data, const fs::path& dump) {
   const CommandOutput out = run_command(
-      {"/usr/bin/python3", std::string(DELAM_SOURCE_DIR) + "/tests/python/check_readers.py",
+      {"/usr/bin/python3", std::string(DELAM_SOURCE_DIR) + "/tests/coarse/smoke/check_readers.py",
        csv.string(), "--data", data.string(), "--dump", dump.string()});
   EXPECT_TRUE(out.result.ok()) << out.output;
   for (const char* reader : {"ok: ase lammps-data", "ok: MDAnalysis DATA",

@@ -1,5 +1,5 @@
 // `delam study run` / `report` / `emit-slurm` end to end on a CG-only study
-// (tests/study/tiny-cg.toml, 6 cases, seconds each): one uninterrupted run is shared by the
+// (tests/study/smoke/tiny-cg.toml, 6 cases, seconds each): one uninterrupted run is shared by the
 // assertions (SetUpTestSuite); a second run is killed with SIGKILL and resumed, and must end in the
 // same manifest.
 #include <gtest/gtest.h>
@@ -25,7 +25,7 @@ using json = nlohmann::json;
 using delam::test::read_text;
 using delam::test::run_delam;
 
-const fs::path kStudy = fs::path(DELAM_SOURCE_DIR) / "tests" / "study" / "tiny-cg.toml";
+const fs::path kStudy = fs::path(DELAM_SOURCE_DIR) / "tests" / "study" / "smoke" / "tiny-cg.toml";
 
 fs::path work_dir() {
   const char* d = std::getenv("DELAM_STUDY_TEST_DIR");
@@ -120,7 +120,7 @@ TEST_F(StudySmoke, ReportRendersInChromiumAndJUnitListsEveryComparison) {
   EXPECT_NE(xml.find("tests=\"2\""), std::string::npos) << xml;
   const auto check = delam::test::run_command(
       {"/usr/bin/python3",
-       (fs::path(DELAM_SOURCE_DIR) / "tests" / "study" / "check_report.py").string(),
+       (fs::path(DELAM_SOURCE_DIR) / "tests" / "study" / "smoke" / "check_report.py").string(),
        (dir() / "report").string(), (work_dir() / "report.png").string()});
   EXPECT_TRUE(check.result.ok()) << check.output;
 }

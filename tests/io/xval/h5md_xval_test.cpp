@@ -47,7 +47,7 @@ TEST(H5mdXval, H5pyAndMdanalysisOpenOpenAndPeriodicFiles) {
   write_file(dir / "periodic.h5md", true, false);
   write_file(dir / "forces.h5md", true, true);
   const CommandOutput out =
-      run_command({"/usr/bin/python3", DELAM_SOURCE_DIR "/tests/compare_xval/h5md_check.py",
+      run_command({"/usr/bin/python3", DELAM_SOURCE_DIR "/tests/python/h5md_check.py",
                    (dir / "open.h5md").string(), (dir / "periodic.h5md").string(),
                    (dir / "forces.h5md").string()});
   ASSERT_TRUE(out.result.ok()) << out.output;

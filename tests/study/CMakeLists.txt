@@ -1,0 +1,23 @@
+# study/: studies, reports, validate, Slurm (issue 12).
+add_executable(delam_study_unit_tests unit/study_unit_test.cpp unit/study_report_unit_test.cpp)
+target_link_libraries(delam_study_unit_tests PRIVATE delam::study delam_test_support GTest::gtest_main)
+delam_set_target_options(delam_study_unit_tests)
+gtest_discover_tests(delam_study_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+add_executable(delam_study_smoke_tests smoke/study_smoke_test.cpp)
+target_link_libraries(delam_study_smoke_tests PRIVATE delam::study delam_test_support nlohmann_json::nlohmann_json
+                      GTest::gtest_main)
+add_dependencies(delam_study_smoke_tests delam)
+delam_set_target_options(delam_study_smoke_tests)
+# One ctest test: the CG-only study runs once (SetUpTestSuite) and every assertion reads it.
+add_test(NAME StudySmoke.TinyCgStudyRunReportResumeAndSlurm COMMAND delam_study_smoke_tests)
+set_tests_properties(StudySmoke.TinyCgStudyRunReportResumeAndSlurm PROPERTIES
+  LABELS smoke PROCESSORS 2 TIMEOUT 900
+  ENVIRONMENT DELAM_STUDY_TEST_DIR=${CMAKE_CURRENT_BINARY_DIR}/study-smoke)
+# `delam validate`: the built-in smoke validation study end to end (every model, LAMMPS on 2
+# ranks), its JUnit file, and the report opened in headless Chromium.
+add_test(NAME StudyValidateSmoke.SmokeValidationStudyEndToEnd
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/smoke/validate_smoke.sh $<TARGET_FILE:delam> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/study-validate)
+set_tests_properties(StudyValidateSmoke.SmokeValidationStudyEndToEnd PROPERTIES
+  LABELS smoke PROCESSORS 2 TIMEOUT 2400)
