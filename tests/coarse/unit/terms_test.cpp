@@ -1,5 +1,7 @@
 // Energy terms: analytic values, F = -grad E by central differences, Newton's third law, rigid
-// motion invariance, virial consistency, periodic seams.
+// motion invariance, virial consistency, periodic seams. The whole-sheet tests run on both force
+// fields (TermsOnBothFields, below); the 2- and 4-particle geometries and the per-particle virial
+// on the reference driver's per-term loops.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -7,6 +9,7 @@
 #include <functional>
 #include <numbers>
 
+#include "delam/coarse/force_field.hpp"
 #include "delam/coarse/model.hpp"
 #include "delam/common/error.hpp"
 #include "delam/scenario/scenario.hpp"
@@ -55,52 +58,7 @@ System rough_sheet(const std::string& boundary, const std::string& kernel, std::
   return sys;
 }
 
-double total_energy(const System& sys) {
-  std::vector<Vec3> f(sys.state.x.size());
-  EvalOptions opt;
-  opt.damping = false;
-  return evaluate_reference(sys, f, opt).energy.potential();
-}
-
-std::vector<Vec3> forces(const System& sys) {
-  std::vector<Vec3> f(sys.state.x.size());
-  EvalOptions opt;
-  opt.damping = false;
-  evaluate_reference(sys, f, opt);
-  return f;
-}
-
 double& coord(Vec3& v, int d) { return d == 0 ? v.x : d == 1 ? v.y : v.z; }
-
-/// Max relative error of F against -dE/dx by central differences (step h) over all coordinates.
-/// Each particle's derivative uses only the bonds and quads that contain it (plus the external
-/// terms), so that the difference is not lost in the round-off of the whole sheet's energy.
-double finite_difference_error(const System& sys, double h = 1e-5) {
-  const auto f = forces(sys);
-  double worst = 0, scale = 0;
-  for (const Vec3& fi : f)
-    scale = std::max({scale, std::abs(fi.x), std::abs(fi.y), std::abs(fi.z)});
-  for (std::size_t i = 0; i < sys.state.x.size(); ++i) {
-    System local = sys;
-    const int p = static_cast<int>(i);
-    std::erase_if(local.topology.bonds, [&](const Bond& b) { return b.i != p && b.j != p; });
-    std::erase_if(local.topology.quads,
-                  [&](const Quad& q) { return q.i != p && q.j != p && q.k != p && q.l != p; });
-    for (int d = 0; d < 3; ++d) {
-      double& c = coord(local.state.x[i], d);
-      const double c0 = c;
-      c = c0 + h;
-      const double ep = total_energy(local);
-      c = c0 - h;
-      const double em = total_energy(local);
-      c = c0;
-      const double fd = -(ep - em) / (2 * h);
-      const double analytic = coord(const_cast<Vec3&>(f[i]), d);
-      worst = std::max(worst, std::abs(fd - analytic) / std::max(std::abs(fd), 1e-3 * scale));
-    }
-  }
-  return worst;
-}
 
 TEST(Terms, BondAnalytic) {
   BondHarmonic p{20.0, 5.0};
@@ -133,45 +91,6 @@ TEST(Terms, ImproperAnalyticFold) {
   }
 }
 
-TEST(Terms, FlatSheetHasZeroBendingEnergy) {
-  for (const char* kernel : {"lammps", "exact"}) {
-    const auto s = small_scenario("open", 5, kernel);
-    System sys = build_flat_sheet(s);
-    std::vector<Vec3> f(sys.state.x.size());
-    const double e = compute_impropers(sys.model.improper, sys.topology.quads, sys.model.box,
-                                       sys.state.x, {f, {}, {}});
-    EXPECT_LT(e, 1e-10) << kernel;
-    double fmax = 0;
-    for (const Vec3& fi : f) fmax = std::max(fmax, norm(fi));
-    EXPECT_LT(fmax, 1e-5) << kernel;
-  }
-}
-
-TEST(Terms, ForcesAreMinusTheEnergyGradient) {
-  for (const char* boundary : {"open", "periodic"})
-    for (int layers : {1, 5}) {
-      System sys = rough_sheet(boundary, "exact", 3 + layers, layers);
-      EXPECT_LT(finite_difference_error(sys), 1e-6) << boundary << " n=" << layers;
-    }
-}
-
-TEST(Terms, LammpsKernelEqualsExactAwayFromTheClamp) {
-  System a = rough_sheet("open", "lammps", 11), b = rough_sheet("open", "exact", 11);
-  // No quad within the clamp's reach (|chi - pi| < 0.001) in this rough sheet:
-  for (const Quad& q : a.topology.quads)
-    ASSERT_GT(std::numbers::pi - improper_angle(a.model.improper, a.state.x[q.i], a.state.x[q.j],
-                                                a.state.x[q.k], a.state.x[q.l]),
-              0.0012);
-  std::vector<Vec3> fa(a.state.x.size()), fb(b.state.x.size());
-  const double ea =
-      compute_impropers(a.model.improper, a.topology.quads, a.model.box, a.state.x, {fa, {}, {}});
-  const double eb =
-      compute_impropers(b.model.improper, b.topology.quads, b.model.box, b.state.x, {fb, {}, {}});
-  EXPECT_NEAR(ea, eb, 1e-10 * eb);
-  for (std::size_t i = 0; i < fa.size(); ++i) EXPECT_LT(norm(fa[i] - fb[i]), 1e-9);
-  EXPECT_LT(finite_difference_error(a), 1e-6);
-}
-
 TEST(Terms, LammpsKernelIsClampedNearFlat) {
   // |chi - pi| = 1e-4 rad: LAMMPS divides by max(sin chi, 0.001), so its force is 10x weaker
   // than -grad E; the exact kernel is not.
@@ -185,46 +104,6 @@ TEST(Terms, LammpsKernelIsClampedNearFlat) {
   compute_impropers({1.0, std::numbers::pi, BendingKernel::exact}, {&q, 1}, SimBox{}, x,
                     {fe, {}, {}});
   EXPECT_NEAR(fl[3].z / fe[3].z, std::sin(theta) / 0.001, 1e-3);
-}
-
-TEST(Terms, InternalForcesObeyNewtonsThirdLawAndCarryNoTorque) {
-  for (const char* kernel : {"lammps", "exact"}) {
-    System sys = rough_sheet("open", kernel, 5);
-    std::vector<Vec3> f(sys.state.x.size());
-    const Accumulators acc{f, {}, {}};
-    compute_bonds(sys.model.bond, sys.topology.bonds, sys.model.box, sys.state.x, acc);
-    compute_impropers(sys.model.improper, sys.topology.quads, sys.model.box, sys.state.x, acc);
-    Vec3 sum, torque;
-    double scale = 0;
-    for (std::size_t i = 0; i < f.size(); ++i) {
-      sum += f[i];
-      torque += cross(sys.state.x[i], f[i]);
-      scale = std::max(scale, norm(f[i]));
-    }
-    EXPECT_LT(norm(sum), 1e-10 * scale) << kernel;
-    EXPECT_LT(norm(torque), 1e-9 * scale * 30) << kernel;
-  }
-}
-
-TEST(Terms, InternalEnergyIsInvariantUnderRigidMotion) {
-  for (const char* kernel : {"lammps", "exact"}) {
-    System sys = rough_sheet("open", kernel, 9);
-    auto internal = [&](const std::vector<Vec3>& x) {
-      std::vector<Vec3> f(x.size());
-      return compute_bonds(sys.model.bond, sys.topology.bonds, sys.model.box, x, {f, {}, {}}) +
-             compute_impropers(sys.model.improper, sys.topology.quads, sys.model.box, x,
-                               {f, {}, {}});
-    };
-    const double e0 = internal(sys.state.x);
-    // Rotation about an arbitrary axis (Rodrigues) plus a translation.
-    const Vec3 axis = (1 / std::sqrt(1 + 4 + 9.0)) * Vec3{1, -2, 3};
-    const double a = 0.7;
-    std::vector<Vec3> moved;
-    for (const Vec3& p : sys.state.x)
-      moved.push_back(std::cos(a) * p + std::sin(a) * cross(axis, p) +
-                      (1 - std::cos(a)) * dot(axis, p) * axis + Vec3{3.1, -7.2, 11.0});
-    EXPECT_NEAR(internal(moved), e0, 1e-10 * e0) << kernel;
-  }
 }
 
 TEST(Terms, PerAtomVirialSumsToTheSystemVirial) {
@@ -247,28 +126,6 @@ TEST(Terms, PerAtomVirialSumsToTheSystemVirial) {
   }
   for (int c = 0; c < 6; ++c)
     EXPECT_NEAR(got[c], expect[c], 1e-9 * std::max(1.0, std::abs(expect[c])));
-}
-
-TEST(Terms, PeriodicSheetTranslatedAcrossItsSeamKeepsItsEnergy) {
-  System sys = rough_sheet("periodic", "lammps", 4);
-  auto internal = [&](const std::vector<Vec3>& x) {
-    std::vector<Vec3> f(x.size());
-    return compute_bonds(sys.model.bond, sys.topology.bonds, sys.model.box, x, {f, {}, {}}) +
-           compute_impropers(sys.model.improper, sys.topology.quads, sys.model.box, x, {f, {}, {}});
-  };
-  const double e0 = internal(sys.state.x);
-  std::vector<Vec3> moved;
-  for (const Vec3& p : sys.state.x)
-    moved.push_back(
-        sys.model.box.wrap(p + Vec3{0.37 * sys.model.box.lx(), 0.61 * sys.model.box.ly(), 0}));
-  EXPECT_NEAR(internal(moved), e0, 1e-10 * e0);
-  // The whole model too, with the spheres moved along.
-  const double total0 = total_energy(sys);
-  for (auto& s : sys.model.indenters)
-    s.center = sys.model.box.wrap(s.center +
-                                  Vec3{0.37 * sys.model.box.lx(), 0.61 * sys.model.box.ly(), 0});
-  for (std::size_t i = 0; i < moved.size(); ++i) sys.state.x[i] = moved[i];
-  EXPECT_NEAR(total_energy(sys), total0, 1e-9 * std::abs(total0));
 }
 
 TEST(Terms, ExternalTermsAnalytic) {
@@ -311,6 +168,219 @@ TEST(Terms, StressConversionFollowsThePaper) {
   // V = 12.5 A^2 x 3 A x n, 1 bar = 1e-4 GPa.
   EXPECT_NEAR(stress_to_GPa(sys.model, 1e6), 1e6 * 1e-4 / (12.5 * 3 * 2), 1e-9);
 }
+
+// ---- The same term tests on both force fields (OpenMM's pattern) ----
+// Each body below runs on the reference driver and on the lattice kernel through the one
+// ForceField interface (make_force_field), so the two cannot drift apart without a test failing.
+// The per-particle virial and the hand-built 2- and 4-particle geometries above need the reference
+// driver's per-interaction entry points; the lattice kernel only evaluates whole sheets.
+
+enum class Field { reference, lattice };
+std::string field_name(const ::testing::TestParamInfo<Field>& p) {
+  return p.param == Field::reference ? "reference" : "lattice";
+}
+
+/// The force field of kind `field` for `sys` (the reference driver: the same particles with the
+/// index-list topology, which make_force_field picks for a system without a lattice). Build it
+/// after the last change to sys.model: the lattice kernel keeps a copy.
+std::unique_ptr<ForceField> field_for(System& sys, Field field) {
+  if (field == Field::reference) sys.lattice.reset();
+  return make_force_field(sys, 1);
+}
+
+/// Only the bonds and impropers act: the external terms switched off (the wall's refusal of a
+/// particle at or below z = 0 stays, whatever its stiffness).
+void internal_terms_only(Model& m) {
+  m.wall.epsilon = 0;
+  m.indenters.clear();
+  m.adhesion = Adhesion{};
+  m.edge = EdgeSprings{};
+  m.nuclei.clear();
+}
+
+struct FieldForces {
+  Energies energy;
+  std::vector<Vec3> f;
+};
+FieldForces compute(ForceField& ff, std::span<const Vec3> x) {
+  const SoA xs = to_soa(x);
+  SoA fs;
+  fs.resize(xs.size());
+  FieldForces out;
+  out.energy = ff.compute(xs, fs);
+  out.f.resize(x.size());
+  from_soa(fs, out.f);
+  return out;
+}
+
+/// Max relative error of F against -dE/dx over all coordinates, dE/dx by the fourth-order central
+/// difference (E(x-2h) - 8 E(x-h) + 8 E(x+h) - E(x+2h)) / 12h of the whole sheet's energy. The
+/// lattice kernel has no per-particle topology to trim, so the round-off of the whole energy
+/// (~1e-16 E / h) limits h: at h = 4e-4 A the worst errors here are 1.3e-8 to 3.4e-8 (the
+/// second-order difference of the trimmed per-particle energy at 1e-5 A gave 1.6e-8 to 2.3e-8; of
+/// the whole energy, up to 9.9e-7).
+double finite_difference_error(ForceField& ff, std::span<const Vec3> x0, double h = 4e-4) {
+  const auto f = compute(ff, x0).f;
+  double worst = 0, scale = 0;
+  for (const Vec3& fi : f)
+    scale = std::max({scale, std::abs(fi.x), std::abs(fi.y), std::abs(fi.z)});
+  std::vector<Vec3> x(x0.begin(), x0.end());
+  for (std::size_t i = 0; i < x.size(); ++i)
+    for (int d = 0; d < 3; ++d) {
+      double& c = coord(x[i], d);
+      const double c0 = c;
+      auto energy_at = [&](double offset) {
+        c = c0 + offset;
+        return compute(ff, x).energy.potential();
+      };
+      const double dedx =
+          (energy_at(-2 * h) - 8 * energy_at(-h) + 8 * energy_at(h) - energy_at(2 * h)) / (12 * h);
+      c = c0;
+      const double fd = -dedx;
+      const double analytic = coord(const_cast<Vec3&>(f[i]), d);
+      worst = std::max(worst, std::abs(fd - analytic) / std::max(std::abs(fd), 1e-3 * scale));
+    }
+  return worst;
+}
+
+class TermsOnBothFields : public ::testing::TestWithParam<Field> {};
+
+TEST_P(TermsOnBothFields, ForcesAreMinusTheEnergyGradient) {
+  for (const char* boundary : {"open", "periodic"})
+    for (int layers : {1, 5}) {
+      System sys = rough_sheet(boundary, "exact", 3 + layers, layers);
+      auto ff = field_for(sys, GetParam());
+      EXPECT_LT(finite_difference_error(*ff, sys.state.x), 1e-6) << boundary << " n=" << layers;
+    }
+}
+
+TEST_P(TermsOnBothFields, FlatSheetHasZeroBendingEnergy) {
+  for (const char* kernel : {"lammps", "exact"}) {
+    const auto s = small_scenario("open", 5, kernel);
+    System sys = build_flat_sheet(s);
+    internal_terms_only(sys.model);
+    auto ff = field_for(sys, GetParam());
+    const FieldForces r = compute(*ff, sys.state.x);
+    EXPECT_LT(r.energy.improper, 1e-10) << kernel;
+    double fmax = 0;
+    for (const Vec3& fi : r.f) fmax = std::max(fmax, norm(fi));
+    EXPECT_LT(fmax, 1e-5) << kernel;  // bonds at rest too: the flat sheet is the ground state
+  }
+}
+
+TEST_P(TermsOnBothFields, LammpsKernelEqualsExactAwayFromTheClamp) {
+  System a = rough_sheet("open", "lammps", 11), b = rough_sheet("open", "exact", 11);
+  // No quad within the clamp's reach (|chi - pi| < 0.001) in this rough sheet:
+  for (const Quad& q : a.topology.quads)
+    ASSERT_GT(std::numbers::pi - improper_angle(a.model.improper, a.state.x[q.i], a.state.x[q.j],
+                                                a.state.x[q.k], a.state.x[q.l]),
+              0.0012);
+  auto fa_all = field_for(a, GetParam());
+  EXPECT_LT(finite_difference_error(*fa_all, a.state.x), 1e-6);
+  // The improper term alone: the other terms are the same in both.
+  internal_terms_only(a.model);
+  internal_terms_only(b.model);
+  a.model.bond.k = 0;
+  b.model.bond.k = 0;
+  auto ffa = field_for(a, GetParam()), ffb = field_for(b, GetParam());
+  const FieldForces ra = compute(*ffa, a.state.x), rb = compute(*ffb, b.state.x);
+  EXPECT_NEAR(ra.energy.improper, rb.energy.improper, 1e-10 * rb.energy.improper);
+  for (std::size_t i = 0; i < ra.f.size(); ++i) EXPECT_LT(norm(ra.f[i] - rb.f[i]), 1e-9);
+}
+
+TEST_P(TermsOnBothFields, InternalForcesObeyNewtonsThirdLawAndCarryNoTorque) {
+  for (const char* kernel : {"lammps", "exact"}) {
+    System sys = rough_sheet("open", kernel, 5);
+    internal_terms_only(sys.model);
+    auto ff = field_for(sys, GetParam());
+    const auto f = compute(*ff, sys.state.x).f;
+    Vec3 sum, torque;
+    double scale = 0;
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      sum += f[i];
+      torque += cross(sys.state.x[i], f[i]);
+      scale = std::max(scale, norm(f[i]));
+    }
+    EXPECT_LT(norm(sum), 1e-10 * scale) << kernel;
+    EXPECT_LT(norm(torque), 1e-9 * scale * 30) << kernel;
+  }
+}
+
+TEST_P(TermsOnBothFields, InternalEnergyIsInvariantUnderRigidMotion) {
+  for (const char* kernel : {"lammps", "exact"}) {
+    System sys = rough_sheet("open", kernel, 9);
+    internal_terms_only(sys.model);
+    auto ff = field_for(sys, GetParam());
+    auto internal = [&](const std::vector<Vec3>& x) {
+      const Energies e = compute(*ff, x).energy;
+      return e.bond + e.improper;
+    };
+    const double e0 = internal(sys.state.x);
+    // Rotation about an arbitrary axis (Rodrigues) plus a translation, lifted as a whole so that
+    // no particle ends at or below the substrate plane (which both force fields refuse).
+    const Vec3 axis = (1 / std::sqrt(1 + 4 + 9.0)) * Vec3{1, -2, 3};
+    const double a = 0.7;
+    std::vector<Vec3> moved;
+    double zmin = 0;
+    for (const Vec3& p : sys.state.x) {
+      moved.push_back(std::cos(a) * p + std::sin(a) * cross(axis, p) +
+                      (1 - std::cos(a)) * dot(axis, p) * axis + Vec3{3.1, -7.2, 11.0});
+      zmin = std::min(zmin, moved.back().z);
+    }
+    for (Vec3& p : moved) p.z += 1.0 - zmin;
+    EXPECT_NEAR(internal(moved), e0, 1e-10 * e0) << kernel;
+  }
+}
+
+TEST_P(TermsOnBothFields, PeriodicSheetTranslatedAcrossItsSeamKeepsItsEnergy) {
+  System sys = rough_sheet("periodic", "lammps", 4);
+  const Vec3 shift{0.37 * sys.model.box.lx(), 0.61 * sys.model.box.ly(), 0};
+  std::vector<Vec3> moved;
+  for (const Vec3& p : sys.state.x) moved.push_back(sys.model.box.wrap(p + shift));
+  {
+    System internal_only = sys;
+    internal_terms_only(internal_only.model);
+    auto ff = field_for(internal_only, GetParam());
+    auto internal = [&](const std::vector<Vec3>& x) {
+      const Energies e = compute(*ff, x).energy;
+      return e.bond + e.improper;
+    };
+    const double e0 = internal(sys.state.x);
+    EXPECT_NEAR(internal(moved), e0, 1e-10 * e0);
+  }
+  // The whole model too, with the spheres moved along.
+  auto ff0 = field_for(sys, GetParam());
+  const double total0 = compute(*ff0, sys.state.x).energy.potential();
+  System shifted = sys;
+  for (auto& s : shifted.model.indenters) s.center = shifted.model.box.wrap(s.center + shift);
+  shifted.state.x = moved;
+  auto ff1 = field_for(shifted, GetParam());
+  EXPECT_NEAR(compute(*ff1, shifted.state.x).energy.potential(), total0, 1e-9 * std::abs(total0));
+}
+
+/// A flat sheet whose bonds all sit at the lattice spacing a with the rest length set to
+/// a / (1 + s): every bond stretched by the same dr = a - r0, every quad flat, so
+/// E_bond = n_bonds K dr^2 (LAMMPS' bond_style harmonic: no factor 1/2) and E_improper = 0.
+TEST_P(TermsOnBothFields, UniformlyStretchedFlatSheetHasTheAnalyticBondEnergy) {
+  for (const char* boundary : {"open", "periodic"}) {
+    const auto s = small_scenario(boundary, 2, "exact");
+    System sys = build_flat_sheet(s);
+    internal_terms_only(sys.model);
+    const double a = sys.lattice->a;
+    sys.model.bond.r0 = a / 1.01;
+    auto ff = field_for(sys, GetParam());
+    const Energies e = compute(*ff, sys.state.x).energy;
+    const double dr = a - sys.model.bond.r0;
+    const double expect =
+        static_cast<double>(sys.topology.bonds.size()) * sys.model.bond.k * dr * dr;
+    EXPECT_GT(expect, 0.0);
+    EXPECT_NEAR(e.bond, expect, 1e-9 * expect) << boundary;
+    EXPECT_LT(e.improper, 1e-12 * expect) << boundary;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(ReferenceAndLattice, TermsOnBothFields,
+                         ::testing::Values(Field::reference, Field::lattice), field_name);
 
 }  // namespace
 }  // namespace delam::coarse
