@@ -443,137 +443,118 @@ std::string stem_label(const fs::path& p) {
   return q.filename().string();
 }
 
-}  // namespace
-
-LoadedRun load_run(const fs::path& run, const LoadOptions& opt) {
-  LoadedRun out;
+/// What a run directory's run.json says about its final state: the file to measure, the model
+/// that wrote it, the scenario it ran (with the particle centres the run recorded) and notes.
+struct RunDirectory {
   fs::path file;
-  std::string model = opt.model;
-  std::optional<scenario::Scenario> sc;
-  std::vector<std::string> load_notes;
-  check_model_name("", "--model", opt.model);
-  if (!opt.label.empty()) check_label("--label", opt.label);
-  if (fs::is_directory(run)) {
-    out.run_dir = run;
-    const RunManifest m = read_run_manifest(run);
-    const fs::path manifest = run / "run.json";
-    check_model_name(manifest.string(), "model", m.model);
-    if (model.empty()) model = m.model;
-    // A run that is still going (or died) has no final state: measuring its last file would
-    // present an intermediate or broken state as a result.
-    if (m.status == "running" || m.status == "failed") {
-      const std::string why =
-          m.status == "running"
-              ? "the run has not finished (or was killed)"
-              : fmt::format("the run failed{}", m.message.empty() ? "" : ": " + m.message);
-      if (!opt.allow_incomplete)
-        throw InputError(manifest.string(), 0, "status", m.status,
-                         why + " (--allow-incomplete measures it anyway)");
-      load_notes.push_back(fmt::format(
-          "INCOMPLETE RUN: run.json status \"{}\" ({}); measured because of --allow-incomplete",
-          m.status, why));
-    }
-    const fs::path sfile =
-        opt.scenario.empty() ? confined_run_path(run, "scenario", m.scenario) : opt.scenario;
-    sc = scenario::read_scenario(sfile);
-    particles_from_record(run, m, *sc, load_notes);
-    for (const char* key : {"final_dump", "final_h5md", "h5md", "trajectory_h5md", "final_data"}) {
-      auto it = m.outputs.find(key);
-      if (it == m.outputs.end()) continue;
-      const fs::path candidate = confined_run_path(run, std::string("outputs.") + key, it->second);
-      if (fs::exists(candidate)) {
-        file = candidate;
-        break;
-      }
-    }
-    if (file.empty()) {
-      std::vector<std::string> listed;
-      for (const char* key : {"final_dump", "final_h5md", "h5md", "trajectory_h5md", "final_data"})
-        if (m.outputs.count(key)) listed.push_back(fmt::format("{} = {}", key, m.outputs.at(key)));
-      throw InputError(
-          manifest.string(), 0,
-          fmt::format("no final state to measure: {} (status \"{}\"{})",
-                      listed.empty() ? std::string("outputs names none of final_dump, final_h5md, "
-                                                   "h5md, trajectory_h5md, final_data")
-                                     : fmt::format("{} not found", fmt::join(listed, ", ")),
-                      m.status, m.message.empty() ? "" : "; " + m.message));
-    }
-  } else {
-    file = run;
-  }
+  std::string model;
+  scenario::Scenario scenario;
+  std::vector<std::string> notes;
+};
 
-  const FileKind kind = detect(file);
-  Raw raw = kind == FileKind::dump   ? read_dump_raw(file, opt)
-            : kind == FileKind::data ? read_data_raw(file)
-                                     : read_h5md_raw(file, opt);
-  if (!sc) {
-    if (!opt.scenario.empty()) {
-      sc = scenario::read_scenario(opt.scenario);
-    } else if (!raw.scenario_text.empty()) {
-      sc = scenario::parse_scenario(raw.scenario_text,
+/// Reads `run`/run.json: refuses an unknown model, a running or failed run (unless
+/// opt.allow_incomplete: then a note says so), paths outside the directory and a run without a
+/// final state (final_dump, final_h5md, h5md, trajectory_h5md, final_data; the first present).
+RunDirectory read_run_directory(const fs::path& run, const LoadOptions& opt) {
+  RunDirectory out;
+  const RunManifest m = read_run_manifest(run);
+  const fs::path manifest = run / "run.json";
+  check_model_name(manifest.string(), "model", m.model);
+  out.model = m.model;
+  // A run that is still going (or died) has no final state: measuring its last file would
+  // present an intermediate or broken state as a result.
+  if (m.status == "running" || m.status == "failed") {
+    const std::string why =
+        m.status == "running"
+            ? "the run has not finished (or was killed)"
+            : fmt::format("the run failed{}", m.message.empty() ? "" : ": " + m.message);
+    if (!opt.allow_incomplete)
+      throw InputError(manifest.string(), 0, "status", m.status,
+                       why + " (--allow-incomplete measures it anyway)");
+    out.notes.push_back(fmt::format(
+        "INCOMPLETE RUN: run.json status \"{}\" ({}); measured because of --allow-incomplete",
+        m.status, why));
+  }
+  const fs::path sfile =
+      opt.scenario.empty() ? confined_run_path(run, "scenario", m.scenario) : opt.scenario;
+  out.scenario = scenario::read_scenario(sfile);
+  particles_from_record(run, m, out.scenario, out.notes);
+  for (const char* key : {"final_dump", "final_h5md", "h5md", "trajectory_h5md", "final_data"}) {
+    auto it = m.outputs.find(key);
+    if (it == m.outputs.end()) continue;
+    const fs::path candidate = confined_run_path(run, std::string("outputs.") + key, it->second);
+    if (fs::exists(candidate)) {
+      out.file = candidate;
+      break;
+    }
+  }
+  if (out.file.empty()) {
+    std::vector<std::string> listed;
+    for (const char* key : {"final_dump", "final_h5md", "h5md", "trajectory_h5md", "final_data"})
+      if (m.outputs.count(key)) listed.push_back(fmt::format("{} = {}", key, m.outputs.at(key)));
+    throw InputError(
+        manifest.string(), 0,
+        fmt::format("no final state to measure: {} (status \"{}\"{})",
+                    listed.empty() ? std::string("outputs names none of final_dump, final_h5md, "
+                                                 "h5md, trajectory_h5md, final_data")
+                                   : fmt::format("{} not found", fmt::join(listed, ", ")),
+                    m.status, m.message.empty() ? "" : "; " + m.message));
+  }
+  return out;
+}
+
+/// The scenario of a file given on its own: --scenario, else the one an H5MD file carries.
+scenario::Scenario scenario_of_file(const fs::path& file, const Raw& raw, const LoadOptions& opt) {
+  if (!opt.scenario.empty()) return scenario::read_scenario(opt.scenario);
+  if (!raw.scenario_text.empty())
+    return scenario::parse_scenario(raw.scenario_text,
                                     file.string() + ":/parameters/delam/scenario");
-    } else {
-      throw InputError(file.string(), 0,
-                       "a raw dump or data file needs --scenario (the scenario it was run with)");
-    }
-  }
-  if (model.empty()) model = raw.model;
-  check_model_name(file.string(), "model", raw.model);
-  out.scenario = *sc;
-  const scenario::Scenario& s = out.scenario;
-  const scenario::SheetLattice lat = scenario::coarse_lattice(s);
+  throw InputError(file.string(), 0,
+                   "a raw dump or data file needs --scenario (the scenario it was run with)");
+}
 
-  SheetState& st = out.sheet;
-  st.source = file.string();
-  st.label =
-      opt.label.empty() ? stem_label(out.run_dir.empty() ? file.stem() : out.run_dir) : opt.label;
-  st.step = raw.step;
-  st.coordinates = raw.coordinates;
-  st.notes = std::move(load_notes);
-  select_sheet(raw, opt, st, file.string());
-  st.ids = std::move(raw.ids);
-  st.x = std::move(raw.x);
-  st.lines = std::move(raw.lines);
-  st.stress = std::move(raw.stress);
-  st.kind = kind_of(model, st.ids.size(), s);
-  st.model = model.empty() ? (st.kind == SheetKind::coarse   ? "coarse"
-                              : st.kind == SheetKind::scalar ? "scalar"
-                                                             : "atomistic")
-                           : model;
-  if (st.ids.empty()) throw InputError(file.string(), 0, "no atoms");
-
+/// The periodic box of a periodic scenario's sheet, from the file (refused when it has none).
+void take_periodic_box(SheetState& st, const Raw& raw, const scenario::Scenario& s,
+                       const fs::path& file) {
   st.periodic = s.sheet.boundary == scenario::Boundary::periodic;
-  if (st.periodic) {
-    if (raw.have_box) {
-      st.box_lo_x = raw.lo_x;
-      st.box_lo_y = raw.lo_y;
-      st.box_lx = raw.lx;
-      st.box_ly = raw.ly;
-    } else {
-      throw InputError(
-          file.string(), 0,
-          fmt::format("scenario \"{}\" is periodic but the file's box is not periodic in x and y",
-                      s.name));
-    }
-  }
+  if (!st.periodic) return;
+  if (!raw.have_box)
+    throw InputError(
+        file.string(), 0,
+        fmt::format("scenario \"{}\" is periodic but the file's box is not periodic in x and y",
+                    s.name));
+  st.box_lo_x = raw.lo_x;
+  st.box_lo_y = raw.lo_y;
+  st.box_lx = raw.lx;
+  st.box_ly = raw.ly;
+}
+
+/// Checks the sheet against the scenario for its kind (lattice layout or atom count) and sets
+/// the per-atom volume of the stress conversion (A^3) with the note that says where it is from.
+void check_layout_and_volume(SheetState& st, const scenario::Scenario& s,
+                             const scenario::SheetLattice& lat, int count_line) {
   if (st.kind == SheetKind::coarse) {
-    check_coarse_layout(st, s, lat, raw.count_line);
+    check_coarse_layout(st, s, lat, count_line);
     st.atom_volume_A3 = coarse_atom_volume(s);
     st.atom_volume_note =
         fmt::format("coarse: stress_area {} A^2 x layer_thickness {} A x {} layer(s)",
                     s.coarse.stress_area, s.coarse.layer_thickness, s.sheet.layers);
   } else if (st.kind == SheetKind::scalar) {
-    check_scalar_layout(st, s, scenario::scalar_lattice(s), raw.count_line);
+    check_scalar_layout(st, s, scenario::scalar_lattice(s), count_line);
     st.atom_volume_note = "scalar height field: no in-plane stress";
   } else {
-    check_atomistic_count(st, s, raw.count_line);
+    check_atomistic_count(st, s, count_line);
     st.atom_volume_A3 = kGrapheneAreaPerAtom_A2 * kGrapheneThickness_A;
     st.atom_volume_note = fmt::format("atomistic graphene: {} A^2 per atom x {} A thickness",
                                       kGrapheneAreaPerAtom_A2, kGrapheneThickness_A);
   }
-  check_particles(st, s);
+}
 
-  // Reference positions: the lattice for coarse sheets, else a start state the run directory names.
+/// Reference positions: the lattice for coarse and scalar sheets, else the start state the run
+/// directory names (start_data, initial_data; none for a file given on its own).
+void set_reference_positions(SheetState& st, const scenario::Scenario& s,
+                             const scenario::SheetLattice& lat, const fs::path& run_dir,
+                             const LoadOptions& opt) {
   if (st.kind == SheetKind::coarse) {
     st.reference.resize(static_cast<std::size_t>(lat.count()));
     for (int j = 0; j < lat.ny; ++j)
@@ -587,13 +568,12 @@ LoadedRun load_run(const fs::path& run, const LoadOptions& opt) {
       for (int i = 0; i < sl.nx; ++i)
         st.reference[static_cast<std::size_t>(sl.index(i, j))] = sl.position(i, j, 0);
     st.reference_source = "the scenario's scalar lattice";
-  } else if (!out.run_dir.empty()) {
-    const RunManifest m = read_run_manifest(out.run_dir);
+  } else if (!run_dir.empty()) {
+    const RunManifest m = read_run_manifest(run_dir);
     for (const char* key : {"start_data", "initial_data"}) {
       auto it = m.outputs.find(key);
       if (it == m.outputs.end()) continue;
-      const fs::path start =
-          confined_run_path(out.run_dir, std::string("outputs.") + key, it->second);
+      const fs::path start = confined_run_path(run_dir, std::string("outputs.") + key, it->second);
       if (!fs::exists(start)) continue;
       Raw ref = read_data_raw(start);
       SheetState tmp;
@@ -603,6 +583,57 @@ LoadedRun load_run(const fs::path& run, const LoadOptions& opt) {
       break;
     }
   }
+}
+
+}  // namespace
+
+LoadedRun load_run(const fs::path& run, const LoadOptions& opt) {
+  LoadedRun out;
+  check_model_name("", "--model", opt.model);
+  if (!opt.label.empty()) check_label("--label", opt.label);
+  fs::path file = run;
+  std::string model = opt.model;
+  std::optional<RunDirectory> dir;
+  if (fs::is_directory(run)) {
+    out.run_dir = run;
+    dir = read_run_directory(run, opt);
+    file = dir->file;
+    if (model.empty()) model = dir->model;
+  }
+
+  const FileKind kind = detect(file);
+  Raw raw = kind == FileKind::dump   ? read_dump_raw(file, opt)
+            : kind == FileKind::data ? read_data_raw(file)
+                                     : read_h5md_raw(file, opt);
+  out.scenario = dir ? std::move(dir->scenario) : scenario_of_file(file, raw, opt);
+  if (model.empty()) model = raw.model;
+  check_model_name(file.string(), "model", raw.model);
+  const scenario::Scenario& s = out.scenario;
+  const scenario::SheetLattice lat = scenario::coarse_lattice(s);
+
+  SheetState& st = out.sheet;
+  st.source = file.string();
+  st.label =
+      opt.label.empty() ? stem_label(out.run_dir.empty() ? file.stem() : out.run_dir) : opt.label;
+  st.step = raw.step;
+  st.coordinates = raw.coordinates;
+  if (dir) st.notes = std::move(dir->notes);
+  select_sheet(raw, opt, st, file.string());
+  st.ids = std::move(raw.ids);
+  st.x = std::move(raw.x);
+  st.lines = std::move(raw.lines);
+  st.stress = std::move(raw.stress);
+  st.kind = kind_of(model, st.ids.size(), s);
+  st.model = model.empty() ? (st.kind == SheetKind::coarse   ? "coarse"
+                              : st.kind == SheetKind::scalar ? "scalar"
+                                                             : "atomistic")
+                           : model;
+  if (st.ids.empty()) throw InputError(file.string(), 0, "no atoms");
+
+  take_periodic_box(st, raw, s, file);
+  check_layout_and_volume(st, s, lat, raw.count_line);
+  check_particles(st, s);
+  set_reference_positions(st, s, lat, out.run_dir, opt);
   return out;
 }
 

@@ -12,6 +12,7 @@
 #include <condition_variable>
 #include <ctime>
 #include <fstream>
+#include <functional>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -475,15 +476,19 @@ std::string clock_in(double seconds) {
   return std::string(buf) + " UTC";
 }
 
-}  // namespace
-
-RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt,
-                     std::ostream& report) {
+/// The options with their defaults filled in: this executable as delam, every core, one job per
+/// core.
+RunOptions with_defaults(const RunOptions& opt) {
   RunOptions o = opt;
   if (o.delam.empty()) o.delam = self_executable();
   if (o.cores <= 0) o.cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (o.jobs <= 0) o.jobs = o.cores;
+  return o;
+}
 
+/// The LAMMPS version the study will run ("not used" when no step needs LAMMPS). Refuses, before
+/// any work, a missing lmp or MPI launcher and OpenMPI as root without its opt-in.
+std::string check_lammps(const Study& st, const RunOptions& o) {
   bool lammps_needed = false;
   for (const Case& c : st.cases) {
     for (const std::string& m : c.models)
@@ -491,28 +496,26 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
     for (const std::string& m : c.properties_models)
       lammps_needed = lammps_needed || (c.properties_run_by.empty() && m != "coarse");
   }
-  std::string lammps = "not used";
-  if (lammps_needed) {
-    if (!find_executable(o.lmp))
-      throw Error(
-          fmt::format("LAMMPS executable '{}' not found (the study runs models in LAMMPS)", o.lmp));
-    if (o.np > 1 && !find_executable(o.mpirun))
-      throw Error(fmt::format("MPI launcher '{}' not found (needed for --np {})", o.mpirun, o.np));
-    // OpenMPI refuses root unless told; refuse before any work rather than fail every run.
-    if (o.np > 1 && ::geteuid() == 0 && !std::getenv("OMPI_ALLOW_RUN_AS_ROOT"))
-      throw Error(
-          fmt::format("--np {} runs LAMMPS under {} as root, which OpenMPI refuses: set "
-                      "OMPI_ALLOW_RUN_AS_ROOT=1 and OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 (or "
-                      "run as a normal user, or --np 1)",
-                      o.np, o.mpirun));
-    lammps = lammps_version(o.lmp);
-  }
+  if (!lammps_needed) return "not used";
+  if (!find_executable(o.lmp))
+    throw Error(
+        fmt::format("LAMMPS executable '{}' not found (the study runs models in LAMMPS)", o.lmp));
+  if (o.np > 1 && !find_executable(o.mpirun))
+    throw Error(fmt::format("MPI launcher '{}' not found (needed for --np {})", o.mpirun, o.np));
+  // OpenMPI refuses root unless told; refuse before any work rather than fail every run.
+  if (o.np > 1 && ::geteuid() == 0 && !std::getenv("OMPI_ALLOW_RUN_AS_ROOT"))
+    throw Error(
+        fmt::format("--np {} runs LAMMPS under {} as root, which OpenMPI refuses: set "
+                    "OMPI_ALLOW_RUN_AS_ROOT=1 and OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 (or "
+                    "run as a normal user, or --np 1)",
+                    o.np, o.mpirun));
+  return lammps_version(o.lmp);
+}
 
-  const fs::path manifest_file = dir / "manifest.json";
-  Plan plan = make_plan(st, o);
-  // Which steps this invocation runs: every step, one case's (a Slurm array task), the
-  // comparisons (the collect task) or none (--plan-only). Other processes may run the rest at
-  // the same time: the manifest is merged under a lock (save below).
+/// Which steps this invocation runs: every step, one case's (a Slurm array task), the
+/// comparisons (the collect task) or none (--plan-only). Other processes may run the rest at
+/// the same time: the manifest is merged under a lock (run_study's merge_and_write).
+std::vector<bool> select_steps(const Study& st, const Plan& plan, const RunOptions& o) {
   const std::size_t n = plan.steps.size();
   std::vector<bool> selected(n, !o.plan_only);
   for (const std::string& c : o.only_cases)
@@ -524,83 +527,233 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
           std::find(o.only_cases.begin(), o.only_cases.end(), s.case_name) != o.only_cases.end();
     if (o.comparisons_only) selected[i] = selected[i] && s.kind == "compare";
   }
-  json m;
-  std::error_code ec;
-  if (o.resume) {
-    m = read_study_manifest(manifest_file);
-    const std::string old_text = m["study"].value("text", "");
-    if (old_text != st.text)
-      throw InputError(st.file.string(), 0,
-                       fmt::format("the study file changed since the first run of {} ({}); "
-                                   "refusing to resume (use a new -o)",
-                                   dir.string(), first_difference(old_text, st.text)));
-    for (const json& in : m["inputs"]) {
-      const fs::path p = in.value("path", "");
-      const std::string now = fs::exists(p) ? sha256_file(p) : "(missing)";
-      if (now != in.value("sha256", ""))
-        throw InputError(
-            p.string(), 0,
-            fmt::format("this input of the study changed since the first run of {} "
-                        "(sha256 {} -> {}); refusing to resume",
-                        dir.string(), in.value("sha256", "").substr(0, 12), now.substr(0, 12)));
-    }
-    json fresh = new_manifest(st, plan, lammps);
-    if (fresh["cases"].size() != m["cases"].size() ||
-        fresh["comparisons"].size() != m["comparisons"].size())
-      throw Error(
-          fmt::format("{}: the study expands differently from the first run; refusing to resume",
-                      manifest_file.string()));
-    // End what a killed study left running on this host (each child leads its own process
-    // group); steps of other invocations (other Slurm tasks) are theirs.
-    for (std::size_t i = 0; i < n; ++i) {
-      const Step& s = plan.steps[i];
-      json& e = entry(m, s);
-      if (!selected[i]) continue;
-      if (e.contains("pid") && e["pid"].is_number_integer()) {
-        const int pid = e["pid"];
-        if (pid > 0 && e.value("host", "") == host_name() && still_ours(pid, s.argv.front())) {
-          ::kill(-pid, SIGKILL);
-          report << fmt::format("study: ended {} (pid {}) left running by the interrupted study\n",
-                                s.id, pid);
-        }
-        e.erase("pid");
-      }
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-      const Step& s = plan.steps[i];
-      if (!selected[i]) continue;
-      json& e = entry(m, s);
-      const bool done = e["status"] == "complete" && fs::exists(dir / s.output);
-      if (done) continue;
-      e = step_json(s);
-      // A step that finished after the last manifest write (the study was killed in between)
-      // is adopted, not rerun.
-      if (finished_on_disk(s, dir)) {
-        e["status"] = "complete";
-        e["reason"] = "";
-        e["adopted"] = true;
-        if (s.kind == "lammps") mark_deck_complete(s, dir);
-        if (s.kind == "compare") record_verdict(m, s, dir, -1);
-      }
-    }
-  } else {
-    if (fs::exists(dir, ec) && !(fs::is_directory(dir, ec) && fs::is_empty(dir, ec)))
-      throw Error(fmt::format("{}: output exists and is not empty (choose another -o, or --resume)",
-                              dir.string()));
-    fs::create_directories(dir, ec);
-    if (ec) throw Error(fmt::format("{}: cannot create: {}", dir.string(), ec.message()));
-    m = new_manifest(st, plan, lammps);
-    write_file_atomically(dir / "study.toml", st.text);
-    for (const Case& c : st.cases) {
-      const fs::path cdir = dir / "cases" / c.name;
-      fs::create_directories(cdir / "logs");
-      write_file_atomically(cdir / "scenario.toml", c.scenario_text);
-      for (const auto& [model, text] : c.model_scenarios)
-        if (text != c.scenario_text)
-          write_file_atomically(cdir / ("scenario-" + model + ".toml"), text);
-    }
-    fs::create_directories(dir / "comparisons" / "logs");
+  return selected;
+}
+
+/// The manifest of an earlier run of the study in `dir`, ready to continue: refuses a changed
+/// study file, a changed input or a different expansion; ends the steps a killed study left
+/// running on this host; resets the selected steps that did not complete, adopting those that
+/// finished after the last manifest write.
+json resume_manifest(const Study& st, const Plan& plan, const fs::path& dir,
+                     const std::vector<bool>& selected, const std::string& lammps,
+                     std::ostream& report) {
+  const fs::path manifest_file = dir / "manifest.json";
+  const std::size_t n = plan.steps.size();
+  json m = read_study_manifest(manifest_file);
+  const std::string old_text = m["study"].value("text", "");
+  if (old_text != st.text)
+    throw InputError(st.file.string(), 0,
+                     fmt::format("the study file changed since the first run of {} ({}); "
+                                 "refusing to resume (use a new -o)",
+                                 dir.string(), first_difference(old_text, st.text)));
+  for (const json& in : m["inputs"]) {
+    const fs::path p = in.value("path", "");
+    const std::string now = fs::exists(p) ? sha256_file(p) : "(missing)";
+    if (now != in.value("sha256", ""))
+      throw InputError(
+          p.string(), 0,
+          fmt::format("this input of the study changed since the first run of {} "
+                      "(sha256 {} -> {}); refusing to resume",
+                      dir.string(), in.value("sha256", "").substr(0, 12), now.substr(0, 12)));
   }
+  json fresh = new_manifest(st, plan, lammps);
+  if (fresh["cases"].size() != m["cases"].size() ||
+      fresh["comparisons"].size() != m["comparisons"].size())
+    throw Error(
+        fmt::format("{}: the study expands differently from the first run; refusing to resume",
+                    manifest_file.string()));
+  // End what a killed study left running on this host (each child leads its own process
+  // group); steps of other invocations (other Slurm tasks) are theirs.
+  for (std::size_t i = 0; i < n; ++i) {
+    const Step& s = plan.steps[i];
+    json& e = entry(m, s);
+    if (!selected[i]) continue;
+    if (e.contains("pid") && e["pid"].is_number_integer()) {
+      const int pid = e["pid"];
+      if (pid > 0 && e.value("host", "") == host_name() && still_ours(pid, s.argv.front())) {
+        ::kill(-pid, SIGKILL);
+        report << fmt::format("study: ended {} (pid {}) left running by the interrupted study\n",
+                              s.id, pid);
+      }
+      e.erase("pid");
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const Step& s = plan.steps[i];
+    if (!selected[i]) continue;
+    json& e = entry(m, s);
+    const bool done = e["status"] == "complete" && fs::exists(dir / s.output);
+    if (done) continue;
+    e = step_json(s);
+    // A step that finished after the last manifest write (the study was killed in between)
+    // is adopted, not rerun.
+    if (finished_on_disk(s, dir)) {
+      e["status"] = "complete";
+      e["reason"] = "";
+      e["adopted"] = true;
+      if (s.kind == "lammps") mark_deck_complete(s, dir);
+      if (s.kind == "compare") record_verdict(m, s, dir, -1);
+    }
+  }
+  return m;
+}
+
+/// A new study directory `dir` (refused unless absent or empty): the study file, each case's
+/// scenario (and per-model variants) and the log directories; returns the new manifest (not yet
+/// written).
+json start_study_directory(const Study& st, const Plan& plan, const fs::path& dir,
+                           const std::string& lammps) {
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !(fs::is_directory(dir, ec) && fs::is_empty(dir, ec)))
+    throw Error(fmt::format("{}: output exists and is not empty (choose another -o, or --resume)",
+                            dir.string()));
+  fs::create_directories(dir, ec);
+  if (ec) throw Error(fmt::format("{}: cannot create: {}", dir.string(), ec.message()));
+  json m = new_manifest(st, plan, lammps);
+  write_file_atomically(dir / "study.toml", st.text);
+  for (const Case& c : st.cases) {
+    const fs::path cdir = dir / "cases" / c.name;
+    fs::create_directories(cdir / "logs");
+    write_file_atomically(cdir / "scenario.toml", c.scenario_text);
+    for (const auto& [model, text] : c.model_scenarios)
+      if (text != c.scenario_text)
+        write_file_atomically(cdir / ("scenario-" + model + ".toml"), text);
+  }
+  fs::create_directories(dir / "comparisons" / "logs");
+  return m;
+}
+
+/// Completes `summary` (steps_reused already counted) from the merged manifest `m` and this
+/// invocation's step states, and prints the closing lines: the study's totals and every failed
+/// step with its reason and log.
+void finish_summary(const Study& st, const fs::path& dir, const Plan& plan,
+                    const std::vector<bool>& selected, const std::vector<std::string>& state,
+                    json& m, RunSummary& summary, std::ostream& report) {
+  const fs::path manifest_file = dir / "manifest.json";
+  const std::size_t n = plan.steps.size();
+  for (std::size_t i = 0; i < n; ++i)
+    if (selected[i] && (state[i] == "complete" || state[i] == "failed") &&
+        entry(m, plan.steps[i]).contains("started"))
+      ++summary.steps_run;
+  summary.cases = static_cast<int>(m["cases"].size());
+  for (const json& c : m["cases"]) {
+    summary.cases_complete += c["status"] == "complete";
+    summary.cases_failed += c["status"] == "failed";
+  }
+  for (const json& c : m["comparisons"]) {
+    ++summary.comparisons;
+    const json v = c["verdict"];
+    const std::string verdict = v.is_string() ? v.get<std::string>() : "NOT RUN";
+    summary.passed += verdict == "PASS";
+    summary.failed += verdict == "FAIL";
+    summary.not_run += verdict != "PASS" && verdict != "FAIL";
+    if (c["required"].get<bool>() && verdict != "PASS") ++summary.required_failed;
+  }
+  report << fmt::format(
+      "study {}: {} of {} cases complete, {} failed; comparisons: {} PASS, {} FAIL, {} not run; "
+      "{} required comparison(s) not passed; manifest {}\n",
+      st.name, summary.cases_complete, summary.cases, summary.cases_failed, summary.passed,
+      summary.failed, summary.not_run, summary.required_failed,
+      fs::absolute(manifest_file).string());
+  for (const json& c : m["cases"])
+    for (const json& s : c["steps"])
+      if (s["status"] == "failed")
+        report << fmt::format("  FAILED {}: {} (log {})\n", s["id"].get<std::string>(),
+                              s["reason"].get<std::string>(),
+                              (dir / s["log"].get<std::string>()).string());
+}
+
+/// What running one step's command gave: "complete" or "failed", the one-line reason of a
+/// failure, and the command's exit code (-1 when it did not exit normally or did not start).
+struct StepOutcome {
+  std::string status = "complete", reason;
+  int exit_code = -1;
+};
+
+/// Runs step `s` of the study in `dir` (its log in dir / s.log), continuing or removing what an
+/// interrupted earlier attempt left; `on_start` gets the child's pid. A failure is an ERROR or
+/// "delam: error:" line, a non-zero exit (except delam compare's exit 2: a finding) or a LAMMPS
+/// deck that wrote no final state.
+StepOutcome execute_step(const Step& s, const fs::path& dir,
+                         const std::function<void(int pid)>& on_start) {
+  StepOutcome out;
+  std::string error_line;
+  std::vector<std::string> tail;
+  try {
+    fs::create_directories((dir / s.log).parent_path());
+    std::ofstream log(dir / s.log);
+    log << "# " << fmt::format("{}", fmt::join(s.argv, " ")) << "\n";
+    ProcessOptions po;
+    // Every command runs in the study directory (or a run directory below it) with relative
+    // paths, so that the manifest of a study does not depend on where it was written.
+    po.working_dir = s.cwd.empty() ? dir : dir / s.cwd;
+    po.new_process_group = true;
+    po.on_start = on_start;
+    // A step killed with the study (kill -9) leaves its staging directory, which every delam
+    // command refuses to overwrite: a coarse run continues from it (--resume, the same final
+    // state); any other step's incomplete output, the study's own, is made again.
+    std::vector<std::string> argv = s.argv;
+    const fs::path staging = dir / (s.output.string() + ".partial");
+    if (fs::exists(staging)) {
+      const bool coarse_run = argv.size() > 2 && argv[1] == "coarse" && argv[2] == "run";
+      if (coarse_run && fs::exists(staging / "scenario.toml")) {
+        argv.push_back("--resume");
+        log << "# continuing the interrupted run in " << rel(staging) << " (--resume)\n";
+      } else {
+        fs::remove_all(staging);
+        log << "# removed the incomplete output " << rel(staging) << " of an interrupted step\n";
+      }
+    }
+    ProcessResult r = run_process(argv, po, [&](std::string_view line) {
+      log << line << std::endl;  // flushed: users tail the logs of running steps
+      if (error_line.empty() &&
+          (line.rfind("ERROR", 0) == 0 || line.rfind("delam: error:", 0) == 0))
+        error_line = std::string(line);
+      // The first lines that say something (not rulers of dashes): the reason of a failure
+      // that printed no ERROR line (e.g. mpirun's own refusals).
+      if (tail.size() < 2 && line.find_first_not_of("-= *") != std::string_view::npos)
+        tail.emplace_back(line);
+    });
+    out.exit_code = r.exit_code;
+    if (s.kind == "compare" && r.exit_code == 2 && r.term_signal == 0) {
+      // delam compare ran and a tolerance failed: a finding, not a failed step.
+    } else if (!r.ok() || !error_line.empty()) {
+      out.status = "failed";
+      out.reason =
+          !error_line.empty()
+              ? error_line
+              : fmt::format("{} {}{}", fs::path(s.argv.front()).filename().string(), r.describe(),
+                            tail.empty() ? "" : ": " + fmt::format("{}", fmt::join(tail, " ")));
+    } else if (s.kind == "lammps") {
+      // The exported deck ran: its run directory now holds the final state.
+      if (!fs::exists(dir / s.output)) {
+        out.status = "failed";
+        out.reason = fmt::format("LAMMPS finished without writing {}", rel(s.output));
+      } else {
+        mark_deck_complete(s, dir);
+      }
+    }
+    log << fmt::format("# {}: {}{}\n", out.status, r.describe(),
+                       out.reason.empty() ? "" : "; " + out.reason);
+  } catch (const std::exception& ex) {
+    out.status = "failed";
+    out.reason = one_line(ex.what());
+  }
+  return out;
+}
+
+}  // namespace
+
+RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt,
+                     std::ostream& report) {
+  const RunOptions o = with_defaults(opt);
+  const std::string lammps = check_lammps(st, o);
+  const fs::path manifest_file = dir / "manifest.json";
+  Plan plan = make_plan(st, o);
+  const std::size_t n = plan.steps.size();
+  const std::vector<bool> selected = select_steps(st, plan, o);
+  json m = o.resume ? resume_manifest(st, plan, dir, selected, lammps, report)
+                    : start_study_directory(st, plan, dir, lammps);
   const json invocation = {{"command_line", o.command_line},
                            {"started", now_utc()},
                            {"host", host_name()},
@@ -738,75 +891,15 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
     workers.emplace_back([&, i] {
       Step& s = plan.steps[i];
       const auto start = std::chrono::steady_clock::now();
-      std::string status = "complete", reason, error_line;
-      int exit_code = -1;
-      std::vector<std::string> tail;
-      try {
-        fs::create_directories((dir / s.log).parent_path());
-        std::ofstream log(dir / s.log);
-        log << "# " << fmt::format("{}", fmt::join(s.argv, " ")) << "\n";
-        ProcessOptions po;
-        // Every command runs in the study directory (or a run directory below it) with relative
-        // paths, so that the manifest of a study does not depend on where it was written.
-        po.working_dir = s.cwd.empty() ? dir : dir / s.cwd;
-        po.new_process_group = true;
-        po.on_start = [&](int pid) {
-          remember_child(pid);
-          std::lock_guard<std::mutex> lock(mu);
-          entry(m, s)["pid"] = pid;
-          save();
-        };
-        // A step killed with the study (kill -9) leaves its staging directory, which every delam
-        // command refuses to overwrite: a coarse run continues from it (--resume, the same final
-        // state); any other step's incomplete output, the study's own, is made again.
-        std::vector<std::string> argv = s.argv;
-        const fs::path staging = dir / (s.output.string() + ".partial");
-        if (fs::exists(staging)) {
-          const bool coarse_run = argv.size() > 2 && argv[1] == "coarse" && argv[2] == "run";
-          if (coarse_run && fs::exists(staging / "scenario.toml")) {
-            argv.push_back("--resume");
-            log << "# continuing the interrupted run in " << rel(staging) << " (--resume)\n";
-          } else {
-            fs::remove_all(staging);
-            log << "# removed the incomplete output " << rel(staging)
-                << " of an interrupted step\n";
-          }
-        }
-        ProcessResult r = run_process(argv, po, [&](std::string_view line) {
-          log << line << std::endl;  // flushed: users tail the logs of running steps
-          if (error_line.empty() &&
-              (line.rfind("ERROR", 0) == 0 || line.rfind("delam: error:", 0) == 0))
-            error_line = std::string(line);
-          // The first lines that say something (not rulers of dashes): the reason of a failure
-          // that printed no ERROR line (e.g. mpirun's own refusals).
-          if (tail.size() < 2 && line.find_first_not_of("-= *") != std::string_view::npos)
-            tail.emplace_back(line);
-        });
-        exit_code = r.exit_code;
-        if (s.kind == "compare" && r.exit_code == 2 && r.term_signal == 0) {
-          // delam compare ran and a tolerance failed: a finding, not a failed step.
-        } else if (!r.ok() || !error_line.empty()) {
-          status = "failed";
-          reason = !error_line.empty()
-                       ? error_line
-                       : fmt::format(
-                             "{} {}{}", fs::path(s.argv.front()).filename().string(), r.describe(),
-                             tail.empty() ? "" : ": " + fmt::format("{}", fmt::join(tail, " ")));
-        } else if (s.kind == "lammps") {
-          // The exported deck ran: its run directory now holds the final state.
-          if (!fs::exists(dir / s.output)) {
-            status = "failed";
-            reason = fmt::format("LAMMPS finished without writing {}", rel(s.output));
-          } else {
-            mark_deck_complete(s, dir);
-          }
-        }
-        log << fmt::format("# {}: {}{}\n", status, r.describe(),
-                           reason.empty() ? "" : "; " + reason);
-      } catch (const std::exception& ex) {
-        status = "failed";
-        reason = one_line(ex.what());
-      }
+      const StepOutcome outcome = execute_step(s, dir, [&](int pid) {
+        remember_child(pid);
+        std::lock_guard<std::mutex> lock(mu);
+        entry(m, s)["pid"] = pid;
+        save();
+      });
+      const std::string& status = outcome.status;
+      const std::string& reason = outcome.reason;
+      const int exit_code = outcome.exit_code;
       const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       std::lock_guard<std::mutex> lock(mu);
@@ -897,36 +990,7 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
   ::sigaction(SIGTERM, &old_term, nullptr);
   merge_and_write(true);
 
-  for (std::size_t i = 0; i < n; ++i)
-    if (selected[i] && (state[i] == "complete" || state[i] == "failed") &&
-        entry(m, plan.steps[i]).contains("started"))
-      ++summary.steps_run;
-  summary.cases = static_cast<int>(m["cases"].size());
-  for (const json& c : m["cases"]) {
-    summary.cases_complete += c["status"] == "complete";
-    summary.cases_failed += c["status"] == "failed";
-  }
-  for (const json& c : m["comparisons"]) {
-    ++summary.comparisons;
-    const json v = c["verdict"];
-    const std::string verdict = v.is_string() ? v.get<std::string>() : "NOT RUN";
-    summary.passed += verdict == "PASS";
-    summary.failed += verdict == "FAIL";
-    summary.not_run += verdict != "PASS" && verdict != "FAIL";
-    if (c["required"].get<bool>() && verdict != "PASS") ++summary.required_failed;
-  }
-  report << fmt::format(
-      "study {}: {} of {} cases complete, {} failed; comparisons: {} PASS, {} FAIL, {} not run; "
-      "{} required comparison(s) not passed; manifest {}\n",
-      st.name, summary.cases_complete, summary.cases, summary.cases_failed, summary.passed,
-      summary.failed, summary.not_run, summary.required_failed,
-      fs::absolute(manifest_file).string());
-  for (const json& c : m["cases"])
-    for (const json& s : c["steps"])
-      if (s["status"] == "failed")
-        report << fmt::format("  FAILED {}: {} (log {})\n", s["id"].get<std::string>(),
-                              s["reason"].get<std::string>(),
-                              (dir / s["log"].get<std::string>()).string());
+  finish_summary(st, dir, plan, selected, state, m, summary, report);
   return summary;
 }
 

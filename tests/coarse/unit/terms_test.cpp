@@ -176,9 +176,9 @@ TEST(Terms, StressConversionFollowsThePaper) {
 // driver's per-interaction entry points; the lattice kernel only evaluates whole sheets.
 
 enum class Field { reference, lattice };
-std::string field_name(const ::testing::TestParamInfo<Field>& p) {
-  return p.param == Field::reference ? "reference" : "lattice";
-}
+const char* name_of(Field f) { return f == Field::reference ? "reference" : "lattice"; }
+void PrintTo(Field f, std::ostream* os) { *os << name_of(f); }
+std::string field_name(const ::testing::TestParamInfo<Field>& p) { return name_of(p.param); }
 
 /// The force field of kind `field` for `sys` (the reference driver: the same particles with the
 /// index-list topology, which make_force_field picks for a system without a lattice). Build it
