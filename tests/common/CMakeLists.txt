@@ -2,6 +2,7 @@
 add_executable(delam_common_unit_tests
   unit/input_file_test.cpp
   unit/outputs_test.cpp
+  unit/atomic_file_test.cpp
   unit/error_test.cpp
   unit/process_test.cpp
   unit/vec3_units_test.cpp)
