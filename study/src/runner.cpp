@@ -837,8 +837,8 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
     }
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     // ETA: every step still to run is expected to take the mean wall time of the finished steps
-    // of its model and kind ("A/run", "coarse/measure", ...; of all steps when none has finished
-    // yet), and the steps so far ran this many at a time on average.
+    // of its model and kind ("A/run", "coarse/measure", ...), and the steps so far ran this many
+    // at a time on average.
     std::string eta = "ETA unknown";
     std::map<std::string, std::pair<double, int>> by_kind;
     double all = 0, busy = 0;
@@ -854,13 +854,21 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
         ++finished_steps;
       }
     }
-    if (finished_steps > 0 && finished_now < to_run) {
+    // A step whose kind has no finished sample has no estimate: the mean of other kinds (a
+    // 2 s measure for a 40 min LAMMPS run) would give a confident, wrong ETA.
+    std::string unsampled;
+    for (std::size_t i = 0; i < n && unsampled.empty(); ++i)
+      if (selected[i] && (state[i] == "pending" || state[i] == "running") &&
+          !by_kind.count(plan.steps[i].model + "/" + plan.steps[i].kind))
+        unsampled = plan.steps[i].model + "/" + plan.steps[i].kind;
+    if (!unsampled.empty() && finished_now < to_run) {
+      eta = fmt::format("ETA unknown until a {} step has finished", unsampled);
+    } else if (finished_steps > 0 && finished_now < to_run) {
       double work = 0;
       for (std::size_t i = 0; i < n; ++i) {
         if (!selected[i] || (state[i] != "pending" && state[i] != "running")) continue;
-        auto it = by_kind.find(plan.steps[i].model + "/" + plan.steps[i].kind);
-        const double mean =
-            it != by_kind.end() ? it->second.first / it->second.second : all / finished_steps;
+        const auto& k = by_kind.at(plan.steps[i].model + "/" + plan.steps[i].kind);
+        const double mean = k.first / k.second;
         work += state[i] == "running" ? mean / 2 : mean;
       }
       busy = std::clamp(all / std::max(el, 1e-9), 1.0, static_cast<double>(std::max(1, o.jobs)));
@@ -889,12 +897,12 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
     ++running;
     save();
     workers.emplace_back([&, i] {
-      Step& s = plan.steps[i];
+      Step& step = plan.steps[i];
       const auto start = std::chrono::steady_clock::now();
-      const StepOutcome outcome = execute_step(s, dir, [&](int pid) {
+      const StepOutcome outcome = execute_step(step, dir, [&](int pid) {
         remember_child(pid);
         std::lock_guard<std::mutex> lock(mu);
-        entry(m, s)["pid"] = pid;
+        entry(m, step)["pid"] = pid;
         save();
       });
       const std::string& status = outcome.status;
@@ -903,33 +911,33 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
       const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       std::lock_guard<std::mutex> lock(mu);
-      json& e = entry(m, s);
-      if (e.contains("pid")) {
-        forget_child(e["pid"].get<int>());
-        e.erase("pid");
+      json& done = entry(m, step);
+      if (done.contains("pid")) {
+        forget_child(done["pid"].get<int>());
+        done.erase("pid");
       }
-      e["status"] = status;
-      e["reason"] = reason;
-      e["wall_s"] = wall;
-      e["finished"] = now_utc();
-      if (status == "complete" && !s.hashed.empty()) {
+      done["status"] = status;
+      done["reason"] = reason;
+      done["wall_s"] = wall;
+      done["finished"] = now_utc();
+      if (status == "complete" && !step.hashed.empty()) {
         json h = json::object();
-        for (const fs::path& f : s.hashed) {
-          const fs::path p = dir / s.output.parent_path() / f;
+        for (const fs::path& f : step.hashed) {
+          const fs::path p = dir / step.output.parent_path() / f;
           h[f.string()] = fs::exists(p) ? sha256_file(p) : "(missing)";
         }
-        e["potentials_sha256"] = h;
+        done["potentials_sha256"] = h;
       }
-      if (s.kind == "compare") {
+      if (step.kind == "compare") {
         if (status == "complete") {
-          record_verdict(m, s, dir, exit_code);
+          record_verdict(m, step, dir, exit_code);
         } else {
           for (json& c : m["comparisons"])
-            if (c["id"] == s.comparison) c["verdict"] = "NOT RUN";
+            if (c["id"] == step.comparison) c["verdict"] = "NOT RUN";
         }
       }
       state[i] = status;
-      used_cores -= s.cores;
+      used_cores -= step.cores;
       --running;
       ++finished_now;
       save();

@@ -184,8 +184,9 @@ TEST_F(StudySmoke, KilledStudyResumesWithoutRerunningFinishedSteps) {
   const json after = manifest(d);
   for (const json& c : after["cases"])
     for (const json& s : c["steps"])
-      if (finished.count(s["id"]))
+      if (finished.count(s["id"])) {
         EXPECT_EQ(s["started"], finished[s["id"]]) << s["id"] << " was rerun";
+      }
   EXPECT_EQ(after["invocations"].size(), 2u);
   // Equal to the uninterrupted run except for timings.
   EXPECT_EQ(delam::study::without_timings(after).dump(1),

@@ -160,7 +160,9 @@ TEST(StudyFile, ShippedStudiesAreValid) {
     ASSERT_TRUE(std::filesystem::exists(file)) << file;
     const auto st = delam::study::read_study(file);
     EXPECT_FALSE(st.cases.empty());
-    if (std::string(name).find("paper") != std::string::npos) EXPECT_TRUE(st.cluster_sized);
+    if (std::string(name).find("paper") != std::string::npos) {
+      EXPECT_TRUE(st.cluster_sized);
+    }
   }
 }
 
