@@ -88,18 +88,18 @@ void add_coarse_commands(CLI::App& app) {
           args->out, args->resume ? OutputKind::resumable_directory : OutputKind::new_directory,
           {{"SCENARIO", args->scenario}});
     coarse::RunOptions opt;
-    if (args->steps >= 0) opt.steps = args->steps;
-    opt.quiet = args->quiet;
-    opt.threads = args->threads;
+    if (args->steps >= 0) opt.run.steps = args->steps;
+    opt.run.quiet = args->quiet;
+    opt.run.threads = args->threads;
     static const std::map<std::string, coarse::Integrator> integrators{
         {"damped", coarse::Integrator::damped},
         {"fast", coarse::Integrator::fast},
         {"fire", coarse::Integrator::fire}};
-    opt.integrator = integrators.at(args->integrator);
+    opt.run.integrator = integrators.at(args->integrator);
     opt.resume = args->resume;
-    opt.checkpoint_steps = args->checkpoint_steps;
-    opt.checkpoint_minutes = args->checkpoint_minutes;
-    opt.fire_tolerance = args->fire_tolerance;
+    opt.run.checkpoint_steps = args->checkpoint_steps;
+    opt.run.checkpoint_minutes = args->checkpoint_minutes;
+    opt.run.fire_tolerance = args->fire_tolerance;
     opt.trajectory_every = args->trajectory_every;
     const auto s = load_scenario(args->scenario);
     coarse::run_scenario(s, out.empty() ? std::filesystem::path(default_run_dir(s.name)) : out, opt,

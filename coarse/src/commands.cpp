@@ -115,7 +115,7 @@ struct Ending {
 
 Ending ending_of(const RunOutcome& res, const RunOptions& options, const scenario::Scenario& s,
                  double fire_tolerance) {
-  const std::string steps = options.steps ? fmt::format("--steps {}", *options.steps) : "";
+  const std::string steps = options.run.steps ? fmt::format("--steps {}", *options.run.steps) : "";
   if (res.integrator == Integrator::fire) {
     if (res.fire_converged)
       return {"fire_tolerance", fmt::format("FIRE converged (max |F| {:.3g} < {:.3g} eV/A)",
@@ -152,8 +152,8 @@ std::int64_t check_resume(const scenario::Scenario& s, const fs::path& dir,
         fmt::format("differs from the scenario of the interrupted run in {}", tmp.string()));
   if (!fs::exists(tmp / "checkpoint.bin")) return 0;
   const Checkpoint ck = read_checkpoint(tmp / "checkpoint.bin");
-  check_checkpoint_matches(ck, tmp / "checkpoint.bin", s.source_hash, to_string(options.integrator),
-                           sys.state.x.size());
+  check_checkpoint_matches(ck, tmp / "checkpoint.bin", s.source_hash,
+                           to_string(options.run.integrator), sys.state.x.size());
   return ck.trajectory_bytes;
 }
 
@@ -173,15 +173,8 @@ void record_start_frame(const System& sys, TrajectoryRecorder& recorder) {
 /// The integrator settings of the command-line options; checkpoints record the trajectory
 /// length (recorder.sync()).
 RunSettings run_settings(const RunOptions& options, TrajectoryRecorder& recorder) {
-  RunSettings settings;
+  RunSettings settings = options.run;
   settings.trajectory_sync = [&recorder] { return recorder.sync(); };
-  settings.integrator = options.integrator;
-  settings.steps = options.steps;
-  settings.threads = options.threads;
-  settings.quiet = options.quiet;
-  settings.checkpoint_steps = options.checkpoint_steps;
-  settings.checkpoint_minutes = options.checkpoint_minutes;
-  if (options.fire_tolerance > 0) settings.fire_tolerance = options.fire_tolerance;
   return settings;
 }
 
@@ -238,9 +231,9 @@ json run_summary(const scenario::Scenario& s, const System& sys, const StateRepo
         {"particles", lattice.count()},
         {"size_nm", {lattice.size_x() / 10, lattice.size_y() / 10}}}},
       {"parameters", parameters_json(s)},
-      {"threads", options.threads},
+      {"threads", options.run.threads},
       {"steps", res.steps},
-      {"steps_requested", options.steps ? json(*options.steps) : json(nullptr)},
+      {"steps_requested", options.run.steps ? json(*options.run.steps) : json(nullptr)},
       {"stopped_by", ending.stopped_by},
       {"status_message", ending.message},
       {"simulated_time_ps", static_cast<double>(res.steps) * s.coarse.timestep},

@@ -53,8 +53,8 @@ TEST_P(ContinueInLammps, Run0ReproducesTheRunsEnergiesAndMaxForce) {
   write_text(dir / "s.toml", scenario_toml(GetParam()));
   const scenario::Scenario s = scenario::read_scenario(dir / "s.toml");
   coarse::RunOptions o;
-  o.steps = 6000;  // mid-relaxation: moving, every term active
-  o.quiet = true;
+  o.run.steps = 6000;  // mid-relaxation: moving, every term active
+  o.run.quiet = true;
   std::ostringstream report;
   coarse::run_scenario(s, dir / "run", o, report);
   const json summary = json::parse(read_text(dir / "run/summary.json"));

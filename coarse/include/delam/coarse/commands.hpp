@@ -16,16 +16,11 @@ namespace delam::coarse {
 void eval_data_file(const scenario::Scenario& s, const std::filesystem::path& data,
                     const std::filesystem::path& out, std::ostream& report);
 
+/// `delam coarse run`'s options: the run's settings (integrator, --steps, threads, quiet,
+/// checkpoints, fire tolerance: passed on as they are) and what only the command does.
 struct RunOptions {
-  Integrator integrator = Integrator::damped;
-  std::optional<std::int64_t>
-      steps;  ///< fixed number of steps (fire: iterations) instead of the criterion
-  bool quiet = false;
-  int threads = 1;                    ///< threads of the force kernel (results do not depend on it)
+  RunSettings run;                    ///< its trajectory_sync is set by run_scenario
   bool resume = false;                ///< continue DIR.partial from its checkpoint
-  std::int64_t checkpoint_steps = 0;  ///< checkpoint every this many steps (0: by time only)
-  double checkpoint_minutes = 5.0;    ///< checkpoint every this many minutes (0: by steps only)
-  double fire_tolerance = 0;          ///< eV/A; 0: the default (RunSettings)
   std::int64_t trajectory_every = 1;  ///< record every k-th criterion chunk (0: final state only)
 };
 
