@@ -5,10 +5,12 @@
 
 #include <chrono>
 #include <cstdint>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "delam/common/atomic_output.hpp"
 #include "delam/common/error.hpp"
+#include "delam/common/input_file.hpp"
 #include "delam/common/progress.hpp"
 #include "delam/common/run_manifest.hpp"
 #include "delam/common/version.hpp"
@@ -98,6 +100,103 @@ void write_mesh(const fs::path& file, const Grid& g, const Solution& sol,
   io::write_vtu(file, mesh, title);
 }
 
+constexpr int kCheckpointVersion = 1;
+constexpr const char* kCheckpointFormat = "delam-scalar-checkpoint";
+
+/// checkpoint.json: format, version, the scenario file's hash, the lattice, the SolveProgress
+/// (branches as one character per site, '0' contact, '1' adhered, '2' free, index j nx + i).
+std::string checkpoint_text(const scenario::Scenario& s, const Grid& g, const SolveProgress& p,
+                            double elapsed_s) {
+  std::string branches(p.attachment.size(), '0');
+  for (std::size_t i = 0; i < p.attachment.size(); ++i)
+    branches[i] = static_cast<char>('0' + static_cast<int>(p.attachment[i]));
+  const json j = {{"format", kCheckpointFormat},
+                  {"version", kCheckpointVersion},
+                  {"scenario_hash", fmt::format("{:016x}", s.source_hash)},
+                  {"nx", g.nx},
+                  {"ny", g.ny},
+                  {"iterations", p.iterations},
+                  {"factorizations", p.factorizations},
+                  {"changes", p.changes},
+                  {"seen", p.seen},
+                  {"solve_seconds", p.solve_seconds},
+                  {"elapsed_seconds", elapsed_s},
+                  {"branches", branches}};
+  return j.dump() + "\n";
+}
+
+struct Resumed {
+  SolveProgress progress;
+  double elapsed_s = 0;
+};
+
+/// Reads `file` and refuses (InputError naming it) another format or version, another scenario,
+/// another lattice or a damaged branch string.
+Resumed read_checkpoint(const fs::path& file, const scenario::Scenario& s, const Grid& g) {
+  const std::string text = read_input_file(file, "scalar checkpoint", 64ll << 20);
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::exception& e) {
+    throw InputError(file.string(), 0, fmt::format("not a delam scalar checkpoint: {}", e.what()));
+  }
+  const auto field = [&](const char* key) -> const json& {
+    if (!j.is_object() || !j.contains(key))
+      throw InputError(file.string(), 0,
+                       fmt::format("no \"{}\": not a whole delam scalar checkpoint", key));
+    return j.at(key);
+  };
+  try {
+    if (field("format") != kCheckpointFormat)
+      throw InputError(file.string(), 0, "format", field("format").dump(),
+                       fmt::format("is not \"{}\"", kCheckpointFormat));
+    if (field("version") != kCheckpointVersion)
+      throw InputError(file.string(), 0, "version", field("version").dump(),
+                       fmt::format("is not supported (this delam reads version {})",
+                                   kCheckpointVersion));
+    if (field("scenario_hash") != fmt::format("{:016x}", s.source_hash))
+      throw InputError(file.string(), 0,
+                       "the checkpoint belongs to another scenario (its input hash differs)");
+    if (field("nx") != g.nx || field("ny") != g.ny)
+      throw InputError(file.string(), 0, "nx, ny",
+                       fmt::format("{}, {}", field("nx").dump(), field("ny").dump()),
+                       fmt::format("do not match the scenario's {} x {} lattice", g.nx, g.ny));
+    Resumed r;
+    const std::string branches = field("branches").get<std::string>();
+    if (branches.size() != static_cast<std::size_t>(g.count()))
+      throw InputError(file.string(), 0, "branches", fmt::format("{} sites", branches.size()),
+                       fmt::format("the lattice has {}", g.count()));
+    r.progress.attachment.reserve(branches.size());
+    for (char c : branches) {
+      if (c < '0' || c > '2')
+        throw InputError(file.string(), 0, "branches", fmt::format("'{}'", c),
+                         "is not a branch (0 contact, 1 adhered, 2 free)");
+      r.progress.attachment.push_back(static_cast<Attachment>(c - '0'));
+    }
+    r.progress.iterations = field("iterations").get<std::int64_t>();
+    r.progress.factorizations = field("factorizations").get<std::int64_t>();
+    r.progress.changes = field("changes").get<std::vector<std::int64_t>>();
+    r.progress.seen = field("seen").get<std::vector<std::uint64_t>>();
+    r.progress.solve_seconds = field("solve_seconds").get<double>();
+    r.elapsed_s = field("elapsed_seconds").get<double>();
+    if (r.progress.changes.size() != static_cast<std::size_t>(r.progress.iterations) ||
+        r.progress.seen.size() != r.progress.changes.size() + 1)
+      throw InputError(file.string(), 0, "changes, seen",
+                       fmt::format("{}, {} entries", r.progress.changes.size(),
+                                   r.progress.seen.size()),
+                       fmt::format("do not fit {} iterations", r.progress.iterations));
+    if (r.progress.iterations >= s.scalar.max_iterations)
+      throw InputError(s.source.string(), 0, "scalar.max_iterations",
+                       fmt::format("{}", s.scalar.max_iterations),
+                       fmt::format("leaves nothing to resume: the checkpoint has {} iterations "
+                                   "done",
+                                   r.progress.iterations));
+    return r;
+  } catch (const json::exception& e) {
+    throw InputError(file.string(), 0, fmt::format("damaged delam scalar checkpoint: {}", e.what()));
+  }
+}
+
 json parameters_json(const scenario::Scenario& s, const Material& m) {
   return {{"layers", s.sheet.layers},
           {"boundary", s.sheet.boundary == scenario::Boundary::open ? "open" : "periodic"},
@@ -132,9 +231,34 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
                      fmt::format("{}", s.scalar.lattice_nm),
                      fmt::format("gives {} x {} = {} sites, above the {} this solver accepts", g.nx,
                                  g.ny, static_cast<long long>(g.nx) * g.ny, kMaxSites));
-  StagedDirectory staged(dir, ExistingOutput::refuse);
+  StagedDirectory staged(dir, options.resume ? ExistingOutput::resume : ExistingOutput::refuse);
   const fs::path tmp = staged.path();
+  const fs::path checkpoint_file = tmp / "checkpoint.json";
+  // Everything --resume needs is checked before anything is written: a refused resume leaves
+  // DIR.partial as it was.
+  std::optional<Resumed> resumed;
+  if (options.resume) {
+    if (!staged.resumed())
+      throw Error(fmt::format("{}: nothing to resume (no {} from an interrupted run)",
+                              dir.string(), tmp.string()));
+    if (read_input_file(tmp / "scenario.toml", "scenario file", kMaxScenarioBytes) != s.text)
+      throw InputError(
+          s.source.string(), 0,
+          fmt::format("differs from the scenario of the interrupted run in {}", tmp.string()));
+    if (fs::exists(checkpoint_file)) resumed = read_checkpoint(checkpoint_file, s, g);
+  }
+  staged.keep_on_failure();
   const auto t0 = std::chrono::steady_clock::now();
+  const double elapsed_before = resumed ? resumed->elapsed_s : 0.0;
+  const auto elapsed_total = [&] {
+    return elapsed_before +
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  write_file_atomically(tmp / "scenario.toml", s.text);
+  RunManifest manifest;
+  manifest.model = "scalar";
+  manifest.status = "running";
+  write_run_manifest(tmp, manifest);
 
   const Material m = material_of(s);
   const std::vector<double> sub = substrate_height(s, g);
@@ -142,29 +266,45 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
              "scenario {}: scalar lattice {} x {} = {} sites, a = {} nm, {:.2f} x {:.2f} nm, {}\n",
              s.name, g.nx, g.ny, g.count(), g.a, g.nx * g.a, g.ny * g.a,
              g.periodic ? "periodic" : "open (free edges)");
+  if (resumed)
+    fmt::print(report, "resuming {} after {} solves ({:.1f} s of earlier wall time)\n",
+               tmp.string(), resumed->progress.iterations, resumed->elapsed_s);
   Progress progress("scalar", 0, 0.0, options.quiet);
   SolveOptions opt;
   opt.max_iterations = s.scalar.max_iterations;
-  std::vector<std::int64_t> changes;
+  std::vector<std::int64_t> changes = resumed ? resumed->progress.changes : std::vector<std::int64_t>{};
+  const std::int64_t first_iteration = resumed ? resumed->progress.iterations : 0;
+  opt.on_progress = [&](const SolveProgress& now) {
+    write_file_atomically(checkpoint_file, checkpoint_text(s, g, now, elapsed_total()));
+  };
   opt.progress = [&](std::int64_t it, std::int64_t changed) {
     changes.push_back(changed);
-    const double elapsed = progress.elapsed_s();
+    const double elapsed = progress.elapsed_s();  // this process's: the rate of its solves
     const auto left = remaining_iterations(changes, opt.max_iterations - it);
     std::string eta = "ETA unknown (the changes are not decreasing yet)";
     if (left && *left == 0)
       eta = "done";
     else if (left)
       eta = fmt::format("{}, about {} more solve{} (extrapolated from the decay of the changes)",
-                        eta_text(elapsed / static_cast<double>(it) * static_cast<double>(*left)),
+                        eta_text(elapsed / static_cast<double>(it - first_iteration) *
+                                 static_cast<double>(*left)),
                         *left, *left == 1 ? "" : "s");
     progress.message(fmt::format("iteration {}: {} sites changed branch ({:.1f} s); {}", it,
                                  changed, elapsed, eta),
                      true);
   };
-  const Solution sol = solve(g, m, sub, opt);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  Solution sol;
+  double wall = 0;
+  run_with_failure_status(tmp, manifest, [&] {
+    RunManifest interrupted = manifest;
+    interrupted.message = fmt::format(
+        "interrupted by a signal; {} keeps the last checkpoint: run again with --resume",
+        tmp.string());
+    InterruptedRunGuard interrupt_guard(tmp, interrupted);
+    sol = resumed ? solve(g, m, sub, opt, std::move(resumed->progress)) : solve(g, m, sub, opt);
+    wall = elapsed_total();
+  });
 
-  write_file_atomically(tmp / "scenario.toml", s.text);
   write_file_atomically(tmp / "final.dump", format_dump(g, sol, sub));
   write_mesh(tmp / "final.vtu", g, sol, sub,
              fmt::format("delam {} scalar height field, scenario {}", version(), s.name));
@@ -200,6 +340,7 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
       {"linear_relative_residual", sol.linear_residual},
       {"solve_seconds", sol.solve_seconds},
       {"wall_seconds", wall},
+      {"resumed", resumed.has_value()},
       {"sites",
        {{"contact", sol.contact_sites}, {"adhered", sol.adhered_sites}, {"free", sol.free_sites}}},
       {"delaminated_area_nm2", static_cast<double>(sol.free_sites) * a2},
@@ -213,8 +354,6 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
       {"z_range_nm", {zmin, zmax}},
   };
   write_file_atomically(tmp / "summary.json", summary.dump(2) + "\n");
-  RunManifest manifest;
-  manifest.model = "scalar";
   manifest.outputs = {
       {"final_dump", "final.dump"}, {"final_vtu", "final.vtu"}, {"summary", "summary.json"}};
   manifest.status = "complete";
@@ -226,6 +365,8 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
                                sol.iterations)
                          : fmt::format("NOT converged after {} iterations", sol.iterations);
   write_run_manifest(tmp, manifest);
+  std::error_code ec;
+  fs::remove(checkpoint_file, ec);  // the run is complete: nothing is left to resume
   staged.commit();
   fmt::print(report,
              "{} in {:.2f} s ({} factorizations); residual {:.3g} eV/nm^3; sites: {} contact, {} "

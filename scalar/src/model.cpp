@@ -183,17 +183,27 @@ Energies energies(const Grid& g, const Material& m, const std::vector<double>& s
 
 Solution solve(const Grid& g, const Material& m, const std::vector<double>& s,
                const SolveOptions& opt, std::vector<Attachment> start) {
-  check_grid(g);
-  const int n = g.count();
-  const auto un = static_cast<std::size_t>(n);
-  if (s.size() != un) throw Error("scalar::solve: one substrate height per site is required");
   // Every fuse intact: the sheet glued on (adhered, or in contact when z* leaves no adhered
   // branch). Starting on the contact branch instead would let the attached sheet's
   // exponentially small tail (d ~ 1e-9 nm far from a protrusion) creep from contact to adhered
   // a few rows per iteration, across the whole sheet, without changing anything visible.
   if (start.empty())
-    start.assign(un, m.z_star > opt.contact_tolerance ? Attachment::adhered : Attachment::contact);
-  if (start.size() != un) throw Error("scalar::solve: one start branch per site is required");
+    start.assign(static_cast<std::size_t>(std::max(g.count(), 0)),
+                 m.z_star > opt.contact_tolerance ? Attachment::adhered : Attachment::contact);
+  SolveProgress from;
+  from.seen = {hash_states(start)};
+  from.attachment = std::move(start);
+  return solve(g, m, s, opt, std::move(from));
+}
+
+Solution solve(const Grid& g, const Material& m, const std::vector<double>& s,
+               const SolveOptions& opt, SolveProgress from) {
+  check_grid(g);
+  const int n = g.count();
+  const auto un = static_cast<std::size_t>(n);
+  if (s.size() != un) throw Error("scalar::solve: one substrate height per site is required");
+  if (from.attachment.size() != un)
+    throw Error("scalar::solve: one start branch per site is required");
   const double a2 = g.a * g.a;
 
   // K' = K + a^2 diag(c): the diagonal is always stored, so the pattern never changes and the
@@ -223,10 +233,15 @@ Solution solve(const Grid& g, const Material& m, const std::vector<double>& s,
   cholesky.analyzePattern(Kp);
 
   Solution sol;
-  sol.attachment = std::move(start);
-  std::unordered_set<std::uint64_t> seen{hash_states(sol.attachment)};
+  sol.attachment = std::move(from.attachment);
+  sol.iterations = from.iterations;
+  sol.factorizations = from.factorizations;
+  sol.changes = std::move(from.changes);
+  std::vector<std::uint64_t> seen_order = std::move(from.seen);
+  if (seen_order.empty()) seen_order.push_back(hash_states(sol.attachment));
+  std::unordered_set<std::uint64_t> seen(seen_order.begin(), seen_order.end());
   Eigen::VectorXd b(n), z(n);
-  for (std::int64_t it = 0; it < opt.max_iterations; ++it) {
+  for (std::int64_t it = sol.iterations; it < opt.max_iterations; ++it) {
     bool any_substrate = false;
     for (std::size_t i = 0; i < un; ++i) {
       const double c = stiffness(sol.attachment[i], m);
@@ -266,12 +281,31 @@ Solution solve(const Grid& g, const Material& m, const std::vector<double>& s,
       sol.converged = true;
       break;
     }
-    if (!seen.insert(hash_states(sol.attachment)).second) {
+    const std::uint64_t hash = hash_states(sol.attachment);
+    if (!seen.insert(hash).second) {
       sol.cycled = true;
       break;
     }
+    seen_order.push_back(hash);
+    if (opt.on_progress && sol.iterations < opt.max_iterations) {
+      SolveProgress now;
+      now.attachment = sol.attachment;
+      now.iterations = sol.iterations;
+      now.factorizations = sol.factorizations;
+      now.changes = sol.changes;
+      now.seen = seen_order;
+      now.solve_seconds =
+          from.solve_seconds +
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      opt.on_progress(now);
+    }
   }
-  sol.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (sol.iterations == from.iterations)  // max_iterations reached before this call
+    throw Error(fmt::format("scalar::solve: nothing to continue ({} of at most {} iterations done)",
+                            sol.iterations, opt.max_iterations));
+  sol.solve_seconds =
+      from.solve_seconds +
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   sol.z.assign(z.data(), z.data() + n);
 
   // Residual of the nonlinear equation with f on the branch each final d falls in.

@@ -44,6 +44,10 @@ CommandOutput run_lammps(const std::filesystem::path& dir, const std::string& in
 CommandOutput run_delam(const std::vector<std::string>& args,
                         const std::filesystem::path& dir = {});
 
+/// Start a program (argument vector, argv[0] a path) with stdout and stderr to /dev/null and
+/// return its pid without waiting: for tests that kill a run part way (kill, waitpid).
+int spawn_quietly(const std::vector<std::string>& argv);
+
 /// Parse "TAG v1 v2 ..." from LAMMPS output lines.
 std::vector<double> tagged_values(const std::string& output, const std::string& tag);
 

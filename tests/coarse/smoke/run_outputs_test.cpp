@@ -4,7 +4,6 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,7 +15,6 @@
 
 #include "support.hpp"
 
-extern char** environ;
 
 namespace delam::test {
 namespace {
@@ -87,19 +85,6 @@ TEST(CoarseRunOutputs, H5mdOpensInH5pyAndMdanalysisForOpenAndPeriodicSheets) {
   }
 }
 
-pid_t spawn(const std::vector<std::string>& args) {
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
-  pid_t pid = 0;
-  EXPECT_EQ(posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&actions);
-  return pid;
-}
 
 TEST(CoarseRunOutputs, ResumeAfterKill9EndsInTheSameFinalState) {
   TempDir dir("delam-smoke-resume");
@@ -116,7 +101,7 @@ TEST(CoarseRunOutputs, ResumeAfterKill9EndsInTheSameFinalState) {
   ASSERT_TRUE(run_command(whole).result.ok());
   // Killed with SIGKILL once its first checkpoint exists, then resumed.
   const fs::path out = dir / "killed", partial = dir / "killed.partial";
-  const pid_t pid = spawn(with({"-o", out.string()}));
+  const pid_t pid = spawn_quietly(with({"-o", out.string()}));
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   while (!fs::exists(partial / "checkpoint.bin") && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));

@@ -176,6 +176,37 @@ TEST(ScalarModel, AttachmentIterationTerminatesAndIsIdempotent) {
   }
 }
 
+// A solve continued from any on_progress state (what `delam scalar run --resume` reads back)
+// ends exactly as the uninterrupted one: the same iterations, changes, branches and heights.
+TEST(ScalarModel, SolveContinuedFromItsProgressEqualsTheUninterruptedSolve) {
+  const scenario::Scenario sc = two_protrusions(0.5, "open");
+  const Grid g = scalar::grid_of(sc);
+  const Material m = scalar::material_of(sc);
+  const std::vector<double> s = scalar::substrate_height(sc, g);
+  std::vector<scalar::SolveProgress> states;
+  scalar::SolveOptions opt;
+  opt.on_progress = [&](const scalar::SolveProgress& p) { states.push_back(p); };
+  const scalar::Solution whole = scalar::solve(g, m, s, opt);
+  ASSERT_TRUE(whole.converged);
+  ASSERT_GE(states.size(), 2u);
+  // One state per solve that did not end the iteration.
+  EXPECT_EQ(static_cast<std::int64_t>(states.size()), whole.iterations - 1);
+  opt.on_progress = nullptr;
+  for (const scalar::SolveProgress& p : states) {
+    EXPECT_EQ(p.seen.size(), p.changes.size() + 1);
+    const scalar::Solution rest = scalar::solve(g, m, s, opt, p);
+    EXPECT_EQ(rest.iterations, whole.iterations) << p.iterations;
+    EXPECT_EQ(rest.factorizations, whole.factorizations);
+    EXPECT_EQ(rest.changes, whole.changes);
+    EXPECT_EQ(rest.attachment, whole.attachment);
+    EXPECT_EQ(rest.z, whole.z) << "bit for bit, from iteration " << p.iterations;
+    EXPECT_EQ(rest.residual, whole.residual);
+  }
+  scalar::SolveProgress wrong = states.front();
+  wrong.attachment.pop_back();
+  EXPECT_THROW(scalar::solve(g, m, s, opt, wrong), Error);
+}
+
 // The paper's z* = 0 leaves the adhered branch empty: nothing holds the sheet down, and the
 // iteration ends with the sheet lifted off everywhere, resting on the protrusion tops.
 TEST(ScalarModel, PaperThresholdZeroLiftsTheWholeSheet) {

@@ -74,6 +74,20 @@ std::vector<double> substrate_height(const scenario::Scenario& s, const Grid& g)
 /// are both stored.
 Eigen::SparseMatrix<double> elastic_matrix(const Grid& g, double bending, double tension);
 
+/// Where a solve stands before its next linear solve: enough to continue it after a kill with
+/// the same iterations, branches and result as if it had never stopped (`delam scalar run
+/// --resume`). Written after every solve; sizes: attachment one per site (n = nx ny), changes
+/// and seen one per solve so far.
+struct SolveProgress {
+  std::vector<Attachment> attachment;  ///< the branches the next solve uses, per site
+  std::int64_t iterations = 0;         ///< linear solves done
+  std::int64_t factorizations = 0;     ///< numeric factorizations done
+  std::vector<std::int64_t> changes;   ///< sites that changed branch after each solve done
+  /// Hash of every assignment met so far, the start included (cycle detection).
+  std::vector<std::uint64_t> seen;
+  double solve_seconds = 0;  ///< wall time of the factorizations and solves done, s
+};
+
 struct SolveOptions {
   std::int64_t max_iterations = 500;
   /// A site is on the contact branch when d <= this, nm: the exponentially small tails of the
@@ -81,6 +95,8 @@ struct SolveOptions {
   double contact_tolerance = 1e-9;
   /// Progress after each iteration: (iteration, sites that changed branch).
   std::function<void(std::int64_t, std::int64_t)> progress;
+  /// After each solve that does not end the iteration: where the solve stands (for checkpoints).
+  std::function<void(const SolveProgress&)> on_progress;
 };
 
 /// Iterations still to come, estimated from the sites that changed branch after each solve so
@@ -122,6 +138,12 @@ struct Solution {
 /// is singular (no site on a substrate branch: nothing holds the sheet).
 Solution solve(const Grid& g, const Material& m, const std::vector<double>& substrate,
                const SolveOptions& options, std::vector<Attachment> start = {});
+
+/// Continue a solve from `from` (an on_progress state of the same grid, material and substrate):
+/// the result equals that of the uninterrupted solve (same branches, iterations and heights).
+/// Throws delam::Error when `from` does not have one branch per site.
+Solution solve(const Grid& g, const Material& m, const std::vector<double>& substrate,
+               const SolveOptions& options, SolveProgress from);
 
 /// The branch d = z - s falls in (tolerance as in SolveOptions).
 Attachment branch(double d, const Material& m, double contact_tolerance);
