@@ -21,6 +21,7 @@
 
 #include "delam/common/atomic_output.hpp"
 #include "delam/common/error.hpp"
+#include "delam/common/progress.hpp"
 #include "delam/common/process.hpp"
 #include "delam/common/run_manifest.hpp"
 #include "delam/common/version.hpp"
@@ -467,14 +468,6 @@ std::string fmt_duration(double s) {
   return fmt::format("{:.1f} h", s / 3600);
 }
 
-std::string clock_in(double seconds) {
-  const std::time_t t = std::time(nullptr) + static_cast<std::time_t>(seconds);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[16];
-  std::strftime(buf, sizeof buf, "%H:%M:%S", &tm);
-  return std::string(buf) + " UTC";
-}
 
 /// The options with their defaults filled in: this executable as delam, every core, one job per
 /// core.
@@ -873,7 +866,8 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
       }
       busy = std::clamp(all / std::max(el, 1e-9), 1.0, static_cast<double>(std::max(1, o.jobs)));
       const double left = work / busy;
-      eta = fmt::format("ETA {} (in {})", clock_in(left), fmt_duration(left));
+      eta = eta_text(left);  // the same "ETA hh:mm:ss (in ...)" as every other progress line
+      if (eta.empty()) eta = "ETA unknown";
     } else if (finished_now == to_run) {
       eta = "finished";
     }

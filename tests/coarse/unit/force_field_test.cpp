@@ -12,6 +12,7 @@
 #include "delam/coarse/model.hpp"
 #include "delam/coarse/terms/adhesion_lj.hpp"
 #include "delam/scenario/scenario.hpp"
+#include "fixtures.hpp"
 #include "support.hpp"
 
 namespace delam::coarse {
@@ -36,18 +37,7 @@ boundary = "{}"
 )",
                                  c.boundary);
   if (particles)
-    text += R"([[particles]]
-center_nm = [-1.0, 0.5]
-diameter_nm = 1.6
-[[particles]]
-center_nm = [1.2, -0.4]
-diameter_nm = 1.2
-[[nuclei]]
-from_nm = [-2.0, 1.0]
-to_nm = [0.5, 1.8]
-width_nm = 0.8
-force = 0.01
-)";
+    text += test::kParticlesAndNucleus;
   text += fmt::format(R"([coarse]
 edge_band_nm = 1.0
 bending_kernel = "{}"

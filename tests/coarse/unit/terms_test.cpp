@@ -13,6 +13,7 @@
 #include "delam/coarse/model.hpp"
 #include "delam/common/error.hpp"
 #include "delam/scenario/scenario.hpp"
+#include "fixtures.hpp"
 #include "support.hpp"
 
 namespace delam::coarse {
@@ -28,22 +29,12 @@ name = "unit"
 size_nm = [5.0, 5.0]
 layers = {}
 boundary = "{}"
-[[particles]]
-center_nm = [-1.0, 0.5]
-diameter_nm = 1.6
-[[particles]]
-center_nm = [1.2, -0.4]
-diameter_nm = 1.2
-[[nuclei]]
-from_nm = [-2.0, 1.0]
-to_nm = [0.5, 1.8]
-width_nm = 0.8
-force = 0.01
-[coarse]
+{}[coarse]
 edge_band_nm = 1.0
 bending_kernel = "{}"
 )",
-                                              layers, boundary, kernel),
+                                              layers, boundary, test::kParticlesAndNucleus,
+                                              kernel),
                                   "unit.toml");
 }
 

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "delam/io/hdf5.hpp"
+#include "fixtures.hpp"
 #include "support.hpp"
 
 namespace delam::test {
@@ -19,22 +20,7 @@ using nlohmann::json;
 
 constexpr int kSteps = 12000;
 
-const char* kScenario = R"(schema = 1
-name = "smoke-pair"
-description = "reduced two-particle scenario of the comparison smoke tests"
-[sheet]
-size_nm = [14.0, 14.0]
-boundary = "open"
-[[particles]]
-center_nm = [-3.0, 0.0]
-diameter_nm = 2.4
-[[particles]]
-center_nm = [3.0, 0.0]
-diameter_nm = 2.4
-[coarse]
-edge_band_nm = 1.5
-adhesion_force = 0.01
-)";
+const char* const kScenario = kSmokePairScenario;
 
 bool is_png(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

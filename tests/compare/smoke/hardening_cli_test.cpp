@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "fixtures.hpp"
 #include "support.hpp"
 
 namespace delam::test {
@@ -21,22 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-const char* kPair = R"(schema = 1
-name = "smoke-pair"
-description = "reduced two-particle scenario: the sheet reaches the substrate"
-[sheet]
-size_nm = [14.0, 14.0]
-boundary = "open"
-[[particles]]
-center_nm = [-3.0, 0.0]
-diameter_nm = 2.4
-[[particles]]
-center_nm = [3.0, 0.0]
-diameter_nm = 2.4
-[coarse]
-edge_band_nm = 1.5
-adhesion_force = 0.01
-)";
+const char* const kPair = kSmokePairScenario;
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> out;
