@@ -17,7 +17,8 @@
 # Environment: DELAM (default build/bin/delam; copy it elsewhere if you rebuild while this runs:
 # a study whose binary is relinked under it fails its next step), NP (default 1: the two model-A
 # runs run at the same time on 1 rank each, measured faster on this loaded 2-core machine than
-# one after the other on 2 ranks), JOBS (default 2).
+# one after the other on 2 ranks), JOBS (default 2), BOUNDARIES (default "open periodic": the
+# boundaries the cg-A and compare phases run; the study phase always runs both).
 # Every step runs under nice; OUT.load.txt logs each stage with the time and load average.
 # Measured wall time (README "Medium rung"): 43 and 47 min for the two concurrent model-A runs on
 # this 2-core machine under load 7-11 (3.4-3.6e4 atom-steps/s per rank; ~5 min each on an idle
@@ -31,6 +32,7 @@ phases=("$@")
 delam="${DELAM:-$here/build/bin/delam}"
 np="${NP:-1}"
 jobs="${JOBS:-2}"
+boundaries="${BOUNDARIES:-open periodic}"   # the cg-A and compare phases run these
 study="$here/inputs/studies/atomistic-bc-medium.toml"
 approach="$here/inputs/studies/cg-lj-approach.lmp"
 [ -x "$delam" ] || { echo "medium-rung: $delam not built" >&2; exit 1; }
@@ -59,7 +61,7 @@ for phase in "${phases[@]}"; do
       note "cg-A: properties (coarse, A)"
       nice "$delam" properties "$out/cases/open/scenario.toml" -o "$cga/properties" --models coarse,A
     fi
-    for bc in open periodic; do
+    for bc in $boundaries; do
       [ -f "$cga/$bc.toml" ] ||
         nice "$delam" calibrate "$out/cases/$bc/scenario.toml" --to A \
           --properties "$cga/properties/properties.json" -o "$cga/$bc.toml"
@@ -93,13 +95,14 @@ for phase in "${phases[@]}"; do
     # A run of another scenario file is measured on the reference's scenario (--scenario): the
     # calibrated files differ from the study's only in [coarse].
     mkdir -p "$cga/compare"
-    for bc in open periodic; do
+    for bc in $boundaries; do
       dir="$cga/compare/A-vs-coarse-vs-cgA-$bc"
       [ -d "$dir" ] || nice "$delam" compare "$out/cases/$bc/A" "$out/cases/$bc/coarse" "$cga/cgA-$bc" "$cga/cgApress-$bc" \
         --scenario "$out/cases/$bc/scenario.toml" -o "$dir" -q || true   # exit 2 = FAIL: a finding
     done
     for v in cgA cgApress; do
       dir="$cga/compare/open-vs-periodic-$v"
+      [ -d "$cga/$v-open" ] && [ -d "$cga/$v-periodic" ] || continue  # BOUNDARIES left one out
       [ -d "$dir" ] || nice "$delam" compare "$cga/$v-open" "$cga/$v-periodic" \
         --scenario "$cga/open.toml" -o "$dir" -q || true
     done

@@ -833,6 +833,11 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
     // of its model and kind ("A/run", "coarse/measure", ...), and the steps so far ran this many
     // at a time on average.
     std::string eta = "ETA unknown";
+    // "A/run", "coarse/measure"; comparisons belong to no model: "compare".
+    const auto kind_of = [&](std::size_t i) {
+      const Step& s = plan.steps[i];
+      return s.model.empty() ? s.kind : s.model + "/" + s.kind;
+    };
     std::map<std::string, std::pair<double, int>> by_kind;
     double all = 0, busy = 0;
     int finished_steps = 0;
@@ -840,7 +845,7 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
       const json& e = entry(m, plan.steps[i]);
       if (selected[i] && (state[i] == "complete" || state[i] == "failed") &&
           e["wall_s"].is_number()) {
-        auto& k = by_kind[plan.steps[i].model + "/" + plan.steps[i].kind];
+        auto& k = by_kind[kind_of(i)];
         k.first += e["wall_s"].get<double>();
         ++k.second;
         all += e["wall_s"].get<double>();
@@ -852,15 +857,15 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
     std::string unsampled;
     for (std::size_t i = 0; i < n && unsampled.empty(); ++i)
       if (selected[i] && (state[i] == "pending" || state[i] == "running") &&
-          !by_kind.count(plan.steps[i].model + "/" + plan.steps[i].kind))
-        unsampled = plan.steps[i].model + "/" + plan.steps[i].kind;
+          !by_kind.count(kind_of(i)))
+        unsampled = kind_of(i);
     if (!unsampled.empty() && finished_now < to_run) {
       eta = fmt::format("ETA unknown until a {} step has finished", unsampled);
     } else if (finished_steps > 0 && finished_now < to_run) {
       double work = 0;
       for (std::size_t i = 0; i < n; ++i) {
         if (!selected[i] || (state[i] != "pending" && state[i] != "running")) continue;
-        const auto& k = by_kind.at(plan.steps[i].model + "/" + plan.steps[i].kind);
+        const auto& k = by_kind.at(kind_of(i));
         const double mean = k.first / k.second;
         work += state[i] == "running" ? mean / 2 : mean;
       }
