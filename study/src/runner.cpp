@@ -683,13 +683,14 @@ StepOutcome execute_step(const Step& s, const fs::path& dir,
     po.new_process_group = true;
     po.on_start = on_start;
     // A step killed with the study (kill -9) leaves its staging directory, which every delam
-    // command refuses to overwrite: a coarse run continues from it (--resume, the same final
-    // state); any other step's incomplete output, the study's own, is made again.
+    // command refuses to overwrite: a coarse or scalar run continues from it (--resume, the
+    // same result); any other step's incomplete output, the study's own, is made again.
     std::vector<std::string> argv = s.argv;
     const fs::path staging = dir / (s.output.string() + ".partial");
     if (fs::exists(staging)) {
-      const bool coarse_run = argv.size() > 2 && argv[1] == "coarse" && argv[2] == "run";
-      if (coarse_run && fs::exists(staging / "scenario.toml")) {
+      const bool resumable = argv.size() > 2 && (argv[1] == "coarse" || argv[1] == "scalar") &&
+                             argv[2] == "run";
+      if (resumable && fs::exists(staging / "scenario.toml")) {
         argv.push_back("--resume");
         log << "# continuing the interrupted run in " << rel(staging) << " (--resume)\n";
       } else {

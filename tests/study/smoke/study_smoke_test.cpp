@@ -1,7 +1,7 @@
 // `delam study run` / `report` / `emit-slurm` end to end on a CG-only study
 // (tests/study/smoke/tiny-cg.toml, 6 cases, seconds each): one uninterrupted run is shared by the
 // assertions (SetUpTestSuite); a second run is killed with SIGKILL and resumed, and must end in the
-// same manifest.
+// same manifest. A scalar step killed with its study continues from its checkpoint.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
@@ -191,6 +191,58 @@ TEST_F(StudySmoke, KilledStudyResumesWithoutRerunningFinishedSteps) {
   // Equal to the uninterrupted run except for timings.
   EXPECT_EQ(delam::study::without_timings(after).dump(1),
             delam::study::without_timings(manifest(dir())).dump(1));
+}
+
+// A scalar step killed together with its study continues from its checkpoint on --resume (the
+// runner passes --resume to `delam scalar run` when the step's .partial holds its scenario) and
+// ends in the result of an uninterrupted run.
+TEST(StudyScalarResume, AKilledScalarStepContinuesFromItsCheckpoint) {
+  delam::test::TempDir tmp("delam-study-scalar-resume");
+  const std::string scenario = (fs::path(DELAM_SOURCE_DIR) / "inputs" / "scalar-smoke.toml").string();
+  delam::test::write_text(tmp / "s.toml", "schema = 1\nname = \"scalar-only\"\n"
+                                          "description = \"one scalar run\"\nsize = \"smoke\"\n"
+                                          "cluster_sized = false\nmodels = [\"scalar\"]\n"
+                                          "scenario = \"" + scenario + "\"\n");
+  const fs::path d = tmp / "out";
+  const pid_t study = delam::test::spawn_quietly(
+      {DELAM_BINARY, "study", "run", (tmp / "s.toml").string(), "-o", d.string(), "--jobs", "1"});
+  const fs::path checkpoint = d / "cases/scalar-only/scalar.partial/checkpoint.json";
+  int step_pid = 0, done = 0;
+  for (int i = 0; i < 2400 && (done < 2 || step_pid == 0); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    try {
+      if (fs::exists(checkpoint)) done = json::parse(read_text(checkpoint))["iterations"];
+      // The raw file: the step of a running study carries its pid.
+      if (!fs::exists(d / "manifest.json")) continue;
+      const json m = json::parse(read_text(d / "manifest.json"));
+      for (const json& st : m["cases"][0]["steps"])
+        if (st["status"] == "running" && st.contains("pid")) step_pid = st["pid"];
+    } catch (const std::exception&) {  // not written yet
+    }
+  }
+  ASSERT_GE(done, 2) << "no checkpoint of a second solve";
+  ASSERT_GT(step_pid, 0);
+  ::kill(study, SIGKILL);
+  ::kill(-step_pid, SIGKILL);  // the step leads its own process group
+  int status = 0;
+  ::waitpid(study, &status, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ASSERT_TRUE(fs::exists(checkpoint));
+  ASSERT_FALSE(fs::exists(d / "cases/scalar-only/scalar"));
+
+  const auto resumed = run_delam({"study", "run", (tmp / "s.toml").string(), "-o", d.string(),
+                                  "--jobs", "1", "--resume", "-q"});
+  ASSERT_TRUE(resumed.result.ok()) << resumed.output;
+  std::string log;
+  for (const auto& f : fs::directory_iterator(d / "cases/scalar-only/logs"))
+    log += read_text(f.path());
+  EXPECT_NE(log.find("(--resume)"), std::string::npos) << log;
+  EXPECT_NE(log.find("resuming"), std::string::npos) << log;
+  const auto whole = run_delam({"scalar", "run", scenario, "-o", (tmp / "whole").string(), "-q"});
+  ASSERT_TRUE(whole.result.ok()) << whole.output;
+  EXPECT_EQ(read_text(d / "cases/scalar-only/scalar/final.dump"), read_text(tmp / "whole/final.dump"));
+  const json summary = json::parse(read_text(d / "cases/scalar-only/scalar/summary.json"));
+  EXPECT_EQ(summary["resumed"], true);
 }
 
 TEST_F(StudySmoke, EmitSlurmWritesAnArrayOfOneTaskPerCaseAndADependentCollect) {
