@@ -48,7 +48,10 @@ def elastic(models, out):
         ax.set_title(f"{LABELS.get(name, name)}: {cell['cell']}\n"
                      f"E2D = {el['E2D_N_per_m']:.1f} N/m, nu = {el['poisson_xy']:.3f}", fontsize=9)
         ax.legend(fontsize=7)
-    fig.suptitle("2D elastic constants: stencil energies (dots) and the quadratic forms (lines)")
+    # One panel is 4.8 in wide: the title goes on two lines so that it is not clipped.
+    sep = " " if len(names) > 1 else "\n"
+    fig.suptitle(f"2D elastic constants:{sep}stencil energies (dots) and the quadratic forms (lines)",
+                 fontsize=11)
     fig.savefig(out, dpi=110)
     plt.close(fig)
 
