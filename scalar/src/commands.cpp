@@ -5,8 +5,8 @@
 
 #include <chrono>
 #include <cstdint>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "delam/common/atomic_output.hpp"
 #include "delam/common/error.hpp"
@@ -151,9 +151,9 @@ Resumed read_checkpoint(const fs::path& file, const scenario::Scenario& s, const
       throw InputError(file.string(), 0, "format", field("format").dump(),
                        fmt::format("is not \"{}\"", kCheckpointFormat));
     if (field("version") != kCheckpointVersion)
-      throw InputError(file.string(), 0, "version", field("version").dump(),
-                       fmt::format("is not supported (this delam reads version {})",
-                                   kCheckpointVersion));
+      throw InputError(
+          file.string(), 0, "version", field("version").dump(),
+          fmt::format("is not supported (this delam reads version {})", kCheckpointVersion));
     if (field("scenario_hash") != fmt::format("{:016x}", s.source_hash))
       throw InputError(file.string(), 0,
                        "the checkpoint belongs to another scenario (its input hash differs)");
@@ -181,10 +181,10 @@ Resumed read_checkpoint(const fs::path& file, const scenario::Scenario& s, const
     r.elapsed_s = field("elapsed_seconds").get<double>();
     if (r.progress.changes.size() != static_cast<std::size_t>(r.progress.iterations) ||
         r.progress.seen.size() != r.progress.changes.size() + 1)
-      throw InputError(file.string(), 0, "changes, seen",
-                       fmt::format("{}, {} entries", r.progress.changes.size(),
-                                   r.progress.seen.size()),
-                       fmt::format("do not fit {} iterations", r.progress.iterations));
+      throw InputError(
+          file.string(), 0, "changes, seen",
+          fmt::format("{}, {} entries", r.progress.changes.size(), r.progress.seen.size()),
+          fmt::format("do not fit {} iterations", r.progress.iterations));
     if (r.progress.iterations >= s.scalar.max_iterations)
       throw InputError(s.source.string(), 0, "scalar.max_iterations",
                        fmt::format("{}", s.scalar.max_iterations),
@@ -193,7 +193,8 @@ Resumed read_checkpoint(const fs::path& file, const scenario::Scenario& s, const
                                    r.progress.iterations));
     return r;
   } catch (const json::exception& e) {
-    throw InputError(file.string(), 0, fmt::format("damaged delam scalar checkpoint: {}", e.what()));
+    throw InputError(file.string(), 0,
+                     fmt::format("damaged delam scalar checkpoint: {}", e.what()));
   }
 }
 
@@ -239,8 +240,8 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
   std::optional<Resumed> resumed;
   if (options.resume) {
     if (!staged.resumed())
-      throw Error(fmt::format("{}: nothing to resume (no {} from an interrupted run)",
-                              dir.string(), tmp.string()));
+      throw Error(fmt::format("{}: nothing to resume (no {} from an interrupted run)", dir.string(),
+                              tmp.string()));
     if (read_input_file(tmp / "scenario.toml", "scenario file", kMaxScenarioBytes) != s.text)
       throw InputError(
           s.source.string(), 0,
@@ -272,7 +273,8 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
   Progress progress("scalar", 0, 0.0, options.quiet);
   SolveOptions opt;
   opt.max_iterations = s.scalar.max_iterations;
-  std::vector<std::int64_t> changes = resumed ? resumed->progress.changes : std::vector<std::int64_t>{};
+  std::vector<std::int64_t> changes =
+      resumed ? resumed->progress.changes : std::vector<std::int64_t>{};
   const std::int64_t first_iteration = resumed ? resumed->progress.iterations : 0;
   opt.on_progress = [&](const SolveProgress& now) {
     write_file_atomically(checkpoint_file, checkpoint_text(s, g, now, elapsed_total()));
@@ -294,7 +296,8 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
                      true);
   };
   Solution sol;
-  double wall = 0;
+  double wall = 0, zmin = 0, zmax = 0;
+  const double a2 = g.a * g.a;
   run_with_failure_status(tmp, manifest, [&] {
     RunManifest interrupted = manifest;
     interrupted.message = fmt::format(
@@ -303,68 +306,69 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
     InterruptedRunGuard interrupt_guard(tmp, interrupted);
     sol = resumed ? solve(g, m, sub, opt, std::move(resumed->progress)) : solve(g, m, sub, opt);
     wall = elapsed_total();
+    // The outputs too: a failure while writing them leaves run.json "failed", not "running".
+    write_file_atomically(tmp / "final.dump", format_dump(g, sol, sub));
+    write_mesh(tmp / "final.vtu", g, sol, sub,
+               fmt::format("delam {} scalar height field, scenario {}", version(), s.name));
+    zmin = sol.z.empty() ? 0 : sol.z[0], zmax = zmin;
+    for (double z : sol.z) {
+      zmin = std::min(zmin, z);
+      zmax = std::max(zmax, z);
+    }
+    json summary = {
+        {"format", "delam-scalar-summary"},
+        {"version", 1},
+        {"delam_version", std::string(version())},
+        {"scenario", scenario::identity_json(s)},
+        {"model", "scalar height field (paper Appendix B)"},
+        {"lattice",
+         {{"nx", g.nx},
+          {"ny", g.ny},
+          {"sites", g.count()},
+          {"spacing_nm", g.a},
+          {"size_nm", {g.nx * g.a, g.ny * g.a}}}},
+        {"parameters", parameters_json(s, m)},
+        {"solver",
+         "CHOLMOD supernodal LLT through Eigen (CholmodSupernodalLLT): one symbolic analysis, one "
+         "numeric factorization per "
+         "iteration"},
+        {"iterations", sol.iterations},
+        {"factorizations", sol.factorizations},
+        {"converged", sol.converged},
+        {"cycled", sol.cycled},
+        {"changes_per_iteration", sol.changes},
+        {"residual_eV_per_nm3", sol.residual},
+        {"linear_relative_residual", sol.linear_residual},
+        {"solve_seconds", sol.solve_seconds},
+        {"wall_seconds", wall},
+        {"resumed", resumed.has_value()},
+        {"sites",
+         {{"contact", sol.contact_sites},
+          {"adhered", sol.adhered_sites},
+          {"free", sol.free_sites}}},
+        {"delaminated_area_nm2", static_cast<double>(sol.free_sites) * a2},
+        {"energy_eV",
+         {{"bending", sol.energy.bending},
+          {"tension", sol.energy.tension},
+          {"contact", sol.energy.contact},
+          {"adhesion", sol.energy.adhesion},
+          {"load", sol.energy.load},
+          {"total", sol.energy.total()}}},
+        {"z_range_nm", {zmin, zmax}},
+    };
+    write_file_atomically(tmp / "summary.json", summary.dump(2) + "\n");
+    manifest.outputs = {
+        {"final_dump", "final.dump"}, {"final_vtu", "final.vtu"}, {"summary", "summary.json"}};
+    manifest.status = "complete";
+    manifest.message = sol.converged ? fmt::format("converged after {} iterations", sol.iterations)
+                       : sol.cycled
+                           ? fmt::format(
+                                 "NOT converged: the attachment set cycles (after {} "
+                                 "iterations)",
+                                 sol.iterations)
+                           : fmt::format("NOT converged after {} iterations", sol.iterations);
+    write_run_manifest(tmp, manifest);
   });
-
-  write_file_atomically(tmp / "final.dump", format_dump(g, sol, sub));
-  write_mesh(tmp / "final.vtu", g, sol, sub,
-             fmt::format("delam {} scalar height field, scenario {}", version(), s.name));
-  double zmin = sol.z.empty() ? 0 : sol.z[0], zmax = zmin;
-  for (double z : sol.z) {
-    zmin = std::min(zmin, z);
-    zmax = std::max(zmax, z);
-  }
-  const double a2 = g.a * g.a;
-  json summary = {
-      {"format", "delam-scalar-summary"},
-      {"version", 1},
-      {"delam_version", std::string(version())},
-      {"scenario", scenario::identity_json(s)},
-      {"model", "scalar height field (paper Appendix B)"},
-      {"lattice",
-       {{"nx", g.nx},
-        {"ny", g.ny},
-        {"sites", g.count()},
-        {"spacing_nm", g.a},
-        {"size_nm", {g.nx * g.a, g.ny * g.a}}}},
-      {"parameters", parameters_json(s, m)},
-      {"solver",
-       "CHOLMOD supernodal LLT through Eigen (CholmodSupernodalLLT): one symbolic analysis, one "
-       "numeric factorization per "
-       "iteration"},
-      {"iterations", sol.iterations},
-      {"factorizations", sol.factorizations},
-      {"converged", sol.converged},
-      {"cycled", sol.cycled},
-      {"changes_per_iteration", sol.changes},
-      {"residual_eV_per_nm3", sol.residual},
-      {"linear_relative_residual", sol.linear_residual},
-      {"solve_seconds", sol.solve_seconds},
-      {"wall_seconds", wall},
-      {"resumed", resumed.has_value()},
-      {"sites",
-       {{"contact", sol.contact_sites}, {"adhered", sol.adhered_sites}, {"free", sol.free_sites}}},
-      {"delaminated_area_nm2", static_cast<double>(sol.free_sites) * a2},
-      {"energy_eV",
-       {{"bending", sol.energy.bending},
-        {"tension", sol.energy.tension},
-        {"contact", sol.energy.contact},
-        {"adhesion", sol.energy.adhesion},
-        {"load", sol.energy.load},
-        {"total", sol.energy.total()}}},
-      {"z_range_nm", {zmin, zmax}},
-  };
-  write_file_atomically(tmp / "summary.json", summary.dump(2) + "\n");
-  manifest.outputs = {
-      {"final_dump", "final.dump"}, {"final_vtu", "final.vtu"}, {"summary", "summary.json"}};
-  manifest.status = "complete";
-  manifest.message = sol.converged ? fmt::format("converged after {} iterations", sol.iterations)
-                     : sol.cycled
-                         ? fmt::format(
-                               "NOT converged: the attachment set cycles (after {} "
-                               "iterations)",
-                               sol.iterations)
-                         : fmt::format("NOT converged after {} iterations", sol.iterations);
-  write_run_manifest(tmp, manifest);
   std::error_code ec;
   fs::remove(checkpoint_file, ec);  // the run is complete: nothing is left to resume
   staged.commit();

@@ -303,9 +303,8 @@ Solution solve(const Grid& g, const Material& m, const std::vector<double>& s,
   if (sol.iterations == from.iterations)  // max_iterations reached before this call
     throw Error(fmt::format("scalar::solve: nothing to continue ({} of at most {} iterations done)",
                             sol.iterations, opt.max_iterations));
-  sol.solve_seconds =
-      from.solve_seconds +
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  sol.solve_seconds = from.solve_seconds +
+                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   sol.z.assign(z.data(), z.data() + n);
 
   // Residual of the nonlinear equation with f on the branch each final d falls in.

@@ -21,8 +21,8 @@
 
 #include "delam/common/atomic_output.hpp"
 #include "delam/common/error.hpp"
-#include "delam/common/progress.hpp"
 #include "delam/common/process.hpp"
+#include "delam/common/progress.hpp"
 #include "delam/common/run_manifest.hpp"
 #include "delam/common/version.hpp"
 #include "delam/study/manifest.hpp"
@@ -468,7 +468,6 @@ std::string fmt_duration(double s) {
   return fmt::format("{:.1f} h", s / 3600);
 }
 
-
 /// The options with their defaults filled in: this executable as delam, every core, one job per
 /// core.
 RunOptions with_defaults(const RunOptions& opt) {
@@ -688,8 +687,8 @@ StepOutcome execute_step(const Step& s, const fs::path& dir,
     std::vector<std::string> argv = s.argv;
     const fs::path staging = dir / (s.output.string() + ".partial");
     if (fs::exists(staging)) {
-      const bool resumable = argv.size() > 2 && (argv[1] == "coarse" || argv[1] == "scalar") &&
-                             argv[2] == "run";
+      const bool resumable =
+          argv.size() > 2 && (argv[1] == "coarse" || argv[1] == "scalar") && argv[2] == "run";
       if (resumable && fs::exists(staging / "scenario.toml")) {
         argv.push_back("--resume");
         log << "# continuing the interrupted run in " << rel(staging) << " (--resume)\n";

@@ -1,8 +1,8 @@
 #include "support.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <fcntl.h>
 #include <spawn.h>
 #include <stdlib.h>
 #include <unistd.h>

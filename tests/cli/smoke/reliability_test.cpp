@@ -19,7 +19,6 @@
 
 #include "support.hpp"
 
-
 namespace delam::test {
 namespace {
 namespace fs = std::filesystem;

@@ -15,7 +15,6 @@
 
 #include "support.hpp"
 
-
 namespace delam::test {
 namespace {
 namespace fs = std::filesystem;
@@ -23,9 +22,9 @@ namespace fs = std::filesystem;
 const std::string kSmoke = std::string(DELAM_SOURCE_DIR) + "/inputs/smoke-two-particles.toml";
 
 nlohmann::json h5md_report(const fs::path& file) {
-  const CommandOutput out = run_command(
-      {"/usr/bin/python3", std::string(DELAM_SOURCE_DIR) + "/tests/python/h5md_check.py",
-       file.string()});
+  const CommandOutput out =
+      run_command({"/usr/bin/python3",
+                   std::string(DELAM_SOURCE_DIR) + "/tests/python/h5md_check.py", file.string()});
   EXPECT_TRUE(out.result.ok()) << out.output;
   const auto start = out.output.find("[{");
   if (start == std::string::npos) {
@@ -84,7 +83,6 @@ TEST(CoarseRunOutputs, H5mdOpensInH5pyAndMdanalysisForOpenAndPeriodicSheets) {
     EXPECT_EQ(nlohmann::json::parse(manifest)["outputs"]["trajectory_h5md"], "trajectory.h5");
   }
 }
-
 
 TEST(CoarseRunOutputs, ResumeAfterKill9EndsInTheSameFinalState) {
   TempDir dir("delam-smoke-resume");

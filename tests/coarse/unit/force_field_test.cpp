@@ -36,8 +36,7 @@ layers = 2
 boundary = "{}"
 )",
                                  c.boundary);
-  if (particles)
-    text += test::kParticlesAndNucleus;
+  if (particles) text += test::kParticlesAndNucleus;
   text += fmt::format(R"([coarse]
 edge_band_nm = 1.0
 bending_kernel = "{}"

@@ -33,8 +33,7 @@ boundary = "{}"
 edge_band_nm = 1.0
 bending_kernel = "{}"
 )",
-                                              layers, boundary, test::kParticlesAndNucleus,
-                                              kernel),
+                                              layers, boundary, test::kParticlesAndNucleus, kernel),
                                   "unit.toml");
 }
 

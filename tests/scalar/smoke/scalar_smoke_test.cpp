@@ -7,9 +7,8 @@
 #include <sys/wait.h>
 
 #include <chrono>
-#include <thread>
-
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "support.hpp"
 

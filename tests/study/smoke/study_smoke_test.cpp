@@ -198,11 +198,14 @@ TEST_F(StudySmoke, KilledStudyResumesWithoutRerunningFinishedSteps) {
 // ends in the result of an uninterrupted run.
 TEST(StudyScalarResume, AKilledScalarStepContinuesFromItsCheckpoint) {
   delam::test::TempDir tmp("delam-study-scalar-resume");
-  const std::string scenario = (fs::path(DELAM_SOURCE_DIR) / "inputs" / "scalar-smoke.toml").string();
-  delam::test::write_text(tmp / "s.toml", "schema = 1\nname = \"scalar-only\"\n"
-                                          "description = \"one scalar run\"\nsize = \"smoke\"\n"
-                                          "cluster_sized = false\nmodels = [\"scalar\"]\n"
-                                          "scenario = \"" + scenario + "\"\n");
+  const std::string scenario =
+      (fs::path(DELAM_SOURCE_DIR) / "inputs" / "scalar-smoke.toml").string();
+  delam::test::write_text(tmp / "s.toml",
+                          "schema = 1\nname = \"scalar-only\"\n"
+                          "description = \"one scalar run\"\nsize = \"smoke\"\n"
+                          "cluster_sized = false\nmodels = [\"scalar\"]\n"
+                          "scenario = \"" +
+                              scenario + "\"\n");
   const fs::path d = tmp / "out";
   const pid_t study = delam::test::spawn_quietly(
       {DELAM_BINARY, "study", "run", (tmp / "s.toml").string(), "-o", d.string(), "--jobs", "1"});
@@ -240,7 +243,8 @@ TEST(StudyScalarResume, AKilledScalarStepContinuesFromItsCheckpoint) {
   EXPECT_NE(log.find("resuming"), std::string::npos) << log;
   const auto whole = run_delam({"scalar", "run", scenario, "-o", (tmp / "whole").string(), "-q"});
   ASSERT_TRUE(whole.result.ok()) << whole.output;
-  EXPECT_EQ(read_text(d / "cases/scalar-only/scalar/final.dump"), read_text(tmp / "whole/final.dump"));
+  EXPECT_EQ(read_text(d / "cases/scalar-only/scalar/final.dump"),
+            read_text(tmp / "whole/final.dump"));
   const json summary = json::parse(read_text(d / "cases/scalar-only/scalar/summary.json"));
   EXPECT_EQ(summary["resumed"], true);
 }

@@ -16,11 +16,11 @@ struct RunOptions {
 /// `dir` (built as dir.partial, renamed when complete; an existing non-empty `dir` is refused
 /// before any work): final.dump (LAMMPS text dump `id type x y z substrate_z attachment`, A, one
 /// row per lattice site, ids j nx + i + 1), final.vtu (VTK XML quad mesh with height_A,
-/// substrate_A, attachment and id point data), summary.json (parameters, iterations, residuals, wall time, energy
-/// terms), scenario.toml and run.json (model "scalar"). Scenarios with [[nuclei]] are refused:
-/// the scalar model has no in-plane lattice to pull up. While it runs, dir.partial holds
-/// scenario.toml, run.json ("running"; "failed" with the reason after an error or a signal) and,
-/// after every solve, checkpoint.json (the branches of the next solve and the history; written
+/// substrate_A, attachment and id point data), summary.json (parameters, iterations, residuals,
+/// wall time, energy terms), scenario.toml and run.json (model "scalar"). Scenarios with [[nuclei]]
+/// are refused: the scalar model has no in-plane lattice to pull up. While it runs, dir.partial
+/// holds scenario.toml, run.json ("running"; "failed" with the reason after an error or a signal)
+/// and, after every solve, checkpoint.json (the branches of the next solve and the history; written
 /// atomically): `resume` continues from it, after refusing a dir.partial of another scenario
 /// text or a checkpoint that does not fit the lattice, with the result of an uninterrupted run.
 void run_scenario(const scenario::Scenario& s, const std::filesystem::path& dir,
