@@ -139,17 +139,10 @@ Ending ending_of(const RunOutcome& res, const RunOptions& options, const scenari
 /// DIR.partial exactly as it was; StagedDirectory never removes a resumed directory): there is
 /// an interrupted run, of this very scenario text, and its checkpoint (if any) continues this
 /// run. Returns the length of the trajectory record at the checkpoint, bytes (0: start afresh).
-std::int64_t check_resume(const scenario::Scenario& s, const fs::path& dir,
-                          const StagedDirectory& staged, const RunOptions& options,
-                          const System& sys) {
+std::int64_t check_resume(const scenario::Scenario& s, const StagedDirectory& staged,
+                          const RunOptions& options, const System& sys) {
   const fs::path tmp = staged.path();
-  if (!staged.resumed())
-    throw Error(fmt::format("{}: nothing to resume (no {} from an interrupted run)", dir.string(),
-                            tmp.string()));
-  if (read_input_file(tmp / "scenario.toml", "scenario file", kMaxScenarioBytes) != s.text)
-    throw InputError(
-        s.source.string(), 0,
-        fmt::format("differs from the scenario of the interrupted run in {}", tmp.string()));
+  staged.require_resumable(s.text, s.source);
   if (!fs::exists(tmp / "checkpoint.bin")) return 0;
   const Checkpoint ck = read_checkpoint(tmp / "checkpoint.bin");
   check_checkpoint_matches(ck, tmp / "checkpoint.bin", s.source_hash,
@@ -291,7 +284,7 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
   System sys = build_flat_sheet(s);
   // Everything --resume needs is checked before anything is written.
   const std::int64_t keep_bytes =  // of the trajectory record, at the checkpoint
-      options.resume ? check_resume(s, dir, staged, options, sys) : 0;
+      options.resume ? check_resume(s, staged, options, sys) : 0;
   // From here a failure keeps DIR.partial (checkpoint, run.json "failed" with the reason, whatever
   // the exception) for --resume; DIR itself appears only when the run is complete.
   staged.keep_on_failure();

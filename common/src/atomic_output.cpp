@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "delam/common/error.hpp"
+#include "delam/common/input_file.hpp"
 #include "delam/common/output_path.hpp"
 
 namespace delam {
@@ -83,6 +84,18 @@ StagedDirectory::~StagedDirectory() {
     std::error_code ec;
     fs::remove_all(staging_, ec);
   }
+}
+
+void StagedDirectory::require_resumable(std::string_view scenario_text,
+                                        const fs::path& scenario_file) const {
+  if (!resumed_)
+    throw Error(fmt::format("{}: nothing to resume (no {} from an interrupted run)",
+                            target_.string(), staging_.string()));
+  if (read_input_file(staging_ / "scenario.toml", "scenario file", kMaxScenarioBytes) !=
+      scenario_text)
+    throw InputError(
+        scenario_file.string(), 0,
+        fmt::format("differs from the scenario of the interrupted run in {}", staging_.string()));
 }
 
 void StagedDirectory::commit() {

@@ -239,13 +239,7 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
   // DIR.partial as it was.
   std::optional<Resumed> resumed;
   if (options.resume) {
-    if (!staged.resumed())
-      throw Error(fmt::format("{}: nothing to resume (no {} from an interrupted run)", dir.string(),
-                              tmp.string()));
-    if (read_input_file(tmp / "scenario.toml", "scenario file", kMaxScenarioBytes) != s.text)
-      throw InputError(
-          s.source.string(), 0,
-          fmt::format("differs from the scenario of the interrupted run in {}", tmp.string()));
+    staged.require_resumable(s.text, s.source);
     if (fs::exists(checkpoint_file)) resumed = read_checkpoint(checkpoint_file, s, g);
   }
   staged.keep_on_failure();

@@ -51,6 +51,11 @@ class StagedDirectory {
   const std::filesystem::path& target() const { return target_; }
   /// True when an earlier "<target>.partial" was found and reused.
   bool resumed() const { return resumed_; }
+  /// The --resume preconditions every resumable run shares, checked before anything is
+  /// written: an interrupted run was found (else delam::Error "nothing to resume") and its
+  /// scenario.toml holds `scenario_text` (else delam::InputError naming `scenario_file`).
+  void require_resumable(std::string_view scenario_text,
+                         const std::filesystem::path& scenario_file) const;
   void keep_on_failure() { keep_ = true; }
   void commit();
 
