@@ -7,6 +7,13 @@ add_executable(delam_bench_coarse_kernel coarse_kernel_bench.cpp)
 target_link_libraries(delam_bench_coarse_kernel PRIVATE delam::coarse delam::scenario fmt::fmt)
 delam_set_target_options(delam_bench_coarse_kernel)
 
+# Issue 14's feasibility experiment: backward Euler with a finite-difference Jacobian and CHOLMOD
+# (bench/README.md "Implicit integration"); delam_cholmod is the scalar model's CHOLMOD target.
+add_executable(delam_bench_implicit_feasibility implicit_feasibility.cpp)
+target_link_libraries(delam_bench_implicit_feasibility
+  PRIVATE delam::coarse delam::scenario delam_cholmod Eigen3::Eigen fmt::fmt)
+delam_set_target_options(delam_bench_implicit_feasibility)
+
 # Roofline ceilings of this CPU (FMA, divide, sqrt throughput; triad bandwidth) for bench/README.md.
 add_executable(delam_bench_cpu_peaks cpu_peaks_bench.cpp)
 delam_set_target_options(delam_bench_cpu_peaks)

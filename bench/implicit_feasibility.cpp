@@ -1,0 +1,285 @@
+// Feasibility experiment for issue 14 (an implicit integrator), not an integrator of delam:
+// backward Euler on the damped dynamics, then genuine damped criterion chunks; prints what the
+// step sizes, Newton iterations and force evaluations were, and writes the final positions.
+//
+//   M x'' + gamma x' = F(x),  M = mass / ftm2v (eV ps^2/A^2), gamma (eV ps/A^2), F (eV/A)
+//   step h (ps): find D = x_{n+1} - x_n with  R(D) = F(x_n + D) + (M/h) v_n - c D = 0,
+//   c = M/h^2 + gamma/h;  Newton: (c I - J) d = R,  J = dF/dx (3N x 3N, symmetric here);
+//   v_{n+1} = D / h.
+//
+// J comes from coloured central differences of the force field (each colour's particles share
+// no term, so one pair of force evaluations per colour and axis gives their columns): exact to
+// O(fd^2), but 6 x colours force evaluations per Jacobian. That is the cost an analytic
+// Hessian would remove; the experiment measures everything else. The solve is CHOLMOD's
+// simplicial LLT (LDLT where c I - J is indefinite).
+//
+// Step control: the local error estimate |D - h v_n| / 2 (the backward Euler step against the
+// explicit one) must stay below ERROR_A in every coordinate; h grows by <= 2x per accepted step
+// and shrinks on a rejected one. The implicit phase ends when the velocity, kept for one
+// criterion chunk, would move no particle more than HANDOVER_A; the damped protocol then runs
+// from that state (positions and velocities) until its own criterion holds.
+//
+// usage: delam_bench_implicit_feasibility SCENARIO.toml ERROR_A HANDOVER_A full|modified
+//                                         [POSITIONS_OUT]
+//   full: a fresh Jacobian at every Newton iterate; modified: one Jacobian per step, at x_n.
+#include <fmt/format.h>
+
+#include <Eigen/CholmodSupport>
+#include <Eigen/Sparse>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "delam/coarse/force_field.hpp"
+#include "delam/coarse/model.hpp"
+#include "delam/coarse/protocol.hpp"
+#include "delam/common/units.hpp"
+#include "delam/scenario/scenario.hpp"
+
+namespace {
+
+using namespace delam;
+using namespace delam::coarse;
+using Clock = std::chrono::steady_clock;
+using SpMat = Eigen::SparseMatrix<double>;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+/// Particles in one colour share no term: perturbing all of them at once leaves each force
+/// row depending on at most one of them (greedy distance-2 colouring of the term graph).
+struct Colouring {
+  std::vector<std::vector<int>> partners;  ///< per particle: itself and every term partner
+  std::vector<std::vector<int>> members;   ///< per colour
+};
+
+Colouring colour_terms(const Topology& topo, std::size_t n) {
+  Colouring c;
+  c.partners.assign(n, {});
+  for (std::size_t i = 0; i < n; ++i) c.partners[i].push_back(static_cast<int>(i));
+  auto link = [&](std::initializer_list<int> m) {
+    for (int a : m)
+      for (int b : m)
+        if (a != b) c.partners[static_cast<std::size_t>(a)].push_back(b);
+  };
+  for (const Bond& b : topo.bonds) link({b.i, b.j});
+  for (const Quad& q : topo.quads) link({q.i, q.j, q.k, q.l});
+  for (auto& d : c.partners) {
+    std::sort(d.begin(), d.end());
+    d.erase(std::unique(d.begin(), d.end()), d.end());
+  }
+  std::vector<int> colour(n, -1);
+  for (std::size_t p = 0; p < n; ++p) {
+    std::vector<char> used;
+    for (int i : c.partners[p])
+      for (int q : c.partners[static_cast<std::size_t>(i)]) {
+        const int k = colour[static_cast<std::size_t>(q)];
+        if (k < 0) continue;
+        if (static_cast<std::size_t>(k) >= used.size())
+          used.resize(static_cast<std::size_t>(k) + 1, 0);
+        used[static_cast<std::size_t>(k)] = 1;
+      }
+    std::size_t k = 0;
+    while (k < used.size() && used[k]) ++k;
+    colour[p] = static_cast<int>(k);
+    if (k >= c.members.size()) c.members.resize(k + 1);
+    c.members[k].push_back(static_cast<int>(p));
+  }
+  return c;
+}
+
+double& coord(SoA& s, std::size_t k) {
+  const std::size_t i = k / 3;
+  return k % 3 == 0 ? s.x[i] : k % 3 == 1 ? s.y[i] : s.z[i];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 5) {
+    std::fprintf(stderr,
+                 "usage: %s SCENARIO.toml ERROR_A HANDOVER_A full|modified [POSITIONS_OUT]\n",
+                 argv[0]);
+    return 2;
+  }
+  const scenario::Scenario s = scenario::read_scenario(argv[1]);
+  const double error_tol = std::stod(argv[2]), handover = std::stod(argv[3]);
+  const bool full_newton = std::string(argv[4]) == "full";
+  constexpr int kMaxNewton = 12;
+  constexpr double kNewtonTol = 1e-5;  // A, largest Newton correction of a converged step
+  constexpr double kFd = 1e-5;         // A, finite-difference displacement
+
+  System sys = build_flat_sheet(s);
+  const std::size_t n = sys.state.x.size();
+  const auto dim = static_cast<Eigen::Index>(3 * n);
+  auto ff = make_force_field(sys, 1);
+  const double mass = sys.model.mass / metal::ftm2v, gamma = sys.model.damping;
+  const double dt = sys.model.timestep;
+  const Colouring col = colour_terms(sys.topology, n);
+  fmt::print("{} particles, {} colours ({} force evaluations per Jacobian), m/gamma = {:.4g} ps\n",
+             n, col.members.size(), 6 * col.members.size(), mass / gamma);
+
+  long n_force = 0, n_jacobian = 0, n_factor = 0, n_indefinite = 0, n_newton = 0;
+  long accepted = 0, rejected_newton = 0, rejected_error = 0;
+  double t_force = 0, t_factor = 0, t_cholmod = 0;
+  auto forces = [&](const SoA& x, SoA& f) {
+    const auto t0 = Clock::now();
+    ++n_force;
+    ff->compute(x, f);
+    t_force += seconds_since(t0);
+  };
+  auto jacobian = [&](const SoA& x0) {
+    ++n_jacobian;
+    std::vector<Eigen::Triplet<double>> triplets;
+    SoA xp = x0, fp, fm;
+    fp.resize(n), fm.resize(n);
+    for (const auto& group : col.members)
+      for (std::size_t d = 0; d < 3; ++d) {
+        for (int p : group) coord(xp, 3 * static_cast<std::size_t>(p) + d) += kFd;
+        forces(xp, fp);
+        for (int p : group) coord(xp, 3 * static_cast<std::size_t>(p) + d) -= 2 * kFd;
+        forces(xp, fm);
+        for (int p : group) coord(xp, 3 * static_cast<std::size_t>(p) + d) += kFd;
+        for (int p : group)
+          for (int i : col.partners[static_cast<std::size_t>(p)])
+            for (std::size_t a = 0; a < 3; ++a) {
+              const std::size_t row = 3 * static_cast<std::size_t>(i) + a;
+              triplets.emplace_back(static_cast<Eigen::Index>(row),
+                                    static_cast<Eigen::Index>(3 * p + d),
+                                    (coord(fp, row) - coord(fm, row)) * (0.5 / kFd));
+            }
+      }
+    SpMat j(dim, dim);
+    j.setFromTriplets(triplets.begin(), triplets.end());
+    return j;
+  };
+
+  const auto t_start = Clock::now();
+  SoA x = to_soa(sys.state.x), v, xt, ft;
+  v.resize(n), ft.resize(n);
+  v.fill(0);
+  SpMat identity(dim, dim);
+  identity.setIdentity();
+  // Simplicial: with Debian's reference BLAS the supernodal LLT was 2.4x slower at 2,016 unknowns.
+  Eigen::CholmodSimplicialLLT<SpMat> llt;
+  Eigen::CholmodSimplicialLDLT<SpMat> ldlt;
+  bool analysed = false, indefinite = false;
+  auto factorize = [&](const SpMat& j, double c) {
+    const auto t0 = Clock::now();
+    SpMat jt = j.transpose();
+    SpMat a = c * identity - 0.5 * (j + jt);
+    a.makeCompressed();
+    if (!analysed) llt.analyzePattern(a), ldlt.analyzePattern(a), analysed = true;
+    const auto t1 = Clock::now();
+    llt.factorize(a);
+    t_cholmod += seconds_since(t1);
+    indefinite = llt.info() != Eigen::Success;
+    if (indefinite) ldlt.factorize(a), ++n_indefinite;
+    ++n_factor;
+    t_factor += seconds_since(t0);
+  };
+  double h = 20 * dt, t = 0, asymmetry = 0;
+  Eigen::VectorXd step(dim), residual(dim);
+  SpMat j_start;  // the Jacobian at x_n, kept over rejected attempts of the same step
+  bool j_start_current = false;
+  while (true) {
+    const double c = mass / (h * h) + gamma / h;
+    for (Eigen::Index k = 0; k < dim; ++k) step(k) = h * coord(v, static_cast<std::size_t>(k));
+    if (!j_start_current) j_start = jacobian(x), j_start_current = true;
+    SpMat j = j_start;
+    factorize(j, c);
+    bool converged = false;
+    int it = 0;
+    for (; it < kMaxNewton; ++it) {
+      xt = x;
+      bool below = false;
+      for (Eigen::Index k = 0; k < dim; ++k) {
+        coord(xt, static_cast<std::size_t>(k)) += step(k);
+        below |= k % 3 == 2 && !(coord(xt, static_cast<std::size_t>(k)) > 0);
+      }
+      if (below) break;  // the substrate plane is a hard error of the force field
+      if (full_newton && it > 0) j = jacobian(xt), factorize(j, c);
+      forces(xt, ft);
+      for (Eigen::Index k = 0; k < dim; ++k) {
+        const auto kk = static_cast<std::size_t>(k);
+        residual(k) = coord(ft, kk) + (mass / h) * coord(v, kk) - c * step(k);
+      }
+      const Eigen::VectorXd d =
+          indefinite ? Eigen::VectorXd(ldlt.solve(residual)) : Eigen::VectorXd(llt.solve(residual));
+      step += d;
+      ++n_newton;
+      if (d.cwiseAbs().maxCoeff() < kNewtonTol) {
+        converged = true;
+        break;
+      }
+    }
+    double err = 0;
+    if (converged)
+      for (Eigen::Index k = 0; k < dim; ++k)
+        err = std::max(err, 0.5 * std::abs(step(k) - h * coord(v, static_cast<std::size_t>(k))));
+    if (!converged || err > error_tol) {
+      (converged ? rejected_error : rejected_newton) += 1;
+      h *= converged ? std::max(0.3, 0.9 * std::sqrt(error_tol / err)) : 0.4;
+      if (h < dt) {
+        fmt::print("the step fell below dt at t = {:.3f} ps: stopped\n", t);
+        return 1;
+      }
+      continue;
+    }
+    double vmax = 0, dmax = 0;
+    for (Eigen::Index k = 0; k < dim; ++k) {
+      const auto kk = static_cast<std::size_t>(k);
+      coord(x, kk) += step(k);
+      coord(v, kk) = step(k) / h;
+      dmax = std::max(dmax, std::abs(step(k)));
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      vmax = std::max(vmax, std::sqrt(v.x[i] * v.x[i] + v.y[i] * v.y[i] + v.z[i] * v.z[i]));
+    t += h;
+    ++accepted;
+    j_start_current = false;
+    const double chunk_move = vmax * 10000 * dt;  // at this velocity, over one criterion chunk
+    if (accepted % 10 == 0 || chunk_move < handover)
+      fmt::print(
+          "step {} t {:.2f} ps ({:.0f} dt) h {:.1f} dt, {} Newton, max move {:.3g} A, "
+          "error {:.3g} A, chunk move {:.3g} A, {:.1f} s\n",
+          accepted, t, t / dt, h / dt, it + 1, dmax, err, chunk_move, seconds_since(t_start));
+    if (chunk_move < handover) {
+      SpMat jt = j.transpose();
+      asymmetry = (j - jt).norm() / j.norm();
+      break;
+    }
+    h *= std::max(0.5, err > 0 ? std::min(2.0, 0.9 * std::sqrt(error_tol / err)) : 2.0);
+  }
+  const double t_implicit = seconds_since(t_start);
+  from_soa(x, sys.state.x);
+  from_soa(v, sys.state.v);
+  ProtocolOptions po;
+  po.quiet = true;
+  const auto t_tail = Clock::now();
+  const ProtocolResult tail = run_damped_protocol(sys, po);
+  fmt::print(
+      "{{\"implicit\": {{\"wall_s\": {:.3f}, \"t_ps\": {:.3f}, \"t_dt\": {:.0f}, \"steps\": {}, "
+      "\"rejected_newton\": {}, \"rejected_error\": {}, \"newton_iterations\": {}, "
+      "\"jacobians\": {}, \"factorizations\": {}, \"indefinite\": {}, \"force_evaluations\": {}, "
+      "\"force_s\": {:.3f}, \"factor_s\": {:.3f}, \"cholmod_factorize_s\": {:.3f}, "
+      "\"jacobian_asymmetry\": {:.3g}}}, "
+      "\"damped_tail\": {{\"steps\": {}, \"criterion_met\": {}, \"wall_s\": {:.3f}}}, "
+      "\"energy_eV\": {{\"potential\": {:.12g}, \"bond\": {:.12g}, \"improper\": {:.12g}, "
+      "\"adhesion\": {:.12g}}}, \"total_wall_s\": {:.3f}}}\n",
+      t_implicit, t, t / dt, accepted, rejected_newton, rejected_error, n_newton, n_jacobian,
+      n_factor, n_indefinite, n_force, t_force, t_factor, t_cholmod, asymmetry, tail.steps,
+      tail.criterion_met, seconds_since(t_tail), tail.energy.potential(), tail.energy.bond,
+      tail.energy.improper, tail.energy.adhesion, seconds_since(t_start));
+  if (argc > 5) {
+    std::FILE* out = std::fopen(argv[5], "w");
+    if (!out) return 1;
+    for (const Vec3& p : sys.state.x) std::fprintf(out, "%.10f %.10f %.10f\n", p.x, p.y, p.z);
+    std::fclose(out);
+  }
+  return 0;
+}
