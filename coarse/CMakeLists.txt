@@ -26,7 +26,7 @@ delam_set_target_options(delam_coarse)
 # -fno-math-errno: sqrt() must not set errno, or loops calling it are not vectorized;
 # -fno-trapping-math: the evaluators' selects (clamps, the acos' two branches) may compute both
 # sides in every lane. Without it GCC if-converts them only with AVX-512 masks; on AVX2 the
-# bending loop stayed scalar (7x slower per thread on a Zen 3; bench/README.md).
+# bending loop stayed scalar (2.95x slower per thread on a Zen 3; bench/README.md).
 set_source_files_properties(src/lattice_kernel.cpp PROPERTIES COMPILE_OPTIONS
                             "-fno-math-errno;-fno-trapping-math")
 if(DELAM_NATIVE_ARCH)
