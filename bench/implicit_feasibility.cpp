@@ -19,17 +19,28 @@
 // criterion chunk, would move no particle more than HANDOVER_A; the damped protocol then runs
 // from that state (positions and velocities) until its own criterion holds.
 //
-// usage: delam_bench_implicit_feasibility SCENARIO.toml ERROR_A HANDOVER_A full|modified
+// usage: delam_bench_implicit_feasibility SCENARIO.toml ERROR_A HANDOVER_A full|modified|krylov
 //                                         [POSITIONS_OUT]
-//   full: a fresh Jacobian at every Newton iterate; modified: one Jacobian per step, at x_n.
+//   full: a fresh Jacobian at every Newton iterate; modified: one Jacobian per step, at x_n;
+//   krylov: inexact Newton-Krylov. (c I - J(x)) d = R is solved by preconditioned conjugate
+//   gradients with matrix-free products, J v = (F(x + e v) - F(x)) / e (one force evaluation
+//   each, e |v|_inf = FD). The preconditioner is a CHOLMOD factorization of c_P I - J_P, kept
+//   over steps: refactorized (same J_P) when c leaves [c_P / 2, 2 c_P], and J_P recomputed at the
+//   iterate when PCG does not reach its tolerance in KRYLOV_MAX_CG iterations (or c_P I - J_P is
+//   indefinite, where PCG does not apply: that iteration is solved directly by LDLT).
+// DELAM_BENCH_SUPERNODAL=1 in the environment: CHOLMOD's supernodal LLT instead of the simplicial
+// one (worth it only with an optimized BLAS, e.g. LD_LIBRARY_PATH=.../openblas-pthread).
 #include <fmt/format.h>
 
 #include <Eigen/CholmodSupport>
+#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/Sparse>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -38,6 +49,76 @@
 #include "delam/coarse/protocol.hpp"
 #include "delam/common/units.hpp"
 #include "delam/scenario/scenario.hpp"
+
+/// (c I - J) as a matrix-free operator for Eigen's ConjugateGradient (Eigen's documented
+/// "matrix-free solvers" pattern): apply(v, y) sets y = c v - J v, vectors of 3N (A).
+class ImplicitOperator;
+namespace Eigen::internal {
+template <>
+struct traits<ImplicitOperator> : public traits<Eigen::SparseMatrix<double>> {};
+}  // namespace Eigen::internal
+
+class ImplicitOperator : public Eigen::EigenBase<ImplicitOperator> {
+ public:
+  using Scalar = double;
+  using RealScalar = double;
+  using StorageIndex = int;
+  enum {
+    ColsAtCompileTime = Eigen::Dynamic,
+    MaxColsAtCompileTime = Eigen::Dynamic,
+    IsRowMajor = false
+  };
+  Eigen::Index rows() const { return size; }
+  Eigen::Index cols() const { return size; }
+  template <typename Rhs>
+  Eigen::Product<ImplicitOperator, Rhs, Eigen::AliasFreeProduct> operator*(
+      const Eigen::MatrixBase<Rhs>& x) const {
+    return Eigen::Product<ImplicitOperator, Rhs, Eigen::AliasFreeProduct>(*this, x.derived());
+  }
+  Eigen::Index size = 0;
+  std::function<void(const Eigen::VectorXd&, Eigen::VectorXd&)> apply;
+};
+
+namespace Eigen::internal {
+template <typename Rhs>
+struct generic_product_impl<ImplicitOperator, Rhs, SparseShape, DenseShape, GemvProduct>
+    : generic_product_impl_base<ImplicitOperator, Rhs,
+                                generic_product_impl<ImplicitOperator, Rhs>> {
+  using Scalar = typename Product<ImplicitOperator, Rhs>::Scalar;
+  template <typename Dest>
+  static void scaleAndAddTo(Dest& dst, const ImplicitOperator& lhs, const Rhs& rhs,
+                            const Scalar& alpha) {
+    Eigen::VectorXd y(lhs.size);
+    lhs.apply(Eigen::VectorXd(rhs), y);
+    dst.noalias() += alpha * y;
+  }
+};
+}  // namespace Eigen::internal
+
+/// The kept factorization of c_P I - J_P as a preconditioner of ConjugateGradient.
+struct CholmodPreconditioner {
+  const Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>>* llt = nullptr;
+  CholmodPreconditioner() = default;
+  template <typename M>
+  explicit CholmodPreconditioner(const M&) {}
+  template <typename M>
+  CholmodPreconditioner& analyzePattern(const M&) {
+    return *this;
+  }
+  template <typename M>
+  CholmodPreconditioner& factorize(const M&) {
+    return *this;
+  }
+  template <typename M>
+  CholmodPreconditioner& compute(const M&) {
+    return *this;
+  }
+  template <typename Rhs>
+  Eigen::VectorXd solve(const Rhs& b) const {
+    return llt->solve(Eigen::VectorXd(b));
+  }
+  Eigen::ComputationInfo info() const { return Eigen::Success; }
+};
 
 namespace {
 
@@ -102,16 +183,24 @@ double& coord(SoA& s, std::size_t k) {
 int main(int argc, char** argv) {
   if (argc < 5) {
     std::fprintf(stderr,
-                 "usage: %s SCENARIO.toml ERROR_A HANDOVER_A full|modified [POSITIONS_OUT]\n",
+                 "usage: %s SCENARIO.toml ERROR_A HANDOVER_A full|modified|krylov "
+                 "[POSITIONS_OUT]\n",
                  argv[0]);
+    return 2;
+  }
+  const std::string mode = argv[4];
+  if (mode != "full" && mode != "modified" && mode != "krylov") {
+    std::fprintf(stderr, "%s: unknown mode '%s' (full|modified|krylov)\n", argv[0], argv[4]);
     return 2;
   }
   const scenario::Scenario s = scenario::read_scenario(argv[1]);
   const double error_tol = std::stod(argv[2]), handover = std::stod(argv[3]);
-  const bool full_newton = std::string(argv[4]) == "full";
+  const bool full_newton = mode == "full", krylov = mode == "krylov";
   constexpr int kMaxNewton = 12;
-  constexpr double kNewtonTol = 1e-5;  // A, largest Newton correction of a converged step
-  constexpr double kFd = 1e-5;         // A, finite-difference displacement
+  constexpr double kNewtonTol = 1e-5;    // A, largest Newton correction of a converged step
+  constexpr double kFd = 1e-5;           // A, finite-difference displacement
+  constexpr int kMaxCg = 40;             // PCG iterations before the preconditioner is refreshed
+  constexpr double kCgTolerance = 1e-3;  // PCG relative residual (inexact Newton)
 
   System sys = build_flat_sheet(s);
   const std::size_t n = sys.state.x.size();
@@ -125,6 +214,7 @@ int main(int argc, char** argv) {
 
   long n_force = 0, n_jacobian = 0, n_factor = 0, n_indefinite = 0, n_newton = 0;
   long accepted = 0, rejected_newton = 0, rejected_error = 0;
+  long n_matvec = 0, n_cg = 0, n_refresh = 0, n_refactor = 0, n_force_jacobian = 0;
   double t_force = 0, t_factor = 0, t_cholmod = 0;
   auto forces = [&](const SoA& x, SoA& f) {
     const auto t0 = Clock::now();
@@ -134,6 +224,7 @@ int main(int argc, char** argv) {
   };
   auto jacobian = [&](const SoA& x0) {
     ++n_jacobian;
+    n_force_jacobian += 6 * static_cast<long>(col.members.size());
     std::vector<Eigen::Triplet<double>> triplets;
     SoA xp = x0, fp, fm;
     fp.resize(n), fm.resize(n);
@@ -164,8 +255,13 @@ int main(int argc, char** argv) {
   v.fill(0);
   SpMat identity(dim, dim);
   identity.setIdentity();
-  // Simplicial: with Debian's reference BLAS the supernodal LLT was 2.4x slower at 2,016 unknowns.
-  Eigen::CholmodSimplicialLLT<SpMat> llt;
+  // Simplicial by default: with Debian's reference BLAS the supernodal LLT was 2.4x slower at
+  // 2,016 unknowns; DELAM_BENCH_SUPERNODAL=1 selects it (for an optimized BLAS).
+  const char* supernodal_env = std::getenv("DELAM_BENCH_SUPERNODAL");
+  const bool supernodal = supernodal_env && std::string(supernodal_env) == "1";
+  Eigen::CholmodDecomposition<SpMat> llt;
+  llt.setMode(supernodal ? Eigen::CholmodSupernodalLLt : Eigen::CholmodSimplicialLLt);
+  fmt::print("factorization: CHOLMOD {} LLT\n", supernodal ? "supernodal" : "simplicial");
   Eigen::CholmodSimplicialLDLT<SpMat> ldlt;
   bool analysed = false, indefinite = false;
   auto factorize = [&](const SpMat& j, double c) {
@@ -186,12 +282,48 @@ int main(int argc, char** argv) {
   Eigen::VectorXd step(dim), residual(dim);
   SpMat j_start;  // the Jacobian at x_n, kept over rejected attempts of the same step
   bool j_start_current = false;
+  // krylov: the preconditioner's Jacobian and shift, kept over steps
+  SpMat j_p;
+  double c_p = 0;
+  ImplicitOperator op;
+  op.size = dim;
+  SoA xp, fp;
+  xp.resize(n), fp.resize(n);
+  Eigen::ConjugateGradient<ImplicitOperator, Eigen::Lower | Eigen::Upper, CholmodPreconditioner> cg;
+  cg.setTolerance(kCgTolerance);
+  cg.setMaxIterations(kMaxCg);
+  SpMat j;
   while (true) {
     const double c = mass / (h * h) + gamma / h;
     for (Eigen::Index k = 0; k < dim; ++k) step(k) = h * coord(v, static_cast<std::size_t>(k));
-    if (!j_start_current) j_start = jacobian(x), j_start_current = true;
-    SpMat j = j_start;
-    factorize(j, c);
+    if (krylov) {
+      if (c_p == 0) {
+        j_p = jacobian(x), factorize(j_p, c), c_p = c;
+      } else if (c > 2 * c_p || c < 0.5 * c_p) {
+        factorize(j_p, c), c_p = c, ++n_refactor;
+      }
+    } else {
+      if (!j_start_current) j_start = jacobian(x), j_start_current = true;
+      j = j_start;
+      factorize(j, c);
+    }
+    // y = c v - J(xt) v by a forward difference about xt, whose forces are ft
+    op.apply = [&](const Eigen::VectorXd& u, Eigen::VectorXd& y) {
+      ++n_matvec;
+      const double umax = u.cwiseAbs().maxCoeff();
+      if (!(umax > 0)) {
+        y.setZero();
+        return;
+      }
+      const double e = kFd / umax;
+      xp = xt;
+      for (Eigen::Index k = 0; k < dim; ++k) coord(xp, static_cast<std::size_t>(k)) += e * u(k);
+      forces(xp, fp);
+      for (Eigen::Index k = 0; k < dim; ++k) {
+        const auto kk = static_cast<std::size_t>(k);
+        y(k) = c * u(k) - (coord(fp, kk) - coord(ft, kk)) / e;
+      }
+    };
     bool converged = false;
     int it = 0;
     for (; it < kMaxNewton; ++it) {
@@ -208,8 +340,27 @@ int main(int argc, char** argv) {
         const auto kk = static_cast<std::size_t>(k);
         residual(k) = coord(ft, kk) + (mass / h) * coord(v, kk) - c * step(k);
       }
-      const Eigen::VectorXd d =
-          indefinite ? Eigen::VectorXd(ldlt.solve(residual)) : Eigen::VectorXd(llt.solve(residual));
+      Eigen::VectorXd d;
+      if (!krylov) {
+        d = indefinite ? Eigen::VectorXd(ldlt.solve(residual))
+                       : Eigen::VectorXd(llt.solve(residual));
+      } else {
+        bool solved = false;
+        for (int attempt = 0; attempt < 2 && !solved; ++attempt) {
+          if (attempt == 1) j_p = jacobian(xt), factorize(j_p, c), c_p = c, ++n_refresh;
+          if (indefinite) {
+            d = ldlt.solve(residual);
+            solved = true;
+          } else {
+            cg.compute(op);
+            cg.preconditioner().llt = &llt;
+            d = cg.solve(residual);
+            n_cg += cg.iterations();
+            solved = cg.info() == Eigen::Success;
+          }
+        }
+        if (!solved) break;
+      }
       step += d;
       ++n_newton;
       if (d.cwiseAbs().maxCoeff() < kNewtonTol) {
@@ -246,9 +397,12 @@ int main(int argc, char** argv) {
     if (accepted % 10 == 0 || chunk_move < handover)
       fmt::print(
           "step {} t {:.2f} ps ({:.0f} dt) h {:.1f} dt, {} Newton, max move {:.3g} A, "
-          "error {:.3g} A, chunk move {:.3g} A, {:.1f} s\n",
-          accepted, t, t / dt, h / dt, it + 1, dmax, err, chunk_move, seconds_since(t_start));
+          "error {:.3g} A, chunk move {:.3g} A, {} force evaluations ({} in Jacobians), {} "
+          "factorizations, {:.1f} s\n",
+          accepted, t, t / dt, h / dt, it + 1, dmax, err, chunk_move, n_force, n_force_jacobian,
+          n_factor, seconds_since(t_start));
     if (chunk_move < handover) {
+      if (krylov) j = j_p;
       SpMat jt = j.transpose();
       asymmetry = (j - jt).norm() / j.norm();
       break;
@@ -267,14 +421,17 @@ int main(int argc, char** argv) {
       "\"rejected_newton\": {}, \"rejected_error\": {}, \"newton_iterations\": {}, "
       "\"jacobians\": {}, \"factorizations\": {}, \"indefinite\": {}, \"force_evaluations\": {}, "
       "\"force_s\": {:.3f}, \"factor_s\": {:.3f}, \"cholmod_factorize_s\": {:.3f}, "
-      "\"jacobian_asymmetry\": {:.3g}}}, "
+      "\"jacobian_asymmetry\": {:.3g}, \"mode\": \"{}\", \"jacobian_force_evaluations\": {}, "
+      "\"matvecs\": {}, \"cg_iterations\": {}, \"preconditioner_refreshes\": {}, "
+      "\"preconditioner_refactorizations\": {}}}, "
       "\"damped_tail\": {{\"steps\": {}, \"criterion_met\": {}, \"wall_s\": {:.3f}}}, "
       "\"energy_eV\": {{\"potential\": {:.12g}, \"bond\": {:.12g}, \"improper\": {:.12g}, "
       "\"adhesion\": {:.12g}}}, \"total_wall_s\": {:.3f}}}\n",
       t_implicit, t, t / dt, accepted, rejected_newton, rejected_error, n_newton, n_jacobian,
-      n_factor, n_indefinite, n_force, t_force, t_factor, t_cholmod, asymmetry, tail.steps,
-      tail.criterion_met, seconds_since(t_tail), tail.energy.potential(), tail.energy.bond,
-      tail.energy.improper, tail.energy.adhesion, seconds_since(t_start));
+      n_factor, n_indefinite, n_force, t_force, t_factor, t_cholmod, asymmetry, mode,
+      n_force_jacobian, n_matvec, n_cg, n_refresh, n_refactor, tail.steps, tail.criterion_met,
+      seconds_since(t_tail), tail.energy.potential(), tail.energy.bond, tail.energy.improper,
+      tail.energy.adhesion, seconds_since(t_start));
   if (argc > 5) {
     std::FILE* out = std::fopen(argv[5], "w");
     if (!out) return 1;
