@@ -26,8 +26,8 @@
 //   gradients with matrix-free products, J v = (F(x + e v) - F(x)) / e (one force evaluation
 //   each, e |v|_inf = FD). The preconditioner is a CHOLMOD factorization of c_P I - J_P, kept
 //   over steps: refactorized (same J_P) when c leaves [c_P / 2, 2 c_P], and J_P recomputed at the
-//   iterate when PCG does not reach its tolerance in KRYLOV_MAX_CG iterations (or c_P I - J_P is
-//   indefinite, where PCG does not apply: that iteration is solved directly by LDLT).
+//   iterate when PCG does not reach its tolerance (1e-3) in kMaxCg = 40 iterations (or c_P I - J_P
+//   is indefinite, where PCG does not apply: that iteration is solved directly by LDLT).
 // DELAM_BENCH_SUPERNODAL=1 in the environment: CHOLMOD's supernodal LLT instead of the simplicial
 // one (worth it only with an optimized BLAS, e.g. LD_LIBRARY_PATH=.../openblas-pthread).
 #include <fmt/format.h>
