@@ -19,8 +19,8 @@
 // criterion chunk, would move no particle more than HANDOVER_A; the damped protocol then runs
 // from that state (positions and velocities) until its own criterion holds.
 //
-// usage: delam_bench_implicit_feasibility SCENARIO.toml ERROR_A HANDOVER_A full|modified|krylov
-//                                         [POSITIONS_OUT]
+// usage: delam_bench_implicit_feasibility SCENARIO.toml ERROR_A HANDOVER_A
+//                                         full|modified|krylov|krylov-ic [POSITIONS_OUT]
 //   full: a fresh Jacobian at every Newton iterate; modified: one Jacobian per step, at x_n;
 //   krylov: inexact Newton-Krylov. (c I - J(x)) d = R is solved by preconditioned conjugate
 //   gradients with matrix-free products, J v = (F(x + e v) - F(x)) / e (one force evaluation
@@ -28,6 +28,8 @@
 //   over steps: refactorized (same J_P) when c leaves [c_P / 2, 2 c_P], and J_P recomputed at the
 //   iterate when PCG does not reach its tolerance (1e-3) in kMaxCg = 40 iterations (or c_P I - J_P
 //   is indefinite, where PCG does not apply: that iteration is solved directly by LDLT).
+//   krylov-ic: the same with Eigen's IncompleteCholesky (zero-fill-in beyond its default, AMD
+//   ordering, diagonal shift where needed) of c_P I - J_P in place of the CHOLMOD factorization.
 // DELAM_BENCH_SUPERNODAL=1 in the environment: CHOLMOD's supernodal LLT instead of the simplicial
 // one (worth it only with an optimized BLAS, e.g. LD_LIBRARY_PATH=.../openblas-pthread).
 #include <fmt/format.h>
@@ -95,27 +97,28 @@ struct generic_product_impl<ImplicitOperator, Rhs, SparseShape, DenseShape, Gemv
 };
 }  // namespace Eigen::internal
 
-/// The kept factorization of c_P I - J_P as a preconditioner of ConjugateGradient.
-struct CholmodPreconditioner {
-  const Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>>* llt = nullptr;
-  CholmodPreconditioner() = default;
+/// The kept (complete or incomplete) factorization of c_P I - J_P as a preconditioner of
+/// ConjugateGradient: apply(b) returns P^-1 b, vectors of 3N.
+struct KeptPreconditioner {
+  std::function<Eigen::VectorXd(const Eigen::VectorXd&)> apply;
+  KeptPreconditioner() = default;
   template <typename M>
-  explicit CholmodPreconditioner(const M&) {}
+  explicit KeptPreconditioner(const M&) {}
   template <typename M>
-  CholmodPreconditioner& analyzePattern(const M&) {
+  KeptPreconditioner& analyzePattern(const M&) {
     return *this;
   }
   template <typename M>
-  CholmodPreconditioner& factorize(const M&) {
+  KeptPreconditioner& factorize(const M&) {
     return *this;
   }
   template <typename M>
-  CholmodPreconditioner& compute(const M&) {
+  KeptPreconditioner& compute(const M&) {
     return *this;
   }
   template <typename Rhs>
   Eigen::VectorXd solve(const Rhs& b) const {
-    return llt->solve(Eigen::VectorXd(b));
+    return apply(Eigen::VectorXd(b));
   }
   Eigen::ComputationInfo info() const { return Eigen::Success; }
 };
@@ -183,19 +186,21 @@ double& coord(SoA& s, std::size_t k) {
 int main(int argc, char** argv) {
   if (argc < 5) {
     std::fprintf(stderr,
-                 "usage: %s SCENARIO.toml ERROR_A HANDOVER_A full|modified|krylov "
+                 "usage: %s SCENARIO.toml ERROR_A HANDOVER_A full|modified|krylov|krylov-ic "
                  "[POSITIONS_OUT]\n",
                  argv[0]);
     return 2;
   }
   const std::string mode = argv[4];
-  if (mode != "full" && mode != "modified" && mode != "krylov") {
-    std::fprintf(stderr, "%s: unknown mode '%s' (full|modified|krylov)\n", argv[0], argv[4]);
+  if (mode != "full" && mode != "modified" && mode != "krylov" && mode != "krylov-ic") {
+    std::fprintf(stderr, "%s: unknown mode '%s' (full|modified|krylov|krylov-ic)\n", argv[0],
+                 argv[4]);
     return 2;
   }
   const scenario::Scenario s = scenario::read_scenario(argv[1]);
   const double error_tol = std::stod(argv[2]), handover = std::stod(argv[3]);
-  const bool full_newton = mode == "full", krylov = mode == "krylov";
+  const bool full_newton = mode == "full", incomplete = mode == "krylov-ic";
+  const bool krylov = mode == "krylov" || incomplete;
   constexpr int kMaxNewton = 12;
   constexpr double kNewtonTol = 1e-5;    // A, largest Newton correction of a converged step
   constexpr double kFd = 1e-5;           // A, finite-difference displacement
@@ -263,12 +268,24 @@ int main(int argc, char** argv) {
   llt.setMode(supernodal ? Eigen::CholmodSupernodalLLt : Eigen::CholmodSimplicialLLt);
   fmt::print("factorization: CHOLMOD {} LLT\n", supernodal ? "supernodal" : "simplicial");
   Eigen::CholmodSimplicialLDLT<SpMat> ldlt;
+  // krylov-ic: incomplete Cholesky (Eigen's, AMD ordering; it shifts the diagonal until the
+  // factorization exists, so the preconditioner is always positive definite)
+  Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::AMDOrdering<int>> ic;
   bool analysed = false, indefinite = false;
   auto factorize = [&](const SpMat& j, double c) {
     const auto t0 = Clock::now();
     SpMat jt = j.transpose();
     SpMat a = c * identity - 0.5 * (j + jt);
     a.makeCompressed();
+    if (incomplete) {
+      const auto t1 = Clock::now();
+      ic.compute(a);
+      t_cholmod += seconds_since(t1);
+      indefinite = false;
+      ++n_factor;
+      t_factor += seconds_since(t0);
+      return;
+    }
     if (!analysed) llt.analyzePattern(a), ldlt.analyzePattern(a), analysed = true;
     const auto t1 = Clock::now();
     llt.factorize(a);
@@ -289,7 +306,7 @@ int main(int argc, char** argv) {
   op.size = dim;
   SoA xp, fp;
   xp.resize(n), fp.resize(n);
-  Eigen::ConjugateGradient<ImplicitOperator, Eigen::Lower | Eigen::Upper, CholmodPreconditioner> cg;
+  Eigen::ConjugateGradient<ImplicitOperator, Eigen::Lower | Eigen::Upper, KeptPreconditioner> cg;
   cg.setTolerance(kCgTolerance);
   cg.setMaxIterations(kMaxCg);
   SpMat j;
@@ -353,7 +370,14 @@ int main(int argc, char** argv) {
             solved = true;
           } else {
             cg.compute(op);
-            cg.preconditioner().llt = &llt;
+            if (incomplete)
+              cg.preconditioner().apply = [&](const Eigen::VectorXd& b) {
+                return Eigen::VectorXd(ic.solve(b));
+              };
+            else
+              cg.preconditioner().apply = [&](const Eigen::VectorXd& b) {
+                return Eigen::VectorXd(llt.solve(b));
+              };
             d = cg.solve(residual);
             n_cg += cg.iterations();
             solved = cg.info() == Eigen::Success;
