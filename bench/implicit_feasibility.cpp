@@ -309,9 +309,37 @@ int main(int argc, char** argv) {
   Eigen::ConjugateGradient<ImplicitOperator, Eigen::Lower | Eigen::Upper, KeptPreconditioner> cg;
   cg.setTolerance(kCgTolerance);
   cg.setMaxIterations(kMaxCg);
+  double shift = 0;  // c of the step being solved
+  // y = shift v - J(xt) v by a forward difference about xt, whose forces are ft
+  op.apply = [&](const Eigen::VectorXd& u, Eigen::VectorXd& y) {
+    ++n_matvec;
+    const double umax = u.cwiseAbs().maxCoeff();
+    if (!(umax > 0)) {
+      y.setZero();
+      return;
+    }
+    const double e = kFd / umax;
+    xp = xt;
+    for (Eigen::Index k = 0; k < dim; ++k) coord(xp, static_cast<std::size_t>(k)) += e * u(k);
+    forces(xp, fp);
+    for (Eigen::Index k = 0; k < dim; ++k) {
+      const auto kk = static_cast<std::size_t>(k);
+      y(k) = shift * u(k) - (coord(fp, kk) - coord(ft, kk)) / e;
+    }
+  };
+  cg.compute(op);  // keeps a reference to op; nothing is computed for a matrix-free operator
+  if (incomplete)
+    cg.preconditioner().apply = [&](const Eigen::VectorXd& b) {
+      return Eigen::VectorXd(ic.solve(b));
+    };
+  else
+    cg.preconditioner().apply = [&](const Eigen::VectorXd& b) {
+      return Eigen::VectorXd(llt.solve(b));
+    };
   SpMat j;
   while (true) {
     const double c = mass / (h * h) + gamma / h;
+    shift = c;
     for (Eigen::Index k = 0; k < dim; ++k) step(k) = h * coord(v, static_cast<std::size_t>(k));
     if (krylov) {
       if (c_p == 0) {
@@ -324,23 +352,6 @@ int main(int argc, char** argv) {
       j = j_start;
       factorize(j, c);
     }
-    // y = c v - J(xt) v by a forward difference about xt, whose forces are ft
-    op.apply = [&](const Eigen::VectorXd& u, Eigen::VectorXd& y) {
-      ++n_matvec;
-      const double umax = u.cwiseAbs().maxCoeff();
-      if (!(umax > 0)) {
-        y.setZero();
-        return;
-      }
-      const double e = kFd / umax;
-      xp = xt;
-      for (Eigen::Index k = 0; k < dim; ++k) coord(xp, static_cast<std::size_t>(k)) += e * u(k);
-      forces(xp, fp);
-      for (Eigen::Index k = 0; k < dim; ++k) {
-        const auto kk = static_cast<std::size_t>(k);
-        y(k) = c * u(k) - (coord(fp, kk) - coord(ft, kk)) / e;
-      }
-    };
     bool converged = false;
     int it = 0;
     for (; it < kMaxNewton; ++it) {
@@ -369,15 +380,6 @@ int main(int argc, char** argv) {
             d = ldlt.solve(residual);
             solved = true;
           } else {
-            cg.compute(op);
-            if (incomplete)
-              cg.preconditioner().apply = [&](const Eigen::VectorXd& b) {
-                return Eigen::VectorXd(ic.solve(b));
-              };
-            else
-              cg.preconditioner().apply = [&](const Eigen::VectorXd& b) {
-                return Eigen::VectorXd(llt.solve(b));
-              };
             d = cg.solve(residual);
             n_cg += cg.iterations();
             solved = cg.info() == Eigen::Success;
