@@ -26,12 +26,19 @@ def main():
     if len(sys.argv) not in (4, 5):
         sys.exit(__doc__)
     record, out = sys.argv[1], sys.argv[3]
-    n = int(sys.argv[2])
+    try:
+        n = int(sys.argv[2])
+        want = int(sys.argv[4]) if len(sys.argv) == 5 else -1
+    except ValueError as e:
+        sys.exit(f"{sys.argv[0]}: N and FRAME must be integers ({e})")
+    if n <= 0:
+        sys.exit(f"{sys.argv[0]}: N = {n}: must be positive")
+    if not os.path.isfile(record):
+        sys.exit(f"{record}: no such file")
     frame_bytes = 16 + 8 * OBSERVABLES + 24 * n
     frames = os.path.getsize(record) // frame_bytes
     if frames == 0:
         sys.exit(f"{record}: no complete frame of {frame_bytes} bytes (N = {n})")
-    want = int(sys.argv[4]) if len(sys.argv) == 5 else -1
     k = frames + want if want < 0 else want
     if not 0 <= k < frames:
         sys.exit(f"{record}: frame {want} not there ({frames} complete frames)")
