@@ -23,3 +23,21 @@ if(DELAM_NATIVE_ARCH)
 endif()
 find_package(OpenMP REQUIRED)
 target_link_libraries(delam_bench_cpu_peaks PRIVATE OpenMP::OpenMP_CXX)
+
+# Issue 14: the cost of each preconditioner candidate of the implicit step, in force evaluations
+# (CHOLMOD, and hypre's BoomerAMG, which Debian's libhypre-dev ships without a CMake package).
+find_path(DELAM_HYPRE_INCLUDE_DIR HYPRE.h PATH_SUFFIXES hypre)
+find_library(DELAM_HYPRE_LIBRARY HYPRE)
+find_package(MPI COMPONENTS CXX)
+if(DELAM_HYPRE_INCLUDE_DIR AND DELAM_HYPRE_LIBRARY AND MPI_CXX_FOUND)
+  add_executable(delam_bench_preconditioner_costs preconditioner_costs.cpp)
+  target_include_directories(delam_bench_preconditioner_costs SYSTEM PRIVATE
+    ${DELAM_HYPRE_INCLUDE_DIR})
+  target_link_libraries(delam_bench_preconditioner_costs
+    PRIVATE delam::coarse delam::scenario delam_cholmod Eigen3::Eigen fmt::fmt
+            ${DELAM_HYPRE_LIBRARY} MPI::MPI_CXX)
+  delam_set_target_options(delam_bench_preconditioner_costs)
+else()
+  message(STATUS "delam: hypre or MPI not found (libhypre-dev): "
+                 "delam_bench_preconditioner_costs is not built")
+endif()

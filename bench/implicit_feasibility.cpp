@@ -51,6 +51,7 @@
 #include "delam/coarse/protocol.hpp"
 #include "delam/common/units.hpp"
 #include "delam/scenario/scenario.hpp"
+#include "fd_jacobian.hpp"
 
 /// (c I - J) as a matrix-free operator for Eigen's ConjugateGradient (Eigen's documented
 /// "matrix-free solvers" pattern): apply(v, y) sets y = c v - J v, vectors of 3N (A).
@@ -129,56 +130,10 @@ using namespace delam;
 using namespace delam::coarse;
 using Clock = std::chrono::steady_clock;
 using SpMat = Eigen::SparseMatrix<double>;
+using bench::coord;
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-/// Particles in one colour share no term: perturbing all of them at once leaves each force
-/// row depending on at most one of them (greedy distance-2 colouring of the term graph).
-struct Colouring {
-  std::vector<std::vector<int>> partners;  ///< per particle: itself and every term partner
-  std::vector<std::vector<int>> members;   ///< per colour
-};
-
-Colouring colour_terms(const Topology& topo, std::size_t n) {
-  Colouring c;
-  c.partners.assign(n, {});
-  for (std::size_t i = 0; i < n; ++i) c.partners[i].push_back(static_cast<int>(i));
-  auto link = [&](std::initializer_list<int> m) {
-    for (int a : m)
-      for (int b : m)
-        if (a != b) c.partners[static_cast<std::size_t>(a)].push_back(b);
-  };
-  for (const Bond& b : topo.bonds) link({b.i, b.j});
-  for (const Quad& q : topo.quads) link({q.i, q.j, q.k, q.l});
-  for (auto& d : c.partners) {
-    std::sort(d.begin(), d.end());
-    d.erase(std::unique(d.begin(), d.end()), d.end());
-  }
-  std::vector<int> colour(n, -1);
-  for (std::size_t p = 0; p < n; ++p) {
-    std::vector<char> used;
-    for (int i : c.partners[p])
-      for (int q : c.partners[static_cast<std::size_t>(i)]) {
-        const int k = colour[static_cast<std::size_t>(q)];
-        if (k < 0) continue;
-        if (static_cast<std::size_t>(k) >= used.size())
-          used.resize(static_cast<std::size_t>(k) + 1, 0);
-        used[static_cast<std::size_t>(k)] = 1;
-      }
-    std::size_t k = 0;
-    while (k < used.size() && used[k]) ++k;
-    colour[p] = static_cast<int>(k);
-    if (k >= c.members.size()) c.members.resize(k + 1);
-    c.members[k].push_back(static_cast<int>(p));
-  }
-  return c;
-}
-
-double& coord(SoA& s, std::size_t k) {
-  const std::size_t i = k / 3;
-  return k % 3 == 0 ? s.x[i] : k % 3 == 1 ? s.y[i] : s.z[i];
 }
 
 }  // namespace
@@ -202,7 +157,9 @@ int main(int argc, char** argv) {
   const bool full_newton = mode == "full", incomplete = mode == "krylov-ic";
   const bool krylov = mode == "krylov" || incomplete;
   constexpr int kMaxNewton = 12;
-  constexpr double kNewtonTol = 1e-5;    // A, largest Newton correction of a converged step
+  // A, largest Newton correction of a converged step (DELAM_BENCH_NEWTON_TOL overrides it)
+  const char* newton_tol_env = std::getenv("DELAM_BENCH_NEWTON_TOL");
+  const double kNewtonTol = newton_tol_env ? std::stod(newton_tol_env) : 1e-5;
   constexpr double kFd = 1e-5;           // A, finite-difference displacement
   constexpr int kMaxCg = 40;             // PCG iterations before the preconditioner is refreshed
   constexpr double kCgTolerance = 1e-3;  // PCG relative residual (inexact Newton)
@@ -213,7 +170,7 @@ int main(int argc, char** argv) {
   auto ff = make_force_field(sys, 1);
   const double mass = sys.model.mass / metal::ftm2v, gamma = sys.model.damping;
   const double dt = sys.model.timestep;
-  const Colouring col = colour_terms(sys.topology, n);
+  const bench::Colouring col = bench::colour_terms(sys.topology, n);
   fmt::print("{} particles, {} colours ({} force evaluations per Jacobian), m/gamma = {:.4g} ps\n",
              n, col.members.size(), 6 * col.members.size(), mass / gamma);
 
@@ -230,28 +187,7 @@ int main(int argc, char** argv) {
   auto jacobian = [&](const SoA& x0) {
     ++n_jacobian;
     n_force_jacobian += 6 * static_cast<long>(col.members.size());
-    std::vector<Eigen::Triplet<double>> triplets;
-    SoA xp = x0, fp, fm;
-    fp.resize(n), fm.resize(n);
-    for (const auto& group : col.members)
-      for (std::size_t d = 0; d < 3; ++d) {
-        for (int p : group) coord(xp, 3 * static_cast<std::size_t>(p) + d) += kFd;
-        forces(xp, fp);
-        for (int p : group) coord(xp, 3 * static_cast<std::size_t>(p) + d) -= 2 * kFd;
-        forces(xp, fm);
-        for (int p : group) coord(xp, 3 * static_cast<std::size_t>(p) + d) += kFd;
-        for (int p : group)
-          for (int i : col.partners[static_cast<std::size_t>(p)])
-            for (std::size_t a = 0; a < 3; ++a) {
-              const std::size_t row = 3 * static_cast<std::size_t>(i) + a;
-              triplets.emplace_back(static_cast<Eigen::Index>(row),
-                                    static_cast<Eigen::Index>(3 * p + d),
-                                    (coord(fp, row) - coord(fm, row)) * (0.5 / kFd));
-            }
-      }
-    SpMat j(dim, dim);
-    j.setFromTriplets(triplets.begin(), triplets.end());
-    return j;
+    return bench::fd_jacobian(col, x0, kFd, forces);
   };
 
   const auto t_start = Clock::now();
@@ -265,9 +201,18 @@ int main(int argc, char** argv) {
   const char* supernodal_env = std::getenv("DELAM_BENCH_SUPERNODAL");
   const bool supernodal = supernodal_env && std::string(supernodal_env) == "1";
   Eigen::CholmodDecomposition<SpMat> llt;
-  llt.setMode(supernodal ? Eigen::CholmodSupernodalLLt : Eigen::CholmodSimplicialLLt);
-  fmt::print("factorization: CHOLMOD {} LLT\n", supernodal ? "supernodal" : "simplicial");
   Eigen::CholmodSimplicialLDLT<SpMat> ldlt;
+  llt.setMode(supernodal ? Eigen::CholmodSupernodalLLt : Eigen::CholmodSimplicialLLt);
+  // DELAM_BENCH_ORDERING=metis: METIS nested dissection only (CHOLMOD's default tries AMD first
+  // and keeps it here: 5.15 M non-zeros in L against METIS's 4.03 M on two-particles.toml)
+  const char* ordering_env = std::getenv("DELAM_BENCH_ORDERING");
+  const bool metis = ordering_env && std::string(ordering_env) == "metis";
+  if (metis)
+    for (auto* common : {&llt.cholmod(), &ldlt.cholmod()})
+      common->nmethods = 1, common->method[0].ordering = CHOLMOD_METIS;
+  fmt::print("factorization: CHOLMOD {} LLT, {} ordering; Newton tolerance {:g} A\n",
+             supernodal ? "supernodal" : "simplicial", metis ? "METIS" : "CHOLMOD's default",
+             kNewtonTol);
   // krylov-ic: incomplete Cholesky (Eigen's, AMD ordering; it shifts the diagonal until the
   // factorization exists, so the preconditioner is always positive definite)
   Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::AMDOrdering<int>> ic;

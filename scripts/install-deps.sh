@@ -7,7 +7,7 @@ packages=(
   build-essential cmake git pkg-config
   lammps liblammps-dev python3-lammps
   openmpi-bin libopenmpi-dev
-  libeigen3-dev libhdf5-dev libsuitesparse-dev
+  libeigen3-dev libhdf5-dev libsuitesparse-dev libhypre-dev
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libbenchmark-dev libfftw3-dev libnanoflann-dev
   libopencv-dev libopencv-contrib-dev
