@@ -26,6 +26,8 @@ void add_coarse_commands(CLI::App& app) {
     double checkpoint_minutes = 5.0;
     double fire_tolerance = 1e-6;
     std::int64_t trajectory_every = 1;
+    std::string run_dir;
+    std::int64_t frame = -1;
   };
   auto args = std::make_shared<Args>();
 
@@ -104,6 +106,22 @@ void add_coarse_commands(CLI::App& app) {
     const auto s = load_scenario(args->scenario);
     coarse::run_scenario(s, out.empty() ? std::filesystem::path(default_run_dir(s.name)) : out, opt,
                          std::cout);
+  });
+
+  auto* snap = coarse->add_subcommand(
+      "snapshot", "One recorded frame of an unfinished run as a run directory to measure");
+  snap->add_option("RUN", args->run_dir,
+                   "the unfinished run: DIR.partial (or DIR, when only DIR.partial exists)")
+      ->required();
+  snap->add_option("-o,--output", args->out, "output directory (must not exist or be empty)")
+      ->required();
+  snap->add_option("--frame", args->frame,
+                   "0 = the first recorded frame, -1 = the last complete one (default; "
+                   "negative counts back)");
+  snap->callback([args] {
+    const auto out =
+        normalize_output_path(args->out, OutputKind::new_directory, {{"RUN", args->run_dir}});
+    coarse::snapshot_run(args->run_dir, out, args->frame, std::cout);
   });
 
   auto* exp = coarse->add_subcommand("export-lammps",

@@ -349,6 +349,92 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
   print_run_end(report, s, dir, res, state, manifest.message, fire_tolerance);
 }
 
+void snapshot_run(const fs::path& run_arg, const fs::path& out, std::int64_t frame,
+                  std::ostream& report) {
+  std::error_code ec;
+  fs::path run = run_arg;
+  if (!fs::exists(run / "run.json", ec) &&
+      fs::exists(fs::path(run.string() + ".partial") / "run.json", ec))
+    run = fs::path(run.string() + ".partial");
+  const RunManifest m = read_run_manifest(run);
+  const std::string manifest = (run / "run.json").string();
+  if (m.model != "coarse")
+    throw InputError(manifest, 0, "model", m.model,
+                     "not a native coarse run (delam coarse run): it has no trajectory record");
+  if (m.status != "running" && m.status != "failed")
+    throw InputError(manifest, 0, "status", m.status,
+                     m.status == "complete"
+                         ? fmt::format("the run is complete: measure its final state with "
+                                       "`delam measure {}`",
+                                       run.string())
+                         : "only an unfinished run (running, failed) has a trajectory record");
+  const fs::path scenario_file = run / m.scenario;
+  const scenario::Scenario s = scenario::read_scenario(scenario_file);
+  System sys = build_flat_sheet(s);
+  const fs::path record = run / "trajectory.record";
+  if (!fs::exists(record, ec))
+    throw Error(
+        fmt::format("{}: no trajectory record (the run was started with "
+                    "--trajectory-every 0, or has recorded nothing yet)",
+                    record.string()));
+  StagedDirectory staged(out, ExistingOutput::refuse);
+  const std::size_t n = sys.state.x.size();
+  // The record has no header: it must be this scenario's. Its first frame is the flat start
+  // (when the run recorded it), and the checkpoint names the scenario and how much of the
+  // record it covers, in whole frames.
+  const RecordFrame first = read_record_frame(record, n, sys.model.timestep, 0);
+  if (first.step == 0 && first.positions != sys.state.x)
+    throw Error(
+        fmt::format("{}: its first frame is not the flat start of {}: the record does not "
+                    "fit the run's scenario",
+                    record.string(), scenario_file.string()));
+  std::optional<Checkpoint> ck;
+  if (fs::exists(run / "checkpoint.bin", ec)) {
+    ck = read_checkpoint(run / "checkpoint.bin");
+    if (ck->scenario_hash != s.source_hash || ck->x.size() != n ||
+        ck->trajectory_bytes % record_frame_bytes(n) != 0)
+      throw Error(fmt::format(
+          "{}: the run's checkpoint is of another scenario or sheet ({} particles, {} bytes of "
+          "record) than {} ({} particles): the record does not fit the run's scenario",
+          record.string(), ck->x.size(), ck->trajectory_bytes, scenario_file.string(), n));
+  }
+  const RecordFrame f = read_record_frame(record, n, sys.model.timestep, frame);
+  sys.state.x = f.positions;
+  sys.step = f.step;
+  // The record keeps no velocities; the checkpoint has them for its own step.
+  const bool velocities = ck && ck->step == f.step && ck->x == f.positions;
+  if (velocities) sys.state.v = ck->v;
+  const StateReport state = report_state(sys);
+  const std::string velocity_note =
+      velocities ? fmt::format("velocities from the checkpoint at step {}", ck->step)
+                 : fmt::format(
+                       "no velocities ({}): forces without the damping force, stress "
+                       "without the kinetic term",
+                       ck ? fmt::format("the checkpoint is at step {}", ck->step)
+                          : std::string("no checkpoint"));
+  write_file_atomically(staged.path() / "final.dump", format_state_dump(sys, state));
+  write_file_atomically(staged.path() / "scenario.toml", s.text);
+  RunManifest snapshot;
+  snapshot.model = "coarse";
+  snapshot.status = "snapshot";
+  snapshot.message = fmt::format(
+      "frame {} of {} (step {}, t {:g} ps) of the unfinished run {} (status \"{}\"): not the "
+      "protocol's final state; max displacement {:.3g} A in the chunk before it (tolerance {:g}); "
+      "{}",
+      f.index, f.frames, f.step, f.time_ps, fs::absolute(run).string(), m.status,
+      f.max_displacement_A, s.coarse.displacement_tolerance, velocity_note);
+  snapshot.outputs = {{"final_dump", "final.dump"}};
+  write_run_manifest(staged.path(), snapshot);
+  staged.commit();
+  fmt::print(report,
+             "{}: frame {} of {} (step {}, t {:g} ps): potential {:.10g} eV, max |F| {:.3g} eV/A, "
+             "max displacement {:.3g} A per {} steps (tolerance {:g}); {}\n"
+             "snapshot written to {}; measure it with: delam measure {}\n",
+             record.string(), f.index, f.frames, f.step, f.time_ps, f.potential_eV,
+             f.max_force_eV_per_A, f.max_displacement_A, s.coarse.snapshot_interval,
+             s.coarse.displacement_tolerance, velocity_note, out.string(), out.string());
+}
+
 void export_lammps(const scenario::Scenario& s, const fs::path& dir, std::ostream& report) {
   check_timestep_stability(s);
   StagedDirectory staged(dir, ExistingOutput::refuse);

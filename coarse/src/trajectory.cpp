@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 
@@ -42,6 +44,60 @@ const char* unit_of(int k) {
 
 }  // namespace
 
+std::int64_t record_frame_bytes(std::size_t particles) {
+  return static_cast<std::int64_t>(sizeof(std::int64_t) + sizeof(double) +
+                                   kObservableCount * sizeof(double) + particles * sizeof(Vec3));
+}
+
+RecordFrame read_record_frame(const fs::path& file, std::size_t particles, double timestep_ps,
+                              std::int64_t index) {
+  std::error_code ec;
+  const auto size = fs::file_size(file, ec);
+  if (ec)
+    throw Error(
+        fmt::format("{}: cannot read the trajectory record: {}", file.string(), ec.message()));
+  const std::int64_t frame_bytes = record_frame_bytes(particles);
+  RecordFrame out;
+  out.frames = static_cast<std::int64_t>(size) / frame_bytes;
+  if (out.frames == 0)
+    throw Error(fmt::format("{}: no complete frame ({} bytes; one frame of {} particles is {})",
+                            file.string(), size, particles, frame_bytes));
+  out.index = index < 0 ? out.frames + index : index;
+  if (out.index < 0 || out.index >= out.frames)
+    throw Error(fmt::format("{}: frame {} not there ({} complete frames: 0..{}, or -1..-{})",
+                            file.string(), index, out.frames, out.frames - 1, out.frames));
+  std::ifstream in(file, std::ios::binary);
+  double obs[kObservableCount];
+  out.positions.resize(particles);
+  std::int64_t last = 0;
+  for (std::int64_t k = 0; k <= out.index; ++k) {
+    in.seekg(static_cast<std::streamoff>(k * frame_bytes));
+    in.read(reinterpret_cast<char*>(&out.step), sizeof out.step);
+    in.read(reinterpret_cast<char*>(&out.time_ps), sizeof out.time_ps);
+    const double expected = static_cast<double>(out.step) * timestep_ps;
+    if (!in || out.step < last ||
+        !(std::abs(out.time_ps - expected) <= 1e-12 * std::max(1.0, std::abs(expected))))
+      throw Error(fmt::format(
+          "{}: frame {} (step {}, t {} ps) does not fit a record of {} particles at dt = {} ps: "
+          "not this run's record, or another layout",
+          file.string(), k, out.step, out.time_ps, particles, timestep_ps));
+    last = out.step;
+  }
+  in.read(reinterpret_cast<char*>(obs), sizeof obs);
+  in.read(reinterpret_cast<char*>(out.positions.data()),
+          static_cast<std::streamsize>(particles * sizeof(Vec3)));
+  if (!in) throw Error(fmt::format("{}: frame {} could not be read", file.string(), out.index));
+  const int terms = static_cast<int>(kTerms.size());
+  out.potential_eV = obs[terms];
+  out.max_force_eV_per_A = obs[terms + 1];
+  out.max_displacement_A = obs[terms + 2];
+  for (const Vec3& p : out.positions)
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      throw Error(fmt::format("{}: frame {} (step {}) has a non-finite position", file.string(),
+                              out.index, out.step));
+  return out;
+}
+
 TrajectoryRecorder::TrajectoryRecorder(fs::path file, std::size_t particles,
                                        std::int64_t keep_bytes)
     : file_(std::move(file)), n_(particles) {
@@ -49,8 +105,7 @@ TrajectoryRecorder::TrajectoryRecorder(fs::path file, std::size_t particles,
   if (keep_bytes > 0) {
     // The checkpoint says how much of the record it covers: that much must be there, in whole
     // frames (step, time, observables, positions), or the trajectory before it is lost.
-    const auto frame_bytes = static_cast<std::int64_t>(
-        2 * sizeof(double) + kObservableCount * sizeof(double) + particles * sizeof(Vec3));
+    const std::int64_t frame_bytes = record_frame_bytes(particles);
     const auto size = fs::exists(file_, ec) ? static_cast<std::int64_t>(fs::file_size(file_, ec))
                                             : std::int64_t{-1};
     if (size < 0)

@@ -475,6 +475,8 @@ RunDirectory read_run_directory(const fs::path& run, const LoadOptions& opt) {
         "INCOMPLETE RUN: run.json status \"{}\" ({}); measured because of --allow-incomplete",
         m.status, why));
   }
+  if (m.status == "snapshot")  // measured as it is, and said to be what it is
+    out.notes.push_back(fmt::format("SNAPSHOT OF AN UNFINISHED RUN: {}", m.message));
   const fs::path sfile =
       opt.scenario.empty() ? confined_run_path(run, "scenario", m.scenario) : opt.scenario;
   out.scenario = scenario::read_scenario(sfile);

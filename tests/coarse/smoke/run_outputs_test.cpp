@@ -1,5 +1,6 @@
 // delam coarse run end to end: H5MD that h5py and MDAnalysis read (open and in-plane periodic),
-// resume after kill -9 to the very same final state, and the --resume error paths.
+// resume after kill -9 to the very same final state, the --resume error paths, and
+// `delam coarse snapshot` of a killed run (the state at its step, measurable, its refusals).
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -7,10 +8,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <thread>
 
 #include "support.hpp"
@@ -144,6 +147,117 @@ TEST(CoarseRunOutputs, ResumeRefusesNothingToResumeAndCorruptedCheckpoints) {
   EXPECT_EQ(r.result.exit_code, 1);
   EXPECT_NE(r.output.find("differs from the scenario of the interrupted run"), std::string::npos)
       << r.output;
+}
+
+/// The tokens of every atom line of a LAMMPS text dump, without the columns named in `skip`.
+std::vector<std::string> dump_atom_tokens(const fs::path& dump,
+                                          const std::vector<std::string>& skip) {
+  std::istringstream in(read_text(dump));
+  std::string line;
+  while (std::getline(in, line) && line.rfind("ITEM: ATOMS", 0) != 0) {
+  }
+  std::istringstream header(line.substr(11));
+  std::vector<bool> keep;
+  for (std::string c; header >> c;)
+    keep.push_back(std::find(skip.begin(), skip.end(), c) == skip.end());
+  std::vector<std::string> out;
+  while (std::getline(in, line)) {
+    std::istringstream row(line);
+    std::size_t k = 0;
+    for (std::string t; row >> t; ++k)
+      if (k < keep.size() && keep[k]) out.push_back(t);
+  }
+  return out;
+}
+
+TEST(CoarseRunOutputs, SnapshotOfAKilledRunIsItsStateAtThatStepAndIsMeasuredAsASnapshot) {
+  TempDir dir("delam-smoke-snapshot");
+  const fs::path out = dir / "killed", partial = dir / "killed.partial", snap = dir / "snap";
+  const pid_t pid = spawn_quietly({DELAM_BINARY, "coarse", "run", kSmoke, "--steps", "60000",
+                                   "--checkpoint-steps", "10000", "-q", "-o", out.string()});
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!fs::exists(partial / "checkpoint.bin") && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(fs::exists(partial / "checkpoint.bin"));
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before it could be killed";
+
+  // DIR names DIR.partial when only that exists; the last complete frame by default.
+  CommandOutput r = run_delam({"coarse", "snapshot", out.string(), "-o", snap.string()});
+  ASSERT_TRUE(r.result.ok()) << r.output;
+  const auto message = [](const fs::path& d) {
+    std::ifstream in(d / "run.json");
+    const nlohmann::json m = nlohmann::json::parse(in);
+    EXPECT_EQ(m["status"], "snapshot");
+    return m["message"].get<std::string>();
+  };
+  EXPECT_NE(message(snap).find("not the protocol's final state"), std::string::npos);
+  r = run_delam({"measure", snap.string(), "-o", (dir / "measured").string()});
+  ASSERT_TRUE(r.result.ok()) << r.output;
+  EXPECT_NE(r.output.find("SNAPSHOT OF AN UNFINISHED RUN"), std::string::npos) << r.output;
+
+  // The frame at the checkpoint's step (one frame per 10,000-step chunk, the first at step 0)
+  // has the checkpoint's velocities: every column is what a run stopped at that step writes.
+  const std::string m0 = message(snap), key = "checkpoint is at step ";
+  const std::string key2 = "checkpoint at step ";
+  const auto at =
+      m0.find(key) != std::string::npos ? m0.find(key) + key.size() : m0.find(key2) + key2.size();
+  const std::int64_t checkpoint_step = std::stoll(m0.substr(at));
+  ASSERT_EQ(checkpoint_step % 10000, 0) << m0;
+  const fs::path at_checkpoint = dir / "snap-checkpoint";
+  r = run_delam({"coarse", "snapshot", partial.string(), "-o", at_checkpoint.string(), "--frame",
+                 std::to_string(checkpoint_step / 10000)});
+  ASSERT_TRUE(r.result.ok()) << r.output;
+  EXPECT_NE(message(at_checkpoint).find("velocities from the checkpoint"), std::string::npos);
+  const fs::path whole = dir / "whole";
+  r = run_delam({"coarse", "run", kSmoke, "--steps", std::to_string(checkpoint_step), "-q", "-o",
+                 whole.string()});
+  ASSERT_TRUE(r.result.ok()) << r.output;
+  EXPECT_EQ(read_text(at_checkpoint / "final.dump"), read_text(whole / "final.dump"));
+  // Any other frame: the positions and per-particle energies are still exact.
+  const std::vector<std::string> velocity_dependent{"fx",  "fy",  "fz",  "sxx", "syy",
+                                                    "szz", "sxy", "sxz", "syz"};
+  r = run_delam({"coarse", "snapshot", partial.string(), "-o", (dir / "snap-first").string(),
+                 "--frame", "1"});
+  ASSERT_TRUE(r.result.ok()) << r.output;
+  const fs::path stopped = dir / "stopped-10000";
+  r = run_delam({"coarse", "run", kSmoke, "--steps", "10000", "-q", "-o", stopped.string()});
+  ASSERT_TRUE(r.result.ok()) << r.output;
+  const auto got = dump_atom_tokens(dir / "snap-first" / "final.dump", velocity_dependent);
+  EXPECT_EQ(got.size(), 672u * 6u);
+  EXPECT_EQ(got, dump_atom_tokens(stopped / "final.dump", velocity_dependent));
+
+  // Refused, with one line and nothing written: an existing output, a complete run, a frame
+  // that is not there, and a record that does not fit the run's scenario (another sheet size).
+  const auto refused = [&](std::vector<std::string> args, const std::string& why,
+                           const fs::path& not_written) {
+    const CommandOutput e = run_delam(args);
+    EXPECT_EQ(e.result.exit_code, 1) << e.output;
+    EXPECT_NE(e.output.find(why), std::string::npos) << e.output;
+    EXPECT_EQ(e.output.find('\n'), e.output.size() - 1) << "one line: " << e.output;
+    if (!not_written.empty()) {
+      EXPECT_FALSE(fs::exists(not_written)) << not_written;
+    }
+  };
+  refused({"coarse", "snapshot", partial.string(), "-o", snap.string()}, "snap", {});
+  refused({"coarse", "snapshot", whole.string(), "-o", (dir / "s2").string()},
+          "the run is complete", dir / "s2");
+  refused({"coarse", "snapshot", partial.string(), "-o", (dir / "s3").string(), "--frame", "99"},
+          "frame 99 not there", dir / "s3");
+  const fs::path other = dir / "other.partial";
+  fs::create_directories(other);
+  fs::copy_file(partial / "run.json", other / "run.json");
+  fs::copy_file(partial / "trajectory.record", other / "trajectory.record");
+  std::string wider = read_text(kSmoke);
+  wider.replace(wider.find("size_nm = [12.0, 12.0]"), 22, "size_nm = [14.0, 12.0]");
+  write_text(other / "scenario.toml", wider);
+  refused({"coarse", "snapshot", other.string(), "-o", (dir / "s4").string()}, "does not fit",
+          dir / "s4");
+  EXPECT_EQ(read_text(partial / "trajectory.record").size(),
+            read_text(other / "trajectory.record").size())
+      << "the run's own record is left as it was";
 }
 
 }  // namespace

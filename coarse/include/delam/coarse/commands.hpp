@@ -31,6 +31,20 @@ struct RunOptions {
 void run_scenario(const scenario::Scenario& s, const std::filesystem::path& dir,
                   const RunOptions& options, std::ostream& report);
 
+/// `delam coarse snapshot`: frame `frame` (0 = the first, -1 = the last complete one) of the
+/// trajectory record of an unfinished coarse run (`run`: DIR.partial, or DIR when only
+/// DIR.partial exists) as a run directory `out` that `delam measure` reads: final.dump (the
+/// frame's positions, A, with forces, eV/A, per-particle energy, eV, and stress, bar A^3,
+/// evaluated there), scenario.toml and run.json with status "snapshot" and which frame of which
+/// run it is. The record keeps no velocities: they come from the run's checkpoint when it is at
+/// the frame's step (then final.dump is what a run stopped there writes); otherwise they are
+/// zero, i.e. no damping force and no kinetic stress term, and run.json says so. Refuses a
+/// complete run (its final state is what to measure), another model, an existing `out`, and a
+/// record that does not fit the run's scenario (first frame not its flat start, or a checkpoint
+/// of another scenario, particle count or record length).
+void snapshot_run(const std::filesystem::path& run, const std::filesystem::path& out,
+                  std::int64_t frame, std::ostream& report);
+
 /// `delam coarse export-lammps`: the model as a LAMMPS deck in `dir`.
 void export_lammps(const scenario::Scenario& s, const std::filesystem::path& dir,
                    std::ostream& report);

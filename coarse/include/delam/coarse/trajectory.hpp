@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "delam/coarse/model.hpp"
 #include "delam/coarse/protocol.hpp"
@@ -34,6 +35,26 @@ class TrajectoryRecorder {
   std::FILE* out_ = nullptr;
   std::int64_t last_step_ = -1;
 };
+
+/// Bytes of one record frame of N particles: step, time, the observables, N positions.
+std::int64_t record_frame_bytes(std::size_t particles);
+
+/// One frame of a trajectory record, as TrajectoryRecorder::record wrote it.
+struct RecordFrame {
+  std::int64_t index = 0;   ///< 0 = the first frame
+  std::int64_t frames = 0;  ///< complete frames in the record when it was read
+  std::int64_t step = 0;
+  double time_ps = 0;
+  double potential_eV = 0, max_force_eV_per_A = 0, max_displacement_A = 0;
+  std::vector<Vec3> positions;  ///< N, A, unwrapped
+};
+
+/// Frame `index` of the record `file` of a run of N particles with timestep dt (ps): 0 is the
+/// first, -1 the last complete one (negative counts back from it). A last frame still being
+/// written is not counted. Every frame up to the one read must have step >= 0, non-decreasing
+/// steps and time = step x dt, so a record of another N or layout is refused (delam::Error).
+RecordFrame read_record_frame(const std::filesystem::path& file, std::size_t particles,
+                              double timestep_ps, std::int64_t index);
 
 /// Write the H5MD file of a finished run: every recorded frame (positions and observables), then
 /// the final state with its per-particle stress as the last frame.

@@ -18,7 +18,8 @@ struct RunManifest {
   std::string scenario = "scenario.toml";  ///< relative to the run directory
   /// Named outputs relative to the run directory, e.g. "final_dump" -> "final.dump".
   std::map<std::string, std::string> outputs;
-  /// "complete", "generated" (deck not yet run), "running", "failed".
+  /// "complete", "generated" (deck not yet run), "running", "failed", "snapshot" (a frame of an
+  /// unfinished run, `delam coarse snapshot`; message says which).
   std::string status = "complete";
   std::string message;  ///< one line: why it failed, or a note
 };
