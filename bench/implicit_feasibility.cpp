@@ -51,7 +51,7 @@
 #include "delam/coarse/protocol.hpp"
 #include "delam/common/units.hpp"
 #include "delam/scenario/scenario.hpp"
-#include "fd_jacobian.hpp"
+#include "implicit_support.hpp"
 
 /// (c I - J) as a matrix-free operator for Eigen's ConjugateGradient (Eigen's documented
 /// "matrix-free solvers" pattern): apply(v, y) sets y = c v - J v, vectors of 3N (A).
@@ -97,32 +97,6 @@ struct generic_product_impl<ImplicitOperator, Rhs, SparseShape, DenseShape, Gemv
   }
 };
 }  // namespace Eigen::internal
-
-/// The kept (complete or incomplete) factorization of c_P I - J_P as a preconditioner of
-/// ConjugateGradient: apply(b) returns P^-1 b, vectors of 3N.
-struct KeptPreconditioner {
-  std::function<Eigen::VectorXd(const Eigen::VectorXd&)> apply;
-  KeptPreconditioner() = default;
-  template <typename M>
-  explicit KeptPreconditioner(const M&) {}
-  template <typename M>
-  KeptPreconditioner& analyzePattern(const M&) {
-    return *this;
-  }
-  template <typename M>
-  KeptPreconditioner& factorize(const M&) {
-    return *this;
-  }
-  template <typename M>
-  KeptPreconditioner& compute(const M&) {
-    return *this;
-  }
-  template <typename Rhs>
-  Eigen::VectorXd solve(const Rhs& b) const {
-    return apply(Eigen::VectorXd(b));
-  }
-  Eigen::ComputationInfo info() const { return Eigen::Success; }
-};
 
 namespace {
 
@@ -251,7 +225,8 @@ int main(int argc, char** argv) {
   op.size = dim;
   SoA xp, fp;
   xp.resize(n), fp.resize(n);
-  Eigen::ConjugateGradient<ImplicitOperator, Eigen::Lower | Eigen::Upper, KeptPreconditioner> cg;
+  Eigen::ConjugateGradient<ImplicitOperator, Eigen::Lower | Eigen::Upper, bench::KeptPreconditioner>
+      cg;
   cg.setTolerance(kCgTolerance);
   cg.setMaxIterations(kMaxCg);
   double shift = 0;  // c of the step being solved

@@ -43,7 +43,7 @@
 #include "delam/coarse/model.hpp"
 #include "delam/common/units.hpp"
 #include "delam/scenario/scenario.hpp"
-#include "fd_jacobian.hpp"
+#include "implicit_support.hpp"
 
 namespace {
 
@@ -126,31 +126,6 @@ HYPRE_Solver make_amg(double strong_threshold) {
   HYPRE_BoomerAMGSetPrintLevel(amg, 0);
   return amg;
 }
-
-/// A CHOLMOD factorization, owned elsewhere, as the preconditioner of Eigen's ConjugateGradient.
-struct FactorPreconditioner {
-  const Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>>* factor = nullptr;
-  FactorPreconditioner() = default;
-  template <typename M>
-  explicit FactorPreconditioner(const M&) {}
-  template <typename M>
-  FactorPreconditioner& analyzePattern(const M&) {
-    return *this;
-  }
-  template <typename M>
-  FactorPreconditioner& factorize(const M&) {
-    return *this;
-  }
-  template <typename M>
-  FactorPreconditioner& compute(const M&) {
-    return *this;
-  }
-  template <typename Rhs>
-  Eigen::VectorXd solve(const Rhs& b) const {
-    return factor->solve(Eigen::VectorXd(b));
-  }
-  Eigen::ComputationInfo info() const { return Eigen::Success; }
-};
 
 struct PcgResult {
   int iterations = 0;
@@ -331,12 +306,14 @@ int main(int argc, char** argv) {
       flat_llt.setMode(Eigen::CholmodSimplicialLLt);
       flat_llt.compute(a_flat);
       Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper,
-                               FactorPreconditioner>
+                               bench::KeptPreconditioner>
           cg;
       cg.setTolerance(1e-3);
       cg.setMaxIterations(5000);
       cg.compute(a);
-      cg.preconditioner().factor = &flat_llt;
+      cg.preconditioner().apply = [&](const Eigen::VectorXd& v) {
+        return Eigen::VectorXd(flat_llt.solve(v));
+      };
       const Eigen::VectorXd xf = cg.solve(b);
       out += fmt::format(
           ", \"flat_sheet_factor\": {{\"spd\": {}, \"pcg_iterations\": {}, "

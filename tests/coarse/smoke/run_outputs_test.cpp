@@ -87,6 +87,24 @@ TEST(CoarseRunOutputs, H5mdOpensInH5pyAndMdanalysisForOpenAndPeriodicSheets) {
   }
 }
 
+/// Starts `argv` (a coarse run writing `partial`) and kills it with SIGKILL once its first
+/// checkpoint exists: true when it was killed there (not ended by itself, not timed out).
+::testing::AssertionResult killed_after_first_checkpoint(const std::vector<std::string>& argv,
+                                                         const fs::path& partial) {
+  const pid_t pid = spawn_quietly(argv);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!fs::exists(partial / "checkpoint.bin") && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const bool checkpointed = fs::exists(partial / "checkpoint.bin");
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  if (!checkpointed) return ::testing::AssertionFailure() << "no checkpoint within 120 s";
+  if (!WIFSIGNALED(status))
+    return ::testing::AssertionFailure() << "the run ended before it could be killed";
+  return ::testing::AssertionSuccess();
+}
+
 TEST(CoarseRunOutputs, ResumeAfterKill9EndsInTheSameFinalState) {
   TempDir dir("delam-smoke-resume");
   const std::vector<std::string> common{
@@ -102,15 +120,7 @@ TEST(CoarseRunOutputs, ResumeAfterKill9EndsInTheSameFinalState) {
   ASSERT_TRUE(run_command(whole).result.ok());
   // Killed with SIGKILL once its first checkpoint exists, then resumed.
   const fs::path out = dir / "killed", partial = dir / "killed.partial";
-  const pid_t pid = spawn_quietly(with({"-o", out.string()}));
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (!fs::exists(partial / "checkpoint.bin") && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  ASSERT_TRUE(fs::exists(partial / "checkpoint.bin"));
-  ::kill(pid, SIGKILL);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before it could be killed";
+  ASSERT_TRUE(killed_after_first_checkpoint(with({"-o", out.string()}), partial));
   EXPECT_FALSE(fs::exists(out));
   const CommandOutput resumed = run_command(with({"-o", out.string(), "--resume"}));
   ASSERT_TRUE(resumed.result.ok()) << resumed.output;
@@ -173,16 +183,10 @@ std::vector<std::string> dump_atom_tokens(const fs::path& dump,
 TEST(CoarseRunOutputs, SnapshotOfAKilledRunIsItsStateAtThatStepAndIsMeasuredAsASnapshot) {
   TempDir dir("delam-smoke-snapshot");
   const fs::path out = dir / "killed", partial = dir / "killed.partial", snap = dir / "snap";
-  const pid_t pid = spawn_quietly({DELAM_BINARY, "coarse", "run", kSmoke, "--steps", "60000",
-                                   "--checkpoint-steps", "10000", "-q", "-o", out.string()});
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (!fs::exists(partial / "checkpoint.bin") && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  ASSERT_TRUE(fs::exists(partial / "checkpoint.bin"));
-  ::kill(pid, SIGKILL);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before it could be killed";
+  ASSERT_TRUE(
+      killed_after_first_checkpoint({DELAM_BINARY, "coarse", "run", kSmoke, "--steps", "60000",
+                                     "--checkpoint-steps", "10000", "-q", "-o", out.string()},
+                                    partial));
 
   // DIR names DIR.partial when only that exists; the last complete frame by default.
   CommandOutput r = run_delam({"coarse", "snapshot", out.string(), "-o", snap.string()});

@@ -1,7 +1,9 @@
-// The force field's Jacobian by coloured central differences, shared by issue 14's bench
-// programs (implicit_feasibility.cpp, preconditioner_costs.cpp).
+// What issue 14's bench programs (implicit_feasibility.cpp, preconditioner_costs.cpp) share: the
+// force field's Jacobian by coloured central differences, and a kept factorization as the
+// preconditioner of Eigen's ConjugateGradient.
 #pragma once
 
+#include <Eigen/Core>
 #include <Eigen/Sparse>
 #include <algorithm>
 #include <cstddef>
@@ -92,5 +94,31 @@ inline Eigen::SparseMatrix<double> fd_jacobian(
   j.setFromTriplets(triplets.begin(), triplets.end());
   return j;
 }
+
+/// A factorization kept elsewhere (complete or incomplete) as the preconditioner of Eigen's
+/// ConjugateGradient: apply(b) returns P^-1 b, vectors of 3N.
+struct KeptPreconditioner {
+  std::function<Eigen::VectorXd(const Eigen::VectorXd&)> apply;
+  KeptPreconditioner() = default;
+  template <typename M>
+  explicit KeptPreconditioner(const M&) {}
+  template <typename M>
+  KeptPreconditioner& analyzePattern(const M&) {
+    return *this;
+  }
+  template <typename M>
+  KeptPreconditioner& factorize(const M&) {
+    return *this;
+  }
+  template <typename M>
+  KeptPreconditioner& compute(const M&) {
+    return *this;
+  }
+  template <typename Rhs>
+  Eigen::VectorXd solve(const Rhs& b) const {
+    return apply(Eigen::VectorXd(b));
+  }
+  Eigen::ComputationInfo info() const { return Eigen::Success; }
+};
 
 }  // namespace delam::bench
