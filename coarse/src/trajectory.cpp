@@ -42,6 +42,19 @@ const char* unit_of(int k) {
   return k <= terms ? "eV" : k == terms + 1 ? "eV angstrom-1" : "angstrom";
 }
 
+// A record frame as TrajectoryRecorder::record writes it: the header (step, time), then the body
+// (observables, positions). Each returns false when the stream ran out before the part was read.
+bool read_frame_header(std::istream& in, std::int64_t& step, double& time) {
+  return static_cast<bool>(in.read(reinterpret_cast<char*>(&step), sizeof step) &&
+                           in.read(reinterpret_cast<char*>(&time), sizeof time));
+}
+
+bool read_frame_body(std::istream& in, std::size_t n, double obs[kObservableCount], Vec3* x) {
+  return static_cast<bool>(
+      in.read(reinterpret_cast<char*>(obs), kObservableCount * sizeof(double)) &&
+      in.read(reinterpret_cast<char*>(x), static_cast<std::streamsize>(n * sizeof(Vec3))));
+}
+
 }  // namespace
 
 std::int64_t record_frame_bytes(std::size_t particles) {
@@ -72,10 +85,9 @@ RecordFrame read_record_frame(const fs::path& file, std::size_t particles, doubl
   std::int64_t last = 0;
   for (std::int64_t k = 0; k <= out.index; ++k) {
     in.seekg(static_cast<std::streamoff>(k * frame_bytes));
-    in.read(reinterpret_cast<char*>(&out.step), sizeof out.step);
-    in.read(reinterpret_cast<char*>(&out.time_ps), sizeof out.time_ps);
+    const bool read = read_frame_header(in, out.step, out.time_ps);
     const double expected = static_cast<double>(out.step) * timestep_ps;
-    if (!in || out.step < last ||
+    if (!read || out.step < last ||
         !(std::abs(out.time_ps - expected) <= 1e-12 * std::max(1.0, std::abs(expected))))
       throw Error(fmt::format(
           "{}: frame {} (step {}, t {} ps) does not fit a record of {} particles at dt = {} ps: "
@@ -83,10 +95,8 @@ RecordFrame read_record_frame(const fs::path& file, std::size_t particles, doubl
           file.string(), k, out.step, out.time_ps, particles, timestep_ps));
     last = out.step;
   }
-  in.read(reinterpret_cast<char*>(obs), sizeof obs);
-  in.read(reinterpret_cast<char*>(out.positions.data()),
-          static_cast<std::streamsize>(particles * sizeof(Vec3)));
-  if (!in) throw Error(fmt::format("{}: frame {} could not be read", file.string(), out.index));
+  if (!read_frame_body(in, particles, obs, out.positions.data()))
+    throw Error(fmt::format("{}: frame {} could not be read", file.string(), out.index));
   const int terms = static_cast<int>(kTerms.size());
   out.potential_eV = obs[terms];
   out.max_force_eV_per_A = obs[terms + 1];
@@ -173,10 +183,8 @@ void write_run_h5md(const fs::path& h5md, const fs::path& record, const System& 
   };
   std::int64_t step = -1;
   double time = 0, obs[kObservableCount];
-  while (in.read(reinterpret_cast<char*>(&step), sizeof step)) {
-    if (!in.read(reinterpret_cast<char*>(&time), sizeof time) ||
-        !in.read(reinterpret_cast<char*>(obs), sizeof obs) ||
-        !in.read(reinterpret_cast<char*>(x.data()), static_cast<std::streamsize>(n * sizeof(Vec3))))
+  while (in.peek() != std::char_traits<char>::eof()) {
+    if (!read_frame_header(in, step, time) || !read_frame_body(in, n, obs, x.data()))
       throw Error(fmt::format("{}: truncated trajectory record", record.string()));
     if (step == sys.step)
       break;  // the final state is written below, with its velocities and stress
