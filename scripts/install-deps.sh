@@ -14,6 +14,8 @@ packages=(
   python3-ase python3-mdanalysis python3-h5py python3-numpy python3-matplotlib
   python3-vtk9 python3-meshio
   libssl-dev chromium
+  slurm-wlm munge
+  pybind11-dev python3-pybind11 python3-pandas
 )
 
 missing=()
