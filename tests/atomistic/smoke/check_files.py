@@ -100,7 +100,7 @@ def masses_elements(path):
 
 
 def check_element_names(path, model_b, label):
-    """start.data names its elements; ase's Z_of_type built from them gives C and Si (README)."""
+    """start.data names its elements; ase's Z_of_type built from them gives C and Si (docs/commands/atomistic.md)."""
     elements = masses_elements(path)
     expected = {1: "C", 2: "Si"} if model_b else {1: "C"}
     check(elements == expected, f"{label}: Masses comments name the elements {elements} (expected {expected})")
@@ -161,23 +161,24 @@ def check_dump_file(path, expect_atoms, label, min_frames=1):
 
 
 def readme_snippet(source):
-    """The README's python block on reading delam's atomistic files with ase and MDAnalysis."""
-    text = open(os.path.join(source, "README.md")).read()
+    """The python block of docs/commands/atomistic.md on reading delam's atomistic files with ase
+    and MDAnalysis."""
+    text = open(os.path.join(source, "docs", "commands", "atomistic.md")).read()
     start = text.index("```python", text.index("Reading them with ase and MDAnalysis")) + len("```python")
     return text[start:text.index("```", start)]
 
 
 def check_readme_snippet(source, run, setup, name):
-    """Run the README's snippet on this run directory: it must give the file's elements and
+    """Run the docs' snippet on this run directory: it must give the file's elements and
     coordinates (the dump origin shift undone)."""
     scope = {}
     exec(readme_snippet(source).replace("DIR/", run + "/"), scope)
     _, types, _ = raw_data(os.path.join(run, "start.data"))
     check((scope["atoms"].numbers == np.where(types == 1, 6, 14)).all(),
-          f"{name}: README snippet: ase elements C / Si")
+          f"{name}: docs snippet: ase elements C / Si")
     step, lo, cols, rows = raw_dump(os.path.join(run, "traj.dump"))[-1]
     check(np.allclose(scope["x"], rows[:, 2:5], atol=2e-4),
-          f"{name}: README snippet: MDAnalysis + box_lo gives the dump's coordinates (max diff "
+          f"{name}: docs snippet: MDAnalysis + box_lo gives the dump's coordinates (max diff "
           f"{np.abs(scope['x'] - rows[:, 2:5]).max():.2e} A)")
 
 
