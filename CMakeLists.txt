@@ -6,7 +6,7 @@ option(DELAM_BUILD_TESTS "Build the ctest suite (unit, xval, smoke)" ON)
 option(DELAM_BUILD_BENCH "Build the benchmarks in bench/" ON)
 option(DELAM_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(DELAM_NATIVE_ARCH "Compile the coarse-model kernels for this CPU (-march=native)" ON)
-option(DELAM_SANITIZE "Instrument every delam target with AddressSanitizer + UBSan (README)" OFF)
+option(DELAM_SANITIZE "Instrument every delam target with AddressSanitizer + UBSan (docs/validation/sanitizers.md)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""What still moves in a LAMMPS trajectory of a relaxing sheet (README "Medium rung").
+"""What still moves in a LAMMPS trajectory of a relaxing sheet (docs/validation/medium-rung.md).
 
 usage: scripts/atomistic_motion.py TRAJ.dump [--from-step N] [--contact-z A] [--json FILE]
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The medium rung of the two-particle boundary-condition scenario (issue 11 section 3; README
-# "Medium rung"), outside ctest: three models, open and periodic, compared.
+# The medium rung of the two-particle boundary-condition scenario (issue 11 section 3;
+# docs/validation/medium-rung.md), outside ctest: three models, open and periodic, compared.
 #
 #   model A   AIREBO graphene on the LJ wall                       } inputs/studies/
 #   coarse    the CG with the paper's parameters (constant force)   } atomistic-bc-medium.toml
@@ -20,7 +20,7 @@
 # one after the other on 2 ranks), JOBS (default 2), BOUNDARIES (default "open periodic": the
 # boundaries the cg-A and compare phases run; the study phase always runs both).
 # Every step runs under nice; OUT.load.txt logs each stage with the time and load average.
-# Measured wall time (README "Medium rung"): 43 and 47 min for the two concurrent model-A runs on
+# Measured wall time (docs/validation/medium-rung.md): 43 and 47 min for the two concurrent model-A runs on
 # this 2-core machine under load 7-11 (3.4-3.6e4 atom-steps/s per rank; ~5 min each on an idle
 # core), 1-6 min per CG run.
 set -euo pipefail
@@ -68,7 +68,7 @@ for phase in "${phases[@]}"; do
       # Two approach drives (inputs/studies/cg-lj-approach.lmp), both reported:
       #   cgA-*      0.001 eV/A per CG particle, the paper's CG adhesion force;
       #   cgApress-* 0.008543 eV/A per CG particle = model A's press_force (0.001 eV/A per C atom)
-      #              per area: N_C = 8.543 C atoms per CG particle (README "lj adhesion").
+      #              per area: N_C = 8.543 C atoms per CG particle (docs/model.md "lj adhesion").
       for variant in "cgA 0.001" "cgApress 0.008543"; do
         set -- $variant
         run="$cga/$1-$bc"   # the run's name is its label in compare's outputs

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Superposition check of the scalar model (README "Scalar height-field model", paper Fig. 6).
+"""Superposition check of the scalar model (docs/model.md "Scalar height-field model"; paper Fig. 7, docs/validation/paper-fig7-scalar-vs-cg.md).
 
 usage: scalar_superposition.py TWO_RUN ONE_RUN [--png FILE]
 
