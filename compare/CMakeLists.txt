@@ -12,6 +12,7 @@ add_library(delam_compare
   src/ridge_graph.cpp
   src/profiles.cpp
   src/registration.cpp
+  src/metric_table.cpp
   src/scores.cpp
   src/report.cpp
   src/measure_files.cpp

@@ -15,6 +15,7 @@
 #include "delam/common/error.hpp"
 #include "delam/common/process.hpp"
 #include "delam/common/version.hpp"
+#include "delam/compare/metric_table.hpp"
 #include "delam/io/hdf5.hpp"
 #include "delam/scenario/identity.hpp"
 #include "measure_files.hpp"
@@ -101,6 +102,14 @@ MeasuredRun measure_run(const fs::path& run, const MeasureOptions& o, const Grid
 // ---------------------------------------------------------------------------------------------
 // metrics.json
 
+namespace {
+/// The metrics.json key of a scored metric (the metric table's json_key).
+std::string json_key(Metric m) { return std::string(info(m).json_key); }
+/// The per-run mean that the study report's case table shows for a metric (ridges per particle:
+/// mean_ridges_per_particle).
+std::string mean_key(Metric m) { return std::string(info(m).case_table_key); }
+}  // namespace
+
 std::vector<std::pair<std::string, std::string>> not_meaningful(const MeasuredRun& r) {
   std::vector<std::pair<std::string, std::string>> out;
   if (r.conformed.attached) return out;
@@ -111,12 +120,13 @@ std::vector<std::pair<std::string, std::string>> not_meaningful(const MeasuredRu
       why +
       ": wrinkles, their ridges and joins are features of a sheet lying on the substrate; "
       "here the skeleton only traces the lifted sheet's own shape";
-  for (const char* k :
-       {"ridges", "ridges_per_particle", "mean_ridges_per_particle", "joined_particle_pairs"})
+  for (const std::string& k :
+       {std::string("ridges"), json_key(Metric::ridges_per_particle),
+        mean_key(Metric::ridges_per_particle), json_key(Metric::joined_particle_pairs)})
     out.emplace_back(k, wrinkle);
   if (!r.m.wrinkles.nuclei.empty()) {
     out.emplace_back("nuclei", wrinkle);
-    out.emplace_back("nuclei_joined", wrinkle);
+    out.emplace_back(json_key(Metric::nuclei_joined), wrinkle);
   }
   if (r.m.stress.available)
     out.emplace_back("stress.sigma_zz_over_trace",
@@ -202,23 +212,23 @@ json metrics_object(const MeasuredRun& r) {
         {"ny", g.ny},
         {"periodic", g.periodic}}},
       {"threshold_A", w.threshold_A},
-      {"z_conformed_A", num(m.field.z_conformed_A)},
+      {json_key(Metric::z_conformed), num(m.field.z_conformed_A)},
       {"z_conformed",
        {{"method", r.conformed.method},
         {"contact_fraction", num(r.conformed.contact_fraction)},
         {"measured_A", num(r.conformed.measured_z_A)}}},
-      {"delaminated_fraction", num(w.delaminated_fraction)},
-      {"max_height_A", num(w.max_height_A)},
-      {"center_height_A", num(w.center_height_A)},
+      {json_key(Metric::delaminated_fraction), num(w.delaminated_fraction)},
+      {json_key(Metric::max_height), num(w.max_height_A)},
+      {json_key(Metric::center_height), num(w.center_height_A)},
       {"center_nm", {w.center_x_A / 10, w.center_y_A / 10}},
       {"ridges", ridges},
-      {"ridges_per_particle", w.ridges_per_particle},
-      {"mean_ridges_per_particle", num(mean_rpp)},
-      {"joined_particle_pairs", pairs},
+      {json_key(Metric::ridges_per_particle), w.ridges_per_particle},
+      {mean_key(Metric::ridges_per_particle), num(mean_rpp)},
+      {json_key(Metric::joined_particle_pairs), pairs},
       {"nuclei", nuclei},
-      {"nuclei_joined", w.nuclei_joined},
-      {"edge_contraction_nm", edges},
-      {"centroid_drift_nm", drift},
+      {json_key(Metric::nuclei_joined), w.nuclei_joined},
+      {json_key(Metric::edge_contraction), edges},
+      {json_key(Metric::centroid_drift), drift},
       {"stress", stress},
       {"registration", reg},
       {"sheet_attached", r.conformed.attached},

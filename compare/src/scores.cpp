@@ -11,6 +11,7 @@
 
 #include "delam/common/error.hpp"
 #include "delam/common/input_file.hpp"
+#include "delam/compare/metric_table.hpp"
 #include "delam/scenario/toml_reader.hpp"
 
 namespace delam::compare {
@@ -19,30 +20,13 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+/// (key, default tolerance) of every metric, in the table's order.
 const std::vector<std::pair<std::string, double>>& defaults() {
-  static const std::vector<std::pair<std::string, double>> d = {
-      {"height.rmse_A", 2.0},
-      {"height.max_abs_dh_A", 10.0},
-      {"height.pearson_r_min", 0.8},
-      {"height.profile_rmse_A", 2.5},
-      {"height.common_fraction_min", 0.8},
-      {"metrics.z_conformed_A", kInf},  // each model has its own contact distance
-      {"metrics.delaminated_fraction", 0.05},
-      {"metrics.max_height_A", 3.0},
-      {"metrics.center_height_A", 3.0},
-      {"metrics.ridge_count", 2},
-      {"metrics.total_ridge_length_nm", kInf},
-      {"metrics.mean_ridge_fwhm_nm", kInf},
-      {"metrics.ridges_per_particle", 1},
-      {"metrics.joined_particle_pairs", 0},
-      {"metrics.nuclei_mu_nm", 2.0},
-      {"metrics.nuclei_nu_nm", 2.0},
-      {"metrics.nuclei_xi_nm", 2.0},
-      {"metrics.nuclei_joined", 0},
-      {"metrics.edge_contraction_nm", 1.0},
-      {"metrics.centroid_drift_nm", 1.0},
-      {"stress.trace_rmse_GPa", kInf},
-  };
+  static const std::vector<std::pair<std::string, double>> d = [] {
+    std::vector<std::pair<std::string, double>> v;
+    for (const MetricInfo& m : kMetrics) v.emplace_back(std::string(m.key), m.default_tolerance);
+    return v;
+  }();
   return d;
 }
 }  // namespace
@@ -169,22 +153,23 @@ FieldScores score_fields(const HeightField& a, const HeightField& b) {
 
 namespace {
 
-/// Appends checks to a pair's list: each compares `value` with the tolerance of its key ("min":
-/// value >= tolerance passes, "max": value <= tolerance); an infinite tolerance always passes, a
-/// NaN value (not measurable in a run) fails. a, b: the two runs' values (NaN: not shown).
+/// Appends checks to a pair's list: each compares `value` with the tolerance of its metric, in the
+/// way the metric table says (kMetrics: "min": value >= tolerance passes, "max": value <=
+/// tolerance); an infinite tolerance always passes, a NaN value (not measurable in a run) fails.
+/// a, b: the two runs' values (NaN: not shown).
 struct CheckList {
   const Tolerances& t;
   std::vector<Check>& checks;
 
-  void add(const std::string& key, double a, double b, double value, const std::string& kind,
-           std::string note = {}) {
+  void add(Metric m, double a, double b, double value, std::string note = {}) {
+    const MetricInfo& row = info(m);
     Check c;
-    c.name = key;
+    c.name = std::string(row.key);
     c.a = a;
     c.b = b;
     c.value = value;
-    c.tolerance = t.value.at(key);
-    c.kind = kind;
+    c.tolerance = t.value.at(c.name);
+    c.kind = std::string(kind_name(row.kind));
     c.note = std::move(note);
     if (std::isinf(c.tolerance)) {
       c.pass = true;
@@ -192,20 +177,20 @@ struct CheckList {
       c.pass = false;
       if (c.note.empty()) c.note = "not measurable in one of the runs";
     } else {
-      c.pass = kind == "min" ? value >= c.tolerance : value <= c.tolerance;
+      c.pass = row.kind == ScoreKind::min ? value >= c.tolerance : value <= c.tolerance;
     }
     checks.push_back(c);
   }
   /// |b - a| against a "max" tolerance.
-  void diff(const std::string& key, double a, double b) { add(key, a, b, std::abs(b - a), "max"); }
+  void diff(Metric m, double a, double b) { add(m, a, b, std::abs(b - a)); }
 };
 
 /// The height-field checks: common fraction, RMSE (A), max |dh| (A), Pearson r.
 void height_checks(CheckList& checks, const FieldScores& F) {
-  checks.add("height.common_fraction_min", kNaN, kNaN, F.common_fraction, "min");
-  checks.add("height.rmse_A", kNaN, kNaN, F.rmse_A, "max");
-  checks.add("height.max_abs_dh_A", kNaN, kNaN, F.max_abs_dh_A, "max");
-  checks.add("height.pearson_r_min", kNaN, kNaN, F.pearson_r, "min");
+  checks.add(Metric::height_common_fraction, kNaN, kNaN, F.common_fraction);
+  checks.add(Metric::height_rmse, kNaN, kNaN, F.rmse_A);
+  checks.add(Metric::height_max_abs_dh, kNaN, kNaN, F.max_abs_dh_A);
+  checks.add(Metric::height_pearson_r, kNaN, kNaN, F.pearson_r);
 }
 
 /// The RMSE (A) of every profile (same lines in both runs: same scenario and options, samples
@@ -237,8 +222,8 @@ void profile_checks(CheckList& checks, const RunMeasurement& A, const RunMeasure
     }
     profiles.push_back(ps);
   }
-  checks.add("height.profile_rmse_A", kNaN, kNaN,
-             profiles.empty() || profile_missing ? kNaN : worst_profile, "max",
+  checks.add(Metric::height_profile_rmse, kNaN, kNaN,
+             profiles.empty() || profile_missing ? kNaN : worst_profile,
              profiles.empty() ? "no profiles" : "worst profile: " + worst_name);
 }
 
@@ -266,21 +251,20 @@ double mean_ridge_fwhm_nm(const WrinkleMetrics& w) {
 void wrinkle_checks(CheckList& checks, const RunMeasurement& A, const RunMeasurement& B) {
   const WrinkleMetrics& wa = A.wrinkles;
   const WrinkleMetrics& wb = B.wrinkles;
-  checks.diff("metrics.z_conformed_A", A.field.z_conformed_A, B.field.z_conformed_A);
-  checks.diff("metrics.delaminated_fraction", wa.delaminated_fraction, wb.delaminated_fraction);
-  checks.diff("metrics.max_height_A", wa.max_height_A, wb.max_height_A);
-  checks.diff("metrics.center_height_A", wa.center_height_A, wb.center_height_A);
-  checks.diff("metrics.ridge_count", static_cast<double>(wa.ridges.size()),
+  checks.diff(Metric::z_conformed, A.field.z_conformed_A, B.field.z_conformed_A);
+  checks.diff(Metric::delaminated_fraction, wa.delaminated_fraction, wb.delaminated_fraction);
+  checks.diff(Metric::max_height, wa.max_height_A, wb.max_height_A);
+  checks.diff(Metric::center_height, wa.center_height_A, wb.center_height_A);
+  checks.diff(Metric::ridge_count, static_cast<double>(wa.ridges.size()),
               static_cast<double>(wb.ridges.size()));
-  checks.diff("metrics.total_ridge_length_nm", total_ridge_length_nm(wa),
-              total_ridge_length_nm(wb));
-  checks.diff("metrics.mean_ridge_fwhm_nm", mean_ridge_fwhm_nm(wa), mean_ridge_fwhm_nm(wb));
+  checks.diff(Metric::total_ridge_length, total_ridge_length_nm(wa), total_ridge_length_nm(wb));
+  checks.diff(Metric::mean_ridge_fwhm, mean_ridge_fwhm_nm(wa), mean_ridge_fwhm_nm(wb));
   double worst = 0;
   for (std::size_t k = 0;
        k < std::min(wa.ridges_per_particle.size(), wb.ridges_per_particle.size()); ++k)
     worst = std::max(worst, std::abs(static_cast<double>(wa.ridges_per_particle[k] -
                                                          wb.ridges_per_particle[k])));
-  checks.add("metrics.ridges_per_particle", kNaN, kNaN, worst, "max",
+  checks.add(Metric::ridges_per_particle, kNaN, kNaN, worst,
              "largest difference over the particles");
   std::set<std::array<int, 2>> sa(wa.joined_pairs.begin(), wa.joined_pairs.end()),
       sb(wb.joined_pairs.begin(), wb.joined_pairs.end());
@@ -289,8 +273,8 @@ void wrinkle_checks(CheckList& checks, const RunMeasurement& A, const RunMeasure
                                 std::back_inserter(only));
   std::string note;
   for (const auto& q : only) note += fmt::format("({},{}) ", q[0], q[1]);
-  checks.add("metrics.joined_particle_pairs", static_cast<double>(sa.size()),
-             static_cast<double>(sb.size()), static_cast<double>(only.size()), "max",
+  checks.add(Metric::joined_particle_pairs, static_cast<double>(sa.size()),
+             static_cast<double>(sb.size()), static_cast<double>(only.size()),
              note.empty() ? "" : "joined in only one run: " + note);
 }
 
@@ -304,11 +288,11 @@ void nucleus_checks(CheckList& checks, const WrinkleMetrics& wa, const WrinkleMe
     xi = std::max(xi, std::abs(wa.nuclei[k].xi_nm - wb.nuclei[k].xi_nm));
   }
   if (wa.nuclei.empty()) return;
-  checks.add("metrics.nuclei_mu_nm", kNaN, kNaN, mu, "max", "largest difference over the nuclei");
-  checks.add("metrics.nuclei_nu_nm", kNaN, kNaN, nu, "max", "largest difference over the nuclei");
-  checks.add("metrics.nuclei_xi_nm", kNaN, kNaN, xi, "max", "largest difference over the nuclei");
-  checks.add("metrics.nuclei_joined", wa.nuclei_joined, wb.nuclei_joined,
-             wa.nuclei_joined == wb.nuclei_joined ? 0 : 1, "max");
+  checks.add(Metric::nuclei_mu, kNaN, kNaN, mu, "largest difference over the nuclei");
+  checks.add(Metric::nuclei_nu, kNaN, kNaN, nu, "largest difference over the nuclei");
+  checks.add(Metric::nuclei_xi, kNaN, kNaN, xi, "largest difference over the nuclei");
+  checks.add(Metric::nuclei_joined, wa.nuclei_joined, wb.nuclei_joined,
+             wa.nuclei_joined == wb.nuclei_joined ? 0 : 1);
 }
 
 /// Open sheets in both runs: the largest edge-contraction difference over the four edges and
@@ -318,12 +302,10 @@ void edge_checks(CheckList& checks, const RunMeasurement& A, const RunMeasuremen
   double worst = 0;
   for (std::size_t k = 0; k < 4; ++k)
     worst = std::max(worst, std::abs(A.edges.contraction_nm[k] - B.edges.contraction_nm[k]));
-  checks.add("metrics.edge_contraction_nm", kNaN, kNaN, worst, "max",
-             "largest difference over the four edges");
-  checks.add("metrics.centroid_drift_nm", kNaN, kNaN,
+  checks.add(Metric::edge_contraction, kNaN, kNaN, worst, "largest difference over the four edges");
+  checks.add(Metric::centroid_drift, kNaN, kNaN,
              std::hypot(A.edges.centroid_drift_x_nm - B.edges.centroid_drift_x_nm,
-                        A.edges.centroid_drift_y_nm - B.edges.centroid_drift_y_nm),
-             "max");
+                        A.edges.centroid_drift_y_nm - B.edges.centroid_drift_y_nm));
 }
 
 /// Both runs with per-atom stress: the RMSE of the stress trace over the cells valid in both,
@@ -338,8 +320,8 @@ void stress_check(CheckList& checks, const RunMeasurement& A, const RunMeasureme
     sum += (x - y) * (x - y);
     ++n;
   }
-  checks.add("stress.trace_rmse_GPa", kNaN, kNaN,
-             n ? std::sqrt(sum / static_cast<double>(n)) : kNaN, "max");
+  checks.add(Metric::stress_trace_rmse, kNaN, kNaN,
+             n ? std::sqrt(sum / static_cast<double>(n)) : kNaN);
 }
 
 }  // namespace

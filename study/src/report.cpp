@@ -12,6 +12,7 @@
 #include "delam/common/error.hpp"
 #include "delam/common/process.hpp"
 #include "delam/common/version.hpp"
+#include "delam/compare/metric_table.hpp"
 #include "delam/study/manifest.hpp"
 #include "delam/study/runner.hpp"
 
@@ -432,14 +433,12 @@ ReportResult write_report(const fs::path& dir, const ReportOptions& o, std::ostr
       h += fmt::format("<h4>{} / {}</h4>\n", esc(name), esc(model));
       if (auto metrics = read_json(mdir / "metrics.json")) {
         h += "<table><tr>";
-        for (const char* k : {"z_conformed_A", "delaminated_fraction", "max_height_A",
-                              "center_height_A", "mean_ridges_per_particle"})
-          h += fmt::format("<th>{}</th>", k);
+        const std::vector<std::string> keys = compare::case_table_keys();  // the metric table's
+        for (const std::string& k : keys) h += fmt::format("<th>{}</th>", k);
         h += "</tr><tr>";
-        for (const char* k : {"z_conformed_A", "delaminated_fraction", "max_height_A",
-                              "center_height_A", "mean_ridges_per_particle"}) {
+        for (const std::string& k : keys) {
           json v = metrics->contains(k) ? (*metrics)[k] : json();
-          if (v.is_null() && metrics->contains("z_conformed") && std::string(k) == "z_conformed_A")
+          if (v.is_null() && metrics->contains("z_conformed") && k == "z_conformed_A")
             v = (*metrics)["z_conformed"].value("z_conformed_A", json());
           h += fmt::format("<td>{}</td>", number(v));
         }

@@ -7,6 +7,7 @@
 
 #include "analytic.hpp"
 #include "delam/common/error.hpp"
+#include "delam/compare/metric_table.hpp"
 #include "support.hpp"
 
 namespace delam::test {
@@ -126,6 +127,49 @@ TEST(Tolerances, FileAndOverridesAreStrict) {
   EXPECT_THROW(compare::apply_tolerance_override(o, "height.rms=1"), Error);
   EXPECT_THROW(compare::apply_tolerance_override(o, "height.rmse_A=abc"), Error);
   EXPECT_THROW(compare::apply_tolerance_override(o, "height.rmse_A"), Error);
+}
+
+// The metric table (compare/metric_table.hpp) is what the scores use: every default tolerance,
+// every check's name, kind and tolerance come from its rows.
+TEST(MetricTable, ScoresUseTheTablesKeysDefaultsAndKinds) {
+  const compare::Tolerances t = compare::default_tolerances();
+  ASSERT_EQ(t.value.size(), compare::kMetrics.size());
+  for (const compare::MetricInfo& m : compare::kMetrics) {
+    ASSERT_TRUE(t.value.count(std::string(m.key))) << m.key;
+    EXPECT_EQ(t.value.at(std::string(m.key)), m.default_tolerance) << m.key;
+    EXPECT_EQ(m.definition.find('|'), std::string_view::npos) << m.key << ": breaks the docs table";
+  }
+  const auto& s = pair_scenario();
+  const auto a = measured("a", s, pair_field), b = measured("b", s, pair_field);
+  const compare::PairScores p = compare::score_pair(a, b, t);
+  ASSERT_GE(p.checks.size(), 15u);  // height, profile, wrinkle and edge checks of an open pair
+  for (const compare::Check& c : p.checks) {
+    const compare::MetricInfo* row = nullptr;
+    for (const compare::MetricInfo& m : compare::kMetrics)
+      if (m.key == c.name) row = &m;
+    ASSERT_NE(row, nullptr) << c.name;
+    EXPECT_EQ(c.kind, compare::kind_name(row->kind)) << c.name;
+    EXPECT_EQ(c.tolerance, row->default_tolerance) << c.name;
+  }
+  EXPECT_EQ(p.checks.front().name, "height.common_fraction_min");
+  EXPECT_EQ(p.checks.front().kind, "min");
+  // The study report's per-case table: the keys it showed before the table existed.
+  EXPECT_EQ(compare::case_table_keys(),
+            (std::vector<std::string>{"z_conformed_A", "delaminated_fraction", "max_height_A",
+                                      "center_height_A", "mean_ridges_per_particle"}));
+}
+
+// docs/compare.md's tolerance table is the table's rendering, between its two marker lines.
+TEST(MetricTable, DocsTableMatchesTheTable) {
+  const std::string doc = read_text(std::filesystem::path(DELAM_SOURCE_DIR) / "docs/compare.md");
+  const std::string begin = "<!-- metric table: begin -->\n", end = "<!-- metric table: end -->";
+  const auto b = doc.find(begin), e = doc.find(end);
+  ASSERT_NE(b, std::string::npos) << "docs/compare.md has no line " << begin;
+  ASSERT_NE(e, std::string::npos) << "docs/compare.md has no line " << end;
+  ASSERT_LT(b, e);
+  EXPECT_EQ(doc.substr(b + begin.size(), e - b - begin.size()), compare::tolerance_table_markdown())
+      << "paste this between the markers of docs/compare.md:\n"
+      << compare::tolerance_table_markdown();
 }
 
 }  // namespace

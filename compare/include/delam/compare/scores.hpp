@@ -5,12 +5,8 @@
 // disables a check (it is still reported):
 //   format = "delam-tolerances"
 //   version = 1
-//   [height]   rmse_A, max_abs_dh_A, pearson_r_min, profile_rmse_A, common_fraction_min
-//   [metrics]  z_conformed_A, delaminated_fraction, max_height_A, center_height_A, ridge_count,
-//              total_ridge_length_nm, mean_ridge_fwhm_nm, ridges_per_particle,
-//              joined_particle_pairs, nuclei_mu_nm, nuclei_nu_nm, nuclei_xi_nm, nuclei_joined,
-//              edge_contraction_nm, centroid_drift_nm
-//   [stress]   trace_rmse_GPa
+//   [height] / [metrics] / [stress]: one key per metric of the metric table (metric_table.hpp,
+//   kMetrics: "height.rmse_A" is `rmse_A` in [height]), with its unit and default there.
 // Flags override single keys as "table.key=value" (e.g. "height.rmse_A=1.5").
 #include <filesystem>
 #include <map>
@@ -30,7 +26,7 @@ struct Tolerances {
   std::string source = "defaults";
 };
 
-/// The defaults (documented in docs/compare.md).
+/// The defaults: every metric of kMetrics at its default_tolerance (docs/compare.md).
 Tolerances default_tolerances();
 /// Defaults overlaid with a tolerance file; unknown keys, wrong types and versions are
 /// delam::InputError naming file, line and key.
@@ -64,7 +60,7 @@ struct ProfileScore {
 };
 
 /// One comparison: `value` is |b - a| (or r for pearson, the common fraction, ...), checked
-/// against `tolerance` (`kind` "max" = value <= tol, "min" = value >= tol).
+/// against `tolerance` (`kind` "max" = value <= tol, "min" = value >= tol, from kMetrics).
 struct Check {
   std::string name;  ///< tolerance key
   double a = 0, b = 0, value = 0, tolerance = 0;
