@@ -209,12 +209,51 @@ FireResult fire_phase(RunContext& c, const std::string& phase, std::int64_t max_
 /// the same way (cosine > fast_min_cosine, 0 < r < 0.999), x2 jumps along x2 - x1 by the
 /// geometric series r (1 - r^(2n)) / (1 - r) to where the damped run would be n chunks later, n
 /// = chunks_ahead, one chunk before its displacement d R^n (R = r^2 per chunk) reaches the
-/// tolerance; the largest jump is capped at fast_max_jump A and the velocities are zeroed.
+/// tolerance; the largest jump is capped at fast_max_jump A, then halved until it respects the
+/// one-sided constraints (constraint_violation), and the velocities are zeroed. A jump that
+/// still violates one at one chunk's worth (scale r (1 + r)) is not made: the state and the
+/// velocities are left as they are and the damped chunks go on.
 struct TailJump {
   double ratio = 0, cosine = 0;
-  double chunks_ahead = 0;  ///< n (< 1: no jump)
-  double jump_max = 0;      ///< largest particle jump, A
+  double chunks_ahead = 0;    ///< n (< 1: no jump due)
+  double jump_max = 0;        ///< largest particle jump made, A (0 when none)
+  int halvings = 0;           ///< times the jump was halved for the constraints
+  bool rejected = false;      ///< a jump was due but even one chunk's worth crossed a constraint
+  std::int64_t blocker = -1;  ///< a particle that limited the jump (index; -1: none)
+  bool made() const { return jump_max > 0; }  // (chunks_ahead >= 1 implies a nonzero step)
 };
+
+/// The first particle (index; -1: none) that x + scale u (x, u: N positions and directions, A)
+/// takes across a one-sided constraint that the linear extrapolation knows nothing of. With h
+/// the signed clearance of a particle from the constraint's range (h < 0: in contact), a jump
+/// may leave it no less than min(h / 2, h - slack): a particle outside closes at most half its
+/// gap, one in contact deepens by at most `slack` A (the criterion's tolerance, so that a
+/// creeping contact goes on). A harmonic range entered at rest returns its energy as a bounce;
+/// a jump into it is a kick the damped run never gave.
+///  - the substrate wall: h = z - r_c (r_c its range); and never below z / 2 (z = 0 is refused
+///    by the force field, as by LAMMPS);
+///  - a nanoparticle (sphere of radius R at c): h = |x - c| - R (in-plane minimum image).
+std::int64_t constraint_violation(const System& sys, const std::vector<Vec3>& x,
+                                  const std::vector<Vec3>& u, double scale, double slack) {
+  auto allowed = [slack](double h, double h_new) { return h_new >= std::min(0.5 * h, h - slack); };
+  const double rc = sys.model.wall.cutoff;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double dz = scale * u[i].z;
+    if (dz >= 0) continue;
+    const double z = x[i].z, z_new = z + dz;
+    if (z_new < 0.5 * z || !allowed(z - rc, z_new - rc)) return static_cast<std::int64_t>(i);
+  }
+  const SimBox& box = sys.model.box;
+  for (const SphereIndenter& ind : sys.model.indenters)
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const Vec3 step = scale * u[i];
+      const Vec3 d = box.delta(x[i], ind.center);
+      const double h = norm(d) - ind.radius;
+      if (h - norm(step) >= std::min(0.5 * h, h - slack)) continue;  // cannot reach the bound
+      if (!allowed(h, norm(d + step) - ind.radius)) return static_cast<std::int64_t>(i);
+    }
+  return -1;
+}
 
 TailJump extrapolate_slowest_mode(System& sys, const std::vector<Vec3>& x0,
                                   const std::vector<Vec3>& x1, double d, double tolerance,
@@ -234,17 +273,33 @@ TailJump extrapolate_slowest_mode(System& sys, const std::vector<Vec3>& x0,
   // equilibrium it is still creeping toward.
   if (j.cosine > settings.fast_min_cosine && ratio > 0 && ratio < 0.999)
     j.chunks_ahead = std::floor(std::log(tolerance / d) / std::log(ratio * ratio)) - 1;
-  if (j.chunks_ahead >= 1) {
-    double scale = ratio * (1 - std::pow(ratio, 2 * j.chunks_ahead)) / (1 - ratio);
-    for (std::size_t i = 0; i < x0.size(); ++i)
-      j.jump_max = std::max(j.jump_max, norm(sys.state.x[i] - x1[i]));
-    j.jump_max *= scale;
-    if (j.jump_max > settings.fast_max_jump)
-      scale *= settings.fast_max_jump / j.jump_max, j.jump_max = settings.fast_max_jump;
-    for (std::size_t i = 0; i < x0.size(); ++i) {
-      sys.state.x[i] += scale * (sys.state.x[i] - x1[i]);
-      sys.state.v[i] = {};
+  if (j.chunks_ahead < 1) return j;
+  double scale = ratio * (1 - std::pow(ratio, 2 * j.chunks_ahead)) / (1 - ratio);
+  double step_max = 0;  // largest |x2 - x1|
+  std::vector<Vec3> u(x0.size());
+  for (std::size_t i = 0; i < x0.size(); ++i) {
+    u[i] = sys.state.x[i] - x1[i];
+    step_max = std::max(step_max, norm(u[i]));
+  }
+  j.jump_max = step_max * scale;  // (the arithmetic of the unconstrained jump, bit for bit)
+  if (j.jump_max > settings.fast_max_jump)
+    scale *= settings.fast_max_jump / j.jump_max, j.jump_max = settings.fast_max_jump;
+  // The one-sided constraints: halve the jump until none is crossed, down to one chunk's worth.
+  const double one_chunk = ratio * (1 + ratio);
+  for (std::int64_t b; (b = constraint_violation(sys, sys.state.x, u, scale, tolerance)) >= 0;) {
+    j.blocker = b;
+    if (scale <= one_chunk) {
+      j.rejected = true;
+      j.jump_max = 0;
+      return j;
     }
+    scale = std::max(0.5 * scale, one_chunk);
+    j.jump_max = step_max * scale;
+    ++j.halvings;
+  }
+  for (std::size_t i = 0; i < x0.size(); ++i) {
+    sys.state.x[i] += scale * u[i];
+    sys.state.v[i] = {};
   }
   return j;
 }
@@ -286,14 +341,22 @@ void accelerated_tail(RunContext& c) {
     }
     const TailJump j =
         extrapolate_slowest_mode(sys, x0, x1, d, params.displacement_tolerance, settings);
-    if (j.chunks_ahead >= 1) ++c.out.fire_iterations;  // extrapolations
+    if (j.made()) ++c.out.fire_iterations;  // extrapolations
+    if (j.made() && j.halvings > 0) ++c.out.fast_jumps_shortened;
+    if (j.rejected) ++c.out.fast_jumps_rejected;
+    const std::string limited =
+        j.rejected       ? fmt::format("; rejected: particle {} would cross a constraint",
+                                       sys.ids[static_cast<std::size_t>(j.blocker)])
+        : j.halvings > 0 ? fmt::format("; halved {} times for particle {} (constraint)", j.halvings,
+                                       sys.ids[static_cast<std::size_t>(j.blocker)])
+                         : std::string();
     progress.message(fmt::format(
         "tail: {}, max displacement {:.3e} A per {} steps, max |F| {:.3e} eV/A; "
         "extrapolated {:.3g} A, {:.0f} chunks ahead (decay ratio {:.4f} per {} steps, "
-        "cosine {:.3f})",
+        "cosine {:.3f}){}",
         progress.total() > 0 ? progress.toward_total(sys.step) : fmt::format("step {}", sys.step),
         d, params.snapshot_interval, status.max_force, j.jump_max, std::max(0.0, j.chunks_ahead),
-        j.ratio, half, j.cosine));
+        j.ratio, half, j.cosine, limited));
     if (c.saver.due(sys.step)) c.saver.write(sys, "tail", c.popt.chunks_done, d);
   }
 }

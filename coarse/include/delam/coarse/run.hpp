@@ -28,7 +28,8 @@ struct RunSettings {
   double fast_handover = 0.5;
   /// fast: extrapolate only when successive displacements point the same way (cosine above).
   double fast_min_cosine = 0.95;
-  /// fast: largest particle move of one extrapolation, A.
+  /// fast: largest particle move of one extrapolation, A (then shortened further where it would
+  /// cross the substrate plane or enter a nanoparticle).
   double fast_max_jump = 2.0;
   double fire_tolerance = 1e-6;  ///< eV/A (see README: the damped criterion's residual)
   /// Flushes the caller's trajectory record and returns its length (stored in checkpoints).
@@ -43,6 +44,9 @@ struct RunOutcome {
   std::int64_t steps = 0;            ///< damped timesteps (fast: head + verification)
   std::int64_t fire_iterations = 0;  ///< fire: FIRE iterations; fast: extrapolations
   std::int64_t chunks = 0;
+  /// fast: extrapolations shortened, and ones not made, because they would have taken a
+  /// particle through the substrate plane or into a nanoparticle (docs/dynamics.md)
+  std::int64_t fast_jumps_shortened = 0, fast_jumps_rejected = 0;
   /// damped/fast: the paper's criterion held at the end, on a whole criterion chunk (a run cut
   /// short by --steps in the middle of a chunk has not met it, whatever that chunk moved)
   bool criterion_met = false;
