@@ -41,3 +41,8 @@ else()
   message(STATUS "delam: hypre or MPI not found (libhypre-dev): "
                  "delam_bench_preconditioner_costs is not built")
 endif()
+
+# Issue 24: the small-sheet cost, particle-steps/s at ~2 k, 10 k and 115 k particles.
+add_executable(delam_bench_sheet_sizes sheet_size_bench.cpp)
+target_link_libraries(delam_bench_sheet_sizes PRIVATE delam::coarse delam::scenario fmt::fmt)
+delam_set_target_options(delam_bench_sheet_sizes)
