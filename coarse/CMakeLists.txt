@@ -15,7 +15,9 @@ add_library(delam_coarse
   src/checkpoint.cpp
   src/run.cpp
   src/vtk.cpp
-  src/trajectory.cpp)
+  src/trajectory.cpp
+  src/interpolate.cpp
+  src/from_run.cpp)
 add_library(delam::coarse ALIAS delam_coarse)
 target_include_directories(delam_coarse PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(delam_coarse
