@@ -28,6 +28,7 @@ void add_coarse_commands(CLI::App& app) {
     std::int64_t trajectory_every = 1;
     std::string run_dir;
     std::int64_t frame = -1;
+    std::string from;
   };
   auto args = std::make_shared<Args>();
 
@@ -78,6 +79,10 @@ void add_coarse_commands(CLI::App& app) {
   run->add_option("--trajectory-every", args->trajectory_every,
                   "record every k-th criterion chunk in trajectory.h5 (0: final state only)")
       ->check(integer_in(0, kMaxStepCount, "chunks"));
+  run->add_option("--from", args->from,
+                  "start from the final state of the complete coarse run RUN (its positions "
+                  "interpolated onto this scenario's lattice; velocities zero)")
+      ->type_name("RUN");
   run->add_option("--threads", args->threads,
                   "threads of the force kernel (results do not depend on it)")
       ->check(integer_in(1, 1024, "threads"))
@@ -103,6 +108,7 @@ void add_coarse_commands(CLI::App& app) {
     opt.run.checkpoint_minutes = args->checkpoint_minutes;
     opt.run.fire_tolerance = args->fire_tolerance;
     opt.trajectory_every = args->trajectory_every;
+    opt.from = args->from;
     const auto s = load_scenario(args->scenario);
     coarse::run_scenario(s, out.empty() ? std::filesystem::path(default_run_dir(s.name)) : out, opt,
                          std::cout);

@@ -4,11 +4,13 @@
 #include <fmt/ostream.h>
 
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 
 #include "delam/coarse/checkpoint.hpp"
+#include "delam/coarse/from_run.hpp"
 #include "delam/coarse/lammps_files.hpp"
 #include "delam/coarse/protocol.hpp"
 #include "delam/coarse/run.hpp"
@@ -274,17 +276,57 @@ void print_run_end(std::ostream& report, const scenario::Scenario& s, const fs::
                res.fire_iterations, res.wall_seconds, message, fire_tolerance);
 }
 
+/// run.json's provenance of the start state: empty for the flat start; for --from the source
+/// run (absolute path), its scenario and lattice, and that velocities start at zero.
+std::map<std::string, std::string> start_provenance(const std::optional<FromRunStart>& from) {
+  if (!from) return {};
+  return {{"start", "from_run"},
+          {"from_run", from->run.string()},
+          {"from_scenario", from->scenario_name},
+          {"from_scenario_hash", fmt::format("{:016x}", from->scenario_hash)},
+          {"from_lattice_A", fmt::format("{:g}", from->lattice_A)},
+          {"from_particles", std::to_string(from->particles)},
+          {"velocities", "zero (not carried from the source run)"},
+          {"start_state",
+           fmt::format("the final state of {} (lattice {:g} A, {} particles), interpolated "
+                       "(piecewise linear) onto this lattice",
+                       from->run.string(), from->lattice_A, from->particles)}};
+}
+
+/// A --resume continues from the start it began with: the same --from (or none).
+void check_resume_start(const StagedDirectory& staged,
+                        const std::map<std::string, std::string>& provenance) {
+  const RunManifest before = read_run_manifest(staged.path());
+  const auto was = before.provenance.find("from_run");
+  const std::string was_from = was == before.provenance.end() ? "" : was->second;
+  const auto now = provenance.find("from_run");
+  const std::string now_from = now == provenance.end() ? "" : now->second;
+  if (was_from != now_from)
+    throw InputError((staged.path() / "run.json").string(), 0, "provenance.from_run",
+                     was_from.empty() ? "(none: the flat start)" : was_from,
+                     now_from.empty() ? "the run started --from this run: give the same --from"
+                                      : fmt::format("the run did not start --from {}: resume "
+                                                    "it with the start it began with",
+                                                    now_from));
+}
+
 }  // namespace
 
 void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOptions& options,
                   std::ostream& report) {
   check_timestep_stability(s);
+  // --from: the other run is read, checked and interpolated before anything is written.
+  std::optional<FromRunStart> from;
+  if (!options.from.empty()) from = load_from_run(options.from, s, scenario::coarse_lattice(s));
   StagedDirectory staged(dir, options.resume ? ExistingOutput::resume : ExistingOutput::refuse);
   const fs::path tmp = staged.path();
-  System sys = build_flat_sheet(s);
+  System sys = build_flat_sheet(s);  // model groups and spring anchors from the flat start
   // Everything --resume needs is checked before anything is written.
   const std::int64_t keep_bytes =  // of the trajectory record, at the checkpoint
       options.resume ? check_resume(s, staged, options, sys) : 0;
+  const std::map<std::string, std::string> provenance = start_provenance(from);
+  if (options.resume) check_resume_start(staged, provenance);
+  if (from) sys.state.x = from->x;  // at rest (sys.state.v is zero)
   // From here a failure keeps DIR.partial (checkpoint, run.json "failed" with the reason, whatever
   // the exception) for --resume; DIR itself appears only when the run is complete.
   staged.keep_on_failure();
@@ -292,7 +334,9 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
   RunManifest manifest;
   manifest.model = "coarse";
   manifest.status = "running";
+  manifest.provenance = provenance;
   write_run_manifest(tmp, manifest);
+  if (from) fmt::print(report, "start: {} (velocities zero)\n", provenance.at("start_state"));
 
   RunOutcome res;
   double fire_tolerance = 0;
@@ -327,8 +371,12 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
     state = report_state(sys);
     write_final_state(s, sys, state, lattice, res, recorder, tmp, dir);
     const Ending ending = ending_of(res, options, s, fire_tolerance);
-    const json summary =
+    json summary =
         run_summary(s, sys, state, lattice, res, options, ending, fire_tolerance, resolution_notes);
+    summary["start"] = provenance.empty() ? json{{"start", "flat"}} : json(provenance);
+    if (res.integrator == Integrator::fast)
+      summary["fast_jumps_limited"] = {{"shortened", res.fast_jumps_shortened},
+                                       {"rejected", res.fast_jumps_rejected}};
     write_file_atomically(tmp / "summary.json", summary.dump(2) + "\n");
     manifest.outputs = {{"final_data", "final.data"},
                         {"final_dump", "final.dump"},
@@ -383,7 +431,7 @@ void snapshot_run(const fs::path& run_arg, const fs::path& out, std::int64_t fra
   // (when the run recorded it), and the checkpoint names the scenario and how much of the
   // record it covers, in whole frames.
   const RecordFrame first = read_record_frame(record, n, sys.model.timestep, 0);
-  if (first.step == 0 && first.positions != sys.state.x)
+  if (first.step == 0 && first.positions != sys.state.x && !m.provenance.contains("from_run"))
     throw Error(
         fmt::format("{}: its first frame is not the flat start of {}: the record does not "
                     "fit the run's scenario",

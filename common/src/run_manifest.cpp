@@ -29,6 +29,7 @@ void write_run_manifest(const std::filesystem::path& dir, const RunManifest& m) 
                       {"model", m.model},      {"scenario", m.scenario},
                       {"outputs", m.outputs},  {"status", m.status},
                       {"message", m.message}};
+  if (!m.provenance.empty()) j["provenance"] = m.provenance;
   write_file_atomically(dir / "run.json", j.dump(2) + "\n");
 }
 
@@ -118,6 +119,18 @@ RunManifest read_run_manifest(const std::filesystem::path& dir) {
         throw InputError(file.string(), 0, "outputs." + name, one_line(value.dump()).substr(0, 80),
                          "expected a string (a file name)");
       m.outputs[name] = value.get<std::string>();
+    }
+  }
+  if (j.contains("provenance")) {
+    const auto& prov = j["provenance"];
+    if (!prov.is_object())
+      throw InputError(file.string(), 0, "provenance", one_line(prov.dump()).substr(0, 80),
+                       "expected an object of names to strings");
+    for (const auto& [name, value] : prov.items()) {
+      if (!value.is_string())
+        throw InputError(file.string(), 0, "provenance." + name,
+                         one_line(value.dump()).substr(0, 80), "expected a string");
+      m.provenance[name] = value.get<std::string>();
     }
   }
   return m;

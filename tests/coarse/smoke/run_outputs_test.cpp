@@ -264,5 +264,138 @@ TEST(CoarseRunOutputs, SnapshotOfAKilledRunIsItsStateAtThatStepAndIsMeasuredAsAS
       << "the run's own record is left as it was";
 }
 
+/// The smoke scenario on another lattice (A) and/or sheet size (nm), named `name`.
+std::string smoke_variant(const std::string& name, double lattice_A, double size_nm = 12.0) {
+  std::string t = read_text(kSmoke);
+  t.replace(t.find("name = \"smoke-two-particles\""), 28, "name = \"" + name + "\"");
+  t.replace(t.find("size_nm = [12.0, 12.0]"), 22, fmt::format("size_nm = [{0}, {0}]", size_nm));
+  return t + fmt::format("lattice = {}\n", lattice_A);
+}
+
+/// z (A) of every atom of a LAMMPS data file written by delam (id order).
+std::vector<double> data_heights(const fs::path& data) {
+  std::istringstream in(read_text(data));
+  std::string line;
+  while (std::getline(in, line) && line.rfind("Atoms", 0) != 0) {
+  }
+  std::getline(in, line);  // blank
+  std::vector<double> z;
+  while (std::getline(in, line) && !line.empty()) {
+    std::istringstream row(line);
+    double v[6];
+    for (double& x : v) row >> x;  // id mol type x y z
+    z.push_back(v[5]);
+  }
+  return z;
+}
+
+TEST(CoarseFromRun, StartsFromACoarserRunsFinalStateAndRecordsWhere) {
+  TempDir dir("delam-smoke-from");
+  write_text(dir / "coarse.toml", smoke_variant("smoke-a10", 10.0));
+  const fs::path coarse = dir / "coarse";
+  ASSERT_TRUE(run_delam({"coarse", "run", (dir / "coarse.toml").string(), "-o", coarse.string(),
+                         "--integrator", "fast", "-q"})
+                  .result.ok());
+  // --steps 0: the start state itself, the coarse state interpolated onto the 5 A lattice.
+  const fs::path start = dir / "start";
+  const CommandOutput r = run_delam(
+      {"coarse", "run", kSmoke, "--from", coarse.string(), "-o", start.string(), "--steps", "0"});
+  ASSERT_TRUE(r.result.ok()) << r.output;
+  EXPECT_NE(r.output.find("start: the final state of " + fs::absolute(coarse).string() +
+                          " (lattice 10 A, 168 particles), interpolated"),
+            std::string::npos)
+      << r.output;
+  const auto manifest = nlohmann::json::parse(read_text(start / "run.json"));
+  EXPECT_EQ(manifest["provenance"]["start"], "from_run");
+  EXPECT_EQ(manifest["provenance"]["from_run"], fs::absolute(coarse).string());
+  EXPECT_EQ(manifest["provenance"]["from_lattice_A"], "10");
+  EXPECT_EQ(manifest["provenance"]["velocities"], "zero (not carried from the source run)");
+  const auto summary = nlohmann::json::parse(read_text(start / "summary.json"));
+  EXPECT_EQ(summary["start"]["from_scenario"], "smoke-a10");
+  EXPECT_EQ(summary["lattice"]["particles"], 672);
+  EXPECT_EQ(summary["kinetic_eV"], 0.0);
+  // Piecewise-linear interpolation is a convex combination: the heights stay in the source's
+  // range, and the tent's top (on the 2 nm particles, ~20 A) is carried over.
+  const auto zc = data_heights(coarse / "final.data"), zf = data_heights(start / "final.data");
+  ASSERT_EQ(zc.size(), 168u);
+  ASSERT_EQ(zf.size(), 672u);
+  const auto [cmin, cmax] = std::minmax_element(zc.begin(), zc.end());
+  const auto [fmin, fmax] = std::minmax_element(zf.begin(), zf.end());
+  EXPECT_GE(*fmin, *cmin - 1e-9);
+  EXPECT_LE(*fmax, *cmax + 1e-9);
+  EXPECT_GT(*fmax, *cmax - 1.0);
+  // And the fine run goes on from there to its criterion.
+  const fs::path fine = dir / "fine";
+  const CommandOutput f = run_delam({"coarse", "run", kSmoke, "--from", coarse.string(), "-o",
+                                     fine.string(), "--integrator", "fast", "-q"});
+  ASSERT_TRUE(f.result.ok()) << f.output;
+  EXPECT_EQ(nlohmann::json::parse(read_text(fine / "summary.json"))["criterion"]["met"], true);
+}
+
+TEST(CoarseFromRun, RefusesRunsThatDoNotCoverThisSheetOrPointOutside) {
+  TempDir dir("delam-smoke-from-bad");
+  write_text(dir / "small.toml", smoke_variant("smoke-small", 10.0, 8.0));
+  const fs::path small = dir / "small";
+  ASSERT_TRUE(run_delam({"coarse", "run", (dir / "small.toml").string(), "-o", small.string(),
+                         "--steps", "0", "-q"})
+                  .result.ok());
+  auto refused = [&](const fs::path& from, const std::string& why) {
+    const fs::path out = dir / "out";
+    const CommandOutput r =
+        run_delam({"coarse", "run", kSmoke, "--from", from.string(), "-o", out.string(), "-q"});
+    EXPECT_EQ(r.result.exit_code, 1) << r.output;
+    EXPECT_EQ(r.output.rfind("delam: error: ", 0), 0u) << r.output;
+    EXPECT_NE(r.output.find(why), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find('\n'), r.output.size() - 1) << "one line: " << r.output;
+    EXPECT_FALSE(fs::exists(out));
+    EXPECT_FALSE(fs::exists(dir / "out.partial"));
+  };
+  refused(small, "does not cover");
+  refused(dir.path(), "not a delam run directory");
+  // run.json naming a file outside the run directory.
+  fs::copy(small, dir / "escape", fs::copy_options::recursive);
+  std::string m = read_text(dir / "escape" / "run.json");
+  m.replace(m.find("\"final.data\""), 12, "\"../small/final.data\"");
+  write_text(dir / "escape" / "run.json", m);
+  refused(dir / "escape", "leaves the run directory");
+  fs::create_symlink(fs::absolute(small / "final.data"), dir / "escape" / "link.data");
+  m.replace(m.find("\"../small/final.data\""), 21, "\"link.data\"");
+  write_text(dir / "escape" / "run.json", m);
+  refused(dir / "escape", "resolves outside the run directory");
+}
+
+TEST(CoarseFromRun, ResumeAfterKill9ContinuesFromTheSameStart) {
+  TempDir dir("delam-smoke-from-resume");
+  write_text(dir / "coarse.toml", smoke_variant("smoke-a10", 10.0));
+  const fs::path coarse = dir / "coarse";
+  ASSERT_TRUE(run_delam({"coarse", "run", (dir / "coarse.toml").string(), "-o", coarse.string(),
+                         "--steps", "20000", "-q"})
+                  .result.ok());
+  const std::vector<std::string> common{"coarse",        "run",     kSmoke,  "--from",
+                                        coarse.string(), "--steps", "40000", "--checkpoint-steps",
+                                        "10000",         "-q"};
+  auto with = [&](std::vector<std::string> extra, bool from = true) {
+    std::vector<std::string> a{DELAM_BINARY};
+    a.insert(a.end(), common.begin(), common.end());
+    if (!from) a.erase(a.begin() + 4, a.begin() + 6);
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  ASSERT_TRUE(run_command(with({"-o", (dir / "whole").string()})).result.ok());
+  const fs::path out = dir / "killed", partial = dir / "killed.partial";
+  ASSERT_TRUE(killed_after_first_checkpoint(with({"-o", out.string()}), partial));
+  // Without its --from the resume is refused, in one line, and the partial run kept.
+  const CommandOutput bad = run_command(with({"-o", out.string(), "--resume"}, false));
+  EXPECT_EQ(bad.result.exit_code, 1);
+  EXPECT_NE(bad.output.find("the run started --from this run: give the same --from"),
+            std::string::npos)
+      << bad.output;
+  EXPECT_TRUE(fs::exists(partial / "checkpoint.bin"));
+  const CommandOutput resumed = run_command(with({"-o", out.string(), "--resume"}));
+  ASSERT_TRUE(resumed.result.ok()) << resumed.output;
+  EXPECT_EQ(read_text(out / "final.data"), read_text(dir / "whole" / "final.data"));
+  EXPECT_EQ(nlohmann::json::parse(read_text(out / "summary.json"))["resumed"], true);
+}
+
 }  // namespace
 }  // namespace delam::test

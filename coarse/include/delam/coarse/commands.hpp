@@ -22,6 +22,9 @@ struct RunOptions {
   RunSettings run;                    ///< its trajectory_sync is set by run_scenario
   bool resume = false;                ///< continue DIR.partial from its checkpoint
   std::int64_t trajectory_every = 1;  ///< record every k-th criterion chunk (0: final state only)
+  /// --from: start from this complete coarse run's final state (load_from_run), not the flat
+  /// start; empty: the flat start. A --resume of such a run needs the same --from again.
+  std::filesystem::path from;
 };
 
 /// `delam coarse run`: from the flat start to a state (integrator: damped = the paper's protocol,

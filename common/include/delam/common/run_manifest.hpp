@@ -22,6 +22,9 @@ struct RunManifest {
   /// unfinished run, `delam coarse snapshot`; message says which).
   std::string status = "complete";
   std::string message;  ///< one line: why it failed, or a note
+  /// Where the run's start state came from, when not its scenario's own start (coarse runs
+  /// `--from RUN`: "start", "from_run", ...); written as "provenance" only when not empty.
+  std::map<std::string, std::string> provenance;
 };
 
 /// Write DIR/run.json atomically.
