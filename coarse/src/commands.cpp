@@ -296,6 +296,9 @@ std::map<std::string, std::string> start_provenance(const std::optional<FromRunS
 /// A --resume continues from the start it began with: the same --from (or none).
 void check_resume_start(const StagedDirectory& staged,
                         const std::map<std::string, std::string>& provenance) {
+  std::error_code ec;
+  // No run.json: killed before it was written, before anything ran; any start will do.
+  if (!fs::exists(staged.path() / "run.json", ec)) return;
   const RunManifest before = read_run_manifest(staged.path());
   const auto was = before.provenance.find("from_run");
   const std::string was_from = was == before.provenance.end() ? "" : was->second;
