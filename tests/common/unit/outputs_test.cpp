@@ -167,5 +167,27 @@ TEST(Progress, EtaIsAWallClockTimeOfDayAndTheTimeLeft) {
   EXPECT_EQ(Progress("x", 0, 2.0, true).toward_total(5), "");
 }
 
+TEST(RunStatus, ProvenanceIsWrittenOnlyWhenGivenAndReadBack) {
+  TempDir dir;
+  RunManifest m;
+  m.model = "coarse";
+  write_run_manifest(dir.path(), m);
+  EXPECT_EQ(read_text(dir / "run.json").find("provenance"), std::string::npos);
+  m.provenance = {{"start", "from_run"}, {"from_run", "/runs/coarse"}};
+  write_run_manifest(dir.path(), m);
+  EXPECT_EQ(read_run_manifest(dir.path()).provenance, m.provenance);
+  std::string text = read_text(dir / "run.json");
+  text.replace(text.find("\"/runs/coarse\""), 14, "12");
+  write_text(dir / "run.json", text);
+  try {
+    read_run_manifest(dir.path());
+    FAIL() << "a non-string provenance value was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("provenance.from_run = 12: expected a string"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace delam::test
