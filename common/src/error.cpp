@@ -28,10 +28,18 @@ static std::string location(std::string_view file, int line) {
 
 InputError::InputError(std::string_view file, int line, std::string_view key,
                        std::string_view value, std::string_view reason)
-    : Error(fmt::format("{}: {} = {}: {}", location(file, line), key, value, reason)) {}
+    : Error(fmt::format("{}: {} = {}: {}", location(file, line), key, value, reason)),
+      file_(file),
+      line_(line),
+      key_(key),
+      value_(value),
+      reason_(reason) {}
 
 InputError::InputError(std::string_view file, int line, std::string_view reason)
-    : Error(fmt::format("{}: {}", location(file, line), reason)) {}
+    : Error(fmt::format("{}: {}", location(file, line), reason)),
+      file_(file),
+      line_(line),
+      reason_(reason) {}
 
 std::string failure_reason(std::exception_ptr error) {
   try {

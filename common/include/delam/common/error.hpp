@@ -20,6 +20,19 @@ class InputError : public Error {
   InputError(std::string_view file, int line, std::string_view key, std::string_view value,
              std::string_view reason);
   InputError(std::string_view file, int line, std::string_view reason);
+
+  /// The parts of the message, for callers that report them separately (the Python module's
+  /// delam.Error attributes); key and value are empty for the two-part form.
+  const std::string& file() const { return file_; }
+  int line() const { return line_; }
+  const std::string& key() const { return key_; }
+  const std::string& value() const { return value_; }
+  const std::string& reason() const { return reason_; }
+
+ private:
+  std::string file_;
+  int line_ = 0;
+  std::string key_, value_, reason_;
 };
 
 /// One line saying why `error` ended a command or run: its what(), with std::bad_alloc and
