@@ -304,7 +304,7 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
         "interrupted by a signal; {} keeps the last checkpoint: run again with --resume",
         tmp.string());
     std::optional<InterruptedRunGuard> interrupt_guard;
-    interrupt_guard.emplace(tmp, interrupted);
+    if (options.signal_guard) interrupt_guard.emplace(tmp, interrupted);
     // Trajectory frames go to an append-only record (cut back to the checkpoint on --resume, which
     // must cover it) and become trajectory.h5 (H5MD) when the run is complete.
     TrajectoryRecorder recorder(tmp / "trajectory.record", sys.state.x.size(), keep_bytes);

@@ -94,6 +94,44 @@ FireState fire_state_from(const Checkpoint& c) {
           c.v};
 }
 
+/// Asks settings.progress whether to go on after a chunk end (fire: iteration) at `step`; the ETA
+/// is toward --steps, or (no --steps) the chunks the displacement's geometric decay from
+/// `previous` to `now` still needs to reach the tolerance. Returns true when there is no callback.
+class ProgressCallback {
+ public:
+  ProgressCallback(const RunSettings& s, double tolerance, std::int64_t interval,
+                   std::int64_t first_step)
+      : settings_(s), tolerance_(tolerance), interval_(interval), first_(first_step) {}
+
+  bool go_on(std::int64_t step, std::int64_t chunks, double displacement, double max_force) {
+    if (!settings_.progress) return true;
+    RunProgress p{step, chunks, displacement, max_force, std::nan("")};
+    const double elapsed = std::chrono::duration<double>(clock_type::now() - start_).count();
+    const double rate = elapsed > 0 ? static_cast<double>(step - first_) / elapsed : 0;
+    if (rate > 0 && settings_.steps)
+      p.eta_seconds =
+          static_cast<double>(std::max<std::int64_t>(0, *settings_.steps - step)) / rate;
+    else if (rate > 0 && previous_ > displacement && displacement > tolerance_)
+      p.eta_seconds =
+          std::ceil(std::log(displacement / tolerance_) / std::log(previous_ / displacement)) *
+          static_cast<double>(interval_) / rate;
+    previous_ = displacement;
+    return settings_.progress(p);
+  }
+
+ private:
+  const RunSettings& settings_;
+  double tolerance_;
+  std::int64_t interval_, first_;
+  double previous_ = 0;
+  clock_type::time_point start_ = clock_type::now();
+};
+
+RunStopped stopped_at(std::int64_t step) {
+  return RunStopped(
+      fmt::format("stopped by the caller at step {}; the checkpoint there resumes the run", step));
+}
+
 /// Restores the state of an interrupted run from its checkpoint (x, v, step), when resume is
 /// set and the file exists; refuses a checkpoint of another scenario (input hash), another
 /// integrator or another particle count. Returns the checkpoint read (nullopt: fresh start).
@@ -141,6 +179,7 @@ struct RunContext {
   ProtocolOptions popt;
   Checkpointer saver;
   RunOutcome& out;
+  ProgressCallback progress;
 };
 
 /// Damped dynamics (the paper's protocol) until the criterion is met, a chunk moves less than
@@ -155,7 +194,15 @@ ProtocolResult damped_phase(RunContext& c, const std::string& phase, double stop
     last_chunk_steps = s.step - chunk_start;
     chunk_start = s.step;
     if (c.frames) c.frames(s, st);
-    if (c.saver.due(s.step)) c.saver.write(s, phase, st.chunks, st.max_displacement);
+    // A stop request on the chunk that ends the phase anyway (criterion, stop_below, the step
+    // budget) is left to the caller: a checkpoint there would not resume to the same outcome.
+    const double d = st.max_displacement;
+    const bool last = s.step >= c.popt.max_steps ||
+                      (last_chunk_steps == c.popt.snapshot_interval &&
+                       (d < c.popt.tolerance || (c.popt.stop_below > 0 && d < c.popt.stop_below)));
+    const bool go_on = c.progress.go_on(s.step, st.chunks, d, st.max_force) || last;
+    if (!go_on || c.saver.due(s.step)) c.saver.write(s, phase, st.chunks, st.max_displacement);
+    if (!go_on) throw stopped_at(s.step);
   };
   ProtocolResult r = run_damped_protocol(c.sys, c.popt);
   c.popt.chunks_done = r.chunks;
@@ -183,11 +230,13 @@ FireResult fire_phase(RunContext& c, const std::string& phase, std::int64_t max_
   if (c.settings.steps) fo.progress_total = *c.settings.steps;
   fo.checkpoint_every = 1000;
   fo.on_checkpoint = [&](const FireState& st) {
-    if (!c.saver.due(c.sys.step)) return;
+    const bool go_on = c.progress.go_on(st.iteration, c.popt.chunks_done, 0.0, 0.0);
+    if (go_on && !c.saver.due(c.sys.step)) return;
     c.saver.write(c.sys, phase, c.popt.chunks_done, c.out.last_max_displacement,
                   {static_cast<double>(st.iteration), st.dt, st.alpha,
                    static_cast<double>(st.positive), static_cast<double>(st.negative)},
                   &st.x, &st.v);
+    if (!go_on) throw stopped_at(st.iteration);
   };
   FireState resumed;
   if (c.ck && c.ck->phase == phase) {
@@ -280,6 +329,9 @@ void accelerated_tail(RunContext& c) {
     c.out.last_max_displacement = d;
     c.out.max_force = status.max_force;
     c.out.energy = status.energy;
+    // As in damped_phase: the chunk that ends the run is not stopped (the caller is told).
+    const bool go_on = c.progress.go_on(sys.step, c.popt.chunks_done, d, status.max_force) ||
+                       sys.step + 2 * half > c.popt.max_steps;
     if (d < params.displacement_tolerance) {
       c.out.criterion_met = true;
       break;
@@ -294,7 +346,8 @@ void accelerated_tail(RunContext& c) {
         progress.total() > 0 ? progress.toward_total(sys.step) : fmt::format("step {}", sys.step),
         d, params.snapshot_interval, status.max_force, j.jump_max, std::max(0.0, j.chunks_ahead),
         j.ratio, half, j.cosine));
-    if (c.saver.due(sys.step)) c.saver.write(sys, "tail", c.popt.chunks_done, d);
+    if (!go_on || c.saver.due(sys.step)) c.saver.write(sys, "tail", c.popt.chunks_done, d);
+    if (!go_on) throw stopped_at(sys.step);
   }
 }
 
@@ -316,7 +369,9 @@ RunOutcome run_to_state(System& sys, std::uint64_t scenario_hash,
                protocol_options(params, settings, ck),
                Checkpointer(checkpoint_file, scenario_hash, settings.integrator, settings,
                             ck ? ck->elapsed_seconds : 0.0),
-               out};
+               out,
+               ProgressCallback(settings, params.displacement_tolerance, params.snapshot_interval,
+                                sys.step)};
 
   const std::string start_phase = ck ? ck->phase : "";
   switch (settings.integrator) {

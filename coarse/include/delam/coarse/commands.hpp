@@ -22,6 +22,10 @@ struct RunOptions {
   RunSettings run;                    ///< its trajectory_sync is set by run_scenario
   bool resume = false;                ///< continue DIR.partial from its checkpoint
   std::int64_t trajectory_every = 1;  ///< record every k-th criterion chunk (0: final state only)
+  /// SIGINT/SIGTERM/SIGHUP leave run.json "interrupted" and end the process (InterruptedRunGuard).
+  /// In-process callers with their own signal handling (Python) set false and stop the run
+  /// through run.progress instead.
+  bool signal_guard = true;
 };
 
 /// `delam coarse run`: from the flat start to a state (integrator: damped = the paper's protocol,

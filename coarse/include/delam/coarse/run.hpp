@@ -8,6 +8,7 @@
 
 #include "delam/coarse/minimize.hpp"
 #include "delam/coarse/protocol.hpp"
+#include "delam/common/error.hpp"
 
 namespace delam::coarse {
 
@@ -18,6 +19,24 @@ enum class Integrator {
   fire,    ///< FIRE 2.0 from the flat start: the nearest low-energy equilibrium (another question)
 };
 const char* to_string(Integrator i);
+
+/// Where a run stands, for an in-process caller's progress callback (the Python module).
+struct RunProgress {
+  std::int64_t step = 0;        ///< timestep counter (fire: iteration)
+  std::int64_t chunks = 0;      ///< criterion chunks done
+  double max_displacement = 0;  ///< A, over the last criterion chunk (fire: 0)
+  double max_force = 0;         ///< eV/A, potential terms
+  /// Wall-clock seconds left: toward --steps, or the geometric-decay estimate of the chunks to
+  /// the criterion; NaN when unknown.
+  double eta_seconds = 0;
+};
+
+/// Thrown by run_to_state when RunSettings::progress asked it to stop; the state of that chunk
+/// end (fire: that iteration) was checkpointed first, so a resume continues from there.
+class RunStopped : public Error {
+ public:
+  using Error::Error;
+};
 
 struct RunSettings {
   Integrator integrator = Integrator::damped;
@@ -35,6 +54,11 @@ struct RunSettings {
   std::function<std::int64_t()> trajectory_sync;
   std::int64_t checkpoint_steps = 0;  ///< checkpoint at the first chunk end after this many steps
   double checkpoint_minutes = 5.0;    ///< ... or after this much wall time (0: off)
+  /// Called after every criterion chunk (fire: every 1000 iterations); returning false writes a
+  /// checkpoint there and throws RunStopped, except on the chunk that ends the run (or the fast
+  /// integrator's head) anyway, where it is ignored: the caller sees the run complete and acts
+  /// on its own request. Empty: never called.
+  std::function<bool(const RunProgress&)> progress;
 };
 
 /// What a run did, for summary.json and the report.
