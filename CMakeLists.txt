@@ -36,6 +36,7 @@ add_subdirectory(atomistic)
 add_subdirectory(properties)
 add_subdirectory(study)
 add_subdirectory(cli)
+add_subdirectory(python)
 
 if(DELAM_BUILD_TESTS)
   enable_testing()
