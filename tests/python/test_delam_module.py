@@ -255,24 +255,27 @@ class InterruptResume(unittest.TestCase):
         self.assertTrue(os.path.isfile(os.path.join(out + ".partial", "checkpoint.bin")))
 
     def test_gil_released(self):
+        # One long criterion chunk: were the GIL held while C++ runs, the thread would not tick
+        # at all during it (only before and after).
+        text = open(TINY).read().replace("snapshot_interval = 200", "snapshot_interval = 8000")
+        scenario = delam.Scenario.from_toml(text, "one-chunk.toml")
         ticks = [0]
         stop = threading.Event()
 
         def count():
             while not stop.is_set():
                 ticks[0] += 1
-                time.sleep(0.001)
+                time.sleep(0.01)
 
         t = threading.Thread(target=count)
         t.start()
         t0 = time.monotonic()
-        delam.coarse.run(TINY, os.path.join(WORK, "gil"), steps=4000, trajectory_every=0)
+        delam.coarse.run(scenario, os.path.join(WORK, "gil"), steps=8000, trajectory_every=0)
         elapsed = time.monotonic() - t0
         stop.set()
         t.join()
-        # with the GIL held during each chunk the thread would tick at most once per chunk
-        self.assertGreater(elapsed, 0.1)
-        self.assertGreater(ticks[0], 0.3 * elapsed / 0.0012)
+        self.assertGreater(elapsed, 0.2)
+        self.assertGreater(ticks[0], max(10, 0.2 * elapsed / 0.01))
 
 
 def progress_none(step, displacement, eta):
