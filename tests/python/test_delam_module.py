@@ -3,7 +3,7 @@
 through both give identical arrays and metrics; bad input raises delam.Error with the CLI's
 message, file, line and key; a KeyboardInterrupt from the progress callback (or a SIGINT) stops
 a run resumably and the resumed run ends where the uninterrupted one does; the GIL is released;
-ase / MDAnalysis conversions. (delam.study.run and read_study: test_docs_example.py, which
+ase / MDAnalysis conversions; delam.properties as `delam properties`. (delam.study.run and read_study: test_docs_example.py, which
 runs docs/python.md's study.)
 
     PYTHONPATH=build/python /usr/bin/python3 tests/python/test_delam_module.py  (env: DELAM, WORK)
@@ -276,6 +276,22 @@ class InterruptResume(unittest.TestCase):
         t.join()
         self.assertGreater(elapsed, 0.2)
         self.assertGreater(ticks[0], max(10, 0.2 * elapsed / 0.01))
+
+
+class Properties(unittest.TestCase):
+    def test_properties_as_cli(self):
+        a, b = os.path.join(WORK, "cli", "properties"), os.path.join(WORK, "py", "properties")
+        cli("properties", TINY, "-o", a, "--models", "coarse", "--no-plots", "-q")
+        p = delam.properties(TINY, b, models=["coarse"], plots=False)
+        ref = delam.read_properties(a)
+        for d in (p, ref):
+            d.pop("wall_seconds")
+        self.assertEqual(without_paths(p), without_paths(ref))
+        self.assertGreater(p["models"]["coarse"]["adhesion"]["curve"]["energy_per_area_eV_per_A2"][0],
+                           0)
+        with self.assertRaises(delam.Error) as e:
+            delam.properties(TINY, os.path.join(WORK, "py", "p-bad"), models=["nope"])
+        self.assertIn("unknown model 'nope'", str(e.exception))
 
 
 def progress_none(step, displacement, eta):
