@@ -3,8 +3,8 @@
 through both give identical arrays and metrics; bad input raises delam.Error with the CLI's
 message, file, line and key; a KeyboardInterrupt from the progress callback (or a SIGINT) stops
 a run resumably and the resumed run ends where the uninterrupted one does; the GIL is released;
-ase / MDAnalysis conversions; delam.properties as `delam properties`. (delam.study.run and read_study: test_docs_example.py, which
-runs docs/python.md's study.)
+ase / MDAnalysis conversions; delam.properties as `delam properties`. (delam.study.run and
+read_study: test_docs_example.py, which runs docs/python.md's study.)
 
     PYTHONPATH=build/python /usr/bin/python3 tests/python/test_delam_module.py  (env: DELAM, WORK)
 """
