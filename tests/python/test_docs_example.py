@@ -37,6 +37,12 @@ assert steps, "the progress callback was never called"
 assert steps[-1][0] == run.summary["steps"], (steps[-1], run.summary["steps"])
 assert steps[-1][1] == run.summary["criterion"]["last_max_displacement_A"], steps[-1]
 assert m.metrics["max_height_A"] > 1.0, m.metrics["max_height_A"]
+# what the page says of this run
+assert m.metrics["sheet_attached"] is False and m.metrics["ridges"] is None
+profile = scope["profile"]
+import numpy as np
+lo, hi = np.nanmin(profile["h_A"]), np.nanmax(profile["h_A"])  # NaN: samples off the sheet
+assert 18.0 < lo and hi < 19.5, (lo, hi)
 
 # The study tables against the study directory's own files.
 import json
