@@ -21,6 +21,7 @@ ProtocolResult run_damped_protocol(System& sys, const ProtocolOptions& opt) {
   // many minutes).
   md.on_block = [&](std::int64_t step) {
     progress.heartbeat(step, fmt::format("inside criterion chunk {}", result.chunks + 1));
+    if (opt.poll) opt.poll();
   };
   std::vector<Vec3> snapshot;
   double previous = 0;

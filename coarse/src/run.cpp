@@ -162,6 +162,12 @@ ProtocolOptions protocol_options(const scenario::CoarseParams& params, const Run
   if (settings.steps) popt.target_steps = *settings.steps;
   popt.threads = settings.threads;
   popt.chunks_done = ck ? ck->chunks : 0;
+  if (settings.interrupted)
+    popt.poll = [&settings] {
+      if (settings.interrupted())
+        throw RunStopped(
+            "interrupted inside a criterion chunk; the last checkpoint (if any) resumes the run");
+    };
   if (settings.steps)
     popt.tolerance = 0;  // exactly N steps; the criterion is reported, not applied
   return popt;
@@ -313,6 +319,7 @@ void accelerated_tail(RunContext& c) {
                     sys.step);
   md.on_block = [&](std::int64_t step) {
     progress.heartbeat(step, fmt::format("inside criterion chunk {}", c.popt.chunks_done + 1));
+    if (c.popt.poll) c.popt.poll();
   };
   while (sys.step + 2 * half <= c.popt.max_steps) {
     const std::vector<Vec3> x0 = sys.state.x;

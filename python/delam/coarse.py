@@ -19,8 +19,9 @@ def run(scenario, out, integrator="damped", steps=None, threads=1, progress=None
     progress: called as ``progress(step, displacement_A, eta_s)`` after every criterion chunk
     (fire: every 1000 iterations); displacement_A is the chunk's largest particle move, A;
     eta_s the wall-clock seconds left (None when unknown). An exception it raises, and Ctrl-C
-    (KeyboardInterrupt, noticed at the next chunk end), stops the run there: that state is
-    checkpointed in OUT.partial, run.json says "failed" with the reason, the exception
+    (KeyboardInterrupt, polled every 1024 steps, acted on at the chunk's end; a second Ctrl-C
+    stops a long chunk at once, keeping the last checkpoint), stops the run there: that state
+    is checkpointed in OUT.partial, run.json says "failed" with the reason, the exception
     propagates, and ``run(..., resume=True)`` continues the run to the same final state. On the
     chunk that ends the run anyway the run completes first and the exception is raised after.
     The GIL is released while the model runs.

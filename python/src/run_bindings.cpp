@@ -34,14 +34,15 @@ coarse::Integrator integrator_named(const std::string& name) {
 /// coarse::RunSettings::progress for a Python callable progress(step, displacement_A,
 /// eta_seconds) (None: no callback). Runs with the GIL reacquired; PyErr_CheckSignals first, so
 /// that Ctrl-C (SIGINT: Python's handler only sets a flag while C++ runs) raises
-/// KeyboardInterrupt here. A raised exception is kept in `pending` and stops the run at this
-/// chunk end (checkpointed: resume=True continues it).
+/// KeyboardInterrupt here. A raised exception (or one kept by the in-chunk poll) is kept in
+/// `pending` and stops the run at this chunk end (checkpointed: resume=True continues it).
 /// The callable is held by the caller (a borrowed handle: the settings are copied without the
 /// GIL, which must not touch reference counts).
 std::function<bool(const coarse::RunProgress&)> progress_hook(
     py::handle callback, std::optional<py::error_already_set>& pending) {
   return [callback, &pending](const coarse::RunProgress& p) {
     py::gil_scoped_acquire locked;
+    if (pending) return false;  // Ctrl-C came inside the chunk: stop here
     try {
       if (PyErr_CheckSignals() != 0) throw py::error_already_set();
       if (!callback.is_none())
@@ -80,6 +81,15 @@ std::string coarse_run(const scenario::Scenario& s, const std::string& out,
   opt.signal_guard = false;  // SIGINT stays Python's: KeyboardInterrupt via the hook
   std::optional<py::error_already_set> pending;
   opt.run.progress = progress_hook(progress, pending);
+  // Ctrl-C inside a chunk (a large sheet's chunk can take minutes) is kept and the run stops
+  // at the chunk end, checkpointed; a second Ctrl-C stops it at once (the last checkpoint stays).
+  opt.run.interrupted = [&pending] {
+    py::gil_scoped_acquire locked;
+    if (PyErr_CheckSignals() == 0) return false;
+    const bool again = pending.has_value();
+    pending.emplace();  // takes the KeyboardInterrupt just raised
+    return again;
+  };
   std::ostringstream report;
   try {
     py::gil_scoped_release unlocked;

@@ -254,6 +254,28 @@ class InterruptResume(unittest.TestCase):
         self.assertIn("stopped by the caller", m["message"])
         self.assertTrue(os.path.isfile(os.path.join(out + ".partial", "checkpoint.bin")))
 
+    def test_second_sigint_stops_inside_a_chunk(self):
+        # One criterion chunk longer than the run: the first Ctrl-C waits for its end, the
+        # second stops the run at once (polled every 1024 steps), keeping no new checkpoint.
+        text = open(TINY).read().replace("snapshot_interval = 200",
+                                         "snapshot_interval = 2000000")
+        scenario = delam.Scenario.from_toml(text, "one-chunk.toml")
+        out = os.path.join(WORK, "sigint-twice")
+        timers = [threading.Timer(t, os.kill, (os.getpid(), signal.SIGINT)) for t in (0.3, 0.6)]
+        for t in timers:
+            t.start()
+        t0 = time.monotonic()
+        with self.assertRaises(KeyboardInterrupt):
+            delam.coarse.run(scenario, out, steps=2_000_000, trajectory_every=0)
+        elapsed = time.monotonic() - t0
+        for t in timers:
+            t.join()
+        self.assertLess(elapsed, 30)  # far from the 2,000,000 steps
+        m = json.load(open(os.path.join(out + ".partial", "run.json")))
+        self.assertEqual(m["status"], "failed")
+        self.assertIn("interrupted inside a criterion chunk", m["message"])
+        self.assertFalse(os.path.exists(os.path.join(out + ".partial", "checkpoint.bin")))
+
     def test_gil_released(self):
         # One long criterion chunk: were the GIL held while C++ runs, the thread would not tick
         # at all during it (only before and after).

@@ -32,6 +32,8 @@ struct ProtocolOptions {
   double stop_below = 0;
   /// Called after every chunk (outputs, checkpoints).
   std::function<void(const System&, const ChunkStatus&)> on_chunk;
+  /// Called every 1024 steps inside chunks (it may throw to abandon the run).
+  std::function<void()> poll;
   std::int64_t chunks_done = 0;  ///< when resuming
 };
 

@@ -59,6 +59,9 @@ struct RunSettings {
   /// integrator's head) anyway, where it is ignored: the caller sees the run complete and acts
   /// on its own request. Empty: never called.
   std::function<bool(const RunProgress&)> progress;
+  /// Polled every 1024 steps inside criterion chunks (damped, fast); true throws RunStopped at
+  /// once, without a new checkpoint: the last one stays, as after a kill. Empty: never polled.
+  std::function<bool()> interrupted;
 };
 
 /// What a run did, for summary.json and the report.
