@@ -15,7 +15,7 @@ packages=(
   python3-vtk9 python3-meshio
   libssl-dev chromium
   slurm-wlm munge
-  pybind11-dev python3-pybind11 python3-pandas
+  pybind11-dev python3-pybind11 python3-pandas python3-dev
 )
 
 missing=()
