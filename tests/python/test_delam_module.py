@@ -29,6 +29,16 @@ WORK = os.environ.get("WORK") or os.path.join(os.getcwd(), "python-module-test")
 STEPS = 4000  # 20 criterion chunks of 200 steps: the sheet has reached the particles
 
 
+def tiny_text():
+    with open(TINY) as f:
+        return f.read()
+
+
+def json_file(path):
+    with open(path) as f:
+        return json.load(f)
+
+
 def cli(*args, check=True):
     r = subprocess.run([DELAM, *args], capture_output=True, text=True)
     if check and r.returncode != 0:
@@ -148,6 +158,20 @@ class SameAsCli(unittest.TestCase):
         self.assertTrue(np.allclose(atoms.positions + atoms.info["origin_A"], self.b.positions))
         self.assertTrue(np.array_equal(atoms.arrays["energy"], self.b.energy))
 
+    def test_ase_periodic(self):
+        text = tiny_text().replace('boundary = "open"', 'boundary = "periodic"')
+        text = text.replace("edge_band_nm = 1.5\n", "")
+        run = delam.coarse.run(delam.Scenario.from_toml(text, "periodic.toml"),
+                               os.path.join(WORK, "periodic"), steps=200)
+        atoms = run.to_ase()
+        self.assertEqual(list(atoms.pbc), [True, True, False])
+        lx, ly, _ = run.trajectory[-1]["box_lengths"]
+        self.assertAlmostEqual(atoms.cell[0][0], lx, places=9)
+        self.assertAlmostEqual(atoms.cell[1][1], ly, places=9)
+        # wrapped into the cell, as the dump has them
+        frac = atoms.get_scaled_positions(wrap=False)[:, :2]
+        self.assertTrue(((frac >= -1e-9) & (frac <= 1 + 1e-9)).all())
+
     def test_mdanalysis(self):
         u = self.b.to_mdanalysis()
         t = self.b.trajectory
@@ -217,7 +241,7 @@ class InterruptResume(unittest.TestCase):
         self.assertFalse(os.path.exists(out))
         partial = out + ".partial"
         self.assertTrue(os.path.isfile(os.path.join(partial, "checkpoint.bin")))
-        m = json.load(open(os.path.join(partial, "run.json")))
+        m = json_file(os.path.join(partial, "run.json"))
         self.assertEqual(m["status"], "failed")
         self.assertIn("stopped by the caller at step 600", m["message"])
         # The resumed run ends exactly where the uninterrupted CLI run did.
@@ -249,7 +273,7 @@ class InterruptResume(unittest.TestCase):
         with self.assertRaises(KeyboardInterrupt):
             delam.coarse.run(TINY, out, steps=2_000_000, trajectory_every=0)
         timer.join()
-        m = json.load(open(os.path.join(out + ".partial", "run.json")))
+        m = json_file(os.path.join(out + ".partial", "run.json"))
         self.assertEqual(m["status"], "failed")
         self.assertIn("stopped by the caller", m["message"])
         self.assertTrue(os.path.isfile(os.path.join(out + ".partial", "checkpoint.bin")))
@@ -257,7 +281,7 @@ class InterruptResume(unittest.TestCase):
     def test_second_sigint_stops_inside_a_chunk(self):
         # One criterion chunk longer than the run: the first Ctrl-C waits for its end, the
         # second stops the run at once (polled every 1024 steps), keeping no new checkpoint.
-        text = open(TINY).read().replace("snapshot_interval = 200",
+        text = tiny_text().replace("snapshot_interval = 200",
                                          "snapshot_interval = 2000000")
         scenario = delam.Scenario.from_toml(text, "one-chunk.toml")
         out = os.path.join(WORK, "sigint-twice")
@@ -271,7 +295,7 @@ class InterruptResume(unittest.TestCase):
         for t in timers:
             t.join()
         self.assertLess(elapsed, 30)  # far from the 2,000,000 steps
-        m = json.load(open(os.path.join(out + ".partial", "run.json")))
+        m = json_file(os.path.join(out + ".partial", "run.json"))
         self.assertEqual(m["status"], "failed")
         self.assertIn("interrupted inside a criterion chunk", m["message"])
         self.assertFalse(os.path.exists(os.path.join(out + ".partial", "checkpoint.bin")))
@@ -279,7 +303,7 @@ class InterruptResume(unittest.TestCase):
     def test_gil_released(self):
         # One long criterion chunk: were the GIL held while C++ runs, the thread would not tick
         # at all during it (only before and after).
-        text = open(TINY).read().replace("snapshot_interval = 200", "snapshot_interval = 8000")
+        text = tiny_text().replace("snapshot_interval = 200", "snapshot_interval = 8000")
         scenario = delam.Scenario.from_toml(text, "one-chunk.toml")
         ticks = [0]
         stop = threading.Event()
