@@ -25,6 +25,10 @@ struct RunOptions {
   /// --from: start from this complete coarse run's final state (load_from_run), not the flat
   /// start; empty: the flat start. A --resume of such a run needs the same --from again.
   std::filesystem::path from;
+  /// SIGINT/SIGTERM/SIGHUP leave run.json "interrupted" and end the process (InterruptedRunGuard).
+  /// In-process callers with their own signal handling (Python) set false and stop the run
+  /// through run.progress instead.
+  bool signal_guard = true;
 };
 
 /// `delam coarse run`: from the flat start to a state (integrator: damped = the paper's protocol,
