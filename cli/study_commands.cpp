@@ -2,6 +2,7 @@
 // delam::study.
 #include <fmt/format.h>
 
+#include <cstdio>
 #include <ctime>
 #include <iostream>
 #include <thread>
@@ -12,6 +13,7 @@
 #include "delam/study/report.hpp"
 #include "delam/study/runner.hpp"
 #include "delam/study/slurm.hpp"
+#include "options.hpp"
 
 namespace delam::cli {
 namespace {
@@ -112,11 +114,17 @@ void add_study_commands(CLI::App& app, int argc, char** argv) {
     status->callback([dir, indices] {
       const auto m = study::read_study_manifest(std::filesystem::path(*dir) / "manifest.json");
       std::vector<std::string> missing;
-      int k = 0;
+      // The scheduler's state of each case's last Slurm task (empty when never submitted).
+      const std::vector<std::string> sched = *indices
+                                                 ? std::vector<std::string>(m["cases"].size())
+                                                 : study::scheduler_states(*dir, m["cases"].size());
+      std::size_t k = 0;
       for (const auto& c : m["cases"]) {
         if (c["status"] != "complete") missing.push_back(std::to_string(k));
         if (!*indices)
-          fmt::print("case {}: {}\n", c["name"].get<std::string>(), c["status"].get<std::string>());
+          fmt::print("case {}: {}{}\n", c["name"].get<std::string>(),
+                     c["status"].get<std::string>(),
+                     k < sched.size() && !sched[k].empty() ? "; slurm: " + sched[k] : "");
         ++k;
       }
       if (*indices) {
@@ -137,29 +145,56 @@ void add_study_commands(CLI::App& app, int argc, char** argv) {
     auto o = std::make_shared<study::SlurmOptions>();
     auto study_dir = std::make_shared<std::string>();
     auto delam_path = std::make_shared<std::string>();
+    auto time_for = std::make_shared<std::vector<std::string>>();
     emit->add_option("STUDY", *file, "study TOML file")->required();
     emit->add_option("-o,--output", *out,
                      "directory for the batch scripts (must not exist or be empty)")
         ->required();
-    emit->add_option("--partition", o->partition, "sbatch --partition");
+    emit->add_option("--partition", o->partition, "sbatch --partition (a name or a list)");
     emit->add_option("--account", o->account, "sbatch --account");
+    emit->add_option("--qos", o->qos, "sbatch --qos");
     emit->add_option("--time", o->time, "sbatch --time of every case task (default 24:00:00)");
+    emit->add_option("--time-for", *time_for,
+                     "MODEL=TIME: the time limit of the cases that run MODEL (repeatable; a case "
+                     "gets the longest of its models')");
     emit->add_option("--collect-time", o->collect_time,
                      "sbatch --time of the collect task (default 02:00:00)");
-    emit->add_option("--np", o->np, "MPI ranks per LAMMPS run (the array task's --ntasks)")
-        ->check(CLI::PositiveNumber);
-    emit->add_option("--threads", o->threads, "threads per native CG run (--cpus-per-task)")
-        ->check(CLI::PositiveNumber);
+    emit->add_option("--mem", o->mem, "sbatch --mem of every case task, e.g. 4G (default: none)");
+    // Ranges are checked by check_slurm_options (one message format for every value).
+    emit->add_option("--np", o->np, "MPI ranks per LAMMPS run (the array task's --ntasks)");
+    emit->add_option("--threads", o->threads, "threads per native CG run (--cpus-per-task)");
+    emit->add_option("--module", o->modules, "`module load NAME` before each task (repeatable)");
+    emit->add_option("--env-file", o->env_file, "a file each task sources before delam runs");
     emit->add_option(
         "--mpirun", o->mpirun,
-        "MPI launcher inside the allocation, called as LAUNCHER -np N (default mpirun)");
+        "MPI launcher inside the allocation, called as LAUNCHER -np $SLURM_NTASKS (default "
+        "mpirun)");
+    emit->add_option("--lmp", o->lmp, "the LAMMPS executable on the cluster (default lmp)");
     emit->add_option("--study-dir", *study_dir, "where the study writes (default: DIR/study)");
     emit->add_option("--delam", *delam_path, "the delam binary on the cluster (default: this one)");
     emit->callback([=] {
-      const study::Study st = study::read_study(*file);
       o->study_dir = *study_dir;
       o->delam = *delam_path;
-      study::emit_slurm(st, *file, *out, *o, std::cout);
+      try {
+        // An option given as "" is refused, not taken as "not given".
+        for (const char* key : {"--partition", "--account", "--qos", "--mem", "--env-file",
+                                "--study-dir", "--delam", "--lmp", "--mpirun"})
+          if (emit->get_option(key)->count() > 0 &&
+              emit->get_option(key)->as<std::string>().empty())
+            throw study::SlurmOptionError(key, "", "empty (leave the option out instead)");
+        for (const std::string& kv : *time_for) {
+          const auto eq = kv.find('=');
+          if (eq == std::string::npos || eq == 0)
+            throw study::SlurmOptionError("--time-for", kv, "expected MODEL=TIME, e.g. A=48:00:00");
+          o->model_time[kv.substr(0, eq)] = kv.substr(eq + 1);
+        }
+        const study::Study st = study::read_study(*file);
+        study::emit_slurm(st, *file, *out, *o, std::cout);
+      } catch (const study::SlurmOptionError& e) {
+        // A value that cannot go into the batch script: a usage error (exit 2).
+        std::fprintf(stderr, "delam: error: %s\n", e.what());
+        throw CLI::RuntimeError(kUsageExit);
+      }
     });
   }
 

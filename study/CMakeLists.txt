@@ -17,6 +17,8 @@ add_library(delam_study
   src/manifest.cpp
   src/report.cpp
   src/slurm.cpp
+  src/slurm_options.cpp
+  src/slurm_status.cpp
   ${DELAM_GIT_REVISION_CPP})
 add_dependencies(delam_study delam_study_git_revision)
 add_library(delam::study ALIAS delam_study)

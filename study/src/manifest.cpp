@@ -1,7 +1,11 @@
 #include "delam/study/manifest.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 
 #include "delam/common/atomic_output.hpp"
@@ -35,6 +39,33 @@ json read_study_manifest(const std::filesystem::path& file) {
 
 void write_study_manifest(const std::filesystem::path& file, const json& m) {
   write_file_atomically(file, m.dump(2) + "\n");
+}
+
+ManifestLock::ManifestLock(const std::filesystem::path& study_dir) {
+  const std::filesystem::path file = study_dir / "manifest.lock";
+  fd_ = ::open(file.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+  if (fd_ < 0)
+    throw Error(
+        fmt::format("{}: cannot open the manifest lock: {}", file.string(), std::strerror(errno)));
+  struct flock lk {};
+  lk.l_type = F_WRLCK;
+  lk.l_whence = SEEK_SET;  // l_start = l_len = 0: the whole file
+  int rc;
+  while ((rc = ::fcntl(fd_, F_SETLKW, &lk)) != 0 && errno == EINTR) {
+  }
+  if (rc != 0) {
+    const int err = errno;
+    ::close(fd_);
+    throw Error(
+        fmt::format("{}: cannot lock the study manifest ({}): the file system of the study "
+                    "directory must support POSIX (fcntl) locks",
+                    file.string(), std::strerror(err)));
+  }
+}
+
+ManifestLock::~ManifestLock() {
+  // Closing the descriptor releases the lock (after the manifest's rename is complete).
+  ::close(fd_);
 }
 
 json without_timings(json m) {

@@ -4,12 +4,12 @@
 #include <fmt/format.h>
 #include <openssl/evp.h>
 #include <signal.h>
-#include <sys/file.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <csignal>
 #include <ctime>
 #include <fstream>
 #include <functional>
@@ -99,11 +99,15 @@ void forget_child(int pid) {
     if (slot.compare_exchange_strong(expected, 0)) return;
   }
 }
+// The signal that ended the study (SIGTERM from Slurm's time limit or scancel, SIGINT), or 0.
+volatile std::sig_atomic_t g_ended_by = 0;
+// Ends the children; run_study then records them as failed (not `running`), marks its steps
+// not started as skipped, writes the manifest and re-raises the signal. Slurm sends SIGKILL
+// KillWait (default 30 s) after SIGTERM: the manifest write takes milliseconds.
 extern "C" void end_children_and_exit(int sig) {
+  g_ended_by = sig;
   for (auto& slot : g_children)
     if (int pid = slot.load(); pid > 0) ::kill(-pid, SIGTERM);
-  ::signal(sig, SIG_DFL);
-  ::raise(sig);
 }
 
 /// The LAMMPS version string `lmp -h` prints ("29 Sep 2021 - Update 2"), or why not.
@@ -756,9 +760,7 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
   // Write the manifest: this invocation's steps from memory, every other step as another process
   // may have written it meanwhile (Slurm array tasks share one study directory).
   auto merge_and_write = [&](bool finished) {
-    const int fd = ::open((dir / "manifest.lock").c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
-    if (fd < 0) throw Error(fmt::format("{}: cannot lock the manifest", dir.string()));
-    ::flock(fd, LOCK_EX);
+    const ManifestLock lock(dir);  // fcntl: across nodes on NFS, see manifest.hpp
     json disk = fs::exists(manifest_file) ? read_study_manifest(manifest_file) : m;
     if (!fs::exists(manifest_file)) disk["invocations"] = json::array();
     for (std::size_t i = 0; i < n; ++i) {
@@ -781,8 +783,6 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
     update_case_status(disk);
     write_study_manifest(manifest_file, disk);
     m = std::move(disk);
-    ::flock(fd, LOCK_UN);
-    ::close(fd);
   };
   if (!o.resume) write_study_manifest(manifest_file, m);
   merge_and_write(false);
@@ -905,12 +905,17 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
         save();
       });
       const std::string& status = outcome.status;
-      const std::string& reason = outcome.reason;
+      std::string reason = outcome.reason;
       const int exit_code = outcome.exit_code;
       const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       std::lock_guard<std::mutex> lock(mu);
       json& done = entry(m, step);
+      if (g_ended_by != 0 && status == "failed")
+        reason = fmt::format(
+            "ended with the study by {} (a Slurm time limit or scancel, or a "
+            "kill): {}",
+            g_ended_by == SIGINT ? "SIGINT" : "SIGTERM", reason);
       if (done.contains("pid")) {
         forget_child(done["pid"].get<int>());
         done.erase("pid");
@@ -953,8 +958,10 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
       for (std::size_t i = 0; i < n; ++i) {
         if (!selected[i] || state[i] != "pending") continue;
         const Step& s = plan.steps[i];
-        bool ready = true, blocked = false;
-        std::string why;
+        bool ready = true, blocked = g_ended_by != 0;
+        std::string why = blocked ? fmt::format("not run: the study was ended by {}",
+                                                g_ended_by == SIGINT ? "SIGINT" : "SIGTERM")
+                                  : "";
         for (std::size_t d : s.deps) {
           if (state[d] == "complete") continue;
           ready = false;
@@ -988,14 +995,28 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
       }
       if (started) continue;
       if (running == 0 && !pending_left) break;
-      // A progress line at least every 30 s, also while long steps run.
-      if (cv.wait_for(lock, std::chrono::seconds(30)) == std::cv_status::timeout) progress();
+      // A progress line at least every 30 s, also while long steps run; a signal is seen
+      // within a second.
+      const auto wait_start = std::chrono::steady_clock::now();
+      bool woken = false;
+      while (!woken && g_ended_by == 0 &&
+             std::chrono::steady_clock::now() - wait_start < std::chrono::seconds(30))
+        woken = cv.wait_for(lock, std::chrono::seconds(1)) == std::cv_status::no_timeout;
+      if (!woken && g_ended_by == 0) progress();
     }
   }
   for (auto& w : workers) w.join();
   ::sigaction(SIGINT, &old_int, nullptr);
   ::sigaction(SIGTERM, &old_term, nullptr);
   merge_and_write(true);
+  if (const int sig = g_ended_by; sig != 0) {
+    // The manifest now says what the signal ended; then end as the signal says.
+    report << fmt::format("study {}: ended by signal {}; manifest {} written\n", st.name, sig,
+                          fs::absolute(manifest_file).string())
+           << std::flush;
+    ::signal(sig, SIG_DFL);
+    ::raise(sig);
+  }
 
   finish_summary(st, dir, plan, selected, state, m, summary, report);
   return summary;

@@ -21,19 +21,43 @@ std::string sh(const std::string& s) {
   return out + "'";
 }
 
+/// The #SBATCH lines every job shares. Every value here was checked by check_slurm_options to
+/// need no quoting (sbatch reads these lines itself, not bash).
 std::string header(const std::string& job, const SlurmOptions& o, const std::string& time) {
   std::string h = fmt::format("#SBATCH --job-name={}\n#SBATCH --time={}\n", job, time);
   if (!o.partition.empty()) h += fmt::format("#SBATCH --partition={}\n", o.partition);
   if (!o.account.empty()) h += fmt::format("#SBATCH --account={}\n", o.account);
+  if (!o.qos.empty()) h += fmt::format("#SBATCH --qos={}\n", o.qos);
   return h;
 }
 
-void check_word(const std::string& what, const std::string& v) {
-  for (char c : v)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.' ||
-          c == ':' || c == ','))
-      throw InputError(what, 0, what, v,
-                       "use only letters, digits and - _ . : , (it goes into #SBATCH lines)");
+/// What every job runs before delam: `module load` of each module and the environment file
+/// (before `set -u`: module scripts often read unset variables), then the paths as variables.
+std::string prologue(const SlurmOptions& o, const std::string& common) {
+  std::string p;
+  for (const std::string& m : o.modules)
+    p += fmt::format(
+        "module load {} || {{ echo \"delam job: module load {} failed\" >&2; exit 1; "
+        "}}\n",
+        sh(m), m);
+  if (!o.env_file.empty()) p += fmt::format("source {}\n", sh(fs::absolute(o.env_file).string()));
+  return p + "set -euo pipefail\n" + common;
+}
+
+/// The time limit of each case: the longest --time-for of its models, else --time.
+std::vector<std::string> case_times(const Study& st, const SlurmOptions& o) {
+  std::vector<std::string> t;
+  for (const Case& c : st.cases) {
+    std::string best = o.time;
+    long best_s = -1;
+    for (const std::string& m : c.models)
+      if (auto it = o.model_time.find(m); it != o.model_time.end()) {
+        const long s = slurm_time_seconds("--time-for", it->second);
+        if (s > best_s) best = it->second, best_s = s;
+      }
+    t.push_back(best);
+  }
+  return t;
 }
 
 }  // namespace
@@ -41,11 +65,12 @@ void check_word(const std::string& what, const std::string& v) {
 int emit_slurm(const Study& st, const fs::path& study_file, const fs::path& dir,
                const SlurmOptions& opt, std::ostream& report) {
   SlurmOptions o = opt;
-  check_word("--partition", o.partition);
-  check_word("--account", o.account);
-  check_word("--time", o.time);
-  check_word("--collect-time", o.collect_time);
   if (o.delam.empty()) o.delam = self_executable();
+  check_slurm_options(st, o);
+  for (const auto& [key, p] : {std::pair<const char*, fs::path>{"-o", dir}, {"STUDY", study_file}})
+    for (unsigned char c : p.string())
+      if (c < 0x20 || c == 0x7f)
+        throw SlurmOptionError(key, p.string(), "a path with a newline or control character");
   const fs::path study_dir =
       o.study_dir.empty() ? fs::absolute(dir / "study") : fs::absolute(o.study_dir);
   const fs::path file = fs::absolute(study_file);
@@ -61,56 +86,82 @@ int emit_slurm(const Study& st, const fs::path& study_file, const fs::path& dir,
   const int ntasks = lammps ? o.np : 1;
   const int cpus = coarse ? o.threads : 1;
   const std::size_t n = st.cases.size();
-  const fs::path logs = fs::absolute(dir) / "logs";
 
-  std::string cases;
+  std::string cases, times;
   for (const Case& c : st.cases) cases += " " + sh(c.name);
-  const std::string common = fmt::format("delam={}\nstudy={}\nout={}\n", sh(o.delam.string()),
-                                         sh(file.string()), sh(study_dir.string()));
+  for (const std::string& t : case_times(st, o)) times += " " + sh(t);
+  const std::string common =
+      fmt::format("delam={}\nstudy={}\nout={}\nlmp={}\nmpirun={}\n", sh(o.delam.string()),
+                  sh(file.string()), sh(study_dir.string()), sh(o.lmp), sh(o.mpirun));
 
   std::string array = "#!/bin/bash\n" + header("delam-" + st.name, o, o.time);
+  if (!o.mem.empty()) array += fmt::format("#SBATCH --mem={}\n", o.mem);
   array += fmt::format(
-      "#SBATCH --array=0-{}\n#SBATCH --ntasks={}\n#SBATCH --cpus-per-task={}\n#SBATCH "
-      "--output={}/case-%a.out\n"
-      "# One task per case of study {} ({} cases): its runs (every LAMMPS run on {} MPI rank(s), "
-      "every\n"
-      "# native CG run on {} thread(s)) and their measurements. A task whose case is complete "
-      "does\n"
-      "# nothing: resubmitting (./submit.sh) reruns only the cases that are missing.\n"
-      "set -euo pipefail\n{}cases=({})\ncase_name=${{cases[$SLURM_ARRAY_TASK_ID]}}\n"
+      "#SBATCH --array=0-{}\n#SBATCH --ntasks={}\n#SBATCH --cpus-per-task={}\n"
+      "# One task per case of study {} ({} cases): its runs (every LAMMPS run on the task's\n"
+      "# $SLURM_NTASKS MPI ranks, every native CG run on its $SLURM_CPUS_PER_TASK threads) and "
+      "their\n"
+      "# measurements. A task whose case is complete does nothing: resubmitting (./submit.sh) "
+      "reruns\n"
+      "# only the cases that are missing. Submit with submit.sh (it sets --output, the time of\n"
+      "# each case and the indices to run).\n"
+      "{}cases=({})\ncase_name=${{cases[$SLURM_ARRAY_TASK_ID]}}\n"
+      "np=${{SLURM_NTASKS:-{}}}\nthreads=${{SLURM_CPUS_PER_TASK:-{}}}\n"
       "exec \"$delam\" study run \"$study\" -o \"$out\" --resume --case \"$case_name\" --jobs 1 "
-      "--cores {} --np {} --threads {} --mpirun {}\n",
-      n - 1, ntasks, cpus, logs.string(), st.name, n, o.np, o.threads, common, cases,
-      std::max(ntasks, cpus), o.np, o.threads, sh(o.mpirun));
+      "--cores $(( np > threads ? np : threads )) --np \"$np\" --threads \"$threads\" --lmp "
+      "\"$lmp\" --mpirun \"$mpirun\"\n",
+      n - 1, ntasks, cpus, st.name, n, prologue(o, common), cases, ntasks, cpus);
 
   std::string collect =
       "#!/bin/bash\n" + header("delam-" + st.name + "-collect", o, o.collect_time);
   collect += fmt::format(
-      "#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n#SBATCH --output={}/collect.out\n"
-      "# After the case array (submit.sh adds --dependency=afterany:<array job>): the comparisons "
-      "of\n"
+      "#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n"
+      "# After the case array (submit.sh adds --dependency=afterany:<array jobs>): the "
+      "comparisons of\n"
       "# study {} over whatever cases completed, then the report and its JUnit file.\n"
-      "set -euo pipefail\n{}"
+      "{}"
       "\"$delam\" study run \"$study\" -o \"$out\" --resume --comparisons-only --jobs 1\n"
       "\"$delam\" report \"$out\" --junit \"$out/report/junit.xml\"\n",
-      logs.string(), st.name, common);
+      st.name, prologue(o, common));
 
   std::string submit = fmt::format(
-      "#!/bin/bash\n# Submit study {}: the case array, then the collect task depending on it. Run "
-      "it again\n"
-      "# after a partial failure: only the cases that are not complete are submitted.\n"
-      "set -euo pipefail\ncd \"$(dirname \"$0\")\"\nmkdir -p {}\n{}"
+      "#!/bin/bash\n# Submit study {}: the case array (one per time limit), then the collect "
+      "task depending on\n"
+      "# it. Run it again after a partial failure: only the cases that are not complete are "
+      "submitted.\n"
+      "# Each submission is recorded in $out/slurm/jobs.tsv (delam study status reads it).\n"
+      "set -euo pipefail\ncd \"$(dirname \"$0\")\"\n{}"
       "if [ ! -f \"$out/manifest.json\" ]; then\n  \"$delam\" study run \"$study\" -o \"$out\" "
       "--plan-only\nfi\n"
+      "mkdir -p \"$out/slurm\"\n"
+      "# The time limit of each case (the longest --time-for of its models, else --time).\n"
+      "times=({})\n"
       "indices=$(\"$delam\" study status \"$out\" --array-indices)\n"
       "if [ -n \"$indices\" ]; then\n"
-      "  array_job=$(sbatch --parsable --array=\"$indices\" run-cases.sbatch)\n"
-      "  collect_job=$(sbatch --parsable --dependency=afterany:\"${{array_job%%;*}}\" "
+      "  declare -A by_time=()\n"
+      "  IFS=, read -ra todo <<<\"$indices\"\n"
+      "  for i in \"${{todo[@]}}\"; do\n"
+      "    t=${{times[$i]}}\n"
+      "    by_time[$t]=\"${{by_time[$t]:+${{by_time[$t]}},}}$i\"\n"
+      "  done\n"
+      "  deps=\"\"\n"
+      "  for t in \"${{!by_time[@]}}\"; do\n"
+      "    job=$(sbatch --parsable --array=\"${{by_time[$t]}}\" --time=\"$t\" "
+      "--output=\"$out/slurm/case-%A_%a.out\" run-cases.sbatch)\n"
+      "    job=${{job%%;*}}\n"
+      "    printf '%s\\t%s\\n' \"$job\" \"${{by_time[$t]}}\" >>\"$out/slurm/jobs.tsv\"\n"
+      "    deps=\"$deps:$job\"\n"
+      "    echo \"submitted cases [${{by_time[$t]}}] (--time=$t) as job $job\"\n"
+      "  done\n"
+      "  collect_job=$(sbatch --parsable --dependency=afterany\"$deps\" "
+      "--output=\"$out/slurm/collect-%j.out\" collect.sbatch)\n"
+      "  echo \"submitted collect as job ${{collect_job%%;*}} (after job(s) ${{deps#:}})\"\n"
+      "else\n"
+      "  collect_job=$(sbatch --parsable --output=\"$out/slurm/collect-%j.out\" "
       "collect.sbatch)\n"
-      "  echo \"submitted cases [$indices] as job $array_job, collect as job $collect_job\"\n"
-      "else\n  collect_job=$(sbatch --parsable collect.sbatch)\n"
-      "  echo \"every case is complete; submitted collect as job $collect_job\"\nfi\n",
-      st.name, sh(logs.string()), common);
+      "  echo \"every case is complete; submitted collect as job ${{collect_job%%;*}}\"\n"
+      "fi\n",
+      st.name, common, times);
 
   write_file_atomically(tmp / "run-cases.sbatch", array);
   write_file_atomically(tmp / "collect.sbatch", collect);
@@ -120,8 +171,8 @@ int emit_slurm(const Study& st, const fs::path& study_file, const fs::path& dir,
   staged.commit();
   report << fmt::format(
       "Slurm jobs of study {} ({} cases) written to {}: submit with {}/submit.sh; the study writes "
-      "to {}\n",
-      st.name, n, dir.string(), dir.string(), study_dir.string());
+      "to {} (task output in {}/slurm/)\n",
+      st.name, n, dir.string(), dir.string(), study_dir.string(), study_dir.string());
   return static_cast<int>(n);
 }
 

@@ -271,7 +271,7 @@ TEST_F(StudySmoke, EmitSlurmWritesAnArrayOfOneTaskPerCaseAndADependentCollect) {
   EXPECT_NE(collect.find(" report "), std::string::npos);
   const std::string submit = read_text(out / "submit.sh");
   EXPECT_NE(submit.find("--dependency=afterany:"), std::string::npos);
-  EXPECT_NE(submit.find("--array=\"$indices\""), std::string::npos);
+  EXPECT_NE(submit.find("--array=\"${by_time[$t]}\""), std::string::npos);
   // Resubmission submits only the cases that are not complete: for the finished study, the two
   // failed layers10 cases (indices 4 and 5 in expansion order).
   const auto idx = run_delam({"study", "status", dir().string(), "--array-indices"});
