@@ -49,8 +49,7 @@ print(f"{len(m['cases'])} cases, {len(inv)} invocations ({len(tasks)} array task
 errors = bad + [f"{len(tasks)} array-task invocations recorded, expected 8"] * (len(tasks) != 8)
 errors += [f"invocation of pid {i['pid']} never recorded as finished" for i in unfinished]
 errors += [f"cases of the recorded tasks {cases}, expected each of d0..d7 once"] * (
-    cases != [f"slurm-race-d{k}" if not cases or cases[0].startswith("slurm-race") else f"d{k}"
-              for k in range(8)])
+    cases != [f"d{k}" for k in range(8)])
 for e in errors:
     print("LOST UPDATE:", e)
 sys.exit(1 if errors else 0)

@@ -9,7 +9,7 @@ source "$(dirname "$0")/lib.sh"
 cat >"$work/cg.toml" <<EOF2
 schema = 1
 name = "slurm-cg"
-description = "CG, scalar and CG properties on 8 x 8 nm sheets: 2 layer counts x 3 spacings"
+description = "CG, scalar and CG properties on 8 x 8 nm sheets: 3 spacings x 2 particle sizes"
 models = ["coarse", "scalar", "properties"]
 combine = "cross"
 [run]
@@ -17,9 +17,11 @@ coarse_integrator = "fast"
 [properties]
 models = ["coarse"]
 $(tiny_scenario)
+# 3 spacings x 2 sizes of the second particle: one material (the sheet and the first particle),
+# so one properties run that every case shares.
 [axes]
-sheet.layers = [1, 2]
 "particles[1].center_nm" = { values = [[1.5, 0.0], [2.0, 0.0], [2.5, 0.0]], labels = ["s3", "s35", "s4"] }
+"particles[1].diameter_nm" = { values = [1.4, 1.6], labels = ["d14", "d16"] }
 [[comparison]]
 name = "scalar-vs-cg"
 models = ["coarse", "scalar"]

@@ -79,7 +79,7 @@ private_slurm_start() {
   _private_slurm_dir=$(mkdir -p "$dir" && cd "$dir" && pwd)
   dir=$_private_slurm_dir
   mkdir -p "$dir"/{munge,state,spool,log,run}
-  chmod 0700 "$dir/munge"
+  chmod 0755 "$dir/munge"  # the key inside is 0600; clients need to reach the socket
   # Stop the daemons on exit, however the caller ends (a caller's own EXIT trap must call
   # private_slurm_stop itself: it is kept).
   [ -n "$(trap -p EXIT)" ] || trap 'private_slurm_stop' EXIT
