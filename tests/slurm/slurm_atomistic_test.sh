@@ -3,7 +3,8 @@
 # the array task runs LAMMPS (AIREBO graphene on an LJ wall, 240 atoms, a few hundred steps) with
 # as many MPI ranks as the allocation has ($SLURM_NTASKS, through Open MPI's mpirun, which reads
 # the allocation). LAMMPS' log says 2 procs, and the final state is byte for byte that of a local
-# `delam study run --np 2` of the same study.
+# `delam study run --np 2` of the same study; the same script submitted with --ntasks=1 runs
+# LAMMPS on 1 rank.
 # Usage: slurm_atomistic_test.sh DELAM SOURCE_DIR WORK_DIR
 source "$(dirname "$0")/lib.sh"
 command -v lmp >/dev/null || fail "lmp not found: install with scripts/install-deps.sh"
@@ -33,8 +34,18 @@ expect_eq "unfinished indices" "" "$("$delam" study status "$out" --array-indice
 log=$(find "$out/cases" -name log.lammps | head -n 1)
 [ -n "$log" ] || fail "no LAMMPS log in the study"
 grep -q '^Loop time of .* on 2 procs' "$log" || fail "LAMMPS did not run on 2 ranks: $(grep -m1 '^Loop time' "$log")"
-# The rank count came from the allocation: the task's environment said 2 tasks.
-grep -q "np=\${SLURM_NTASKS:-2}" "$work/jobs/run-cases.sbatch" || fail "the script does not take the ranks from the allocation"
+# The rank count comes from the allocation, not from the emitted number: the same script
+# submitted with sbatch --ntasks=1 (overriding its #SBATCH --ntasks=2) runs LAMMPS on 1 rank.
+"$delam" study emit-slurm "$work/atomistic.toml" -o "$work/jobs1" --np 2 --time 10
+"$delam" study run "$work/atomistic.toml" -o "$work/jobs1/study" --plan-only -q
+one=$(sbatch --parsable --array=0 --ntasks=1 --output="$work/jobs1/task-%A_%a.out" \
+  "$work/jobs1/run-cases.sbatch")
+private_slurm_wait_jobs "${one%%;*}" 600
+log1=$(find "$work/jobs1/study/cases" -name log.lammps | head -n 1)
+[ -n "$log1" ] || fail "the --ntasks=1 task ran no LAMMPS: $(cat "$work"/jobs1/task-*.out)"
+grep -q '^Loop time of .* on 1 procs' "$log1" || fail "--ntasks=1: $(grep -m1 '^Loop time' "$log1")"
+grep -q ' on 2 procs' "$log1" && fail "--ntasks=1 still ran LAMMPS on 2 ranks"
+echo "sbatch --ntasks=1: LAMMPS on 1 proc"
 procs=$(grep -c '^Loop time of .* on 2 procs' "$log")
 echo "LAMMPS: $procs run(s) on 2 procs in $log"
 # The same final state as the local 2-rank run.
