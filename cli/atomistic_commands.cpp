@@ -1,11 +1,13 @@
 #include <fmt/format.h>
 
+#include <cstdio>
 #include <iostream>
 
 #include "commands.hpp"
 #include "delam/atomistic/commands.hpp"
 #include "delam/common/error.hpp"
 #include "delam/common/output_path.hpp"
+#include "delam/common/slurm_syntax.hpp"
 #include "options.hpp"
 
 namespace delam::cli {
@@ -75,7 +77,13 @@ void add_atomistic_commands(CLI::App& app) {
   run->callback([args, run] {
     if (args->emit == "slurm") {
       if (run->count("--lmp")) args->slurm.lmp = args->run.lmp;
-      atomistic::emit_slurm(args->dir, args->slurm, std::cout);
+      try {
+        atomistic::emit_slurm(args->dir, args->slurm, std::cout);
+      } catch (const SlurmValueError& e) {
+        // A value that cannot go into the script: a usage error (exit 2).
+        std::fprintf(stderr, "delam: error: %s\n", e.what());
+        throw CLI::RuntimeError(kUsageExit);
+      }
       return;
     }
     for (const char* opt :

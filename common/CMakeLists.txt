@@ -18,6 +18,7 @@ add_library(delam_common
   src/process.cpp
   src/progress.cpp
   src/run_manifest.cpp
+  src/slurm_syntax.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp)
 add_library(delam::common ALIAS delam_common)
 target_include_directories(delam_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -17,6 +17,7 @@
 #include "delam/common/atomic_output.hpp"
 #include "delam/common/error.hpp"
 #include "delam/common/process.hpp"
+#include "delam/common/slurm_syntax.hpp"
 #include "delam/common/run_manifest.hpp"
 #include "delam/common/version.hpp"
 #include "delam/io/lammps_dump.hpp"
@@ -399,13 +400,22 @@ void emit_slurm(const fs::path& dir, const SlurmOptions& o, std::ostream& report
   if (o.nodes < 1 || o.ntasks < o.nodes)
     throw InputError("--ntasks", 0, "ntasks", std::to_string(o.ntasks),
                      "need at least one task per node");
+  // Every value below goes into the script: names and the time into #SBATCH lines (sbatch's
+  // syntax, no quoting possible), modules and lmp as quoted bash words. Refused before writing.
+  const std::string job = fmt::format("delam-{}-{}", rd.scenario.name, rd.manifest.model);
+  check_slurm_name("job name (from the scenario name)", job, false);
+  slurm_time_seconds("--time", o.time);
+  if (!o.partition.empty()) check_slurm_name("--partition", o.partition, true);
+  if (!o.account.empty()) check_slurm_name("--account", o.account, false);
+  for (const auto& m : o.modules) check_module_name("--module", m);
+  check_script_word("--lmp", o.lmp);
   const fs::path abs = fs::absolute(dir);
   fmt::memory_buffer b;
   auto put = [&]<class... A>(fmt::format_string<A...> f, A&&... a) {
     fmt::format_to(std::back_inserter(b), f, std::forward<A>(a)...);
   };
   put("#!/bin/bash\n");
-  put("#SBATCH --job-name=delam-{}-{}\n", rd.scenario.name, rd.manifest.model);
+  put("#SBATCH --job-name={}\n", job);
   put("#SBATCH --nodes={}\n#SBATCH --ntasks={}\n#SBATCH --time={}\n", o.nodes, o.ntasks, o.time);
   if (!o.partition.empty()) put("#SBATCH --partition={}\n", o.partition);
   if (!o.account.empty()) put("#SBATCH --account={}\n", o.account);
@@ -415,15 +425,16 @@ void emit_slurm(const fs::path& dir, const SlurmOptions& o, std::ostream& report
   put("# Runs the deck unmodified; writes log.lammps, traj.dump, final.dump, final.data in this "
       "directory.\n");
   put("set -euo pipefail\n");
-  for (const auto& m : o.modules) put("module load {}\n", m);
+  for (const auto& m : o.modules) put("module load {}\n", shell_word(m));
   put("cd \"${{SLURM_SUBMIT_DIR:-.}}\"\n");
   put("[ -f {} ] || {{ echo \"job.slurm: submit from the run directory ({} not found in $PWD)\" "
       ">&2; exit 1; }}\n",
       RunFiles::input, RunFiles::input);
   if (o.launcher == "srun")
-    put("srun {} -in {} -log {} -nocite\n", o.lmp, RunFiles::input, RunFiles::log);
+    put("srun {} -in {} -log {} -nocite\n", shell_word(o.lmp), RunFiles::input, RunFiles::log);
   else
-    put("mpirun -np \"${{SLURM_NTASKS:-{}}}\" {} -in {} -log {} -nocite\n", o.ntasks, o.lmp,
+    put("mpirun -np \"${{SLURM_NTASKS:-{}}}\" {} -in {} -log {} -nocite\n", o.ntasks,
+        shell_word(o.lmp),
         RunFiles::input, RunFiles::log);
   write_file_atomically(dir / RunFiles::slurm, fmt::to_string(b));
   fs::permissions(dir / RunFiles::slurm, fs::perms::owner_exec | fs::perms::group_exec,

@@ -22,11 +22,14 @@ $(tiny_scenario)
 [axes]
 "particles[1].center_nm" = { values = [[1.5, 0.0], [2.0, 0.0], [2.5, 0.0]], labels = ["s3", "s35", "s4"] }
 "particles[1].diameter_nm" = { values = [1.4, 1.6], labels = ["d14", "d16"] }
+# One comparison per spacing (3): the two particle sizes in the CG model.
 [[comparison]]
-name = "scalar-vs-cg"
-models = ["coarse", "scalar"]
+name = "size"
+model = "coarse"
+across = "particles[1].diameter_nm"
+values = [1.4, 1.6]
 required = false
-reason = "the paper's finding (no in-plane modes in the scalar model), not an agreement test"
+reason = "a finding (a larger particle lifts more), not an agreement test"
 EOF2
 
 private_slurm_start "$work/slurm"

@@ -22,3 +22,9 @@ add_test(NAME StudyValidateSmoke.SmokeValidationStudyEndToEnd
           ${CMAKE_CURRENT_BINARY_DIR}/study-validate)
 set_tests_properties(StudyValidateSmoke.SmokeValidationStudyEndToEnd PROPERTIES
   LABELS smoke PROCESSORS 2 TIMEOUT 2400)
+# `delam study emit-slurm`: every refused value a usage error in one line (issue 23 section 4).
+add_test(NAME StudyCli.EmitSlurmRefusesValuesThatCannotGoIntoAScript
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/unit/emit_slurm_cli_test.sh $<TARGET_FILE:delam>
+          ${CMAKE_CURRENT_SOURCE_DIR}/smoke/tiny-cg.toml ${CMAKE_CURRENT_BINARY_DIR}/emit-slurm-cli)
+set_tests_properties(StudyCli.EmitSlurmRefusesValuesThatCannotGoIntoAScript PROPERTIES
+  LABELS unit TIMEOUT 60)

@@ -325,8 +325,8 @@ TEST(AtomisticSlurm, EmittedScriptRunsTheDeckUnmodified) {
   const std::string script = read_text(run / "job.slurm");
   for (const char* line :
        {"#!/bin/bash\n", "#SBATCH --nodes=2\n", "#SBATCH --ntasks=8\n", "#SBATCH --time=02:00:00\n",
-        "#SBATCH --partition=short\n", "module load lammps/2021\n",
-        "srun lmp -in in.atomistic.lmp -log log.lammps -nocite\n"})
+        "#SBATCH --partition=short\n", "module load 'lammps/2021'\n",
+        "srun 'lmp' -in in.atomistic.lmp -log log.lammps -nocite\n"})
     EXPECT_NE(script.find(line), std::string::npos) << line << "\n" << script;
   EXPECT_EQ(read_run_manifest(run).outputs.at("slurm_script"), "job.slurm");
   EXPECT_EQ(read_run_manifest(run).status, "generated");
@@ -354,8 +354,23 @@ TEST(AtomisticSlurm, EmittedScriptRunsTheDeckUnmodified) {
                    "--launcher", "mpirun"});
   ASSERT_TRUE(out.result.ok()) << out.output;
   EXPECT_NE(read_text(run / "job.slurm")
-                .find("mpirun -np \"${SLURM_NTASKS:-4}\" lmp -in in.atomistic.lmp"),
+                .find("mpirun -np \"${SLURM_NTASKS:-4}\" 'lmp' -in in.atomistic.lmp"),
             std::string::npos);
+  // Values that cannot go into the script are usage errors (exit 2), refused before writing
+  // (issue 23: a newline in --partition or `--module 'x; cmd'` became a shell command).
+  const std::string before = read_text(run / "job.slurm");
+  for (const std::vector<std::string>& bad : {std::vector<std::string>{"--time", "banana"},
+                                              {"--partition", "a\nrm -rf ~"},
+                                              {"--module", "x; cmd"},
+                                              {"--account", "a b"},
+                                              {"--lmp", "lmp\nreboot"}}) {
+    std::vector<std::string> args = {"atomistic", "run", run.string(), "--emit", "slurm"};
+    args.insert(args.end(), bad.begin(), bad.end());
+    out = run_delam(args);
+    EXPECT_EQ(out.result.exit_code, 2) << bad[0] << ": " << out.output;
+    EXPECT_NE(out.output.find("delam: error: " + bad[0] + " = "), std::string::npos) << out.output;
+    EXPECT_EQ(read_text(run / "job.slurm"), before) << bad[0];
+  }
   // options that only make sense for --emit are refused when running
   out = run_delam({"atomistic", "run", run.string(), "--nodes", "2"});
   expect_one_line_failure(out, "--nodes applies to --emit slurm only");

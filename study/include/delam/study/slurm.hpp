@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "delam/common/error.hpp"
+#include "delam/common/slurm_syntax.hpp"
 #include "delam/study/study.hpp"
 
 namespace delam::study {
@@ -37,18 +37,12 @@ struct SlurmOptions {
 };
 
 /// A value that cannot go into a batch script: what() is "KEY = VALUE: why" (a usage error).
-class SlurmOptionError : public Error {
- public:
-  SlurmOptionError(const std::string& key, const std::string& value, const std::string& why);
-};
+using SlurmOptionError = delam::SlurmValueError;
+using delam::slurm_time_seconds;
 
 /// Limits of the values emit-slurm accepts (documented in docs/slurm.md).
 inline constexpr int kMaxSlurmThreads = 1024;  ///< --cpus-per-task of one task
 inline constexpr int kMaxSlurmRanks = 65536;   ///< --ntasks of one task
-
-/// Slurm's --time syntax ("M", "M:S", "H:M:S", "D-H", "D-H:M", "D-H:M:S") in seconds; throws
-/// SlurmOptionError(key, text, why) for anything else or a zero limit.
-long slurm_time_seconds(const std::string& key, const std::string& text);
 
 /// Check every option against Slurm's and bash's syntax before anything is written: names
 /// (partition, account, QOS, modules) of letters, digits and - _ . (and / + for modules), the
