@@ -270,7 +270,9 @@ TEST_F(StudySmoke, EmitSlurmWritesAnArrayOfOneTaskPerCaseAndADependentCollect) {
   EXPECT_NE(collect.find("--comparisons-only"), std::string::npos);
   EXPECT_NE(collect.find(" report "), std::string::npos);
   const std::string submit = read_text(out / "submit.sh");
-  EXPECT_NE(submit.find("--dependency=afterany:"), std::string::npos);
+  // afterany on every array submitted (one per time limit): ":<job>" per array in $deps.
+  EXPECT_NE(submit.find("--dependency=afterany\"$deps\""), std::string::npos) << submit;
+  EXPECT_NE(submit.find("deps=\"$deps:$job\""), std::string::npos);
   EXPECT_NE(submit.find("--array=\"${by_time[$t]}\""), std::string::npos);
   // Resubmission submits only the cases that are not complete: for the finished study, the two
   // failed layers10 cases (indices 4 and 5 in expansion order).
