@@ -17,8 +17,8 @@
 #include "delam/common/atomic_output.hpp"
 #include "delam/common/error.hpp"
 #include "delam/common/process.hpp"
-#include "delam/common/slurm_syntax.hpp"
 #include "delam/common/run_manifest.hpp"
+#include "delam/common/slurm_syntax.hpp"
 #include "delam/common/version.hpp"
 #include "delam/io/lammps_dump.hpp"
 #include "delam/scenario/toml_reader.hpp"
@@ -434,8 +434,7 @@ void emit_slurm(const fs::path& dir, const SlurmOptions& o, std::ostream& report
     put("srun {} -in {} -log {} -nocite\n", shell_word(o.lmp), RunFiles::input, RunFiles::log);
   else
     put("mpirun -np \"${{SLURM_NTASKS:-{}}}\" {} -in {} -log {} -nocite\n", o.ntasks,
-        shell_word(o.lmp),
-        RunFiles::input, RunFiles::log);
+        shell_word(o.lmp), RunFiles::input, RunFiles::log);
   write_file_atomically(dir / RunFiles::slurm, fmt::to_string(b));
   fs::permissions(dir / RunFiles::slurm, fs::perms::owner_exec | fs::perms::group_exec,
                   fs::perm_options::add);
