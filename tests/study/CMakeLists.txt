@@ -1,5 +1,6 @@
 # study/: studies, reports, validate, Slurm (issue 12).
-add_executable(delam_study_unit_tests unit/study_unit_test.cpp unit/study_report_unit_test.cpp)
+add_executable(delam_study_unit_tests unit/study_unit_test.cpp unit/study_report_unit_test.cpp
+               unit/study_slurm_unit_test.cpp)
 target_link_libraries(delam_study_unit_tests PRIVATE delam::study delam_test_support GTest::gtest_main)
 delam_set_target_options(delam_study_unit_tests)
 gtest_discover_tests(delam_study_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
@@ -21,3 +22,9 @@ add_test(NAME StudyValidateSmoke.SmokeValidationStudyEndToEnd
           ${CMAKE_CURRENT_BINARY_DIR}/study-validate)
 set_tests_properties(StudyValidateSmoke.SmokeValidationStudyEndToEnd PROPERTIES
   LABELS smoke PROCESSORS 2 TIMEOUT 2400)
+# `delam study emit-slurm`: every refused value a usage error in one line (issue 23 section 4).
+add_test(NAME StudyCli.EmitSlurmRefusesValuesThatCannotGoIntoAScript
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/unit/emit_slurm_cli_test.sh $<TARGET_FILE:delam>
+          ${CMAKE_CURRENT_SOURCE_DIR}/smoke/tiny-cg.toml ${CMAKE_CURRENT_BINARY_DIR}/emit-slurm-cli)
+set_tests_properties(StudyCli.EmitSlurmRefusesValuesThatCannotGoIntoAScript PROPERTIES
+  LABELS unit TIMEOUT 60)
