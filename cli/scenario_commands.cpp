@@ -3,6 +3,7 @@
 #include <ctime>
 
 #include "commands.hpp"
+#include "delam/coarse/constants.hpp"
 #include "delam/scenario/lattice.hpp"
 
 namespace delam::cli {
@@ -40,6 +41,7 @@ void add_scenario_commands(CLI::App& app) {
         s.particles.size(), s.nuclei.size());
     for (const std::string& note : scenario::coarse_resolution_notes(s, lat))
       fmt::print("  note: {}\n", note);
+    for (const std::string& line : coarse::describe_coarse_model(s)) fmt::print("  {}\n", line);
   });
   auto* show = cmd->add_subcommand("builtin", "Print the built-in default scenario (TOML)");
   show->callback([] { fmt::print("{}", scenario::builtin_two_particles_toml()); });

@@ -10,6 +10,8 @@ add_library(delam_coarse
   src/lammps_files.cpp
   src/commands.cpp
   src/stability.cpp
+  src/constants.cpp
+  src/describe.cpp
   src/lattice_kernel.cpp
   src/minimize.cpp
   src/checkpoint.cpp

@@ -20,7 +20,7 @@ add_library(delam::compare ALIAS delam_compare)
 target_include_directories(delam_compare PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(delam_compare
   PUBLIC delam::scenario delam::io delam::common
-  PRIVATE fmt::fmt nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_ximgproc)
+  PRIVATE delam::coarse fmt::fmt nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_ximgproc)
 # plots.py is found next to the binary (bin/../share/delam, as installed and in the build tree)
 # or, failing that, in the source tree.
 target_compile_definitions(delam_compare PRIVATE DELAM_COMPARE_PYTHON_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python")

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "delam/coarse/checkpoint.hpp"
+#include "delam/coarse/constants.hpp"
 #include "delam/coarse/lammps_files.hpp"
 #include "delam/coarse/protocol.hpp"
 #include "delam/coarse/run.hpp"
@@ -53,15 +54,18 @@ json lj_adhesion_json(const scenario::Scenario& s) {
           {"adhesion_lj_carbons_per_particle", scenario::lj_carbons_per_particle(s)}};
 }
 
-json parameters_json(const scenario::Scenario& s) {
+/// The model's constants (s is coarsened: its [coarse] holds the derived per-particle values).
+json parameters_json(const scenario::Scenario& s, double coarsening) {
   const auto& c = s.coarse;
+  const Constants k = derive_constants(s);
   json j = {
+      {"coarsening", coarsening},
       {"layers", s.sheet.layers},
       {"boundary", s.sheet.boundary == scenario::Boundary::open ? "open" : "periodic"},
       {"lattice_A", c.lattice},
       {"mass_g_per_mol", c.mass},
-      {"k_stretch_eV_per_A2", c.k_stretch * s.sheet.layers},
-      {"k_bend_eV_per_rad2", c.k_bend * s.sheet.layers * s.sheet.layers * s.sheet.layers},
+      {"k_stretch_eV_per_A2", k.k_s},
+      {"k_bend_eV_per_rad2", k.k_b},
       {"bending_kernel", c.bending_kernel == scenario::BendingKernel::lammps ? "lammps" : "exact"},
       {"adhesion_force_eV_per_A", c.adhesion_force},
       {"wall_epsilon_eV_per_A2", c.wall_epsilon},
@@ -74,7 +78,7 @@ json parameters_json(const scenario::Scenario& s) {
       {"snapshot_interval_steps", c.snapshot_interval},
       {"displacement_tolerance_A", c.displacement_tolerance},
       {"max_steps", c.max_steps},
-      {"stress_volume_A3", c.stress_area * c.layer_thickness * s.sheet.layers}};
+      {"stress_volume_A3", k.stress_volume}};
   if (c.adhesion == scenario::AdhesionKind::lj) j.update(lj_adhesion_json(s));
   return j;
 }
@@ -90,8 +94,9 @@ json particles_json(const scenario::Scenario& s) {
 
 }  // namespace
 
-void eval_data_file(const scenario::Scenario& s, const fs::path& data, const fs::path& out_path,
+void eval_data_file(const scenario::Scenario& input, const fs::path& data, const fs::path& out_path,
                     std::ostream& report) {
+  const scenario::Scenario s = coarsened(input);
   // Refused before reading: an output that is one of the inputs (or a directory, a dangling link).
   const fs::path out = normalize_output_path(out_path.string(), OutputKind::file,
                                              {{"--data", data}, {"SCENARIO", s.source}});
@@ -202,7 +207,7 @@ void write_final_state(const scenario::Scenario& s, const System& sys, const Sta
 json run_summary(const scenario::Scenario& s, const System& sys, const StateReport& state,
                  const scenario::SheetLattice& lattice, const RunOutcome& res,
                  const RunOptions& options, const Ending& ending, double fire_tolerance,
-                 const std::vector<std::string>& resolution_notes) {
+                 const std::vector<std::string>& resolution_notes, double coarsening) {
   double zmin = sys.state.x.empty() ? 0 : sys.state.x[0].z, zmax = zmin;
   for (const Vec3& p : sys.state.x) {
     zmin = std::min(zmin, p.z);
@@ -223,7 +228,7 @@ json run_summary(const scenario::Scenario& s, const System& sys, const StateRepo
         {"ny", lattice.ny},
         {"particles", lattice.count()},
         {"size_nm", {lattice.size_x() / 10, lattice.size_y() / 10}}}},
-      {"parameters", parameters_json(s)},
+      {"parameters", parameters_json(s, coarsening)},
       {"threads", options.run.threads},
       {"steps", res.steps},
       {"steps_requested", options.run.steps ? json(*options.run.steps) : json(nullptr)},
@@ -276,9 +281,10 @@ void print_run_end(std::ostream& report, const scenario::Scenario& s, const fs::
 
 }  // namespace
 
-void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOptions& options,
+void run_scenario(const scenario::Scenario& input, const fs::path& dir, const RunOptions& options,
                   std::ostream& report) {
-  check_timestep_stability(s);
+  check_timestep_stability(input);
+  const scenario::Scenario s = coarsened(input);  // the model's constants from here on
   StagedDirectory staged(dir, options.resume ? ExistingOutput::resume : ExistingOutput::refuse);
   const fs::path tmp = staged.path();
   System sys = build_flat_sheet(s);
@@ -327,8 +333,8 @@ void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOpt
     state = report_state(sys);
     write_final_state(s, sys, state, lattice, res, recorder, tmp, dir);
     const Ending ending = ending_of(res, options, s, fire_tolerance);
-    const json summary =
-        run_summary(s, sys, state, lattice, res, options, ending, fire_tolerance, resolution_notes);
+    const json summary = run_summary(s, sys, state, lattice, res, options, ending, fire_tolerance,
+                                     resolution_notes, input.coarse.coarsening);
     write_file_atomically(tmp / "summary.json", summary.dump(2) + "\n");
     manifest.outputs = {{"final_data", "final.data"},
                         {"final_dump", "final.dump"},
@@ -369,7 +375,7 @@ void snapshot_run(const fs::path& run_arg, const fs::path& out, std::int64_t fra
                                        run.string())
                          : "only an unfinished run (running, failed) has a trajectory record");
   const fs::path scenario_file = run / m.scenario;
-  const scenario::Scenario s = scenario::read_scenario(scenario_file);
+  const scenario::Scenario s = coarsened(scenario::read_scenario(scenario_file));
   System sys = build_flat_sheet(s);
   const fs::path record = run / "trajectory.record";
   if (!fs::exists(record, ec))
@@ -435,8 +441,9 @@ void snapshot_run(const fs::path& run_arg, const fs::path& out, std::int64_t fra
              s.coarse.displacement_tolerance, velocity_note, out.string(), out.string());
 }
 
-void export_lammps(const scenario::Scenario& s, const fs::path& dir, std::ostream& report) {
-  check_timestep_stability(s);
+void export_lammps(const scenario::Scenario& input, const fs::path& dir, std::ostream& report) {
+  check_timestep_stability(input);
+  const scenario::Scenario s = coarsened(input);  // the deck writes the model's constants
   StagedDirectory staged(dir, ExistingOutput::refuse);
   System sys = build_flat_sheet(s);
   write_lammps_deck(s, sys, staged.path(), dir.string());

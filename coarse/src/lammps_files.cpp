@@ -7,6 +7,7 @@
 #include <numeric>
 #include <unordered_map>
 
+#include "delam/coarse/constants.hpp"
 #include "delam/common/atomic_output.hpp"
 #include "delam/common/error.hpp"
 #include "delam/common/format.hpp"
@@ -156,7 +157,7 @@ std::string format_model_lmp(const scenario::Scenario& s, const System& sys) {
   append(b, "boundary        {}\n", periodic ? "p p m" : "m m m");
   append(b, "atom_modify     map array\n");
   append(b, "# no pair style: ghosts for bonds/impropers (span <= 2a) need an explicit cutoff\n");
-  append(b, "comm_modify     cutoff {}\n", std::max(14.0, 3 * c.lattice));
+  append(b, "comm_modify     cutoff {}\n", std::max(14.0, 3 * m.bond.r0));
   append(b, "read_data       ${{data}}\n");
   append(b, "mass            * {}   # g/mol (the paper gives none; README \"Particle mass\")\n\n",
          m.mass);
@@ -206,12 +207,12 @@ std::string format_model_lmp(const scenario::Scenario& s, const System& sys) {
     append(b,
            "# adhesion = \"lj\": E = 4 eps [(sigma/z)^12 - (sigma/z)^6] - E(r_c) per particle, "
            "eps = {} eV\n# (model A's wall x {:.10g} carbon atoms per particle)\n",
-           lj.epsilon, scenario::lj_carbons_per_particle(s));
+           lj.epsilon, derive_constants(s).carbons_per_particle);
     append(b, "fix             adhesion all wall/lj126 zlo 0.0 {} {} {} units box\n", lj.epsilon,
            lj.sigma, lj.cutoff);
   } else {
     append(b, "fix             adhesion all addforce 0.0 0.0 {}   # eV/A, on every particle\n",
-           -c.adhesion_force);
+           m.adhesion.constant.force_z);
   }
   append(b, "region          substrate plane 0 0 0 0 0 1 units box\n");
   append(
@@ -231,7 +232,7 @@ std::string format_model_lmp(const scenario::Scenario& s, const System& sys) {
            m.edge.k);
   for (std::size_t k = 0; k < s.nuclei.size(); ++k)
     append(b, "fix             pull{0} nucleus{0} addforce 0.0 0.0 {1}   # eV/A, upward\n", k + 1,
-           s.nuclei[k].force);
+           m.nuclei[k].force.z);
   append(b, "fix             damping all viscous {}   # gamma, eV ps/A^2\n\n", m.damping);
 
   append(b, "# ---- energies of every term (eV) and per-particle outputs ----\n");

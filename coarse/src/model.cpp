@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "delam/coarse/constants.hpp"
 #include "delam/common/units.hpp"
 
 namespace delam::coarse {
@@ -17,26 +18,25 @@ double start_height(const scenario::Scenario& s) {
 
 Model build_model(const scenario::Scenario& s, const scenario::SheetLattice& lat,
                   std::span<const Vec3> x) {
-  const auto& c = s.coarse;
-  const int n = s.sheet.layers;
+  const auto& c = s.coarse;  // only the lengths and kinds, which no coarsening scales
+  const Constants k = derive_constants(s);
   Model m;
-  m.bond = {n * c.k_stretch, c.lattice};
-  m.improper = {static_cast<double>(n) * n * n * c.k_bend, std::numbers::pi, c.bending_kernel};
-  m.wall = {c.wall_epsilon, c.wall_cutoff};
+  m.bond = {k.k_s, k.lattice};
+  m.improper = {k.k_b, std::numbers::pi, c.bending_kernel};
+  m.wall = {k.wall_epsilon, k.wall_cutoff};
   for (const auto& p : s.particles) {
     const double r = p.radius_A();
     const scenario::Vec2 centre = p.center_A();
-    m.indenters.push_back({{centre.x, centre.y, r}, r, c.indent_k});
+    m.indenters.push_back({{centre.x, centre.y, r}, r, k.indent_k});
   }
   m.adhesion.kind = c.adhesion;
-  m.adhesion.constant.force_z = -c.adhesion_force;
+  m.adhesion.constant.force_z = -k.adhesion_force;
   if (c.adhesion == scenario::AdhesionKind::lj)
-    m.adhesion.lj =
-        LjWall126::make(c.adhesion_lj_epsilon, c.adhesion_lj_sigma, c.adhesion_lj_cutoff);
-  m.damping = c.damping;
-  m.mass = c.mass;
-  m.timestep = c.timestep;
-  m.stress_volume = c.stress_area * c.layer_thickness * n;
+    m.adhesion.lj = LjWall126::make(k.lj_epsilon, k.lj_sigma, k.lj_cutoff);
+  m.damping = k.damping;
+  m.mass = k.mass;
+  m.timestep = k.timestep;
+  m.stress_volume = k.stress_volume;
 
   const double zlo = 0, zhi = start_height(s) + 10;
   if (lat.periodic) {
@@ -53,20 +53,21 @@ Model build_model(const scenario::Scenario& s, const scenario::SheetLattice& lat
     m.inner_xhi = lat.xmax() - band;
     m.inner_ylo = lat.ymin() + band;
     m.inner_yhi = lat.ymax() - band;
-    m.edge.k = c.edge_spring_k;
+    m.edge.k = k.edge_spring_k;
     for (std::size_t i = 0; i < x.size(); ++i) {
       const bool inside = x[i].x >= m.inner_xlo && x[i].x <= m.inner_xhi && x[i].y >= m.inner_ylo &&
                           x[i].y <= m.inner_yhi;
-      if (!inside && c.edge_spring_k > 0) {
+      if (!inside && k.edge_spring_k > 0) {
         m.edge.members.push_back(static_cast<int>(i));
         m.edge.anchors.push_back(x[i]);
       }
     }
   }
 
-  for (const auto& nu : s.nuclei) {
+  for (std::size_t q = 0; q < s.nuclei.size(); ++q) {
+    const scenario::Nucleus& nu = s.nuclei[q];
     ConstantForce f;
-    f.force = {0, 0, nu.force};
+    f.force = {0, 0, k.nucleus_force[q]};
     const scenario::NucleusFrame fr = nu.frame_A();
     const double x0 = fr.x0, y0 = fr.y0, ux = fr.ux, uy = fr.uy;
     const double length = fr.length, half_width = fr.half_width;

@@ -2,8 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 
+#include "delam/coarse/constants.hpp"
 #include "delam/coarse/model.hpp"
 #include "delam/common/error.hpp"
 #include "delam/common/units.hpp"
@@ -21,18 +24,17 @@ void internal_forces(const System& sys, std::span<const Vec3> x, std::span<Vec3>
 
 }  // namespace
 
-double max_angular_frequency(const scenario::Scenario& s) {
+StepBound step_bound(const scenario::Scenario& s) {
+  const Constants k = derive_constants(s);
   scenario::SheetLattice lat;
-  lat.a = s.coarse.lattice;
+  lat.a = k.lattice;
   lat.nx = 8;
   lat.ny = 8;
   lat.periodic = true;
   System sys;
   sys.topology = build_sheet_topology(lat);
-  const int n = s.sheet.layers;
-  sys.model.bond = {n * s.coarse.k_stretch, s.coarse.lattice};
-  sys.model.improper = {static_cast<double>(n) * n * n * s.coarse.k_bend, 3.14159265358979323846,
-                        scenario::BendingKernel::exact};
+  sys.model.bond = {k.k_s, k.lattice};
+  sys.model.improper = {k.k_b, std::numbers::pi, scenario::BendingKernel::exact};
   sys.model.box = {
       {-lat.size_x() / 2, -lat.size_y() / 2, -10}, {lat.size_x() / 2, lat.size_y() / 2, 10}, true};
   const std::size_t count = static_cast<std::size_t>(lat.count());
@@ -42,8 +44,8 @@ double max_angular_frequency(const scenario::Scenario& s) {
   // Power iteration with H v = -(F(x0 + e v) - F(x0 - e v)) / 2e; a start vector with in-plane
   // and out-of-plane, short- and long-wavelength content.
   for (std::size_t i = 0; i < count; ++i) {
-    const double k = static_cast<double>(i);
-    v[i] = {std::sin(1.7 * k + 0.3), std::cos(2.3 * k), std::sin(3.1 * k + 1.1)};
+    const double q = static_cast<double>(i);
+    v[i] = {std::sin(1.7 * q + 0.3), std::cos(2.3 * q), std::sin(3.1 * q + 1.1)};
   }
   double lambda = 0;
   const double eps = 1e-6;
@@ -66,23 +68,36 @@ double max_angular_frequency(const scenario::Scenario& s) {
     lambda = rayleigh;
     v = hv;
   }
-  lambda += 2 * s.coarse.wall_epsilon;  // the wall's stiffness adds to the z diagonal
+  StepBound b;
+  b.lambda_sheet = lambda;
+  b.lambda_wall = 2 * k.wall_epsilon;  // the wall's stiffness adds to the z diagonal
   if (s.coarse.adhesion == scenario::AdhesionKind::lj)  // and the lj wall's at its minimum:
-    lambda += 36 * std::pow(2.0, -1.0 / 3.0) * 2 * s.coarse.adhesion_lj_epsilon /  // 57.1 eps
-              (s.coarse.adhesion_lj_sigma * s.coarse.adhesion_lj_sigma);           // / sigma^2
-  return std::sqrt(std::max(lambda, 0.0) * metal::ftm2v / s.coarse.mass);
+    b.lambda_adhesion = 36 * std::pow(2.0, -1.0 / 3.0) * 2 * k.lj_epsilon /  // 57.1 eps
+                        (k.lj_sigma * k.lj_sigma);                           // / sigma^2
+  const double total = lambda + b.lambda_wall + b.lambda_adhesion;
+  b.omega_max = std::sqrt(std::max(total, 0.0) * metal::ftm2v / k.mass);
+  b.timestep = k.timestep;
+  const double largest = std::max({b.lambda_sheet, b.lambda_wall, b.lambda_adhesion});
+  b.dominant = largest == b.lambda_sheet  ? "the sheet's bonds and bending"
+               : largest == b.lambda_wall ? "the substrate wall (wall_epsilon)"
+                                          : "the lj adhesion's well";
+  return b;
 }
 
+double max_angular_frequency(const scenario::Scenario& s) { return step_bound(s).omega_max; }
+
 void check_timestep_stability(const scenario::Scenario& s) {
-  const double omega_dt = max_angular_frequency(s) * s.coarse.timestep;
+  const StepBound b = step_bound(s);
+  const double omega_dt = b.omega_max * b.timestep;
   if (omega_dt < 2.0) return;
-  // omega scales as 1/sqrt(m): stable with margin (omega dt <= 1.6) from this mass on.
+  // omega scales as 1/sqrt(m): stable with margin (omega dt <= 1.6) from this mass on (the key is
+  // the c = 1 mass: the model's is c^2 times it).
   const double needed = s.coarse.mass * (omega_dt / 1.6) * (omega_dt / 1.6);
   throw InputError(
       s.source.string(), 0, "coarse.mass", fmt::format("{}", s.coarse.mass),
       fmt::format("timestep {} ps is unstable for {} layer(s) at this mass (omega_max dt = "
                   "{:.2f} >= 2); use coarse.mass >= {:.3g} g/mol or a smaller coarse.timestep",
-                  s.coarse.timestep, s.sheet.layers, omega_dt, needed));
+                  b.timestep, s.sheet.layers, omega_dt, needed));
 }
 
 }  // namespace delam::coarse

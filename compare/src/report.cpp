@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "delam/coarse/constants.hpp"
 #include "delam/common/atomic_output.hpp"
 #include "delam/common/error.hpp"
 #include "delam/common/process.hpp"
@@ -58,8 +59,7 @@ void measure_loaded(MeasuredRun& r, const MeasureOptions& o, const Grid& grid, s
                             : std::string("the substrate plane z = 0")));
   } else if (sh.kind == SheetKind::coarse && !o.conformed.fixed_A && s.coarse.adhesion_force > 0) {
     // The CG sheet rests where the adhesion force balances the harmonic wall.
-    const double expected =
-        s.coarse.wall_cutoff - s.coarse.adhesion_force / (2 * s.coarse.wall_epsilon);
+    const double expected = coarse::derive_constants(s).rest_height;
     if (std::abs(r.conformed.z_A - expected) > 1.0)
       r.run.sheet.notes.push_back(
           fmt::format("z_conformed = {:.2f} A, but the coarse sheet rests at {:.3f} A on the "

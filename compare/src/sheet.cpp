@@ -11,6 +11,7 @@
 #include <numeric>
 #include <set>
 
+#include "delam/coarse/constants.hpp"
 #include "delam/common/error.hpp"
 #include "delam/common/run_manifest.hpp"
 #include "delam/io/h5md.hpp"
@@ -70,7 +71,7 @@ fs::path confined_run_path(const fs::path& run_dir, const std::string& key,
 }
 
 double coarse_atom_volume(const scenario::Scenario& s) {
-  return s.coarse.stress_area * s.coarse.layer_thickness * s.sheet.layers;
+  return coarse::derive_constants(s).stress_volume;
 }
 
 namespace {
@@ -538,9 +539,9 @@ void check_layout_and_volume(SheetState& st, const scenario::Scenario& s,
   if (st.kind == SheetKind::coarse) {
     check_coarse_layout(st, s, lat, count_line);
     st.atom_volume_A3 = coarse_atom_volume(s);
-    st.atom_volume_note =
-        fmt::format("coarse: stress_area {} A^2 x layer_thickness {} A x {} layer(s)",
-                    s.coarse.stress_area, s.coarse.layer_thickness, s.sheet.layers);
+    st.atom_volume_note = fmt::format(
+        "coarse: stress_area {} A^2 x layer_thickness {} A x {} layer(s)",
+        coarse::derive_constants(s).stress_area, s.coarse.layer_thickness, s.sheet.layers);
   } else if (st.kind == SheetKind::scalar) {
     check_scalar_layout(st, s, scenario::scalar_lattice(s), count_line);
     st.atom_volume_note = "scalar height field: no in-plane stress";

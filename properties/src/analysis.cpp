@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "delam/coarse/terms/adhesion_lj.hpp"
 #include "delam/common/error.hpp"
 
 namespace delam::properties {
@@ -123,12 +124,8 @@ ElasticConstants triangular_spring_lattice(double k) {
 double triangular_dihedral_kappa(double k_bend) { return std::sqrt(3.0) * k_bend; }
 
 double lj126_wall(double z, double eps, double sigma, double rc) {
-  if (z >= rc) return 0;
-  auto e = [&](double r) {
-    const double s6 = std::pow(sigma / r, 6);
-    return 4 * eps * (s6 * s6 - s6);
-  };
-  return e(z) - e(rc);
+  // The coarse model's own 12-6 wall term (one formula for the CG, its deck and these curves).
+  return coarse::evaluate(coarse::LjWall126::make(eps, sigma, rc), z).energy;
 }
 
 double lj126_wall_depth(double eps, double sigma, double rc) {

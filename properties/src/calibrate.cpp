@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "delam/coarse/constants.hpp"
+#include "delam/coarse/terms/external.hpp"
 #include "delam/common/atomic_output.hpp"
 #include "delam/common/error.hpp"
 #include "delam/common/version.hpp"
@@ -43,10 +45,10 @@ double number(const json& j, std::initializer_list<const char*> path, const std:
 AdhesionAnalysis calibrated_cg_adhesion(const scenario::Scenario& s, const Calibration& c) {
   const double ap = coarse_particle_area(s);
   std::vector<AdhesionPoint> curve;
+  const coarse::Constants k = coarse::derive_constants(s);
+  const coarse::SubstrateWall substrate{k.wall_epsilon, k.wall_cutoff};
   for (double h = 0.5 * c.lj_sigma; h <= c.lj_cutoff + 2.0 + 1e-9; h += 0.001 * c.lj_sigma) {
-    const double wall = h < s.coarse.wall_cutoff
-                            ? s.coarse.wall_epsilon * std::pow(s.coarse.wall_cutoff - h, 2)
-                            : 0.0;
+    const double wall = coarse::evaluate(substrate, h).energy;
     curve.push_back({h, (lj126_wall(h, c.lj_epsilon, c.lj_sigma, c.lj_cutoff) + wall) / ap});
   }
   return analyse_adhesion(curve);
@@ -86,9 +88,13 @@ std::string calibrated_scenario_toml(const std::string& text, const std::string&
   return out.str();
 }
 
-Calibration calibrate(const scenario::Scenario& s, const std::string& target, const fs::path& out,
-                      const std::optional<fs::path>& properties_file,
+Calibration calibrate(const scenario::Scenario& input, const std::string& target,
+                      const fs::path& out, const std::optional<fs::path>& properties_file,
                       const PropertiesOptions& options, std::ostream& log) {
+  // The keys written are [coarse]'s values at coarsening = 1 (docs/coarsening.md): calibrate the
+  // c = 1 model; the written file keeps the input's coarsening, which scales them.
+  scenario::Scenario s = input;
+  s.coarse.coarsening = 1;
   if (target != "A" && target != "B")
     throw Error(fmt::format("--to {}: the target must be A or B", target));
   if (fs::exists(out))

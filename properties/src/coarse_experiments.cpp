@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "delam/coarse/constants.hpp"
 #include "delam/coarse/lammps_files.hpp"
 #include "delam/coarse/minimize.hpp"
 #include "delam/coarse/model.hpp"
@@ -30,7 +31,7 @@ constexpr double kFarAbove = 1000.0;
 /// a minimiser would follow for ever; the far-away placement removes every other external term).
 scenario::Scenario periodic_cell(const scenario::Scenario& s, int nx, int ny, bool internal) {
   scenario::Scenario c = s;
-  const double a = s.coarse.lattice;
+  const double a = coarse::derive_constants(s).lattice;  // c x lattice
   c.sheet.boundary = scenario::Boundary::periodic;
   c.sheet.size_nm = {nx * a / 10, ny * a * std::sqrt(3.0) / 2 / 10};
   c.particles.clear();
@@ -139,7 +140,8 @@ std::string minimise_block(const std::string& tag, const std::string& change_box
 }  // namespace
 
 double coarse_particle_area(const scenario::Scenario& s) {
-  return std::sqrt(3.0) / 2 * s.coarse.lattice * s.coarse.lattice;
+  const double a = coarse::derive_constants(s).lattice;
+  return std::sqrt(3.0) / 2 * a * a;
 }
 
 ElasticExperiment coarse_elastic(const scenario::Scenario& s, const ExperimentOptions& o) {

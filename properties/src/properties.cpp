@@ -7,6 +7,7 @@
 #include <cmath>
 #include <set>
 
+#include "delam/coarse/constants.hpp"
 #include "delam/common/atomic_output.hpp"
 #include "delam/common/error.hpp"
 #include "delam/common/process.hpp"
@@ -322,8 +323,8 @@ json properties_json(const scenario::Scenario& s, const std::vector<ModelPropert
     if (m.adhesion) mj["adhesion"] = adhesion_json(*m.adhesion);
     const bool cg = m.model == "coarse" || m.model == "coarse-lammps";
     if (cg) {
-      const int n = s.sheet.layers;
-      const double ks = n * s.coarse.k_stretch, kb = double(n) * n * n * s.coarse.k_bend;
+      const coarse::Constants k = coarse::derive_constants(s);
+      const double ks = k.k_s, kb = k.k_b;
       const auto cf = triangular_spring_lattice(ks);
       const double kappa_cf = triangular_dihedral_kappa(kb);
       mj["closed_form"] = {

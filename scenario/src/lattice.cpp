@@ -56,7 +56,8 @@ std::vector<std::array<int, 3>> lattice_triangles(const SheetLattice& lat, bool 
 
 SheetLattice coarse_lattice(const Scenario& s) {
   SheetLattice lat;
-  lat.a = s.coarse.lattice;
+  // The one place of the coarsened spacing a' = c a (coarse::derive_constants takes it from here).
+  lat.a = s.coarse.coarsening * s.coarse.lattice;
   lat.periodic = s.sheet.boundary == Boundary::periodic;
   double lx = s.sheet.size_A().x, ly = s.sheet.size_A().y;
   lat.nx = static_cast<int>(std::lround(lx / lat.a));

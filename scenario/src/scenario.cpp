@@ -90,6 +90,9 @@ void read_coarse(TomlTable& t, CoarseParams& c) {
     field = t.number(key, field);
     if (field < 0) t.fail(key, "must not be negative");
   };
+  pos("coarsening", c.coarsening);
+  if (!(c.coarsening >= 1.0 / 64 && c.coarsening <= 64))
+    t.fail("coarsening", "must be from 1/64 to 64 (the lattice spacing is coarsening x lattice)");
   pos("lattice", c.lattice);
   pos("mass", c.mass);
   pos("k_stretch", c.k_stretch);
@@ -301,10 +304,13 @@ void check_lattice_size(const Scenario& s, TomlTable& sheet, std::optional<TomlT
           kMaxCoarseParticles, format_bytes(limit * kCoarseBytesPerParticle));
     return {};
   };
-  const std::string why = too_large(s.coarse.lattice);
+  const double c = s.coarse.coarsening;
+  const std::string why = too_large(c * s.coarse.lattice);
   if (why.empty()) return;
-  // Name coarse.lattice when it was written and the default spacing would have been fine.
-  if (coarse && coarse->has("lattice") && too_large(CoarseParams{}.lattice).empty())
+  // Name the key that was written when the default spacing would have been fine.
+  if (coarse && coarse->has("coarsening") && too_large(s.coarse.lattice).empty())
+    coarse->fail("coarsening", why);
+  if (coarse && coarse->has("lattice") && too_large(c * CoarseParams{}.lattice).empty())
     coarse->fail("lattice", why);
   sheet.fail("size_nm", why);
 }
@@ -385,7 +391,7 @@ Scenario parse_scenario(std::string_view text, const std::string& origin) {
   if (lat.nx < 4 || lat.ny < 4)
     sheet->fail("size_nm", fmt::format("sheet is too small for the {} A lattice (needs at least "
                                        "4 x 4 particles, got {} x {})",
-                                       s.coarse.lattice, lat.nx, lat.ny));
+                                       lat.a, lat.nx, lat.ny));
   if (!lat.periodic) {
     double band = s.coarse.edge_band_nm * kAngstromPerNm;
     if (2 * band >= lat.xmax() - lat.xmin() || 2 * band >= lat.ymax() - lat.ymin()) {

@@ -40,7 +40,8 @@ struct SheetLattice {
 /// `across_seams` is set.
 std::vector<std::array<int, 3>> lattice_triangles(const SheetLattice& lattice, bool across_seams);
 
-/// NX = round(Lx / a), NY = round(Ly / (a sqrt(3)/2)) (rounded up to even for periodic).
+/// NX = round(Lx / a), NY = round(Ly / (a sqrt(3)/2)) (rounded up to even for periodic), with
+/// a = coarse.coarsening x coarse.lattice (A): the coarsened spacing, defined here only.
 SheetLattice coarse_lattice(const Scenario& s);
 
 /// "40.00 x 39.84 nm (80 x 92 particles)", with a note when it differs from the request.

@@ -122,8 +122,13 @@ struct Nucleus {
 };
 
 /// Every Appendix A parameter of the coarse-grained model. Defaults are the paper's values.
+/// Every key of [coarse] is the value at coarsening = 1 (docs/coarsening.md): the model's one
+/// derivation (delam::coarse::derive_constants) scales the per-particle ones by the coarsening.
 struct CoarseParams {
-  double lattice = 5.0;     ///< a: lattice spacing = bond rest length, A
+  /// c: the lattice spacing is c * lattice and every per-particle constant is scaled from the
+  /// values below (coarse::derive_constants); 1 is the paper's model bit for bit, < 1 is finer.
+  double coarsening = 1.0;
+  double lattice = 5.0;     ///< a: lattice spacing = bond rest length at c = 1, A
   double mass = 1.0;        ///< particle mass, g/mol (not given by the paper; README)
   double k_stretch = 20.0;  ///< k_s* per layer, eV/A^2: k_s = n k_stretch
   double k_bend = 1.0;      ///< k_b* per layer^3, eV/rad^2: k_b = n^3 k_bend
