@@ -7,7 +7,8 @@ add_executable(delam_coarse_unit_tests
   unit/lammps_files_test.cpp
   unit/lattice_kernel_test.cpp
   unit/force_field_test.cpp
-  unit/run_test.cpp)
+  unit/run_test.cpp
+  unit/constants_test.cpp)
 target_link_libraries(delam_coarse_unit_tests PRIVATE delam_test_support GTest::gtest_main)
 delam_set_target_options(delam_coarse_unit_tests)
 gtest_discover_tests(delam_coarse_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
