@@ -21,3 +21,9 @@ add_test(NAME StudyValidateSmoke.SmokeValidationStudyEndToEnd
           ${CMAKE_CURRENT_BINARY_DIR}/study-validate)
 set_tests_properties(StudyValidateSmoke.SmokeValidationStudyEndToEnd PROPERTIES
   LABELS smoke PROCESSORS 2 TIMEOUT 2400)
+# The resolution ladder at smoke size (issue 24): the c = 1, 2, 4 study and its ladder report.
+add_test(NAME StudyLadderSmoke.CoarseningLadderRunsAndReports
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/smoke/ladder_smoke.py $<TARGET_FILE:delam>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/ladder-smoke)
+set_tests_properties(StudyLadderSmoke.CoarseningLadderRunsAndReports PROPERTIES
+  LABELS "smoke;python" PROCESSORS 1 TIMEOUT 300)

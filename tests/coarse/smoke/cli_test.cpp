@@ -335,5 +335,30 @@ TEST(CoarseCli, UsageErrorsExitNonZero) {
   EXPECT_NE(run_delam({"coarse", "run", kSmoke, "-o", "x", "--steps", "-5"}).result.exit_code, 0);
 }
 
+TEST(CoarseConstants, ScenarioCheckPrintsTheScaledSetTheStepBoundAndResolution) {
+  TempDir dir("delam-check-coarsening");
+  write_text(dir / "s.toml", R"(schema = 1
+name = "t"
+[sheet]
+size_nm = [40.0, 40.0]
+[[particles]]
+center_nm = [-7.5, 0.0]
+diameter_nm = 8.0
+[coarse]
+coarsening = 2
+)");
+  const CommandOutput out = run_delam({"scenario", "check", (dir / "s.toml").string()});
+  ASSERT_TRUE(out.result.ok()) << out.output;
+  EXPECT_NE(out.output.find("coarsening c = 2, lattice a' = c a = 10 A"), std::string::npos)
+      << out.output;
+  EXPECT_NE(out.output.find("mass 4 g/mol"), std::string::npos) << out.output;
+  EXPECT_NE(out.output.find("timestep 0.001 ps, snapshot_interval 5000 steps (5 ps)"),
+            std::string::npos)
+      << out.output;
+  EXPECT_NE(out.output.find("time step set by the sheet's bonds and bending"), std::string::npos)
+      << out.output;
+  EXPECT_NE(out.output.find("4.00 per smallest particle radius"), std::string::npos) << out.output;
+}
+
 }  // namespace
 }  // namespace delam::test

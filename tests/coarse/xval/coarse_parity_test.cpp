@@ -22,34 +22,40 @@ struct Case {
   int layers;
   double velocity;  // A/ps noise (exercises ke stress and the viscous force in run 0)
   std::string adhesion = "constant";  // "lj": the 12-6 wall, exported as fix wall/lj126
+  double coarsening = 1;  // c: the geometry is scaled by c too, so the lattice stays 24 x 28
 };
 
 std::string case_scenario(const Case& c) {
-  // 12 x 12 nm sheet, two 3 nm particles (one across the seam when periodic), one nucleus.
+  // 12 x 12 nm sheet, two 3 nm particles (one across the seam when periodic), one nucleus; at
+  // coarsening c every length is c times larger (the same 24 x 28 lattice of spacing 5c A, with
+  // the c^2-scaled per-particle constants of coarse::derive_constants).
   const bool periodic = c.boundary == "periodic";
+  const double k = c.coarsening;
   return fmt::format(
       R"(schema = 1
 name = "xval-{0}"
 [sheet]
-size_nm = [12.0, 12.0]
+size_nm = [{5}, {5}]
 layers = {1}
 boundary = "{2}"
 [[particles]]
-center_nm = [-2.5, 0.0]
-diameter_nm = 2.0
+center_nm = [{6}, 0.0]
+diameter_nm = {7}
 [[particles]]
-center_nm = [{3}, -1.0]
-diameter_nm = 2.0
+center_nm = [{3}, {8}]
+diameter_nm = {7}
 [[nuclei]]
-from_nm = [-4.5, 3.0]
-to_nm = [-1.0, 4.0]
-width_nm = 1.0
+from_nm = [{9}, {10}]
+to_nm = [{8}, {11}]
+width_nm = {12}
 force = 0.01
 [coarse]
-edge_band_nm = 2.0
+edge_band_nm = {7}
 adhesion = "{4}"
+coarsening = {13}
 )",
-      c.name, c.layers, c.boundary, periodic ? 5.6 : 2.5, c.adhesion);
+      c.name, c.layers, c.boundary, k * (periodic ? 5.6 : 2.5), c.adhesion, 12.0 * k, -2.5 * k,
+      2.0 * k, -1.0 * k, -4.5 * k, 3.0 * k, 4.0 * k, 1.0 * k, k);
 }
 
 void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
@@ -90,6 +96,10 @@ TEST_P(CoarseParity, Run0ForcesEnergiesAndStressMatchLammps) {
   const io::LammpsData data = io::read_lammps_data(dir / "perturbed.data");
   coarse::System sys = coarse::system_from_data(s, data, "perturbed.data");
   ASSERT_FALSE(sys.model.nuclei[0].members.empty());
+  // the coarsened model really is what both sides run: a' = 5c A, mass c^2, step c x 0.5 fs
+  EXPECT_DOUBLE_EQ(sys.model.bond.r0, 5.0 * c.coarsening);
+  EXPECT_DOUBLE_EQ(sys.model.mass, c.coarsening * c.coarsening);
+  EXPECT_DOUBLE_EQ(sys.model.timestep, 0.0005 * c.coarsening);
   if (c.boundary == "open") {
     ASSERT_FALSE(sys.model.edge.members.empty());
   }
@@ -252,14 +262,16 @@ TEST_P(CoarseParity, FastLatticePathTrajectoryMatchesExportedDeck) {
                c.name.c_str(), moved, err);
 }
 
-INSTANTIATE_TEST_SUITE_P(Sheets, CoarseParity,
-                         ::testing::Values(Case{"open_n1", "open", 1, 0.0},
-                                           Case{"periodic_n1", "periodic", 1, 0.0},
-                                           Case{"open_n5", "open", 5, 0.5},
-                                           Case{"periodic_n5", "periodic", 5, 0.5},
-                                           Case{"open_n1_lj", "open", 1, 0.0, "lj"},
-                                           Case{"periodic_n5_lj", "periodic", 5, 0.5, "lj"}),
-                         [](const auto& p) { return p.param.name; });
+INSTANTIATE_TEST_SUITE_P(
+    Sheets, CoarseParity,
+    ::testing::Values(Case{"open_n1", "open", 1, 0.0}, Case{"periodic_n1", "periodic", 1, 0.0},
+                      Case{"open_n5", "open", 5, 0.5}, Case{"periodic_n5", "periodic", 5, 0.5},
+                      Case{"open_n1_lj", "open", 1, 0.0, "lj"},
+                      Case{"periodic_n5_lj", "periodic", 5, 0.5, "lj"},
+                      Case{"open_n1_c2", "open", 1, 0.0, "constant", 2},
+                      Case{"periodic_n5_c4", "periodic", 5, 0.5, "constant", 4},
+                      Case{"open_n1_lj_c4", "open", 1, 0.0, "lj", 4}),
+    [](const auto& p) { return p.param.name; });
 
 }  // namespace
 }  // namespace delam::test

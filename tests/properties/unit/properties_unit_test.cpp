@@ -142,6 +142,42 @@ TEST(CoarseProperties, BendingRigidityOfCylindersEqualsSqrt3KbClosedForm) {
   }
 }
 
+TEST(CoarseProperties, E2DPoissonKappaAndAdhesionPerAreaAreInvariantUnderCoarsening) {
+  // coarsening = c: a' = c a and every per-particle constant x c^2 (coarse::derive_constants);
+  // the continuum sheet is the same, so the virtual experiments on the coarsened cell (the same
+  // particle counts, c times larger) give the c = 1 values. Tolerances: E2D and nu 1e-6
+  // relative (the strained cells are self-similar in c); kappa 1e-4 and the cylinder radius 1e-5
+  // (a rolled cell of radius R stretches by ~k_b / (k_s R^2), and R grows with c: measured
+  // 5.5e-6 at c = 2 and 2.8e-5 at c = 4 on kappa).
+  auto at = [](double c) {
+    auto s = builtin();
+    s.coarse.coarsening = c;
+    return s;
+  };
+  const auto el1 = coarse_elastic(at(1), quick());
+  const auto be1 = coarse_bending(at(1), quick());
+  std::vector<double> h;
+  for (double x = 0.5; x <= 40; x += 0.1) h.push_back(x);
+  const auto ad1 = coarse_adhesion(at(1), h);
+  for (double c : {2.0, 4.0}) {
+    const auto el = coarse_elastic(at(c), quick());
+    const auto be = coarse_bending(at(c), quick());
+    const auto ad = coarse_adhesion(at(c), h);
+    EXPECT_NEAR(el.constants.young(), el1.constants.young(), 1e-6 * el1.constants.young())
+        << "c " << c;
+    EXPECT_NEAR(el.constants.poisson_xy(), el1.constants.poisson_xy(), 1e-6) << "c " << c;
+    EXPECT_NEAR(be.fit.kappa, be1.fit.kappa, 1e-4 * be1.fit.kappa) << "c " << c;
+    EXPECT_NEAR(ad.analysis.tail_slope, ad1.analysis.tail_slope, 1e-9 * ad1.analysis.tail_slope)
+        << "c " << c;
+    EXPECT_NEAR(ad.analysis.equilibrium_height, ad1.analysis.equilibrium_height, 1e-7) << "c " << c;
+    // the cells really are coarser: c times the c = 1 cylinder radius
+    EXPECT_NEAR(be.points.front().radius, c * be1.points.front().radius,
+                1e-5 * c * be1.points.front().radius);
+  }
+  // and the closed form the properties report prints is the same derive_constants value
+  EXPECT_NEAR(el1.constants.young(), 4 * 20.0 / std::sqrt(3.0), 0.01 * 4 * 20.0 / std::sqrt(3.0));
+}
+
 TEST(CoarseProperties, AdhesionOfThePapersConstantForceIsAStraightLineWithoutFiniteWork) {
   auto s = builtin();
   std::vector<double> h;
