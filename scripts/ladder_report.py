@@ -286,7 +286,7 @@ def main():
                              "" if math.isnan(r["cost"]["wall_s"]) else repr(r["cost"]["wall_s"]),
                              "" if math.isnan(r["cost"]["steps"]) else int(r["cost"]["steps"]),
                              "" if math.isnan(r["cost"]["particles"]) else int(r["cost"]["particles"])])
-            panels.setdefault(key, (label, unit, []))[2].append((g, a, f, rich))
+            panels.setdefault(key, (label, unit, [], tol, kind))[2].append((g, a, f, rich))
         md.append("")
 
     parent = os.path.dirname(os.path.abspath(o.output))
@@ -308,6 +308,7 @@ def plot(panels, path):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     keys = [k for k in panels if any(sum(not math.isnan(y) for y in f) >= 2 for _, _, f, _ in panels[k][2])]
+    # shaded band: the comparison layer's tolerance around the finest rung (none where it has none)
     n = max(1, len(keys))
     cols = 3
     rows = (n + cols - 1) // cols
@@ -315,12 +316,18 @@ def plot(panels, path):
     for ax in axes.flat[n:]:
         ax.axis("off")
     for ax, key in zip(axes.flat, keys):
-        label, unit, series = panels[key]
+        label, unit, series, tol, kind = panels[key]
         for g, a, f, rich in series:
             pts = [(x, y) for x, y in zip(a, f) if not math.isnan(y)]
             if len(pts) < 2:
                 continue
             line, = ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=g)
+            if tol is not None:
+                # the comparison tolerance around the finest rung, so that the scale is honest
+                ref = 0.0 if kind == "zero" else pts[0][1]
+                ax.axhspan(ref - tol, ref + tol, color=line.get_color(), alpha=0.08)
+                ax.plot([], [], color=line.get_color(), alpha=0.3, lw=6,
+                        label=f"{g}: finest rung +- tolerance {tol:g}")
             if rich:
                 ax.errorbar([0.0], [rich[1]], yerr=[rich[2]], fmt="s", color=line.get_color(),
                             capsize=3, mfc="none")
