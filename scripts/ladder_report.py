@@ -29,6 +29,7 @@ METRICS = [
     ("max_height_A", "max height", "A", 3.0, "abs"),
     ("delaminated_fraction", "delaminated fraction", "", 0.05, "abs"),
     ("profile_rmse_A", "profile RMSE vs reference rung (worst profile)", "A", 2.5, "zero"),
+    ("profile_max_dh_A", "profile max |dh| vs reference rung", "A", 10.0, "zero"),
     ("ridge_count", "ridge count", "", 2, "abs"),
     ("total_ridge_length_nm", "total ridge length", "nm", None, "abs"),
     ("max_ridge_crest_A", "highest ridge crest", "A", 3.0, "abs"),
@@ -103,8 +104,9 @@ def interp(xs, ys, x):
 
 
 def profile_rmse(ref, other):
-    """Worst-profile RMS of h(other) - h(ref), A, over the reference's samples both cover."""
-    worst = math.nan
+    """Worst-profile RMS of h(other) - h(ref) and the largest |h(other) - h(ref)|, A, over the
+    reference's samples both cover (the map's max |dh| tolerance, 10 A, is used for the latter)."""
+    worst, peak = math.nan, math.nan
     for name, pts in ref.items():
         if name not in other or len(other[name]) < 2:
             continue
@@ -115,7 +117,9 @@ def profile_rmse(ref, other):
         if d:
             r = math.sqrt(sum(v * v for v in d) / len(d))
             worst = r if math.isnan(worst) else max(worst, r)
-    return worst
+            m = max(abs(v) for v in d)
+            peak = m if math.isnan(peak) else max(peak, m)
+    return worst, peak
 
 
 def case_values(study, case):
@@ -228,7 +232,8 @@ def main():
                           "measured": measured, "status": case.get("status")})
         ref = next((r for r in rungs if abs(r["c"] - o.reference_c) < 1e-9 and r["measured"]), None)
         for r in rungs:
-            r["v"]["profile_rmse_A"] = profile_rmse(ref["profiles"], r["profiles"]) if ref else math.nan
+            r["v"]["profile_rmse_A"], r["v"]["profile_max_dh_A"] = (
+                profile_rmse(ref["profiles"], r["profiles"]) if ref else (math.nan, math.nan))
         # a' = c a from each run's summary (5 c A, the default a, for a rung that did not run)
         a = [r["cost"]["lattice_A"] if not math.isnan(r["cost"]["lattice_A"]) else 5.0 * r["c"]
              for r in rungs]
