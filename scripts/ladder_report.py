@@ -29,7 +29,7 @@ METRICS = [
     ("max_height_A", "max height", "A", 3.0, "abs"),
     ("delaminated_fraction", "delaminated fraction", "", 0.05, "abs"),
     ("profile_rmse_A", "profile RMSE vs reference rung (worst profile)", "A", 2.5, "zero"),
-    ("profile_max_dh_A", "profile max |dh| vs reference rung", "A", 10.0, "zero"),
+    ("profile_max_dh_A", "profile max abs(dh) vs reference rung", "A", 10.0, "zero"),
     ("ridge_count", "ridge count", "", 2, "abs"),
     ("total_ridge_length_nm", "total ridge length", "nm", None, "abs"),
     ("max_ridge_crest_A", "highest ridge crest", "A", 3.0, "abs"),
