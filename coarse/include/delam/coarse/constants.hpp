@@ -72,9 +72,12 @@ struct Resolution {
 };
 Resolution resolution(const scenario::Scenario& s);
 
-/// The documented limits (docs/coarsening.md): `scenario check` warns below them.
-inline constexpr double kMinSpacingsPerRadius = 4.0;
-inline constexpr double kMinSpacingsPerNucleus = 2.0;
+/// The documented limits (docs/coarsening.md, docs/validation/resolution-ladder.md): `scenario
+/// check` warns below them. Radius 8: on the drape over two 8 nm particles the height profiles
+/// leave the 2.5 A profile tolerance at 4 spacings per radius (c = 2, RMSE 7.8 A); nucleus 4: a
+/// 4 nm nucleus at 2 spacings (c = 4) gives a wrinkle 3 nm shorter and 8 A lower than at 4.
+inline constexpr double kMinSpacingsPerRadius = 8.0;
+inline constexpr double kMinSpacingsPerNucleus = 4.0;
 inline constexpr double kMinSpacingsPerWrinkle = 4.0;
 
 /// The lines `delam scenario check` prints for the coarse model: the coarsening, every derived
