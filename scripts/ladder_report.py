@@ -303,12 +303,12 @@ def main():
         w = csv.writer(fh)
         w.writerow(["group", "metric", "coarsening", "lattice_A", "value", "wall_s", "steps", "particles"])
         w.writerows(rows)
-    plot(panels, os.path.join(tmp, "ladder.png"))
+    plot(panels, list(groups), os.path.join(tmp, "ladder.png"))
     os.rename(tmp, o.output)
     print(f"ladder report written to {o.output} (ladder.md, ladder.csv, ladder.png)")
 
 
-def plot(panels, path):
+def plot(panels, group_order, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -318,6 +318,8 @@ def plot(panels, path):
     cols = 3
     rows = (n + cols - 1) // cols
     fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.2 * rows), squeeze=False)
+    # one colour per group (scenario) in every panel
+    colour = {g: f"C{i % 10}" for i, g in enumerate(group_order)}
     for ax in axes.flat[n:]:
         ax.axis("off")
     for ax, key in zip(axes.flat, keys):
@@ -326,7 +328,7 @@ def plot(panels, path):
             pts = [(x, y) for x, y in zip(a, f) if not math.isnan(y)]
             if len(pts) < 2:
                 continue
-            line, = ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=g)
+            line, = ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=g, color=colour[g])
             if tol is not None:
                 # the comparison tolerance around the finest rung, so that the scale is honest
                 ref = 0.0 if kind == "zero" else pts[0][1]

@@ -74,8 +74,8 @@ Resolution resolution(const scenario::Scenario& s);
 
 /// The documented limits (docs/coarsening.md, docs/validation/resolution-ladder.md): `scenario
 /// check` warns below them. Radius 8: on the drape over two 8 nm particles the height profiles
-/// leave the 2.5 A profile tolerance at 4 spacings per radius (c = 2, RMSE 7.8 A); nucleus 4: a
-/// 4 nm nucleus at 2 spacings (c = 4) gives a wrinkle 3 nm shorter and 8 A lower than at 4.
+/// leave the 2.5 A profile tolerance at 4 spacings per radius (c = 2, RMSE 7.8 A); nucleus 4: on
+/// a 4 nm nucleus the profiles hold at 4 spacings per width (c = 2, RMSE 2.1 A), not at 2 (3.1 A).
 inline constexpr double kMinSpacingsPerRadius = 8.0;
 inline constexpr double kMinSpacingsPerNucleus = 4.0;
 inline constexpr double kMinSpacingsPerWrinkle = 4.0;
