@@ -15,6 +15,8 @@ add_library(delam_common
   src/input_file.cpp
   src/atomic_output.cpp
   src/output_path.cpp
+  src/confined_path.cpp
+  src/memory_budget.cpp
   src/process.cpp
   src/progress.cpp
   src/run_manifest.cpp

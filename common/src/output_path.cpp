@@ -56,6 +56,13 @@ fs::path normalize_output_path(std::string_view raw, OutputKind kind,
   const bool exists = fs::exists(p, ec);
   if (kind == OutputKind::file) {
     if (exists && fs::is_directory(p, ec)) throw refuse("is a directory; a file name is expected");
+    // The file is written as "<file>.tmp-PID" beside it and renamed: its folder must exist now,
+    // not be found missing after the work.
+    const fs::path folder = p.parent_path().empty() ? fs::path(".") : p.parent_path();
+    if (!fs::exists(folder, ec))
+      throw refuse(fmt::format("its folder {} does not exist (create it first)", folder.string()));
+    if (!fs::is_directory(folder, ec))
+      throw refuse(fmt::format("{} is not a directory", folder.string()));
   } else {
     if (exists && !fs::is_directory(p, ec))
       throw Error(fmt::format("{}: output exists and is not a directory (choose another {})",
@@ -83,6 +90,13 @@ fs::path normalize_output_path(std::string_view raw, OutputKind kind,
       throw refuse(fmt::format("{} {} (refusing to write over an input of this command)",
                                same ? "is the input" : "contains the input",
                                in.what + " " + in.path.string()));
+    // A file inside an input directory (a study or run directory the command reads) could be
+    // one of the files the command reads or replaces there.
+    if (fs::is_directory(in.path, ec) && inside(p, in.path))
+      throw refuse(
+          fmt::format("lies inside the input {} (refusing to write into a directory "
+                      "this command reads)",
+                      in.what + " " + in.path.string()));
   }
   return p;
 }

@@ -9,6 +9,8 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 
 #include "delam/common/error.hpp"
 
@@ -47,6 +49,34 @@ std::optional<fs::path> find_executable(std::string_view name) {
   return std::nullopt;
 }
 
+std::optional<unsigned long long> process_start_ticks(int pid) {
+  if (pid <= 0) return std::nullopt;
+  std::ifstream in(fmt::format("/proc/{}/stat", pid));
+  std::string stat;
+  if (!in || !std::getline(in, stat)) return std::nullopt;
+  // "PID (COMM) STATE PPID ...": COMM may hold spaces and ')', so fields count from the last ')'.
+  const auto close = stat.rfind(')');
+  if (close == std::string::npos) return std::nullopt;
+  std::istringstream fields(stat.substr(close + 1));
+  std::string field;
+  for (int k = 3; k <= 22; ++k)  // field 3 (state) is the first after the ')'
+    if (!(fields >> field)) return std::nullopt;
+  try {
+    return std::stoull(field);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+bool process_has_environment(int pid, std::string_view entry) {
+  if (pid <= 0) return false;
+  std::ifstream in(fmt::format("/proc/{}/environ", pid), std::ios::binary);
+  if (!in) return false;
+  for (std::string e; std::getline(in, e, '\0');)
+    if (e == entry) return true;
+  return false;
+}
+
 ProcessResult run_process(const std::vector<std::string>& argv, const ProcessOptions& options,
                           const std::function<void(std::string_view)>& on_line) {
   if (argv.empty()) throw Error("run_process: empty argument vector");
@@ -73,8 +103,21 @@ ProcessResult run_process(const std::vector<std::string>& argv, const ProcessOpt
     posix_spawnattr_setpgroup(&attributes, 0);
   }
 
+  std::vector<char*> env;
+  for (char** e = environ; e && *e; ++e) {
+    const std::string_view entry(*e);
+    const auto name = entry.substr(0, entry.find('=') + 1);
+    bool replaced = false;
+    for (const auto& extra : options.extra_environment)
+      replaced = replaced || std::string_view(extra).substr(0, extra.find('=') + 1) == name;
+    if (!replaced) env.push_back(*e);
+  }
+  for (const auto& extra : options.extra_environment)
+    env.push_back(const_cast<char*>(extra.c_str()));
+  env.push_back(nullptr);
+
   pid_t pid = 0;
-  int rc = ::posix_spawnp(&pid, args[0], &actions, &attributes, args.data(), environ);
+  int rc = ::posix_spawnp(&pid, args[0], &actions, &attributes, args.data(), env.data());
   posix_spawn_file_actions_destroy(&actions);
   posix_spawnattr_destroy(&attributes);
   ::close(fds[1]);

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "delam/common/atomic_output.hpp"
+#include "delam/common/confined_path.hpp"
 #include "delam/common/error.hpp"
 #include "delam/common/input_file.hpp"
 
@@ -106,6 +107,9 @@ RunManifest read_run_manifest(const std::filesystem::path& dir) {
   RunManifest m;
   m.model = text_field("model", "");
   m.scenario = text_field("scenario", "scenario.toml");
+  // Every path run.json names stays inside the run directory, for every reader (measure,
+  // compare, coarse snapshot, atomistic run): a tampered or copied run.json reads nothing else.
+  confined_path(dir, "run directory", file, "scenario", m.scenario);
   m.status = text_field("status", "");
   m.message = text_field("message", "");
   if (j.contains("outputs")) {
@@ -118,8 +122,17 @@ RunManifest read_run_manifest(const std::filesystem::path& dir) {
         throw InputError(file.string(), 0, "outputs." + name, one_line(value.dump()).substr(0, 80),
                          "expected a string (a file name)");
       m.outputs[name] = value.get<std::string>();
+      confined_path(dir, "run directory", file, "outputs." + name, m.outputs[name]);
     }
   }
+  // A status no delam writes ("bogus", "") is not a state any reader may act on.
+  static constexpr const char* kStatuses[] = {"complete", "generated", "running", "failed",
+                                              "snapshot"};
+  if (std::find(std::begin(kStatuses), std::end(kStatuses), m.status) == std::end(kStatuses))
+    throw InputError(file.string(), 0, "status",
+                     m.status.empty() ? "(missing)" : one_line(m.status),
+                     "unknown run status (delam writes complete, generated, running, failed, "
+                     "snapshot)");
   return m;
 }
 

@@ -11,6 +11,7 @@
 #include <numeric>
 #include <set>
 
+#include "delam/common/confined_path.hpp"
 #include "delam/common/error.hpp"
 #include "delam/common/run_manifest.hpp"
 #include "delam/io/h5md.hpp"
@@ -47,26 +48,7 @@ void check_label(const std::string& key, const std::string& label) {
 
 fs::path confined_run_path(const fs::path& run_dir, const std::string& key,
                            const std::string& relative) {
-  const std::string manifest = (run_dir / "run.json").string();
-  const fs::path rel(relative);
-  if (relative.empty()) throw InputError(manifest, 0, key, "\"\"", "empty path");
-  if (rel.is_absolute())
-    throw InputError(manifest, 0, key, relative,
-                     "absolute path: run.json names files inside its run directory only");
-  const fs::path lexical = rel.lexically_normal();
-  if (!lexical.empty() && *lexical.begin() == "..")
-    throw InputError(manifest, 0, key, relative, "the path leaves the run directory");
-  // Symlinks: the resolved file must still lie inside the resolved run directory.
-  std::error_code ec;
-  const fs::path root = fs::weakly_canonical(run_dir, ec);
-  const fs::path resolved = fs::weakly_canonical(run_dir / lexical, ec);
-  if (ec) throw InputError(manifest, 0, key, relative, "cannot resolve: " + ec.message());
-  const fs::path inside = resolved.lexically_relative(root);
-  if (inside.empty() || *inside.begin() == "..")
-    throw InputError(manifest, 0, key, relative,
-                     fmt::format("resolves (through a symlink) to {}, outside the run directory",
-                                 resolved.string()));
-  return run_dir / lexical;
+  return confined_path(run_dir, "run directory", run_dir / "run.json", key, relative);
 }
 
 double coarse_atom_volume(const scenario::Scenario& s) {

@@ -29,8 +29,10 @@ struct NamedInput {
 /// - a symbolic link to an existing place is resolved to it; a dangling one is refused;
 /// - directories: an existing target must be an empty directory, and "<target>.partial" must not
 ///   exist (new_directory) -- it holds an interrupted run, which is never removed;
-/// - file: an existing directory, or a path ending in '/', is refused;
-/// - the output may not be one of `inputs` (filesystem equivalence) nor contain one.
+/// - file: an existing directory, a path ending in '/', or a folder that does not exist (or is no
+///   directory) is refused;
+/// - the output may not be one of `inputs` (filesystem equivalence) nor contain one, and a file
+///   may not lie inside an input that is a directory (a study or run directory the command reads).
 /// Returns the path to write; throws delam::Error with a one-line reason.
 std::filesystem::path normalize_output_path(std::string_view raw, OutputKind kind,
                                             const std::vector<NamedInput>& inputs = {},

@@ -24,7 +24,19 @@ struct ProcessOptions {
   bool new_process_group = false;
   /// Called with the child's pid right after it started (before any output is read).
   std::function<void(int pid)> on_start;
+  /// "NAME=VALUE" entries added to the child's environment (after the caller's, so they win):
+  /// e.g. a token that identifies the child later (process_has_environment).
+  std::vector<std::string> extra_environment;
 };
+
+/// The start time of process `pid` in clock ticks since boot (/proc/PID/stat field 22), or
+/// nullopt when there is no such process. With the pid it identifies one process: a pid that is
+/// reused belongs to a process with another start time.
+std::optional<unsigned long long> process_start_ticks(int pid);
+
+/// Does process `pid`'s initial environment (/proc/PID/environ, readable only for the same
+/// user) hold the entry `entry` ("NAME=VALUE") exactly? False when it cannot be read.
+bool process_has_environment(int pid, std::string_view entry);
 
 /// Resolve an executable: a name with '/' is checked as a path, otherwise searched on PATH.
 std::optional<std::filesystem::path> find_executable(std::string_view name);

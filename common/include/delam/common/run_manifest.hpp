@@ -60,7 +60,9 @@ class InterruptedRunGuard {
   std::filesystem::path side_;
 };
 
-/// Read DIR/run.json; throws delam::InputError for a missing file, unknown format or version.
+/// Read DIR/run.json; throws delam::InputError for a missing file, unknown format or version, and
+/// for a "scenario" or "outputs" path that leaves DIR (confined_path: absolute, "..", a symlink
+/// out).
 RunManifest read_run_manifest(const std::filesystem::path& dir);
 
 }  // namespace delam
