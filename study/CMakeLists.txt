@@ -15,6 +15,7 @@ add_library(delam_study
   src/study_file.cpp
   src/runner.cpp
   src/manifest.cpp
+  src/manifest_shape.cpp
   src/report.cpp
   src/slurm.cpp
   ${DELAM_GIT_REVISION_CPP})

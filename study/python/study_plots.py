@@ -104,8 +104,9 @@ def nucleus_pair_points(m, study_dir):
             mf = os.path.join(study_dir, "cases", case["name"], f"measure-{model}", "metrics.json")
             if not os.path.exists(mf):
                 continue
-            with open(mf) as f:
-                met = json.load(f)
+            met = load_metrics(mf)
+            if met is None:
+                continue
             nuclei = met.get("nuclei")
             # null when the sheet is not attached (metrics.json attachment.not_meaningful)
             if not isinstance(nuclei, list) or len(nuclei) != 2:
@@ -180,6 +181,25 @@ def plot_nucleus_pairs(points, label):
     return fig
 
 
+# Files of the study that are corrupt or unreadable are skipped with a note (never a traceback):
+# the report says which file and why.
+SKIPPED = []
+
+
+def load_metrics(path):
+    """The JSON object in `path`, or None (with a note in SKIPPED) when it is not valid JSON."""
+    try:
+        with open(path) as f:
+            value = json.load(f)
+    except (OSError, ValueError) as e:
+        SKIPPED.append(f"{path}: not readable as JSON ({type(e).__name__}: {e}); left out of the study figures")
+        return None
+    if not isinstance(value, dict):
+        SKIPPED.append(f"{path}: not a JSON object; left out of the study figures")
+        return None
+    return value
+
+
 def main():
     if len(sys.argv) != 4:
         sys.exit(__doc__)
@@ -230,8 +250,8 @@ def main():
             mf = os.path.join(study_dir, "cases", case["name"], f"measure-{model}", "metrics.json")
             if s is None or not os.path.exists(mf):
                 continue
-            with open(mf) as f:
-                hc = find_key(json.load(f), "center_height_A")
+            met = load_metrics(mf)
+            hc = find_key(met, "center_height_A") if met is not None else None
             if isinstance(hc, (int, float)):
                 # Spacings are compared only within a group (one base scenario).
                 points.setdefault((case.get("group", ""), model), {}).setdefault(n, []).append((s, hc))
@@ -269,8 +289,8 @@ def main():
         for model in case["models"]:
             mf = os.path.join(study_dir, "cases", case["name"], f"measure-{model}", "metrics.json")
             if os.path.exists(mf):
-                with open(mf) as f:
-                    r = find_key(json.load(f), "ridges_per_particle")
+                met = load_metrics(mf)
+                r = find_key(met, "ridges_per_particle") if met is not None else None
                 if isinstance(r, list):
                     counts.setdefault(model, []).extend(int(x) for x in r if isinstance(x, (int, float)))
     top = max((max(c) for c in counts.values() if c), default=0)
@@ -315,9 +335,13 @@ def main():
 
     for name, caption in made:
         print(f"figure: {name}\t{caption}")
-    for text in notes:
+    for text in notes + sorted(set(SKIPPED)):
         print(f"note: {text}")
 
 
 if __name__ == "__main__":
-    main()
+    try:
+        main()
+    except Exception as e:  # one line for delam's message, never a traceback
+        print(f"error: {type(e).__name__}: {e}")
+        sys.exit(1)

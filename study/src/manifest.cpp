@@ -6,21 +6,24 @@
 
 #include "delam/common/atomic_output.hpp"
 #include "delam/common/error.hpp"
+#include "delam/common/input_file.hpp"
 #include "delam/study/runner.hpp"
 
 namespace delam::study {
 using json = nlohmann::json;
 
 json read_study_manifest(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in)
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec))
     throw InputError(file.string(), 0,
                      "no study manifest here (not a `delam study run` output directory)");
+  const std::string text = read_input_file(file, "study manifest", kMaxJsonBytes);
   json m;
   try {
-    m = json::parse(in);
+    m = json::parse(text);
   } catch (const json::exception& e) {
-    throw InputError(file.string(), 0, fmt::format("malformed JSON: {}", e.what()));
+    throw InputError(file.string(), 0,
+                     fmt::format("malformed JSON: {}", one_line(e.what()).substr(0, 160)));
   }
   if (!m.is_object() || m.value("format", "") != "delam-study")
     throw InputError(file.string(), 0, "format",
@@ -30,6 +33,7 @@ json read_study_manifest(const std::filesystem::path& file) {
     throw InputError(
         file.string(), 0, "version", std::to_string(m.value("version", 0)),
         fmt::format("unsupported study manifest version (this delam reads {})", kManifestVersion));
+  check_study_manifest_shape(file, m);
   return m;
 }
 
@@ -40,7 +44,9 @@ void write_study_manifest(const std::filesystem::path& file, const json& m) {
 json without_timings(json m) {
   m.erase("invocations");
   auto strip = [](json& step) {
-    for (const char* k : {"wall_s", "started", "finished", "pid", "host", "adopted"}) step.erase(k);
+    for (const char* k : {"wall_s", "started", "finished", "pid", "pid_start_ticks", "pid_identity",
+                          "host", "adopted"})
+      step.erase(k);
   };
   for (json& c : m["cases"])
     for (json& s : c["steps"]) strip(s);

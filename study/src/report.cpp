@@ -1,6 +1,7 @@
 #include "delam/study/report.hpp"
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <fstream>
@@ -10,6 +11,8 @@
 
 #include "delam/common/atomic_output.hpp"
 #include "delam/common/error.hpp"
+#include "delam/common/input_file.hpp"
+#include "delam/common/output_path.hpp"
 #include "delam/common/process.hpp"
 #include "delam/common/version.hpp"
 #include "delam/study/manifest.hpp"
@@ -198,7 +201,77 @@ std::string properties_section(const json& m, const fs::path& dir,
   return h;
 }
 
+/// The marker delam writes into every report directory: only a directory holding it (or a report
+/// of an earlier delam: index.html "written by delam" and img/) is ever replaced.
+constexpr const char* kReportMarker = ".delam-report";
+
+/// Is `out` a report directory delam wrote, holding nothing else? (Its index.html, its img/
+/// folder of plain files and the marker; anything a user added makes it not delam's alone.)
+bool is_delam_report(const fs::path& out) {
+  std::error_code ec;
+  if (fs::is_symlink(fs::symlink_status(out, ec)) || !fs::is_directory(out, ec)) return false;
+  bool marker = fs::is_regular_file(out / kReportMarker, ec);
+  if (!marker) {
+    // A report of a delam from before the marker: its index.html says who wrote it.
+    std::string text;
+    try {
+      text = read_input_file(out / "index.html", "report page", kMaxJsonBytes * 4);
+    } catch (const Error&) {
+      return false;
+    }
+    marker = text.rfind("<!DOCTYPE html>", 0) == 0 &&
+             text.find("<tr><th>report</th><td>written by delam ") != std::string::npos;
+  }
+  if (!marker) return false;
+  for (const auto& e : fs::directory_iterator(out, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name == kReportMarker || name == "index.html") {
+      if (!e.is_regular_file() || e.is_symlink()) return false;
+    } else if (name == "img" && e.is_directory() && !e.is_symlink()) {
+      for (const auto& f : fs::directory_iterator(e.path(), ec))
+        if (!f.is_regular_file() || f.is_symlink()) return false;
+    } else {
+      return false;
+    }
+  }
+  return !ec;
+}
+
 }  // namespace
+
+fs::path check_junit_path(std::string_view raw, const fs::path& study_dir,
+                          const std::vector<NamedInput>& inputs) {
+  std::vector<NamedInput> all = inputs;
+  all.push_back({"study directory", study_dir});
+  const fs::path p = normalize_output_path(raw, OutputKind::file, all, "--junit");
+  // The study directory may not exist yet (validate creates it): the same refusal, resolved.
+  std::error_code ec;
+  const fs::path rel =
+      fs::weakly_canonical(fs::absolute(p, ec), ec)
+          .lexically_relative(fs::weakly_canonical(fs::absolute(study_dir, ec), ec));
+  if (!rel.empty() && *rel.begin() != "..")
+    throw Error(
+        fmt::format("--junit = \"{}\": lies inside the study directory {} (refusing to "
+                    "write into a directory this command writes and reads)",
+                    raw, study_dir.string()));
+  return p;
+}
+
+void check_report_replaceable(const fs::path& dir) {
+  const fs::path out = dir / "report";
+  std::error_code ec;
+  if (fs::exists(fs::symlink_status(out, ec)) && !is_delam_report(out))
+    throw Error(fmt::format(
+        "{}: exists and is not (only) a report delam wrote (no {} marker, or other files in it); "
+        "refusing to replace it: move it away first",
+        out.string(), kReportMarker));
+  for (const char* leftover : {"report.new", "report.new.partial"})
+    if (fs::exists(fs::symlink_status(dir / leftover, ec)))
+      throw Error(
+          fmt::format("{}: exists (left by an interrupted `delam report`, or not delam's); "
+                      "remove it or move it away first",
+                      (dir / leftover).string()));
+}
 
 std::string junit_xml(const fs::path& dir) {
   const json m = read_study_manifest(dir / "manifest.json");
@@ -249,7 +322,11 @@ ReportResult write_report(const fs::path& dir, const ReportOptions& o, std::ostr
   const json m = read_study_manifest(dir / "manifest.json");
   const fs::path out = dir / "report";
   std::error_code ec;
-  // The report directory is delam's own output: an earlier report is replaced as a whole.
+  // Everything that could refuse is checked before the work: the JUnit path, and that an
+  // existing DIR/report is delam's own (only that is ever replaced, and only once the new one is
+  // complete).
+  const fs::path junit = o.junit.empty() ? fs::path() : check_junit_path(o.junit.string(), dir);
+  check_report_replaceable(dir);
   StagedDirectory staged(out.string() + ".new", ExistingOutput::refuse);
   const fs::path tmp = staged.path();
   fs::create_directories(tmp / "img");
@@ -344,7 +421,7 @@ ReportResult write_report(const fs::path& dir, const ReportOptions& o, std::ostr
   if (o.plots) {
     const fs::path script = study_plots_script();
     std::vector<std::string> made, notes;
-    std::string output;
+    std::string output, error_line;
     try {
       ProcessResult r =
           run_process({"/usr/bin/python3", script.string(), (dir / "manifest.json").string(),
@@ -353,9 +430,15 @@ ReportResult write_report(const fs::path& dir, const ReportOptions& o, std::ostr
                         output += std::string(line) + "\n";
                         if (line.rfind("figure: ", 0) == 0) made.emplace_back(line.substr(8));
                         if (line.rfind("note: ", 0) == 0) notes.emplace_back(line.substr(6));
+                        if (line.rfind("error: ", 0) == 0) error_line = line.substr(7);
                       });
+      // The script's own one-line "error: ..." when it gave one, else the end of its output.
       if (!r.ok())
-        throw Error(fmt::format("{} {}: {}", script.string(), r.describe(), one_line(output)));
+        throw Error(
+            fmt::format("{} {}: {}", script.string(), r.describe(),
+                        error_line.empty()
+                            ? one_line(output.substr(output.size() > 300 ? output.size() - 300 : 0))
+                            : one_line(error_line)));
     } catch (const Error& e) {
       throw Error(fmt::format("study figures: {}", e.what()));
     }
@@ -542,20 +625,32 @@ ReportResult write_report(const fs::path& dir, const ReportOptions& o, std::ostr
       esc(std::string(version())), esc(std::string(git_revision())));
 
   write_file_atomically(tmp / "index.html", h);
+  write_file_atomically(tmp / kReportMarker, "delam-report 1\n");
+  const std::string junit_text = junit.empty() ? std::string() : junit_xml(dir);
   staged.commit();
-  const fs::path old = dir / "report.old";
-  fs::remove_all(old, ec);
-  if (fs::exists(out)) fs::rename(out, old, ec);
-  fs::rename(out.string() + ".new", out, ec);
+  // The new report is complete (DIR/report.new); only now is the earlier one, checked to be
+  // delam's again right here, moved aside under a name only this process uses and removed.
+  const fs::path fresh = out.string() + ".new";
+  const fs::path old = dir / fmt::format(".report.replaced-{}", ::getpid());
+  if (fs::exists(fs::symlink_status(out, ec))) {
+    if (!is_delam_report(out) || fs::exists(fs::symlink_status(old, ec)))
+      throw Error(fmt::format("{}: changed while the report was written; the new report is in {}",
+                              out.string(), fresh.string()));
+    fs::rename(out, old, ec);
+    if (ec)
+      throw Error(
+          fmt::format("{}: cannot move the earlier report aside: {}; the new report is in {}",
+                      out.string(), ec.message(), fresh.string()));
+  }
+  fs::rename(fresh, out, ec);
   if (ec)
     throw Error(
         fmt::format("{}: cannot move the report into place: {}", out.string(), ec.message()));
   fs::remove_all(old, ec);
   result.index = out / "index.html";
-  if (!o.junit.empty()) write_file_atomically(o.junit, junit_xml(dir));
+  if (!junit.empty()) write_file_atomically(junit, junit_text);
   log << fmt::format("report: {} ({} images){}\n", fs::absolute(result.index).string(),
-                     images.size(),
-                     o.junit.empty() ? "" : fmt::format("; JUnit {}", o.junit.string()));
+                     images.size(), junit.empty() ? "" : fmt::format("; JUnit {}", junit.string()));
   return result;
 }
 

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <condition_variable>
 #include <ctime>
@@ -15,12 +16,14 @@
 #include <functional>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <set>
 #include <sstream>
 #include <thread>
 
 #include "delam/common/atomic_output.hpp"
 #include "delam/common/error.hpp"
+#include "delam/common/input_file.hpp"
 #include "delam/common/process.hpp"
 #include "delam/common/progress.hpp"
 #include "delam/common/run_manifest.hpp"
@@ -41,14 +44,21 @@ std::string sha256_text(std::string_view bytes) {
 }
 
 std::string sha256_file(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw Error(fmt::format("{}: cannot read (for its sha256)", file.string()));
+  // Checked as every input: a device (/dev/zero), FIFO or directory is refused before a byte is
+  // read, and the hash stops at the size the file had when opened.
+  const InputFile in = open_input_file(file, "study input (for its sha256)", kMaxDataFileBytes);
   EVP_MD_CTX* ctx = EVP_MD_CTX_new();
   EVP_DigestInit_ex(ctx, EVP_sha256(), nullptr);
   std::vector<char> buf(1 << 20);
-  while (in) {
-    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
-    EVP_DigestUpdate(ctx, buf.data(), static_cast<std::size_t>(in.gcount()));
+  for (std::uint64_t left = in.size(); left > 0;) {
+    const ssize_t got = ::read(in.fd(), buf.data(), std::min<std::uint64_t>(left, buf.size()));
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) {
+      EVP_MD_CTX_free(ctx);
+      throw InputError(file.string(), 0, "cannot read (for its sha256)");
+    }
+    EVP_DigestUpdate(ctx, buf.data(), static_cast<std::size_t>(got));
+    left -= static_cast<std::uint64_t>(got);
   }
   unsigned char md[EVP_MAX_MD_SIZE];
   unsigned int n = 0;
@@ -406,8 +416,31 @@ void update_case_status(json& m) {
   }
 }
 
-/// Is a process with this pid still running delam's child `argv0`? (pids are reused.)
-bool still_ours(int pid, const std::string& argv0) {
+/// The environment variable that carries a step's identity token into its child process.
+constexpr std::string_view kStepIdentityVariable = "DELAM_STUDY_STEP";
+
+/// A token naming one launch of one step: this process, the step, the time and a random part,
+/// so that no other process on the host holds it.
+std::string step_identity(const Step& s) {
+  std::random_device rd;
+  return fmt::format("{}:{}:{}:{:08x}{:08x}", ::getpid(), s.id,
+                     std::chrono::steady_clock::now().time_since_epoch().count(), rd(), rd());
+}
+
+/// Is the process recorded in step entry `e` still the child this study started? Its pid alone
+/// is not enough (pids are reused, a manifest can be stale or edited): the process must have the
+/// recorded start time (/proc/PID/stat field 22), still run `argv0`, and hold the step's identity
+/// token in its environment (readable only for this user).
+bool still_ours(const json& e, const std::string& argv0) {
+  if (!e.contains("pid") || !e["pid"].is_number_integer()) return false;
+  if (!e.contains("pid_start_ticks") || !e["pid_start_ticks"].is_number_unsigned()) return false;
+  if (!e.contains("pid_identity") || !e["pid_identity"].is_string()) return false;
+  const int pid = e["pid"].get<int>();
+  const auto ticks = process_start_ticks(pid);
+  if (!ticks || *ticks != e["pid_start_ticks"].get<unsigned long long>()) return false;
+  if (!process_has_environment(
+          pid, std::string(kStepIdentityVariable) + "=" + e["pid_identity"].get<std::string>()))
+    return false;
   std::ifstream in(fmt::format("/proc/{}/cmdline", pid), std::ios::binary);
   if (!in) return false;
   std::string first;
@@ -560,14 +593,15 @@ json resume_manifest(const Study& st, const Plan& plan, const fs::path& dir,
     const Step& s = plan.steps[i];
     json& e = entry(m, s);
     if (!selected[i]) continue;
-    if (e.contains("pid") && e["pid"].is_number_integer()) {
-      const int pid = e["pid"];
-      if (pid > 0 && e.value("host", "") == host_name() && still_ours(pid, s.argv.front())) {
+    if (e.contains("pid")) {
+      const int pid = e["pid"].is_number_integer() ? e["pid"].get<int>() : 0;
+      if (pid > 1 && e.contains("host") && e["host"] == host_name() &&
+          still_ours(e, s.argv.front())) {
         ::kill(-pid, SIGKILL);
         report << fmt::format("study: ended {} (pid {}) left running by the interrupted study\n",
                               s.id, pid);
       }
-      e.erase("pid");
+      for (const char* k : {"pid", "pid_start_ticks", "pid_identity"}) e.erase(k);
     }
   }
   for (std::size_t i = 0; i < n; ++i) {
@@ -666,7 +700,7 @@ struct StepOutcome {
 /// interrupted earlier attempt left; `on_start` gets the child's pid. A failure is an ERROR or
 /// "delam: error:" line, a non-zero exit (except delam compare's exit 2: a finding) or a LAMMPS
 /// deck that wrote no final state.
-StepOutcome execute_step(const Step& s, const fs::path& dir,
+StepOutcome execute_step(const Step& s, const fs::path& dir, const std::string& identity,
                          const std::function<void(int pid)>& on_start) {
   StepOutcome out;
   std::string error_line;
@@ -681,6 +715,9 @@ StepOutcome execute_step(const Step& s, const fs::path& dir,
     po.working_dir = s.cwd.empty() ? dir : dir / s.cwd;
     po.new_process_group = true;
     po.on_start = on_start;
+    // The child carries this step's identity token in its environment: --resume signals a
+    // recorded pid only when that process still holds it (and has the recorded start time).
+    po.extra_environment = {std::string(kStepIdentityVariable) + "=" + identity};
     // A step killed with the study (kill -9) leaves its staging directory, which every delam
     // command refuses to overwrite: a coarse or scalar run continues from it (--resume, the
     // same result); any other step's incomplete output, the study's own, is made again.
@@ -898,10 +935,15 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
     workers.emplace_back([&, i] {
       Step& step = plan.steps[i];
       const auto start = std::chrono::steady_clock::now();
-      const StepOutcome outcome = execute_step(step, dir, [&](int pid) {
+      const std::string identity = step_identity(step);
+      const StepOutcome outcome = execute_step(step, dir, identity, [&](int pid) {
         remember_child(pid);
+        const auto started_ticks = process_start_ticks(pid);
         std::lock_guard<std::mutex> lock(mu);
-        entry(m, step)["pid"] = pid;
+        json& running_entry = entry(m, step);
+        running_entry["pid"] = pid;
+        running_entry["pid_start_ticks"] = started_ticks ? json(*started_ticks) : json(nullptr);
+        running_entry["pid_identity"] = identity;
         save();
       });
       const std::string& status = outcome.status;
@@ -913,7 +955,7 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
       json& done = entry(m, step);
       if (done.contains("pid")) {
         forget_child(done["pid"].get<int>());
-        done.erase("pid");
+        for (const char* k : {"pid", "pid_start_ticks", "pid_identity"}) done.erase(k);
       }
       done["status"] = status;
       done["reason"] = reason;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <functional>
@@ -10,6 +11,7 @@
 #include <sstream>
 
 #include "delam/common/error.hpp"
+#include "delam/common/input_file.hpp"
 #include "delam/compare/scores.hpp"
 #include "delam/scenario/scenario.hpp"
 #include "delam/scenario/toml_reader.hpp"
@@ -118,7 +120,10 @@ std::vector<Segment> split_key(const std::string& key) {
     if (auto b = part.find('['); b != std::string::npos) {
       if (part.back() != ']') return {};
       const std::string digits = part.substr(b + 1, part.size() - b - 2);
-      if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos) return {};
+      // At most 9 digits: an index no scenario reaches, and no std::stoul out_of_range.
+      if (digits.empty() || digits.size() > 9 ||
+          digits.find_first_not_of("0123456789") != std::string::npos)
+        return {};
       seg.index = std::stoul(digits);
       part = part.substr(0, b);
     }
@@ -379,13 +384,16 @@ void read_group(TomlTable& g, const toml::table& raw, const std::string& group_n
                                  where.empty() ? "" : where + "."));
   if (sc->is_string()) {
     base_file = resolve(dir, g.string("scenario"));
-    std::ifstream in(base_file, std::ios::binary);
-    if (!in) g.fail("scenario", fmt::format("cannot open {}", base_file.string()));
-    std::ostringstream text;
-    text << in.rdbuf();
+    // The scenario reader's own checks and cap (a directory, a device, > 16 MiB: refused).
+    std::string text;
     try {
-      (void)scenario::parse_scenario(text.str(), base_file.string());
-      base = toml::parse(text.str(), base_file.string());
+      text = read_input_file(base_file, "scenario file", kMaxScenarioBytes);
+    } catch (const InputError& e) {
+      g.fail("scenario", fmt::format("the base scenario cannot be read: {}", e.what()));
+    }
+    try {
+      (void)scenario::parse_scenario(text, base_file.string());
+      base = toml::parse(text, base_file.string());
     } catch (const InputError& e) {
       g.fail("scenario", fmt::format("the base scenario is invalid: {}", e.what()));
     } catch (const toml::parse_error& e) {
@@ -448,6 +456,31 @@ void read_group(TomlTable& g, const toml::table& raw, const std::string& group_n
             fmt::format("combine = \"zip\" needs axes of one length ({} has {}, {} has {})",
                         axes.front().key, axes.front().values.size(), a.key, a.values.size()));
 
+  // The number of cases, counted in checked arithmetic before anything is expanded: every case
+  // is a complete scenario text validated by the scenario reader, so 10^9 of them would exhaust
+  // memory (and 10^6 take minutes) before any refusal.
+  std::uint64_t count = 1;
+  if (combine == 1 && !axes.empty()) {
+    count = axes.front().values.size();
+  } else {
+    for (const Axis& a : axes) {
+      const std::uint64_t n = a.values.size();
+      if (n != 0 && count > kMaxStudyCases / n) {
+        count = kMaxStudyCases + 1;
+        break;
+      }
+      count *= n;
+    }
+  }
+  if (st.cases.size() + count > kMaxStudyCases)
+    throw InputError(file, g.line(), where.empty() ? "axes" : where + ".axes",
+                     fmt::format("{} case(s)", count > kMaxStudyCases
+                                                   ? fmt::format("more than {}", kMaxStudyCases)
+                                                   : std::to_string(st.cases.size() + count)),
+                     fmt::format("a study expands into at most {} cases (README \"Input "
+                                 "limits\"); split it into several studies",
+                                 kMaxStudyCases));
+
   // Every combination: indices into each axis.
   std::vector<std::vector<std::size_t>> combos;
   if (axes.empty()) {
@@ -485,6 +518,27 @@ void read_group(TomlTable& g, const toml::table& raw, const std::string& group_n
     }
     if (labels.empty()) labels.push_back(st.name);
     c.name = fmt::format("{}", fmt::join(labels, "-"));
+    // A case name is a directory below DIR/cases: "." or ".." would be the study itself or
+    // above it, and a leading '.' a hidden file.
+    if (c.name.empty() || c.name.front() == '.') {
+      std::size_t k = 0;
+      while (k < axes.size() && axes[k].labels[combo[k]].rfind(".", 0) != 0) ++k;
+      if (!group_name.empty() && group_name.front() == '.')
+        throw InputError(file, g.line(), where + ".name", group_name,
+                         "a group name starts every case name, which names a directory: it may "
+                         "not start with '.'");
+      if (k == axes.size())
+        throw InputError(file, 0, "name", st.name,
+                         "the study name names its only case's directory: it may not start with "
+                         "'.'");
+      const Axis& a = axes[k];
+      throw InputError(
+          file, a.line, a.path, a.value_text,
+          fmt::format("the case name \"{}\" would start with '.' (it names a directory "
+                      "below cases/; \"..\" is the study's parent): give this value "
+                      "a label",
+                      c.name));
+    }
     for (std::size_t k = 0; k < axes.size(); ++k) {
       const std::string err = set_key(t, axes[k].key, *axes[k].values[combo[k]]);
       if (!err.empty())
@@ -640,6 +694,14 @@ void read_comparison(TomlTable& t, const toml::table& raw, const fs::path& dir,
       throw InputError(file, t.line(),
                        t.path("model") + ": required key is missing (the model both cases run)");
     const std::string axis = t.string("across");
+    // `delam compare` measures both cases on the reference case's scenario: cases whose
+    // nanoparticles differ (positions, sizes) always fail its checks (a sheet inside the other
+    // case's particles), so such a comparison could only ever be NOT RUN.
+    if (axis.rfind("particles", 0) == 0)
+      t.fail("across",
+             "cases that differ in their nanoparticles cannot be compared: `delam compare` "
+             "measures both on the reference case's scenario, whose particles the other sheet "
+             "lies over (compare each case's models within the case instead)");
     auto vals = raw.get_as<toml::array>("values");
     if (!vals || vals->size() != 2)
       throw InputError(file, t.line("values"), t.path("values"),
@@ -733,9 +795,18 @@ Study parse_study(const std::string& text, const std::string& origin, const fs::
   if (auto m = r.table("measure")) {
     if (m->has("grid_spacing_A")) {
       st.measure.grid_spacing_A = m->number("grid_spacing_A");
-      if (!(*st.measure.grid_spacing_A > 0)) m->fail("grid_spacing_A", "must be positive");
+      // Below 0.05 A a grid resolves nothing more (the C-C bond is 1.42 A) and a 100 nm sheet
+      // would have 4e10 nodes, which every measure step of the study then refuses or runs out
+      // of memory on; above 1e4 A (1 um) no sheet has two nodes. `delam measure` refuses both.
+      if (!std::isfinite(*st.measure.grid_spacing_A) || *st.measure.grid_spacing_A < 0.05 ||
+          *st.measure.grid_spacing_A > 1e4)
+        m->fail("grid_spacing_A", "must be a finite spacing from 0.05 to 1e4 A");
     }
-    if (m->has("z_conformed_A")) st.measure.z_conformed_A = m->number("z_conformed_A");
+    if (m->has("z_conformed_A")) {
+      st.measure.z_conformed_A = m->number("z_conformed_A");
+      if (!std::isfinite(*st.measure.z_conformed_A))
+        m->fail("z_conformed_A", "must be a finite height (A)");
+    }
     m->finish();
   }
   if (auto p = r.table("properties")) {
@@ -795,11 +866,9 @@ Study parse_study(const std::string& text, const std::string& origin, const fs::
 }
 
 Study read_study(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string(), 0, "cannot open study file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_study(text.str(), file.string(), fs::absolute(file).parent_path());
+  // A study file is a scenario-sized TOML text: the same cap and checks (directory, FIFO, device).
+  const std::string text = read_input_file(file, "study file", kMaxScenarioBytes);
+  return parse_study(text, file.string(), fs::absolute(file).parent_path());
 }
 
 fs::path default_validation_study() {

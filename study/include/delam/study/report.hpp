@@ -5,6 +5,10 @@
 // table with PASS/FAIL, study-level figures where the axes allow, provenance, failures in red.
 #include <filesystem>
 #include <ostream>
+#include <string_view>
+#include <vector>
+
+#include "delam/common/output_path.hpp"
 
 namespace delam::study {
 
@@ -18,7 +22,10 @@ struct ReportResult {
   int comparisons = 0, required_not_passed = 0;
 };
 
-/// Write DIR/report (replacing an earlier report of the same study directory; nothing else).
+/// Write DIR/report. An existing DIR/report is replaced only when delam wrote it (its
+/// .delam-report marker, nothing but index.html and img/ in it), and only after the new report is
+/// complete; anything else there is refused before the work, as is a --junit path that
+/// check_junit_path refuses.
 ReportResult write_report(const std::filesystem::path& dir, const ReportOptions& o,
                           std::ostream& log);
 
@@ -26,5 +33,16 @@ ReportResult write_report(const std::filesystem::path& dir, const ReportOptions&
 /// comparison (failure: a required comparison that failed; error: one that could not run;
 /// skipped: a comparison that is not required and did not pass, with the reason).
 std::string junit_xml(const std::filesystem::path& dir);
+
+/// The --junit path `raw`, checked before any work (normalize_output_path, OutputKind::file): not
+/// a directory, its folder exists, not one of `inputs`, and not inside `study_dir` (which need
+/// not exist yet): a JUnit file never lands on the manifest, a case file or the study file.
+/// Throws delam::Error "--junit = \"RAW\": why".
+std::filesystem::path check_junit_path(std::string_view raw, const std::filesystem::path& study_dir,
+                                       const std::vector<NamedInput>& inputs = {});
+
+/// Throws delam::Error unless DIR/report is absent or a report delam wrote (see write_report),
+/// and no DIR/report.new(.partial) is left over.
+void check_report_replaceable(const std::filesystem::path& dir);
 
 }  // namespace delam::study

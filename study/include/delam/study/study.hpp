@@ -5,6 +5,7 @@
 // between cases along an axis; tolerances; which comparisons must pass. read_study() expands
 // everything into cases whose scenarios are complete TOML texts, each validated by the scenario
 // reader, so that a bad study is refused before any work.
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -14,6 +15,9 @@
 namespace delam::study {
 
 inline constexpr int kStudySchema = 1;
+/// The most cases one study file may expand into (all groups together), checked before any case
+/// is expanded: every case is a scenario text checked by the scenario reader (~1 ms each).
+inline constexpr std::uint64_t kMaxStudyCases = 10000;
 
 /// A model a case can run. The list is the extension point for new models (scalar, properties):
 /// a name, the run.json model it produces, and what it needs.
