@@ -48,7 +48,7 @@ void add_atomistic_commands(CLI::App& app) {
   run->add_option("DIR", args->dir, "run directory written by `delam atomistic generate`")
       ->required();
   run->add_option("--np", args->run.np, "MPI ranks (> 1: mpirun -np N lmp ...)")
-      ->check(integer_in(1, 100000, "ranks"));
+      ->check(integer_in(1, kMaxRanks, "ranks"));
   run->add_option("--lmp", args->run.lmp, "LAMMPS executable (a name on PATH, or a path)");
   run->add_option("--mpirun", args->run.mpirun,
                   "MPI launcher for --np > 1 (a name on PATH, or a path)");

@@ -80,7 +80,7 @@ void add_coarse_commands(CLI::App& app) {
       ->check(integer_in(0, kMaxStepCount, "chunks"));
   run->add_option("--threads", args->threads,
                   "threads of the force kernel (results do not depend on it)")
-      ->check(integer_in(1, 1024, "threads"))
+      ->check(integer_in(1, kMaxThreads, "threads"))
       ->default_str("all cores");
   run->callback([args, run] {
     // The output path is settled (or refused) before the scenario is even read.

@@ -41,8 +41,9 @@ void add_measure_options(CLI::App* cmd, MeasureArgs& a) {
                 "output)");
   cmd->add_option("--sheet-types", a.sheet_types, "atom types forming the sheet, e.g. 1 or 1,2")
       ->default_str("carbon / type 1");
+  // From 0.05 A (finer resolves nothing: the C-C bond is 1.42 A), as a study's [measure].
   cmd->add_option("--grid-spacing", a.spacing, "height-field grid spacing, A")
-      ->check(number_in(0, 1e4, "A", /*exclude_lo=*/true));
+      ->check(number_in(0.05, 1e4, "A"));
   cmd->add_option("--threshold", a.threshold, "delamination threshold h_thr, A")
       ->check(number_in(0, 1e4, "A", /*exclude_lo=*/true));
   cmd->add_option("--min-ridge-length", a.min_ridge, "drop skeleton spurs shorter than this, nm")
@@ -104,7 +105,8 @@ compare::MeasureOptions measure_options(const MeasureArgs& a) {
       std::size_t comma = a.sheet_types.find(',', start);
       if (comma == std::string::npos) comma = a.sheet_types.size();
       const std::string item = a.sheet_types.substr(start, comma - start);
-      if (item.empty() || item.find_first_not_of("0123456789") != std::string::npos)
+      if (item.empty() || item.size() > 9 ||
+          item.find_first_not_of("0123456789") != std::string::npos)
         throw Error(
             fmt::format("--sheet-types = {}: \"{}\" is not an atom type", a.sheet_types, item));
       o.load.sheet_types.push_back(std::stoi(item));

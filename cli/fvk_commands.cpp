@@ -16,6 +16,7 @@
 #include "delam/common/version.hpp"
 #include "delam/compare/report.hpp"
 #include "delam/fvk/study.hpp"
+#include "options.hpp"
 
 namespace fs = std::filesystem;
 
@@ -171,17 +172,25 @@ void add_fvk_commands(CLI::App& app) {
       "--from-run, the same slices and fits on a coarse run with a wrinkle nucleus");
   cmd->add_option("-o,--output", a->out, "output directory (must not exist or be empty)")
       ->required();
+  // The same bounds as fvk::validate_parameters, as usage errors (exit 2) at the command line.
   cmd->add_option("--width-nm", a->p.shape.width_nm, "Gaussian width w of the wrinkle (nm)")
+      ->check(number_in(0, 1e5, "nm", true))
       ->capture_default_str();
   cmd->add_option("--amplitude-nm", a->p.shape.amplitude_nm, "height A at the tip (nm)")
+      ->check(number_in(0, 1e5, "nm", true))
       ->capture_default_str();
   cmd->add_option("--tip-length-nm", a->p.shape.tip_length_nm,
                   "l in erf(sqrt(pi) y / l); the paper's printed form is l = 1 nm")
+      ->check(number_in(0, 1e5, "nm", true))
       ->capture_default_str();
   cmd->add_option("--youngs-modulus-gpa", a->p.youngs_modulus_GPa, "E (GPa; the paper: 2400)")
+      ->check(number_in(0, 1e6, "GPa", true))
       ->capture_default_str();
-  cmd->add_option("--grid", a->p.grid_points, "grid points per side (even)")->capture_default_str();
+  cmd->add_option("--grid", a->p.grid_points, "grid points per side (even)")
+      ->check(integer_in(16, 16384, "points"))
+      ->capture_default_str();
   cmd->add_option("--extent-nm", a->p.extent_nm, "periodic cell side L (nm)")
+      ->check(number_in(0, 1e6, "nm", true))
       ->capture_default_str();
   cmd->add_option("--equation", a->equation,
                   "biharmonic (FvK: grad^4 chi = -E K_G) or laplacian (as printed: grad^2 chi = "
@@ -194,6 +203,7 @@ void add_fvk_commands(CLI::App& app) {
                   "fit range MIN,MAX across the axis (nm; default 20,100)");
   cmd->add_option("--map-half-width-nm", a->p.map_half_width_nm,
                   "half width of the Tr(sigma) map written (nm)")
+      ->check(number_in(0, 1e6, "nm", true))
       ->capture_default_str();
   cmd->add_flag(
       "--no-convergence", a->no_convergence,
@@ -203,8 +213,9 @@ void add_fvk_commands(CLI::App& app) {
   cmd->add_option("--from-run", a->from_run,
                   "a coarse run directory with a nucleus: measure its Tr(sigma) slices and fits "
                   "(and the FvK wrinkle's over the same ranges, without the ladder)");
+  // At least 0.01 A: finer than any measurement grid, and the slices stay a few 10^4 samples.
   cmd->add_option("--slice-step-A", a->slice_step_A, "--from-run: slice sampling step (A)")
-      ->check(CLI::PositiveNumber)
+      ->check(number_in(0.01, 1000, "A"))
       ->capture_default_str();
   cmd->add_flag("--no-plots", a->no_plots, "do not make PNG figures");
   cmd->add_flag("-q,--quiet", a->p.quiet, "no progress lines");

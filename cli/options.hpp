@@ -15,6 +15,14 @@ inline constexpr int kUsageExit = 2;
 /// smallest sheet (the smoke sheet runs ~2 x 10^4 steps/s), so a larger value is a typo.
 inline constexpr std::int64_t kMaxStepCount = 1'000'000'000'000;
 
+/// Upper bounds of the parallelism options, shared by every command: threads of one native CG
+/// run (a process of more threads than this has no cores to run on), MPI ranks of one LAMMPS run,
+/// steps a study runs at once and the cores it shares.
+inline constexpr std::int64_t kMaxThreads = 1024;
+inline constexpr std::int64_t kMaxRanks = 100000;
+inline constexpr std::int64_t kMaxJobs = 4096;
+inline constexpr std::int64_t kMaxCores = 65536;
+
 /// An integer in [lo, hi] (`unit` names what it counts, e.g. "steps"); the whole text must be
 /// the number, so "1e3", "10x", "99999999999999999999" (out of 64-bit range) are refused.
 CLI::Validator integer_in(std::int64_t lo, std::int64_t hi, const std::string& unit);

@@ -8,10 +8,12 @@
 
 #include "commands.hpp"
 #include "delam/common/error.hpp"
+#include "delam/common/output_path.hpp"
 #include "delam/study/manifest.hpp"
 #include "delam/study/report.hpp"
 #include "delam/study/runner.hpp"
 #include "delam/study/slurm.hpp"
+#include "options.hpp"
 
 namespace delam::cli {
 namespace {
@@ -23,14 +25,15 @@ struct StudyArgs {
 };
 
 void add_run_options(CLI::App* cmd, StudyArgs& a) {
+  // The bounds every command shares (options.hpp): "--jobs = 0: ..." in one short line, exit 2.
   cmd->add_option("--jobs", a.run.jobs, "steps running at once (default: the number of cores)")
-      ->check(CLI::PositiveNumber);
+      ->check(integer_in(1, kMaxJobs, "steps"));
   cmd->add_option("--cores", a.run.cores, "cores the steps share (default: all of this machine's)")
-      ->check(CLI::PositiveNumber);
+      ->check(integer_in(1, kMaxCores, "cores"));
   cmd->add_option("--np", a.run.np, "MPI ranks of every LAMMPS run (default 1)")
-      ->check(CLI::PositiveNumber);
+      ->check(integer_in(1, kMaxRanks, "ranks"));
   cmd->add_option("--threads", a.run.threads, "threads of every native CG run (default 1)")
-      ->check(CLI::PositiveNumber);
+      ->check(integer_in(1, kMaxThreads, "threads"));
   cmd->add_flag("--resume", a.run.resume,
                 "continue an interrupted study in DIR: rerun only what had not completed");
   cmd->add_option("--lmp", a.run.lmp, "LAMMPS executable (default: lmp on PATH)");
@@ -198,6 +201,12 @@ void add_study_commands(CLI::App& app, int argc, char** argv) {
           a->study.empty() ? study::default_validation_study() : std::filesystem::path(a->study);
       const study::Study st = study::read_study(file);
       if (a->out.empty()) a->out = fmt::format("runs/validate-{}-{}", st.name, stamp());
+      // --junit is checked before the study runs, not found wrong after it.
+      if (!a->junit.empty()) {
+        std::vector<NamedInput> inputs{{"STUDY", file}};
+        for (const auto& in : st.inputs) inputs.push_back({"study input", in});
+        a->junit = study::check_junit_path(a->junit, a->out, inputs).string();
+      }
       if (!a->run.resume && a->run.np == 1 && !a->run.jobs) {
         // Default split of this machine: LAMMPS on up to 2 ranks, the rest for other steps.
         const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

@@ -177,7 +177,8 @@ const std::string kPartialDump = std::string(RunFiles::final_dump) + ".partial";
 const std::string kPartialData = std::string(RunFiles::final_data) + ".partial";
 
 /// Refuses (run.json "failed") a run directory that lacks a file the deck reads (the input,
-/// system, substrate, start data, the AIREBO potential and for model B the Tersoff one).
+/// system, substrate, start data, the AIREBO potential and for model B the Tersoff one): the deck
+/// itself is broken.
 void check_deck_files(RunDirectory& rd, bool model_b) {
   std::vector<std::string> needed{RunFiles::input, RunFiles::system, RunFiles::substrate,
                                   RunFiles::start_data, RunFiles::airebo};
@@ -193,17 +194,19 @@ void check_deck_files(RunDirectory& rd, bool model_b) {
 
 /// The LAMMPS command line: [mpirun -np N] lmp -in the deck -log the log -nocite, the final
 /// outputs redirected to their .partial names, then the user's -var NAME VALUE pairs; refuses
-/// (run.json "failed") when lmp or, for --np > 1, the MPI launcher is not found.
-std::vector<std::string> lammps_command(RunDirectory& rd, const RunOptions& opt) {
+/// when lmp or, for --np > 1, the MPI launcher is not found, before the work: run.json is left
+/// as it was (a deck that could not start has not failed).
+std::vector<std::string> lammps_command(const RunOptions& opt) {
   const auto lmp = find_executable(opt.lmp);
   if (!lmp)
-    rd.fail(fmt::format("LAMMPS executable '{}' not found (install lammps or pass --lmp PATH)",
-                        opt.lmp));
+    throw Error(fmt::format(
+        "--lmp = {}: LAMMPS executable not found (install lammps or pass --lmp PATH)", opt.lmp));
   std::vector<std::string> argv;
   if (opt.np > 1) {
     const auto mpirun = find_executable(opt.mpirun);
     if (!mpirun)
-      rd.fail(fmt::format("MPI launcher '{}' not found (needed for --np {})", opt.mpirun, opt.np));
+      throw Error(fmt::format("--mpirun = {}: MPI launcher not found (needed for --np {})",
+                              opt.mpirun, opt.np));
     argv = {mpirun->string(), "-np", std::to_string(opt.np)};
   }
   argv.insert(argv.end(), {lmp->string(), "-in", RunFiles::input, "-log", RunFiles::log, "-nocite",
@@ -340,7 +343,7 @@ RunResult run(const fs::path& dir, const RunOptions& opt, std::ostream& report) 
 
   // everything the deck reads must be there before anything starts
   check_deck_files(rd, b);
-  const std::vector<std::string> argv = lammps_command(rd, opt);
+  const std::vector<std::string> argv = lammps_command(opt);
   remove_previous_outputs(dir);
 
   std::string command;

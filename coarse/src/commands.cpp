@@ -18,6 +18,7 @@
 #include "delam/common/atomic_output.hpp"
 #include "delam/common/error.hpp"
 #include "delam/common/input_file.hpp"
+#include "delam/common/memory_budget.hpp"
 #include "delam/common/output_path.hpp"
 #include "delam/common/run_manifest.hpp"
 #include "delam/common/version.hpp"
@@ -274,11 +275,24 @@ void print_run_end(std::ostream& report, const scenario::Scenario& s, const fs::
                res.fire_iterations, res.wall_seconds, message, fire_tolerance);
 }
 
+/// The sheet's memory, estimated from the lattice before build_flat_sheet allocates it
+/// (kCoarseBytesPerParticle per particle, the measured peak slope), refused with the numbers
+/// when it exceeds what this machine allows (memory_budget.hpp).
+void check_sheet_memory(const scenario::Scenario& s) {
+  const double a = s.coarse.lattice, rows = a * std::sqrt(3.0) / 2;
+  const double particles = (s.sheet.size_A().x / a) * (s.sheet.size_A().y / rows);
+  check_memory_estimate(
+      "coarse.lattice", fmt::format("{}", a), particles * scenario::kCoarseBytesPerParticle,
+      fmt::format("{:.3g} particles of the {} x {} nm sheet at ~{} bytes each", particles,
+                  s.sheet.size_nm.x, s.sheet.size_nm.y, scenario::kCoarseBytesPerParticle));
+}
+
 }  // namespace
 
 void run_scenario(const scenario::Scenario& s, const fs::path& dir, const RunOptions& options,
                   std::ostream& report) {
   check_timestep_stability(s);
+  check_sheet_memory(s);
   StagedDirectory staged(dir, options.resume ? ExistingOutput::resume : ExistingOutput::refuse);
   const fs::path tmp = staged.path();
   System sys = build_flat_sheet(s);
@@ -370,6 +384,7 @@ void snapshot_run(const fs::path& run_arg, const fs::path& out, std::int64_t fra
                          : "only an unfinished run (running, failed) has a trajectory record");
   const fs::path scenario_file = run / m.scenario;
   const scenario::Scenario s = scenario::read_scenario(scenario_file);
+  check_sheet_memory(s);
   System sys = build_flat_sheet(s);
   const fs::path record = run / "trajectory.record";
   if (!fs::exists(record, ec))
@@ -383,11 +398,22 @@ void snapshot_run(const fs::path& run_arg, const fs::path& out, std::int64_t fra
   // (when the run recorded it), and the checkpoint names the scenario and how much of the
   // record it covers, in whole frames.
   const RecordFrame first = read_record_frame(record, n, sys.model.timestep, 0);
-  if (first.step == 0 && first.positions != sys.state.x)
-    throw Error(
-        fmt::format("{}: its first frame is not the flat start of {}: the record does not "
-                    "fit the run's scenario",
-                    record.string(), scenario_file.string()));
+  // Every coarse run records its flat start first: a record without it cannot be checked.
+  if (first.step != 0 || first.positions != sys.state.x)
+    throw Error(fmt::format(
+        "{}: its first frame {}: the record does not fit the run's scenario", record.string(),
+        first.step != 0 ? fmt::format("is at step {}, not the flat start (step 0) every coarse run "
+                                      "records first",
+                                      first.step)
+                        : fmt::format("is not the flat start of {}", scenario_file.string())));
+  // Only the checkpoint names the scenario (its hash): without it a scenario swapped for one of
+  // the same lattice would pass the checks above unnoticed.
+  if (!fs::exists(run / "checkpoint.bin", ec))
+    throw Error(fmt::format(
+        "{}: no checkpoint.bin beside it, so it cannot be shown to fit {} (only the checkpoint "
+        "names the run's scenario): refused as a record that does not fit the run's scenario "
+        "would be; snapshot the run after its first checkpoint (--checkpoint-steps)",
+        record.string(), scenario_file.string()));
   std::optional<Checkpoint> ck;
   if (fs::exists(run / "checkpoint.bin", ec)) {
     ck = read_checkpoint(run / "checkpoint.bin");
@@ -437,6 +463,7 @@ void snapshot_run(const fs::path& run_arg, const fs::path& out, std::int64_t fra
 
 void export_lammps(const scenario::Scenario& s, const fs::path& dir, std::ostream& report) {
   check_timestep_stability(s);
+  check_sheet_memory(s);
   StagedDirectory staged(dir, ExistingOutput::refuse);
   System sys = build_flat_sheet(s);
   write_lammps_deck(s, sys, staged.path(), dir.string());

@@ -9,6 +9,7 @@
 
 #include "delam/common/atomic_output.hpp"
 #include "delam/common/error.hpp"
+#include "delam/common/memory_budget.hpp"
 #include "delam/common/process.hpp"
 #include "delam/common/version.hpp"
 #include "delam/io/hdf5.hpp"
@@ -80,7 +81,10 @@ double slice_at(const Slice& s, double r) {
 TraceMap window_map(const PeriodicGrid& g, const std::vector<double>& t, const WrinkleShape& s,
                     double half_width) {
   const int c = g.n / 2;
-  const int reach = std::min(c - 1, static_cast<int>(std::floor(half_width / g.spacing())));
+  // Clamped in double first: a cast of a value beyond int (or NaN) is undefined behaviour.
+  const double cells = std::floor(half_width / g.spacing());
+  const int reach =
+      std::isfinite(cells) && cells >= 0 ? static_cast<int>(std::min<double>(c - 1, cells)) : 0;
   const int stride = std::max(1, (2 * reach + 1) / 801 + 1);
   TraceMap m;
   std::vector<int> idx;
@@ -222,13 +226,23 @@ void validate(const FvkParameters& p) {
     bad("--grid", p.grid_points, "must be even and >= 16");
   if (p.grid_points > 16384)
     bad("--grid", p.grid_points, "above 16384 (a 16384^2 grid needs ~8 GB)");
-  if (!(p.extent_nm > 0)) bad("--extent-nm", p.extent_nm, "must be positive");
-  if (!(p.shape.width_nm > 0)) bad("--width-nm", p.shape.width_nm, "must be positive");
-  if (!(p.shape.amplitude_nm > 0)) bad("--amplitude-nm", p.shape.amplitude_nm, "must be positive");
-  if (!(p.shape.tip_length_nm > 0))
-    bad("--tip-length-nm", p.shape.tip_length_nm, "must be positive");
-  if (!(p.youngs_modulus_GPa > 0))
-    bad("--youngs-modulus-gpa", p.youngs_modulus_GPa, "must be positive");
+  // Every length and modulus is a finite positive number below a bound no wrinkle reaches (nan,
+  // inf or 1e300 would give NaN results or, in the map window, an out-of-range index).
+  auto positive = [&](std::string_view key, double v, double max, std::string_view unit) {
+    if (!std::isfinite(v) || !(v > 0) || v > max)
+      bad(key, v, fmt::format("must be a finite number in (0, {:g}] {}", max, unit));
+  };
+  positive("--extent-nm", p.extent_nm, 1e6, "nm");
+  positive("--width-nm", p.shape.width_nm, 1e5, "nm");
+  positive("--amplitude-nm", p.shape.amplitude_nm, 1e5, "nm");
+  positive("--tip-length-nm", p.shape.tip_length_nm, 1e5, "nm");
+  positive("--youngs-modulus-gpa", p.youngs_modulus_GPa, 1e6, "GPa");
+  positive("--map-half-width-nm", p.map_half_width_nm, 1e6, "nm");
+  // Memory: the curvature, the source, two full complex spectra and the outputs of the solve,
+  // about 80 bytes per grid point at the peak (measured shape of solve_airy's buffers).
+  check_memory_estimate("--grid", std::to_string(p.grid_points),
+                        80.0 * p.grid_points * static_cast<double>(p.grid_points),
+                        fmt::format("{0} x {0} grid points at ~80 bytes each", p.grid_points));
   const double dx = p.extent_nm / p.grid_points;
   // Measured (README): at 0.25 nm the l = 1 nm tip is converged (0.125 nm agrees to 1e-4 GPa);
   // at 0.5 nm the exponents are off by 0.2 and more.

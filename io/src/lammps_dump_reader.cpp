@@ -262,9 +262,16 @@ bool parse_header(const std::string& file, Cursor& cur, Header& h) {
     lo[1] -= std::min(0.0, yz);
     hi[1] -= std::max(0.0, yz);
   }
-  for (int d = 0; d < 3; ++d)
+  for (int d = 0; d < 3; ++d) {
     if (!(hi[d] >= lo[d]))
       fail(file, bounds_line[d], fmt::format("box dimension {} has hi < lo", "xyz"[d]));
+    // A periodic dimension of zero length has no images to wrap into (every minimum-image
+    // distance divides by it): the heights measured from it would be NaN.
+    if (!h.box.flags[d].empty() && h.box.flags[d][0] == 'p' && !(hi[d] > lo[d]))
+      fail(file, bounds_line[d],
+           fmt::format("box dimension {} is periodic ({}) and has zero length (hi = lo = {})",
+                       "xyz"[d], h.box.flags[d], lo[d]));
+  }
   h.box.lo = {lo[0], lo[1], lo[2]};
   h.box.hi = {hi[0], hi[1], hi[2]};
 

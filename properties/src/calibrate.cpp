@@ -9,6 +9,7 @@
 
 #include "delam/common/atomic_output.hpp"
 #include "delam/common/error.hpp"
+#include "delam/common/input_file.hpp"
 #include "delam/common/version.hpp"
 #include "delam/properties/properties.hpp"
 
@@ -36,6 +37,23 @@ double number(const json& j, std::initializer_list<const char*> path, const std:
   }
   if (!p->is_number()) throw InputError(file, 0, key, p->dump(), "not a number");
   return p->get<double>();
+}
+
+/// A target property the calibration divides by or solves for: finite and in (lo, hi] (its
+/// unit in `unit`), else delam::InputError naming the key and value. A zero E2D or kappa gave
+/// k_stretch = nan; a zero equilibrium height an endless root search.
+double target_number(const json& j, std::initializer_list<const char*> path,
+                     const std::string& file, double lo, double hi, std::string_view unit) {
+  const double v = number(j, path, file);
+  if (!std::isfinite(v) || !(v > lo) || v > hi) {
+    std::string key;
+    for (const char* k : path) key += key.empty() ? k : std::string(".") + k;
+    throw InputError(file, 0, key, fmt::format("{}", v),
+                     fmt::format("a calibration target must be a finite number above {:g} and at "
+                                 "most {:g} {}",
+                                 lo, hi, unit));
+  }
+  return v;
 }
 
 /// The CG curve the calibrated [coarse] model gives (closed form until the lj term is in
@@ -102,10 +120,9 @@ Calibration calibrate(const scenario::Scenario& s, const std::string& target, co
   std::string source;
   if (properties_file) {
     source = properties_file->string();
-    std::ifstream in(*properties_file);
-    if (!in) throw InputError(source, 0, "cannot read the properties file");
+    const std::string text = read_input_file(*properties_file, "properties file", kMaxJsonBytes);
     try {
-      p = json::parse(in);
+      p = json::parse(text);
     } catch (const json::exception& e) {
       throw InputError(source, 0, one_line(e.what()));
     }
@@ -134,13 +151,20 @@ Calibration calibrate(const scenario::Scenario& s, const std::string& target, co
   const json& m = p["models"].contains(target) ? p["models"][target] : json();
   if (m.is_null())
     throw InputError(source, 0, "models." + target, "(missing)", "no results for the target model");
-  c.target_e2d = number(m, {"elastic", "E2D_eV_per_A2"}, source);
+  // Physical bounds, far outside any sheet's values (graphene: E2D ~21 eV/A^2, kappa ~1.4 eV,
+  // Gamma ~0.02 eV/A^2, h0 ~3.4 A).
+  c.target_e2d = target_number(m, {"elastic", "E2D_eV_per_A2"}, source, 0, 1e3, "eV/A^2");
   c.target_poisson = number(m, {"elastic", "poisson_xy"}, source);
-  c.target_kappa = number(m, {"bending", "kappa_eV"}, source);
-  c.target_work = number(m, {"adhesion", "work_of_adhesion_eV_per_A2"}, source);
-  c.target_height = number(m, {"adhesion", "equilibrium_height_A"}, source);
-  const double target_range = number(m, {"adhesion", "range_A"}, source);
-  const double target_c11 = number(m, {"elastic", "C11_eV_per_A2"}, source);
+  if (!std::isfinite(c.target_poisson) || !(c.target_poisson > -1) || !(c.target_poisson < 1))
+    throw InputError(source, 0, "elastic.poisson_xy", fmt::format("{}", c.target_poisson),
+                     "a 2D Poisson ratio lies in (-1, 1)");
+  c.target_kappa = target_number(m, {"bending", "kappa_eV"}, source, 0, 1e4, "eV");
+  c.target_work =
+      target_number(m, {"adhesion", "work_of_adhesion_eV_per_A2"}, source, 0, 10, "eV/A^2");
+  c.target_height = target_number(m, {"adhesion", "equilibrium_height_A"}, source, 0.1, 100, "A");
+  const double target_range = target_number(m, {"adhesion", "range_A"}, source, 0, 1e3, "A");
+  const double target_c11 =
+      target_number(m, {"elastic", "C11_eV_per_A2"}, source, 0, 1e4, "eV/A^2");
 
   // ---- closed forms, then one correction by the measured CG values ----
   // per-layer values (the CG's k_s = n k_stretch, k_b = n^3 k_bend): the n-layer CG sheet then

@@ -500,6 +500,9 @@ void make_plots(const fs::path& json_file, const fs::path& dir) {
 
 void run_properties(const scenario::Scenario& s, const fs::path& dir,
                     const PropertiesOptions& options, std::ostream& out) {
+  // An empty list ("", ",,,") would write a table of no model: a result of nothing.
+  if (options.models.empty())
+    throw Error("--models: no model named (give one or more of coarse, coarse-lammps, A, B)");
   for (const auto& m : options.models)
     if (std::find(known_models().begin(), known_models().end(), m) == known_models().end())
       throw Error(

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace delam::scenario {
 
@@ -117,8 +118,16 @@ ScalarLattice scalar_lattice(const Scenario& s) {
   ScalarLattice lat;
   lat.a = s.scalar.lattice_nm * kAngstromPerNm;
   lat.periodic = s.sheet.boundary == Boundary::periodic;
-  lat.nx = std::max(1, static_cast<int>(std::lround(s.sheet.size_nm.x / s.scalar.lattice_nm)));
-  lat.ny = std::max(1, static_cast<int>(std::lround(s.sheet.size_nm.y / s.scalar.lattice_nm)));
+  // Rounded in double and saturated at INT_MAX: a tiny lattice_nm (1e-9) gives a count the
+  // caller refuses by its size, not one wrapped through int into a "singular" solve.
+  auto sites = [](double v) {
+    const double r = std::round(v);
+    return !(r < static_cast<double>(std::numeric_limits<int>::max()))
+               ? std::numeric_limits<int>::max()
+               : std::max(1, static_cast<int>(r));
+  };
+  lat.nx = sites(s.sheet.size_nm.x / s.scalar.lattice_nm);
+  lat.ny = sites(s.sheet.size_nm.y / s.scalar.lattice_nm);
   return lat;
 }
 
