@@ -266,6 +266,12 @@ TEST(DumpReader, BadInputNamesFileAndLine) {
       "ITEM: UNITS\nmetal\nITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp pp\n"
       "0 1\n10 0\n0 10\nITEM: ATOMS id x y z\n1 0 0 0\n",
       {"inverted_y.dump:9: box dimension y has hi < lo"});
+  // Issue 23: a periodic dimension of zero length was measured as NaN heights; a shrink-wrapped
+  // one may be flat (a flat sheet's z).
+  check("flat_periodic.dump",
+        "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp ss\n0 10\n3 3\n0 0\n"
+        "ITEM: ATOMS id x y z\n1 0 3 0\n",
+        {"flat_periodic.dump:7: box dimension y is periodic (pp) and has zero length"});
   // Unsorted ids: the duplicate is cited at its second row, with the first.
   check("dup_unsorted.dump", frame(0, "id x y z", {"5 0 0 0", "2 1 1 1", "5 2 2 2", "1 0 0 1"}),
         {"dup_unsorted.dump:12: duplicate atom id 5 (first at line 10)"}, true);
