@@ -18,6 +18,9 @@ ProfileLine line_from_points_nm(const std::string& name, double x0, double y0, d
                                 double y1) {
   const double dx = (x1 - x0) * scenario::kAngstromPerNm, dy = (y1 - y0) * scenario::kAngstromPerNm;
   const double L = std::hypot(dx, dy);
+  if (!std::isfinite(x0) || !std::isfinite(y0) || !std::isfinite(x1) || !std::isfinite(y1))
+    throw Error(fmt::format("profile line {} = {}, {}, {}, {}: the end points must be finite (nm)",
+                            name, x0, y0, x1, y1));
   if (!(L > 0)) throw Error(fmt::format("profile line {}: the two points coincide", name));
   return {name,
           (x0 + x1) / 2 * scenario::kAngstromPerNm,

@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -96,6 +98,40 @@ TEST(Process, FindExecutableSearchesPathOrChecksAPath) {
                                std::filesystem::perm_options::add);
   EXPECT_EQ(find_executable((dir / "script").string()), dir / "script");
   EXPECT_FALSE(find_executable(dir.path().string()).has_value());  // a directory
+}
+
+// Issue 23: what --resume needs to identify a child beyond its pid and name. The start time is
+// /proc/PID/stat field 22 (fixed at fork, the same across exec); the token is in the child's
+// environment and nobody else's; the caller's own variable of that name is replaced.
+TEST(Process, AChildIsIdentifiedByItsStartTimeAndEnvironmentToken) {
+  ::setenv("DELAM_TEST_TOKEN", "inherited", 1);
+  ProcessOptions o;
+  o.extra_environment = {"DELAM_TEST_TOKEN=step-42"};
+  std::optional<unsigned long long> ticks, again;
+  bool has = false, has_other = false, has_inherited = false, parent_has = true;
+  o.on_start = [&](int pid) {
+    ticks = process_start_ticks(pid);
+    has = process_has_environment(pid, "DELAM_TEST_TOKEN=step-42");
+    has_other = process_has_environment(pid, "DELAM_TEST_TOKEN=step-43");
+    has_inherited = process_has_environment(pid, "DELAM_TEST_TOKEN=inherited");
+    parent_has = process_has_environment(static_cast<int>(::getpid()), "DELAM_TEST_TOKEN=step-42");
+    again = process_start_ticks(pid);
+  };
+  const Outcome r = run_child({"/bin/sh", "-c", "echo \"$DELAM_TEST_TOKEN\"; sleep 0.2"}, o);
+  ::unsetenv("DELAM_TEST_TOKEN");
+  EXPECT_TRUE(r.result.ok());
+  ASSERT_EQ(r.lines.size(), 1u);
+  EXPECT_EQ(r.lines[0], "step-42");
+  ASSERT_TRUE(ticks.has_value());
+  EXPECT_EQ(ticks, again);
+  // Started after this process: a later tick count than ours.
+  EXPECT_GE(*ticks, *process_start_ticks(static_cast<int>(::getpid())));
+  EXPECT_TRUE(has);
+  EXPECT_FALSE(has_other);
+  EXPECT_FALSE(has_inherited);
+  EXPECT_FALSE(parent_has);
+  EXPECT_FALSE(process_start_ticks(0).has_value());
+  EXPECT_FALSE(process_has_environment(-1, "X=1"));
 }
 
 }  // namespace
