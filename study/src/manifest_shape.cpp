@@ -4,6 +4,7 @@
 // properties output; a step's log and output) stays inside the study directory.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include "delam/common/confined_path.hpp"
@@ -67,6 +68,14 @@ struct ShapeChecker {
       const std::string p = string(s, k, where + ".", false);
       if (!p.empty()) (void)confined_path(root, "study directory", file, where + "." + k, p);
     }
+    if (s.contains("potentials_sha256")) {
+      const json& pot = s["potentials_sha256"];
+      if (!pot.is_object())
+        fail(where + ".potentials_sha256", pot, "expected an object of strings");
+      for (const auto& [name, hash] : pot.items())
+        if (!hash.is_string())
+          fail(where + ".potentials_sha256." + name, hash, "expected a string");
+    }
     if (s.contains("command")) {
       if (!s["command"].is_array())
         fail(where + ".command", s["command"], "expected an array of strings");
@@ -121,6 +130,9 @@ void check_study_manifest_shape(const fs::path& file, const json& m) {
       c.string(r, "model", where + "." + side + ".");
     }
     c.string(k, "verdict", where + ".", false);
+    for (const char* flag : {"required", "across_cases"})
+      if (k.contains(flag) && !k[flag].is_boolean())
+        c.fail(where + "." + flag, k[flag], "expected true or false");
     if (k.contains("failures"))
       for (const json& f : c.array(k, "failures", where + "."))
         if (!f.is_string()) c.fail(where + ".failures", f, "expected an array of strings");
@@ -132,7 +144,14 @@ void check_study_manifest_shape(const fs::path& file, const json& m) {
         c.fail("inputs", in, "expected an array of {\"path\", \"sha256\"} objects");
   if (m.contains("invocations"))
     for (const json& inv : c.array(m, "invocations", ""))
-      if (!inv.is_object()) c.fail("invocations", inv, "expected an array of objects");
+      if (!inv.is_object() ||
+          (inv.contains("command_line") &&
+           (!inv["command_line"].is_array() ||
+            !std::all_of(inv["command_line"].begin(), inv["command_line"].end(),
+                         [](const json& a) { return a.is_string(); }))) ||
+          (inv.contains("resume") && !inv["resume"].is_boolean()))
+        c.fail("invocations", inv,
+               "expected an array of objects (command_line: strings, resume: true or false)");
   if (m.contains("provenance")) c.object(m, "provenance", "");
 }
 

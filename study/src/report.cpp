@@ -56,11 +56,16 @@ std::string str(const json& j, const char* key) {
   return j[key].dump();
 }
 
+/// A JSON object file of a step's output (metrics.json, scores.json, properties.json), or nullopt
+/// when it is missing, unreadable (a directory, a device, over 16 MiB), malformed or not an
+/// object: the report then says it is missing instead of failing on its content.
 std::optional<json> read_json(const fs::path& p) {
-  std::ifstream in(p);
-  if (!in) return std::nullopt;
+  std::error_code ec;
+  if (!fs::exists(p, ec)) return std::nullopt;
   try {
-    return json::parse(in);
+    json j = json::parse(read_input_file(p, "JSON file", kMaxJsonBytes));
+    if (!j.is_object()) return std::nullopt;
+    return j;
   } catch (const std::exception&) {
     return std::nullopt;
   }
@@ -522,7 +527,8 @@ ReportResult write_report(const fs::path& dir, const ReportOptions& o, std::ostr
         for (const char* k : {"z_conformed_A", "delaminated_fraction", "max_height_A",
                               "center_height_A", "mean_ridges_per_particle"}) {
           json v = metrics->contains(k) ? (*metrics)[k] : json();
-          if (v.is_null() && metrics->contains("z_conformed") && std::string(k) == "z_conformed_A")
+          if (v.is_null() && metrics->contains("z_conformed") &&
+              (*metrics)["z_conformed"].is_object() && std::string(k) == "z_conformed_A")
             v = (*metrics)["z_conformed"].value("z_conformed_A", json());
           h += fmt::format("<td>{}</td>", number(v));
         }
@@ -584,14 +590,21 @@ ReportResult write_report(const fs::path& dir, const ReportOptions& o, std::ostr
     if (auto scores = read_json(cdir / "scores.json")) {
       h += "<table><tr><th>check</th><th>reference</th><th>other</th><th>value</th><th>kind</"
            "th><th>tolerance</th><th>result</th><th>note</th></tr>\n";
-      for (const json& p : (*scores)["pairs"])
-        for (const json& k : p["checks"])
+      const json pairs = scores->value("pairs", json::array());
+      for (const json& p : pairs.is_array() ? pairs : json::array())
+        for (const json& k : p.is_object() && p.contains("checks") && p["checks"].is_array()
+                                 ? p["checks"]
+                                 : json::array()) {
+          if (!k.is_object()) continue;  // a corrupt scores.json: its rows are left out
+          const auto field = [&](const char* key) { return k.contains(key) ? k[key] : json(); };
+          const bool pass = field("pass").is_boolean() && field("pass").get<bool>();
           h += fmt::format(
               "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td "
               "class=\"{}\">{}</td><td>{}</td></tr>\n",
-              esc(str(k, "name")), number(k["a"]), number(k["b"]), number(k["value"]),
-              esc(str(k, "kind")), number(k["tolerance"]), k.value("pass", false) ? "pass" : "fail",
-              k.value("pass", false) ? "PASS" : "FAIL", esc(str(k, "note")));
+              esc(str(k, "name")), number(field("a")), number(field("b")), number(field("value")),
+              esc(str(k, "kind")), number(field("tolerance")), pass ? "pass" : "fail",
+              pass ? "PASS" : "FAIL", esc(str(k, "note")));
+        }
       h += "</table>\n";
     }
   }
