@@ -150,9 +150,9 @@ void add_study_commands(CLI::App& app, int argc, char** argv) {
     emit->add_option("--collect-time", o->collect_time,
                      "sbatch --time of the collect task (default 02:00:00)");
     emit->add_option("--np", o->np, "MPI ranks per LAMMPS run (the array task's --ntasks)")
-        ->check(CLI::PositiveNumber);
+        ->check(integer_in(1, kMaxRanks, "ranks"));
     emit->add_option("--threads", o->threads, "threads per native CG run (--cpus-per-task)")
-        ->check(CLI::PositiveNumber);
+        ->check(integer_in(1, kMaxThreads, "threads"));
     emit->add_option(
         "--mpirun", o->mpirun,
         "MPI launcher inside the allocation, called as LAUNCHER -np N (default mpirun)");

@@ -432,6 +432,15 @@ TEST(Hardening23, NonsenseOptionsAndNamesAreRefusedNotTurnedIntoResults) {
     EXPECT_LT(r.output.size(), 200u) << r.output;
     EXPECT_FALSE(fs::exists(dir / "s"));
   }
+  // emit-slurm's --np and --threads: the same bounds and the same short line.
+  for (const auto& [option, value] : std::vector<std::pair<std::string, std::string>>{
+           {"--threads", "100000"}, {"--threads", "0"}, {"--np", "0"}}) {
+    const CommandOutput r =
+        delam({"study", "emit-slurm", kTinyStudy, "-o", (dir / "slurm").string(), option, value});
+    expect_refused(r, option + " = " + value + ": out of range", 2);
+    EXPECT_LT(r.output.size(), 200u) << r.output;
+    EXPECT_FALSE(fs::exists(dir / "slurm"));
+  }
   // properties --models "" / ",,,": no table of no model.
   for (const std::string& models : {"", ",,,"}) {
     const CommandOutput r = delam(
