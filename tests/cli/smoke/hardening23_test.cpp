@@ -309,6 +309,26 @@ TEST(Hardening23, WorkThatCannotFitInMemoryIsRefusedWithTheNumbersBeforeAllocati
   EXPECT_NE(r.output.find("more than the 1 GiB delam may use"), std::string::npos) << r.output;
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
   EXPECT_FALSE(fs::exists(dir / "fvk.partial"));
+  // A coarse sheet of ~1.7 million particles (~2.3 GiB) under the same budget: refused before
+  // the lattice is built.
+  std::string big = read_text(kSmoke);
+  big.replace(big.find("size_nm = [12.0, 12.0]"), 22, "size_nm = [600.0, 600.0]");
+  write_text(dir / "big.toml", big);
+  ::setenv("DELAM_MEMORY_LIMIT_BYTES", "1073741824", 1);
+  const CommandOutput c = delam({"coarse", "run", (dir / "big.toml").string(), "-q", "--steps", "1",
+                                 "-o", (dir / "big").string()});
+  ::unsetenv("DELAM_MEMORY_LIMIT_BYTES");
+  expect_refused(c, "coarse.lattice = ");
+  EXPECT_NE(c.output.find("particles of the 600 x 600 nm sheet"), std::string::npos) << c.output;
+  EXPECT_FALSE(fs::exists(dir / "big.partial"));
+  // scalar.lattice_nm = 1e-9: refused by its site count (it wrapped through int into "singular").
+  std::string fine = read_text(kInputs + "/scalar-smoke.toml");
+  fine.replace(fine.find("[scalar]"), 8, "[scalar]\nlattice_nm = 1e-9");
+  write_text(dir / "fine.toml", fine);
+  const CommandOutput sc =
+      delam({"scalar", "run", (dir / "fine.toml").string(), "-o", (dir / "fine").string()});
+  expect_refused(sc, "scalar.lattice_nm = 1e-09: gives 2147483647 x 2147483647");
+  EXPECT_EQ(sc.output.find("singular"), std::string::npos) << sc.output;
 }
 
 TEST(Hardening23, AStudyOfTooManyCasesIsRefusedBeforeItIsExpanded) {
