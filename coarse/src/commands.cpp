@@ -21,6 +21,7 @@
 #include "delam/common/atomic_output.hpp"
 #include "delam/common/error.hpp"
 #include "delam/common/input_file.hpp"
+#include "delam/common/memory_budget.hpp"
 #include "delam/common/output_path.hpp"
 #include "delam/common/run_manifest.hpp"
 #include "delam/common/version.hpp"
@@ -318,12 +319,25 @@ void check_resume_start(const StagedDirectory& staged,
                                                     now_from));
 }
 
+/// The sheet's memory, estimated from the lattice before build_flat_sheet allocates it
+/// (kCoarseBytesPerParticle per particle, the measured peak slope), refused with the numbers
+/// when it exceeds what this machine allows (memory_budget.hpp).
+void check_sheet_memory(const scenario::Scenario& s) {
+  const double a = s.coarse.lattice, rows = a * std::sqrt(3.0) / 2;
+  const double particles = (s.sheet.size_A().x / a) * (s.sheet.size_A().y / rows);
+  check_memory_estimate(
+      "coarse.lattice", fmt::format("{}", a), particles * scenario::kCoarseBytesPerParticle,
+      fmt::format("{:.3g} particles of the {} x {} nm sheet at ~{} bytes each", particles,
+                  s.sheet.size_nm.x, s.sheet.size_nm.y, scenario::kCoarseBytesPerParticle));
+}
+
 }  // namespace
 
 void run_scenario(const scenario::Scenario& input, const fs::path& dir, const RunOptions& options,
                   std::ostream& report) {
   check_timestep_stability(input);
   const scenario::Scenario s = coarsened(input);  // the model's constants from here on
+  check_sheet_memory(s);
   // --from: the other run is read, checked and interpolated before anything is written.
   std::optional<FromRunStart> from;
   if (!options.from.empty()) from = load_from_run(options.from, s, scenario::coarse_lattice(s));
@@ -427,6 +441,7 @@ void snapshot_run(const fs::path& run_arg, const fs::path& out, std::int64_t fra
                          : "only an unfinished run (running, failed) has a trajectory record");
   const fs::path scenario_file = run / m.scenario;
   const scenario::Scenario s = coarsened(scenario::read_scenario(scenario_file));
+  check_sheet_memory(s);
   System sys = build_flat_sheet(s);
   const fs::path record = run / "trajectory.record";
   if (!fs::exists(record, ec))
@@ -440,11 +455,24 @@ void snapshot_run(const fs::path& run_arg, const fs::path& out, std::int64_t fra
   // (when the run recorded it), and the checkpoint names the scenario and how much of the
   // record it covers, in whole frames.
   const RecordFrame first = read_record_frame(record, n, sys.model.timestep, 0);
-  if (first.step == 0 && first.positions != sys.state.x && !m.provenance.contains("from_run"))
-    throw Error(
-        fmt::format("{}: its first frame is not the flat start of {}: the record does not "
-                    "fit the run's scenario",
-                    record.string(), scenario_file.string()));
+  // Every coarse run records its flat start first: a record without it cannot be checked.
+  // A --from run starts from another run's state: its first frame is that, at step 0.
+  const bool from_run = m.provenance.contains("from_run");
+  if (first.step != 0 || (first.positions != sys.state.x && !from_run))
+    throw Error(fmt::format(
+        "{}: its first frame {}: the record does not fit the run's scenario", record.string(),
+        first.step != 0 ? fmt::format("is at step {}, not the flat start (step 0) every coarse run "
+                                      "records first",
+                                      first.step)
+                        : fmt::format("is not the flat start of {}", scenario_file.string())));
+  // Only the checkpoint names the scenario (its hash): without it a scenario swapped for one of
+  // the same lattice would pass the checks above unnoticed.
+  if (!fs::exists(run / "checkpoint.bin", ec))
+    throw Error(fmt::format(
+        "{}: no checkpoint.bin beside it, so it cannot be shown to fit {} (only the checkpoint "
+        "names the run's scenario): refused as a record that does not fit the run's scenario "
+        "would be; snapshot the run after its first checkpoint (--checkpoint-steps)",
+        record.string(), scenario_file.string()));
   std::optional<Checkpoint> ck;
   if (fs::exists(run / "checkpoint.bin", ec)) {
     ck = read_checkpoint(run / "checkpoint.bin");
@@ -495,6 +523,7 @@ void snapshot_run(const fs::path& run_arg, const fs::path& out, std::int64_t fra
 void export_lammps(const scenario::Scenario& input, const fs::path& dir, std::ostream& report) {
   check_timestep_stability(input);
   const scenario::Scenario s = coarsened(input);  // the deck writes the model's constants
+  check_sheet_memory(s);
   StagedDirectory staged(dir, ExistingOutput::refuse);
   System sys = build_flat_sheet(s);
   write_lammps_deck(s, sys, staged.path(), dir.string());
