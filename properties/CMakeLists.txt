@@ -10,7 +10,8 @@ add_library(delam_properties
   src/coarse_experiments.cpp
   src/atomistic_experiments.cpp
   src/properties.cpp
-  src/calibrate.cpp)
+  src/calibrate.cpp
+  src/reference_values.cpp)
 add_library(delam::properties ALIAS delam_properties)
 target_include_directories(delam_properties PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(delam_properties

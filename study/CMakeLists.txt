@@ -23,7 +23,7 @@ add_library(delam::study ALIAS delam_study)
 target_include_directories(delam_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(delam_study
   PUBLIC delam::compare delam::scenario delam::common nlohmann_json::nlohmann_json
-  PRIVATE fmt::fmt tomlplusplus::tomlplusplus OpenSSL::Crypto)
+  PRIVATE delam::properties fmt::fmt tomlplusplus::tomlplusplus OpenSSL::Crypto)
 target_compile_definitions(delam_study PRIVATE
   DELAM_STUDIES_DIR="${PROJECT_SOURCE_DIR}/inputs/studies"
   DELAM_STUDY_PYTHON_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python")

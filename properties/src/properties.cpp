@@ -11,6 +11,7 @@
 #include "delam/common/error.hpp"
 #include "delam/common/process.hpp"
 #include "delam/common/version.hpp"
+#include "delam/properties/reference_values.hpp"
 #include "delam/scenario/identity.hpp"
 
 namespace delam::properties {
@@ -304,6 +305,7 @@ json properties_json(const scenario::Scenario& s, const std::vector<ModelPropert
             {"delam_version", std::string(version())},
             {"scenario", scenario::identity_json(s)},
             {"units", "A, eV; energy per area eV/A^2 (x 16.0218 = N/m = J/m^2)"},
+            {"sheet_layers", s.sheet.layers},
             {"wall_seconds", seconds}};
   const double rho = graphene_density(s);
   const auto& lj = s.atomistic.lj;
@@ -459,7 +461,7 @@ std::string format_table(const json& p) {
     for (const auto& m : order) t += fmt::format("{:>14}", get(m, r.path, r.scale));
     t += "\n";
   }
-  return t;
+  return t + format_reference_table(p);
 }
 
 namespace {

@@ -13,6 +13,7 @@
 #include "delam/common/process.hpp"
 #include "delam/common/version.hpp"
 #include "delam/compare/metric_table.hpp"
+#include "delam/properties/reference_values.hpp"
 #include "delam/study/manifest.hpp"
 #include "delam/study/runner.hpp"
 
@@ -104,6 +105,33 @@ std::string property_value(const json& model, const std::vector<std::string>& pa
   return fmt::format("{:.5g}", j->get<double>() * scale);
 }
 
+/// The literature reference values (delam::properties::reference_values) beside each model's
+/// value, with model / reference and the "far" flag (ratio outside [1/kFarFactor, kFarFactor]).
+std::string reference_table_html(const json& props) {
+  namespace dp = delam::properties;
+  const auto rows = dp::reference_rows(props);
+  if (rows.empty()) return "";
+  std::string h = fmt::format(
+      "<table class=\"references\"><tr><th>literature reference</th><th>value (range)</th>"
+      "<th>source</th>");
+  for (const auto& c : rows.front().models)
+    h += fmt::format("<th>{}: model / reference</th>", esc(c.model));
+  h += "</tr>\n";
+  for (const auto& row : rows) {
+    h += fmt::format("<tr><td>{}</td><td>{:.4g} ({:.4g}-{:.4g}) {}</td><td>{}</td>",
+                     esc(std::string(row.reference->property)), row.scaled.value, row.scaled.low,
+                     row.scaled.high, esc(std::string(row.reference->unit)),
+                     esc(std::string(row.reference->citation) + "; " + row.scaled.note));
+    for (const auto& c : row.models)
+      h += fmt::format("<td{}>{}</td>", c.far ? " class=\"fail\"" : "", esc(c.verdict));
+    h += "</tr>\n";
+  }
+  return h + fmt::format(
+                 "</table>\n<p class=\"note\">far: model / reference outside [1/{0}, {0}] "
+                 "(red); within: inside the reference's range.</p>\n",
+                 dp::kFarFactor);
+}
+
 /// The material-property section: one table per properties run (a distinct material), one
 /// column per model, from `delam properties`' properties.json (format delam-properties 1).
 std::string properties_section(const json& m, const fs::path& dir,
@@ -185,7 +213,7 @@ std::string properties_section(const json& m, const fs::path& dir,
       }
       h += "</tr>\n";
     }
-    h += "</table>\n<div class=\"pair\">";
+    h += "</table>\n" + reference_table_html(*props) + "<div class=\"pair\">";
     for (const char* png : {"elastic.png", "bending.png", "adhesion.png"})
       if (fs::exists(dir / out / png))
         h += "<figure>" +

@@ -1,6 +1,7 @@
 # properties/: material properties and calibration (issue 11).
 find_package(tomlplusplus CONFIG REQUIRED)
-add_executable(delam_properties_unit_tests unit/properties_unit_test.cpp)
+add_executable(delam_properties_unit_tests unit/properties_unit_test.cpp
+               unit/reference_values_test.cpp)
 target_link_libraries(delam_properties_unit_tests PRIVATE delam::properties delam_test_support
                       nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus GTest::gtest_main)
 delam_set_target_options(delam_properties_unit_tests)

@@ -248,6 +248,14 @@ TEST(StudyReport, NucleusPairFigureAndPropertyTable) {
             std::string::npos);
   EXPECT_NE(html.find("<td>C11 / C22 / C12 (N/m)</td><td>832.52 / 832.52 / 277.51</td>"),
             std::string::npos);
+  // The literature reference values beside the model (issue 26): the CG's E2D 740 N/m is far
+  // (x2.18) from Lee et al.'s 340 N/m and marked red; kappa 1.732 eV is outside 1.2-1.5 eV.
+  EXPECT_NE(html.find("<td>E2D (N/m)</td><td>340 (290-390) N/m</td><td>Lee, Wei, Kysar, Hone, "
+                      "Science 321, 385 (2008)"),
+            std::string::npos);
+  EXPECT_NE(html.find("<td class=\"fail\">far (x2.18)</td>"), std::string::npos);
+  EXPECT_NE(html.find("<td>outside (x1.24)</td>"), std::string::npos);
+  EXPECT_NE(html.find("Nat. Nanotech. 6, 543 (2011)"), std::string::npos);
   // Each case points to the shared table instead of a "not measured" line.
   EXPECT_NE(html.find("b / properties: see <a href=\"#properties\">"), std::string::npos);
   EXPECT_EQ(html.find("b / properties: not measured"), std::string::npos);
