@@ -153,7 +153,8 @@ TEST(StudyFile, ShippedStudiesAreValid) {
         "four-particles-smoke", "four-particles-medium", "four-particles-paper",
         "nuclei-pairs-smoke", "nuclei-pairs-medium", "nuclei-pairs-paper", "random-field-smoke",
         "random-field-medium", "random-field-paper", "model-B-smoke", "model-B-medium",
-        "model-B-paper", "scalar-vs-cg-smoke", "scalar-vs-cg-medium", "scalar-vs-cg-paper"}) {
+        "model-B-paper", "scalar-vs-cg-smoke", "scalar-vs-cg-medium", "scalar-vs-cg-paper",
+        "single-wrinkle-paper"}) {
     SCOPED_TRACE(name);
     const auto file = std::filesystem::path(DELAM_SOURCE_DIR) / "inputs" / "studies" /
                       (std::string(name) + ".toml");

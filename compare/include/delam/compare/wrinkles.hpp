@@ -1,7 +1,7 @@
 #pragma once
 // The paper's wrinkle metrics on a height field (definitions in docs/compare.md):
 //   delamination mask h > threshold with particle caps excluded, delaminated fraction, max height,
-//   height at the centre of the particle group (Fig. 4i);
+//   height at the centre of the particle group (Fig. 5i, LaTeX numbering);
 //   ridges = the skeleton of the mask split at junctions (length, max/mean height, FWHM, angle);
 //   ridges leaving each particle's footprint (Fig. 1h) and the particle pairs ridges join;
 //   for each wrinkle nucleus (Fig. 2) the wrinkle grown beyond its end: mu, nu, xi,
