@@ -37,7 +37,10 @@ def cost_lines(lx, ly, steps_typ=1_000_000, steps_cap=2_000_000):
         f"Cost per case: {n:,} CG particles (a = 5 A) x ~{steps_typ:,} steps to the criterion",
         f"(up to the {steps_cap:,}-step cap) / {RATE:.3g} particle-steps per CPU-second = ~{t:.0f}",
         f"core-hours ({u:.0f} at the cap); at [coarse] coarsening c = 2 ~{t2:.1f}, c = 4 ~{t4:.2f}",
-        "(cost ~ c^-3: c^-2 particles, c^-1 steps). Rate: docs/validation/paper-claims.md.",
+        "(cost ~ c^-3: c^-2 particles, c^-1 steps). Rate measured 2026-12-25 with a niced",
+        "40,000-step `delam coarse run --integrator fast --threads 1` of 27,800 particles on a",
+        "2-core AMD EPYC loaded by five other jobs (load average ~12): CPU time, not wall",
+        "(docs/validation/paper-claims.md). The steps are an estimate: the first case measures them.",
     ]
 
 
