@@ -162,8 +162,9 @@ NUCLEUS_LINES = [
     "spends all of it on a 0.7 nm high tent along itself and grows no wrinkle, a 4 nm wide one",
     "forks into two branches at ~45 deg, a 2 nm wide one grows a straight wrinkle forward (14 nm",
     "beyond a 40 nm nucleus after 40,000 steps, still growing); 140 nm is the longest nucleus",
-    "that fits every case of the Fig. 2 grid, for the longest wrinkle the force balance allows",
-    "(~0.3-0.6 L_n).",
+    "that fits every case of the Fig. 2 grid. Measured: isolated on 300 x 100 nm it grows a",
+    "straight wrinkle of xi = 28 nm (0.2 L_n; criterion met at 90,000 steps), shorter than the",
+    "~100 nm that the paper's xi peak near R ~ 220 nm suggests: a finding, see that page.",
 ]
 
 
