@@ -92,7 +92,7 @@ fs::path normalize_output_path(std::string_view raw, OutputKind kind,
                                in.what + " " + in.path.string()));
     // A file inside an input directory (a study or run directory the command reads) could be
     // one of the files the command reads or replaces there.
-    if (fs::is_directory(in.path, ec) && inside(p, in.path))
+    if (kind == OutputKind::file && fs::is_directory(in.path, ec) && inside(p, in.path))
       throw refuse(
           fmt::format("lies inside the input {} (refusing to write into a directory "
                       "this command reads)",

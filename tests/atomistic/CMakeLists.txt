@@ -15,8 +15,17 @@ add_dependencies(delam_atomistic_smoke_tests delam)
 delam_set_target_options(delam_atomistic_smoke_tests)
 # Each full-protocol run uses 2 MPI ranks (PROCESSORS keeps ctest -j from oversubscribing). The
 # model-A open run is kept as the fixture of the coarse-vs-atomistic comparison (tests/compare).
-gtest_discover_tests(delam_atomistic_smoke_tests TEST_FILTER "-AtomisticSmoke.ModelAOpen*"
+# The periodic model-A and the open model-B runs (2 min together) carry the label `long` too:
+# scripts/run-tests.sh leaves them to scripts/run-long-tests.sh to keep the suite within 25 min.
+gtest_discover_tests(delam_atomistic_smoke_tests
+                     TEST_FILTER "-AtomisticSmoke.ModelAOpen*:AtomisticSmoke.ModelAPeriodic*:AtomisticSmoke.ModelBOpen*"
                      PROPERTIES LABELS smoke PROCESSORS 2 DISCOVERY_TIMEOUT 60 TIMEOUT 900)
+foreach(run ModelAPeriodicSheetEndsInContactAwayFromTheParticles
+            ModelBOpenSheetEndsInContactAwayFromTheParticles)
+  add_test(NAME AtomisticSmoke.${run}
+           COMMAND delam_atomistic_smoke_tests --gtest_filter=AtomisticSmoke.${run})
+  set_tests_properties(AtomisticSmoke.${run} PROPERTIES LABELS "smoke;long" PROCESSORS 2 TIMEOUT 900)
+endforeach()
 add_test(NAME AtomisticSmoke.ModelAOpenSheetEndsInContactAwayFromTheParticles
          COMMAND delam_atomistic_smoke_tests --gtest_filter=AtomisticSmoke.ModelAOpen*)
 set_tests_properties(AtomisticSmoke.ModelAOpenSheetEndsInContactAwayFromTheParticles PROPERTIES

@@ -22,14 +22,14 @@ $(tiny_scenario)
 [axes]
 "particles[1].center_nm" = { values = [[1.5, 0.0], [2.0, 0.0], [2.5, 0.0]], labels = ["s3", "s35", "s4"] }
 "particles[1].diameter_nm" = { values = [1.4, 1.6], labels = ["d14", "d16"] }
-# One comparison per spacing (3): the two particle sizes in the CG model.
+# One comparison per case (6): the CG model against the scalar model on the same sheet. (A
+# comparison across the particle axes is refused by study check: compare measures both cases on
+# the reference case's particles.)
 [[comparison]]
-name = "size"
-model = "coarse"
-across = "particles[1].diameter_nm"
-values = [1.4, 1.6]
+name = "cg-vs-scalar"
+models = ["coarse", "scalar"]
 required = false
-reason = "a finding (a larger particle lifts more), not an agreement test"
+reason = "a finding (the scalar model has no in-plane modes), not an agreement test"
 EOF2
 
 private_slurm_start "$work/slurm"

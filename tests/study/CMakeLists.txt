@@ -16,12 +16,13 @@ set_tests_properties(StudySmoke.TinyCgStudyRunReportResumeAndSlurm PROPERTIES
   LABELS smoke PROCESSORS 2 TIMEOUT 900
   ENVIRONMENT DELAM_STUDY_TEST_DIR=${CMAKE_CURRENT_BINARY_DIR}/study-smoke)
 # `delam validate`: the built-in smoke validation study end to end (every model, LAMMPS on 2
-# ranks), its JUnit file, and the report opened in headless Chromium.
+# ranks), its JUnit file, and the report opened in headless Chromium. Label `long` too (5 min:
+# the main job itself, ./scripts/run-main.sh): scripts/run-long-tests.sh runs it.
 add_test(NAME StudyValidateSmoke.SmokeValidationStudyEndToEnd
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/smoke/validate_smoke.sh $<TARGET_FILE:delam> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/study-validate)
 set_tests_properties(StudyValidateSmoke.SmokeValidationStudyEndToEnd PROPERTIES
-  LABELS smoke PROCESSORS 2 TIMEOUT 2400)
+  LABELS "smoke;long" PROCESSORS 2 TIMEOUT 2400)
 # `delam study emit-slurm`: every refused value a usage error in one line (issue 23 section 4).
 add_test(NAME StudyCli.EmitSlurmRefusesValuesThatCannotGoIntoAScript
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/unit/emit_slurm_cli_test.sh $<TARGET_FILE:delam>

@@ -246,9 +246,16 @@ TEST(AtomisticBadInput, MissingLammpsIsReportedBeforeAnythingStarts) {
   const fs::path run = generate_tiny(dir);
   const auto out =
       run_delam({"atomistic", "run", run.string(), "--lmp", (dir / "no-lmp").string()});
-  expect_one_line_failure(out, "LAMMPS executable '" + (dir / "no-lmp").string() + "' not found");
-  expect_marked_failed(run, "not found");
+  expect_one_line_failure(out, "--lmp = " + (dir / "no-lmp").string() +
+                                   ": LAMMPS executable not found");
+  // Refused before the work (issue 23): the generated deck is left as it was, still runnable.
+  const std::string before = read_text(run / "run.json");
+  EXPECT_EQ(read_run_manifest(run).status, "generated");
   EXPECT_FALSE(fs::exists(run / "log.lammps"));
+  EXPECT_FALSE(fs::exists(run / "final.dump"));
+  EXPECT_FALSE(run_delam({"atomistic", "run", run.string(), "--lmp", (dir / "no-lmp").string()})
+                   .result.ok());
+  EXPECT_EQ(read_text(run / "run.json"), before);
 }
 
 TEST(AtomisticBadInput, LammpsErrorIsReportedWithTheLogAndTheDirectoryRecovers) {

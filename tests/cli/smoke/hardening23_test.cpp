@@ -452,12 +452,13 @@ TEST(Hardening23, NonsenseOptionsAndNamesAreRefusedNotTurnedIntoResults) {
     EXPECT_LT(r.output.size(), 200u) << r.output;
     EXPECT_FALSE(fs::exists(dir / "s"));
   }
-  // emit-slurm's --np and --threads: the same bounds and the same short line.
+  // emit-slurm's --np and --threads: refused in one short usage line too.
   for (const auto& [option, value] : std::vector<std::pair<std::string, std::string>>{
            {"--threads", "100000"}, {"--threads", "0"}, {"--np", "0"}}) {
     const CommandOutput r =
         delam({"study", "emit-slurm", kTinyStudy, "-o", (dir / "slurm").string(), option, value});
-    expect_refused(r, option + " = " + value + ": out of range", 2);
+    // emit-slurm's bounds are the Slurm values' own (common/slurm_syntax): "must be 1 to N".
+    expect_refused(r, option + " = " + value + ": must be 1 to", 2);
     EXPECT_LT(r.output.size(), 200u) << r.output;
     EXPECT_FALSE(fs::exists(dir / "slurm"));
   }

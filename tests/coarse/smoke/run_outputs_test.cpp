@@ -361,7 +361,8 @@ TEST(CoarseFromRun, RefusesRunsThatDoNotCoverThisSheetOrPointOutside) {
   fs::create_symlink(fs::absolute(small / "final.data"), dir / "escape" / "link.data");
   m.replace(m.find("\"../small/final.data\""), 21, "\"link.data\"");
   write_text(dir / "escape" / "run.json", m);
-  refused(dir / "escape", "resolves outside the run directory");
+  // Refused by the confinement every run.json reader shares (common/confined_path.hpp).
+  refused(dir / "escape", "outside the run directory");
 }
 
 TEST(CoarseFromRun, ResumeAfterKill9ContinuesFromTheSameStart) {
