@@ -121,7 +121,9 @@ int emit_slurm(const Study& st, const fs::path& study_file, const fs::path& dir,
       "# study {} over whatever cases completed, then the report and its JUnit file.\n"
       "{}"
       "\"$delam\" study run \"$study\" -o \"$out\" --resume --comparisons-only --jobs 1\n"
-      "\"$delam\" report \"$out\" --junit \"$out/report/junit.xml\"\n",
+      // The JUnit file beside the study directory, not in it: no command writes into a study it
+      // reads (issue 23), and the study's parent always exists.
+      "\"$delam\" report \"$out\" --junit \"$out-junit.xml\"\n",
       st.name, prologue(o, common));
 
   std::string submit = fmt::format(

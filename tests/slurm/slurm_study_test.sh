@@ -69,7 +69,7 @@ echo "$status"
 expect_eq "complete cases" 6 "$(grep -c '^case .*: complete; slurm: ' <<<"$status")"
 expect_eq "unfinished indices" "" "$("$delam" study status "$out" --array-indices)"
 [ -s "$out/report/index.html" ] || fail "collect built no report"
-grep -q '<testcase' "$out/report/junit.xml" || fail "collect wrote no JUnit test cases"
+grep -q '<testcase' "$out-junit.xml" || fail "collect wrote no JUnit test cases"
 
 # The same results as the local run.
 /usr/bin/python3 "$src/tests/slurm/compare_studies.py" "$work/local" "$out"
