@@ -10,8 +10,8 @@
 #include <sstream>
 
 #include "delam/coarse/checkpoint.hpp"
-#include "delam/coarse/from_run.hpp"
 #include "delam/coarse/constants.hpp"
+#include "delam/coarse/from_run.hpp"
 #include "delam/coarse/lammps_files.hpp"
 #include "delam/coarse/protocol.hpp"
 #include "delam/coarse/run.hpp"
@@ -54,7 +54,8 @@ json lj_adhesion_json(const scenario::Scenario& s) {
           {"adhesion_lj_epsilon_eV", c.adhesion_lj_epsilon},
           {"adhesion_lj_sigma_A", c.adhesion_lj_sigma},
           {"adhesion_lj_cutoff_A", c.adhesion_lj_cutoff},
-          {"adhesion_lj_carbons_per_particle", scenario::lj_carbons_per_particle(s)}};
+          {"adhesion_lj_carbons_per_particle", scenario::lj_carbons_per_particle(s)},
+          {"approach_force_eV_per_A", c.approach_force}};
 }
 
 /// The model's constants (s is coarsened: its [coarse] holds the derived per-particle values).
@@ -396,6 +397,10 @@ void run_scenario(const scenario::Scenario& input, const fs::path& dir, const Ru
     const Ending ending = ending_of(res, options, s, fire_tolerance);
     json summary = run_summary(s, sys, state, lattice, res, options, ending, fire_tolerance,
                                resolution_notes, input.coarse.coarsening);
+    if (s.coarse.approach_force > 0)  // the lj approach stage: where it ended, how
+      summary["approach"] = {{"force_eV_per_A", s.coarse.approach_force},
+                             {"ended_at_step", res.approach_steps},
+                             {"criterion_met", res.approach_criterion_met}};
     summary["start"] = provenance.empty() ? json{{"start", "flat"}} : json(provenance);
     if (res.integrator == Integrator::fast)
       summary["fast_jumps_limited"] = {{"shortened", res.fast_jumps_shortened},

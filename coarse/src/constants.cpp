@@ -24,6 +24,7 @@ Constants derive_constants(const scenario::Scenario& s) {
   k.lj_epsilon = c2 * p.adhesion_lj_epsilon;
   k.lj_sigma = p.adhesion_lj_sigma;
   k.lj_cutoff = p.adhesion_lj_cutoff;
+  k.approach_force = c2 * p.approach_force;
   k.wall_epsilon = c2 * p.wall_epsilon;
   k.wall_cutoff = p.wall_cutoff;
   k.indent_k = c2 * p.indent_k;
@@ -53,6 +54,7 @@ scenario::Scenario coarsened(const scenario::Scenario& s) {
   p.damping = k.damping;
   p.adhesion_force = k.adhesion_force;
   p.adhesion_lj_epsilon = k.lj_epsilon;
+  p.approach_force = k.approach_force;
   p.wall_epsilon = k.wall_epsilon;
   p.indent_k = k.indent_k;
   p.edge_spring_k = k.edge_spring_k;

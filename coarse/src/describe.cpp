@@ -23,6 +23,11 @@ std::vector<std::string> describe_coarse_model(const scenario::Scenario& s) {
       "edge_spring_k {:g} eV/A^2, stress_area {:g} A^2 (stress volume {:g} A^3)",
       k.mass, k.damping, k.adhesion_force, k.lj_epsilon, k.wall_epsilon, k.indent_k,
       k.edge_spring_k, k.stress_area, k.stress_volume));
+  if (k.approach_force > 0)
+    out.push_back(fmt::format(
+        "  approach stage (x c^2): {:g} eV/A down on every particle with the lj wall to the "
+        "criterion, then removed and the pure lj model run to the criterion",
+        k.approach_force));
   for (std::size_t q = 0; q < k.nucleus_force.size(); ++q)
     out.push_back(fmt::format("  nucleus {} force (x c^2): {:g} eV/A", q + 1, k.nucleus_force[q]));
   out.push_back(fmt::format(

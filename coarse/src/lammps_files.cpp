@@ -258,6 +258,38 @@ std::string format_model_lmp(const scenario::Scenario& s, const System& sys) {
   return fmt::to_string(b);
 }
 
+namespace {
+
+/// The lj approach stage (coarse.approach_force = f > 0, x c^2 already): `fix addforce` of -f
+/// eV/A on every particle on top of the model, chunks to the paper's criterion (or maxsteps),
+/// then unfixed and the snapshot retaken, so that the protocol below runs the pure lj model from
+/// the approached state: step for step what `delam coarse run` does (run.cpp, approach_phase).
+void write_approach_stage(fmt::memory_buffer& b, double f) {
+  append(b, "# ---- the lj approach stage (coarse.approach_force; docs/model.md) ----\n");
+  append(b, "fix             approach all addforce 0.0 0.0 {}   # eV/A, on every particle\n", -f);
+  append(b, "label           approach\n");
+  append(b,
+         "  variable      left equal "
+         "\"v_chunk*(v_chunk<=v_maxsteps-step)+(v_maxsteps-step)*(v_chunk>v_maxsteps-step)\"\n");
+  append(b, "  run           ${{left}}\n");
+  append(b, "  variable      moved_max equal c_max_moved\n");
+  append(b, "  print         \"delam-approach step $(step) max_displacement ${{moved_max}} A\"\n");
+  append(b,
+         "  if            \"${{left}} == ${{chunk}} && ${{moved_max}} < ${{tol}}\" then \"jump "
+         "SELF approached\"\n");
+  append(b, "  if            \"$(step) >= ${{maxsteps}}\" then \"jump SELF approached\"\n");
+  append(b, "  unfix         snapshot\n");
+  append(b, "  fix           snapshot all store/state 0 xu yu zu\n");
+  append(b, "  jump          SELF approach\n");
+  append(b, "label           approached\n");
+  append(b, "print           \"delam-approach done at step $(step): pure lj from here\"\n");
+  append(b, "unfix           approach\n");
+  append(b, "unfix           snapshot\n");
+  append(b, "fix             snapshot all store/state 0 xu yu zu\n\n");
+}
+
+}  // namespace
+
 void write_lammps_deck(const scenario::Scenario& s, const System& sys,
                        const std::filesystem::path& dir, const std::string& dir_name) {
   const auto& c = s.coarse;
@@ -301,6 +333,7 @@ void write_lammps_deck(const scenario::Scenario& s, const System& sys,
          "dump            trajectory all custom ${{chunk}} traj.dump id x y z xu yu zu fx fy fz "
          "c_pe_atom c_stress[*]\n");
   append(b, "dump_modify     trajectory sort id format float %.17g\n\n");
+  if (c.approach_force > 0) write_approach_stage(b, c.approach_force);
   append(b, "label           protocol\n");
   append(b,
          "  variable      left equal "

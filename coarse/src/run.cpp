@@ -224,6 +224,34 @@ ProtocolResult damped_phase(RunContext& c, const std::string& phase, double stop
   return r;
 }
 
+/// The lj adhesion's approach stage (params.approach_force > 0, already x c^2): damped dynamics
+/// to the criterion with a downward force of approach_force eV/A on every particle on top of the
+/// lj wall, checkpointed as phase "approach"; the push is then removed, so the phases that follow
+/// run the pure lj model from this state (the final state is an equilibrium of the lj model
+/// alone; the push only chooses the path). Why: the lj wall acts below its cutoff only (model A's
+/// 4 A at smoke size), and the flat start lies start_gap above the tallest particle, out of its
+/// reach. The push is one more constant force on every particle, appended to the model's nuclei
+/// for the stage (its energy is in the nuclei term while it acts), as the deck's `fix addforce`.
+void approach_phase(RunContext& c) {
+  ConstantForce push;
+  push.force = {0, 0, -c.params.approach_force};
+  push.members.resize(c.sys.state.x.size());
+  for (std::size_t i = 0; i < push.members.size(); ++i) push.members[i] = static_cast<int>(i);
+  c.sys.model.nuclei.push_back(std::move(push));
+  struct Remove {  // also when the stage throws (a stop request): the system stays the model's
+    Model& m;
+    ~Remove() { m.nuclei.pop_back(); }
+  } remove{c.sys.model};
+  // The stage ends on the paper's criterion even under --steps (whose tolerance 0 would make the
+  // whole run the approach): --steps N then cuts the same trajectory a free run follows.
+  const double tolerance = c.popt.tolerance;
+  c.popt.tolerance = c.params.displacement_tolerance;
+  damped_phase(c, "approach", 0);
+  c.popt.tolerance = tolerance;
+  c.out.approach_steps = c.sys.step;
+  c.out.approach_criterion_met = c.out.criterion_met;
+}
+
 /// FIRE minimisation (at most max_iterations, to max |F| < fire_tolerance eV/A), resumed from
 /// the checkpoint's FIRE state when it was written in this phase; checkpoints every 1000
 /// iterations when due. Fills fire_iterations, fire_converged, force and energy; one frame.
@@ -443,7 +471,11 @@ RunOutcome run_to_state(System& sys, std::uint64_t scenario_hash,
                ProgressCallback(settings, params.displacement_tolerance, params.snapshot_interval,
                                 sys.step)};
 
-  const std::string start_phase = ck ? ck->phase : "";
+  std::string start_phase = ck ? ck->phase : "";
+  if (params.approach_force > 0 && (start_phase.empty() || start_phase == "approach")) {
+    approach_phase(c);
+    start_phase.clear();  // the integrator's own phases start afresh from the approached state
+  }
   switch (settings.integrator) {
     case Integrator::damped:
       damped_phase(c, "damped", 0);

@@ -92,6 +92,7 @@ std::string calibrated_scenario_toml(const std::string& text, const std::string&
   co.insert_or_assign("adhesion_lj_epsilon", c.lj_epsilon);
   co.insert_or_assign("adhesion_lj_sigma", c.lj_sigma);
   co.insert_or_assign("adhesion_lj_cutoff", c.lj_cutoff);
+  if (c.approach_force > 0) co.insert_or_assign("approach_force", c.approach_force);
   std::ostringstream out;
   out << fmt::format(
       "# Calibrated by delam {} (delam calibrate --to {}) from {}.\n"
@@ -203,6 +204,10 @@ Calibration calibrate(const scenario::Scenario& input, const std::string& target
   lj_parameters_for(c.target_work, c.target_height, cutoff, coarse_particle_area(s), c);
   const AdhesionAnalysis ad = calibrated_cg_adhesion(s, c);
   c.work = ad.work;
+  // ---- the approach stage: the lj wall does not reach a sheet that starts above the particles
+  // (model A has the same problem and pushes each atom not yet in contact with press_force); the
+  // CG gets the same push per area, press_force x the C atoms per particle, until its criterion.
+  c.approach_force = s.atomistic.protocol.press_force * scenario::lj_carbons_per_particle(s);
 
   // ---- what cannot be matched ----
   c.unmatched.push_back(fmt::format(
@@ -233,10 +238,13 @@ Calibration calibrate(const scenario::Scenario& input, const std::string& target
       "eV "
       "(target {:.6g}, {:+.2e})\n"
       "  work of adhesion (closed form until the lj term is in coarse/): {:.6g} J/m^2 (target "
-      "{:.6g}, {:+.2e})\n",
+      "{:.6g}, {:+.2e})\n"
+      "  approach_force = {:.6g} eV/A per CG particle (press_force x C atoms per particle; 0: "
+      "none)\n",
       target, source, c.k_stretch, c.k_bend, c.lj_epsilon, c.lj_sigma, c.lj_cutoff, c.e2d,
       c.target_e2d, c.e2d / c.target_e2d - 1, c.kappa, c.target_kappa, c.kappa / c.target_kappa - 1,
-      c.work * kEvPerA2ToNPerM, c.target_work * kEvPerA2ToNPerM, c.work / c.target_work - 1);
+      c.work * kEvPerA2ToNPerM, c.target_work * kEvPerA2ToNPerM, c.work / c.target_work - 1,
+      c.approach_force);
   log << "  not matched:\n";
   for (const auto& u : c.unmatched) log << "    " << u << "\n";
   log << fmt::format("wrote {}\n", out.string());

@@ -118,6 +118,11 @@ void read_coarse(TomlTable& t, CoarseParams& c) {
   }
   nonneg("adhesion_force", c.adhesion_force);
   if (c.adhesion == AdhesionKind::lj) c.adhesion_force = 0;  // switched off
+  // The constant adhesion pulls the sheet down on its own; an approach stage only means
+  // something for the lj wall, whose short range a sheet starting above the particles never feels.
+  if (c.adhesion != AdhesionKind::lj && t.has("approach_force"))
+    t.fail("approach_force", "applies to adhesion = \"lj\" only (adhesion = \"constant\")");
+  nonneg("approach_force", c.approach_force);
   pos("wall_epsilon", c.wall_epsilon);
   pos("wall_cutoff", c.wall_cutoff);
   pos("indent_k", c.indent_k);

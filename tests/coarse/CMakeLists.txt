@@ -18,7 +18,8 @@ gtest_discover_tests(delam_coarse_unit_tests PROPERTIES LABELS unit DISCOVERY_TI
 # against the real LAMMPS executable (lmp on PATH, or DELAM_LMP)
 add_executable(delam_coarse_xval_tests
   xval/coarse_parity_test.cpp
-  xval/continue_lammps_test.cpp)
+  xval/continue_lammps_test.cpp
+  xval/approach_lammps_test.cpp)
 target_link_libraries(delam_coarse_xval_tests PRIVATE delam_test_support nlohmann_json::nlohmann_json
                       GTest::gtest_main)
 delam_set_target_options(delam_coarse_xval_tests)

@@ -124,6 +124,28 @@ TEST(CoarseConstants, LjAdhesionEpsilonPerParticleScalesWithTheCarbonsItStandsFo
   EXPECT_DOUBLE_EQ(derive_constants(s2).lj_sigma, derive_constants(s1).lj_sigma);
 }
 
+TEST(CoarseConstants, ApproachForceIsPerParticleScaledByCSquaredAndLjOnly) {
+  const scenario::Scenario s1 = parse("adhesion = \"lj\"\napproach_force = 0.008\n");
+  const scenario::Scenario s4 =
+      parse("adhesion = \"lj\"\napproach_force = 0.008\ncoarsening = 0.25\n");
+  EXPECT_DOUBLE_EQ(derive_constants(s1).approach_force, 0.008);
+  EXPECT_DOUBLE_EQ(derive_constants(s4).approach_force, 0.0625 * 0.008);
+  EXPECT_DOUBLE_EQ(coarsened(s4).coarse.approach_force, 0.0625 * 0.008);
+  EXPECT_DOUBLE_EQ(derive_constants(parse("adhesion = \"lj\"\n")).approach_force, 0.0);
+  // the constant adhesion pulls the sheet down itself: the key is refused there, with its line
+  try {
+    parse("approach_force = 0.008\n");
+    FAIL() << "approach_force with the constant adhesion was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("case.toml:16: coarse.approach_force = 0.008:"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("coarse.approach_force"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("adhesion = \"lj\" only"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(parse("adhesion = \"lj\"\napproach_force = -1\n"), InputError);
+}
+
 TEST(CoarseConstants, BadCoarseningIsRefusedWithFileLineKeyAndValue) {
   for (const char* v : {"0", "-1", "100", "\"2\""}) {
     try {

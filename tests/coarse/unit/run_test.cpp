@@ -122,6 +122,71 @@ TEST(Run, ResumingAFromCheckpointIsBitwiseTheSameRun) {
     ASSERT_EQ(whole.state.x[i], resumed.state.x[i]) << i;
 }
 
+// The lj wall of model A at smoke size (cutoff 4 A) does not reach the flat start (start_gap
+// above the 15 A particles): without the approach stage the sheet stays where it started; with
+// it the sheet is pushed down to the wall, the push is removed, and the run ends in an
+// equilibrium of the pure lj model (no push energy, the sheet on the lj minimum 2^(1/6) sigma).
+const char* kLjShortRange =
+    "adhesion = \"lj\"\nadhesion_lj_sigma = 1.0\nadhesion_lj_cutoff = 4.0\n";
+
+TEST(Run, LjApproachStagePushesTheSheetToTheWallThenRunsThePureLjModel) {
+  const auto floating = small(6.0, kLjShortRange);
+  System f = build_flat_sheet(floating);
+  const RunOutcome rf = run(f, floating, Integrator::damped);
+  ASSERT_TRUE(rf.criterion_met);
+  double zmin = 1e9;
+  for (const Vec3& x : f.state.x) zmin = std::min(zmin, x.z);
+  EXPECT_GT(zmin, 14.0) << "without the approach stage the sheet should not reach the wall";
+  EXPECT_EQ(rf.energy.adhesion, 0.0);
+  EXPECT_EQ(rf.approach_steps, 0);
+
+  const auto s = small(6.0, std::string(kLjShortRange) + "approach_force = 0.008543\n");
+  System sys = build_flat_sheet(s);
+  const RunOutcome r = run(sys, s, Integrator::damped);
+  ASSERT_TRUE(r.approach_criterion_met);
+  ASSERT_TRUE(r.criterion_met);
+  EXPECT_GT(r.approach_steps, 0);
+  EXPECT_LT(r.approach_steps, r.steps);   // the pure lj protocol ran after it
+  EXPECT_TRUE(sys.model.nuclei.empty());  // the push is gone from the model
+  EXPECT_EQ(r.energy.nuclei, 0.0);
+  const double h_min = std::pow(2.0, 1.0 / 6.0);  // the lj minimum, A
+  int on_wall = 0;
+  double lowest = 1e9;
+  for (const Vec3& x : sys.state.x) {
+    on_wall += std::abs(x.z - h_min) < 0.05;
+    lowest = std::min(lowest, x.z);
+  }
+  EXPECT_NEAR(lowest, h_min, 0.05);
+  // measured: 24 of the 168 particles (the rest drapes over the two 1.5 nm particles)
+  EXPECT_GE(on_wall, 20) << "the sheet should lie on the lj minimum away from the particles";
+  EXPECT_LT(r.energy.adhesion, -0.3 * static_cast<double>(on_wall));  // eps ~ 0.34 eV each
+
+  // --steps ends the stage on the criterion too and cuts the same trajectory: a run stopped
+  // inside the stage and resumed from its checkpoint is bitwise the uninterrupted one
+  const auto sc = small(
+      6.0, std::string(kLjShortRange) + "approach_force = 0.008543\nsnapshot_interval = 2000\n");
+  System whole = build_flat_sheet(sc);
+  const RunOutcome rw = run(whole, sc, Integrator::damped, 1, 12000);
+  ASSERT_GT(rw.approach_steps, 2000);
+  ASSERT_LT(rw.approach_steps, 12000);
+  test::TempDir dir;
+  RunSettings st;
+  st.quiet = true;
+  st.steps = 2000;
+  st.checkpoint_steps = 2000;
+  st.checkpoint_minutes = 0;
+  System first = build_flat_sheet(sc);
+  run_to_state(first, sc.source_hash, sc.coarse, st, dir / "checkpoint.bin", false, {});
+  st.steps = 12000;
+  System resumed = build_flat_sheet(sc);
+  const RunOutcome rr =
+      run_to_state(resumed, sc.source_hash, sc.coarse, st, dir / "checkpoint.bin", true, {});
+  EXPECT_TRUE(rr.resumed);
+  EXPECT_EQ(rr.approach_steps, rw.approach_steps);
+  for (std::size_t i = 0; i < whole.state.x.size(); ++i)
+    ASSERT_EQ(whole.state.x[i], resumed.state.x[i]) << i;
+}
+
 TEST(Run, CheckpointsRefuseCorruptionAndOtherScenarios) {
   test::TempDir dir;
   Checkpoint c;

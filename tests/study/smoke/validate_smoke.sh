@@ -39,3 +39,25 @@ grep -q '<h2 id="properties">Material properties</h2>' "$work/study/report/index
 grep -q '<td>E2D (eV/&Aring;<sup>2</sup>)</td><td>46.188</td>' "$work/study/report/index.html"
 grep -q '<td>Poisson ratio &nu;<sub>xy</sub></td><td>0.33333</td>' "$work/study/report/index.html"
 echo "report: material-property table present"
+# The CG calibrated to model A on the 4x finer lattice (docs/validation/cg-vs-atomistic-fine.md):
+# the comparison ran (a verdict, not required), the CG run is the c = 0.25 lattice with the
+# calibrated lj adhesion, its approach stage met its criterion, and the run met the paper's.
+/usr/bin/python3 - "$work/study" <<'PY'
+import json, os, sys
+d = sys.argv[1]
+m = json.load(open(os.path.join(d, "manifest.json")))
+c = [x for x in m["comparisons"] if x["id"] == "atomistic-vs-cg-calibrated-fine.Afine"]
+assert len(c) == 1, [x["id"] for x in m["comparisons"]]
+c = c[0]
+assert c["required"] is False and c["step"]["status"] == "complete", c["step"]
+assert c["verdict"] in ("PASS", "FAIL"), c["verdict"]
+s = json.load(open(os.path.join(d, "cases/Afine/coarse/summary.json")))
+p = s["parameters"]
+assert p["coarsening"] == 0.25 and p["adhesion"] == "lj", p
+assert s["lattice"]["particles"] == 7360, s["lattice"]
+assert s["approach"]["criterion_met"] and 0 < s["approach"]["ended_at_step"] < s["steps"], s["approach"]
+assert s["criterion"]["met"], s["criterion"]
+print(f"calibrated fine CG vs model A: {c['verdict']} (not required); CG {s['lattice']['particles']} "
+      f"particles, approach to step {s['approach']['ended_at_step']} of {s['steps']}, "
+      f"{s['wall_seconds']:.0f} s")
+PY

@@ -25,6 +25,7 @@ struct Constants {
   double lj_epsilon = 0;      ///< c^2 eps per particle, eV (lj adhesion; 0 for constant)
   double lj_sigma = 0;        ///< A (a length: unscaled)
   double lj_cutoff = 0;       ///< A
+  double approach_force = 0;  ///< c^2 f of the lj approach stage, eV/A (0: none)
   double wall_epsilon = 0;    ///< c^2 eps, eV/A^2
   double wall_cutoff = 0;     ///< A
   double indent_k = 0;        ///< c^2 K, eV/A^3

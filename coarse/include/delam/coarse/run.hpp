@@ -84,6 +84,10 @@ struct RunOutcome {
   double max_force = 0;              ///< eV/A
   double wall_seconds = 0;           ///< including time before a resume
   bool resumed = false;
+  /// lj approach stage (coarse.approach_force > 0): the step it ended at and whether it met the
+  /// criterion (0 / false when there is none, or a --resume started past it)
+  std::int64_t approach_steps = 0;
+  bool approach_criterion_met = false;
   Energies energy;
 };
 

@@ -26,8 +26,12 @@ struct ModelProperties {
   std::vector<std::string> notes;
 };
 
+/// Names accepted by --models: the model registry's entries with in_properties
+/// (scenario::kModels), in its order.
+const std::vector<std::string>& known_models();
+
 struct PropertiesOptions {
-  std::vector<std::string> models{"coarse", "coarse-lammps", "A", "B"};
+  std::vector<std::string> models = known_models();  ///< default: every model it measures
   ExperimentOptions experiments;
   bool plots = true;
   bool quiet = false;
@@ -51,9 +55,6 @@ std::string format_table(const nlohmann::json& properties);
 void run_properties(const scenario::Scenario& s, const std::filesystem::path& dir,
                     const PropertiesOptions& options, std::ostream& out);
 
-/// Names accepted by --models.
-const std::vector<std::string>& known_models();
-
 // ---- calibrate ----------------------------------------------------------------------------
 
 /// The CG parameters that reproduce a target's E2D, kappa and work of adhesion.
@@ -64,6 +65,9 @@ struct Calibration {
   double target_poisson = 0;
   double k_stretch = 0, k_bend = 0;  ///< per-layer values for [coarse], eV/A^2 and eV/rad^2
   double lj_epsilon = 0, lj_sigma = 0, lj_cutoff = 0;  ///< per CG particle: eV, A, A
+  /// [coarse] approach_force, eV/A per CG particle: the target's approach drive
+  /// ([atomistic.protocol] press_force per C atom) x the C atoms per particle (0: none)
+  double approach_force = 0;
   // verification: the properties computation run on the calibrated scenario
   double e2d = 0, kappa = 0, work = 0, poisson = 0;  ///< per layer (E2D / n, kappa / n^3)
   std::vector<std::string> unmatched;                ///< what the CG cannot match, with the numbers

@@ -141,14 +141,19 @@ struct CoarseParams {
   double adhesion_lj_epsilon = 0;  ///< eV per CG particle
   double adhesion_lj_sigma = 0;    ///< A
   double adhesion_lj_cutoff = 0;   ///< A
-  double wall_epsilon = 1.0;       ///< substrate wall stiffness eps, eV/A^2
-  double wall_cutoff = 1.0;        ///< substrate wall range r_c, A
-  double indent_k = 1.0;           ///< nanoparticle indenter K, eV/A^3
-  double edge_spring_k = 0.001;    ///< in-plane edge friction springs, eV/A^2 (open sheets)
-  double edge_band_nm = 5.0;       ///< particles outside a rectangle this far in from every edge
-  double damping = 5e-4;           ///< viscous gamma, eV ps/A^2
-  double timestep = 0.0005;        ///< ps
-  double start_gap = 2.0;          ///< flat start this far above the tallest particle, A
+  /// lj only: the run's approach stage (docs/model.md "approach stage"): a downward force on
+  /// every particle, eV/A, added to the lj wall until the criterion is met, then removed and the
+  /// pure lj model run to the criterion. 0: no approach stage (a sheet that starts beyond the lj
+  /// cutoff then never feels the wall). A per-particle force: x c^2 like adhesion_force.
+  double approach_force = 0;
+  double wall_epsilon = 1.0;     ///< substrate wall stiffness eps, eV/A^2
+  double wall_cutoff = 1.0;      ///< substrate wall range r_c, A
+  double indent_k = 1.0;         ///< nanoparticle indenter K, eV/A^3
+  double edge_spring_k = 0.001;  ///< in-plane edge friction springs, eV/A^2 (open sheets)
+  double edge_band_nm = 5.0;     ///< particles outside a rectangle this far in from every edge
+  double damping = 5e-4;         ///< viscous gamma, eV ps/A^2
+  double timestep = 0.0005;      ///< ps
+  double start_gap = 2.0;        ///< flat start this far above the tallest particle, A
   std::int64_t snapshot_interval = 10000;  ///< steps between the criterion's snapshots
   double displacement_tolerance = 0.01;    ///< criterion: max displacement per snapshot, A
   std::int64_t max_steps = 2000000;        ///< damped runs stop here at the latest
