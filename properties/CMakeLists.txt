@@ -11,11 +11,13 @@ add_library(delam_properties
   src/atomistic_experiments.cpp
   src/properties.cpp
   src/calibrate.cpp
-  src/reference_values.cpp)
+  src/reference_values.cpp
+  src/fvk_from_run.cpp)
 add_library(delam::properties ALIAS delam_properties)
 target_include_directories(delam_properties PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(delam_properties
-  PUBLIC delam::coarse delam::atomistic delam::scenario delam::common
+  PUBLIC delam::coarse delam::atomistic delam::fvk delam::scenario delam::common
+  PRIVATE delam::compare
   PRIVATE fmt::fmt nlohmann_json::nlohmann_json Eigen3::Eigen tomlplusplus::tomlplusplus)
 delam_set_target_options(delam_properties)
 # properties_plots.py is found next to the binary (bin/../share/delam) or in the source tree.
