@@ -46,3 +46,8 @@ endif()
 add_executable(delam_bench_sheet_sizes sheet_size_bench.cpp)
 target_link_libraries(delam_bench_sheet_sizes PRIVATE delam::coarse delam::scenario fmt::fmt)
 delam_set_target_options(delam_bench_sheet_sizes)
+
+# Issue 24: physical time per wall second at coarsening c = 1, 2, 4 on a >= 400 nm sheet.
+add_executable(delam_bench_coarsening coarsening_bench.cpp)
+target_link_libraries(delam_bench_coarsening PRIVATE delam::coarse delam::scenario fmt::fmt)
+delam_set_target_options(delam_bench_coarsening)

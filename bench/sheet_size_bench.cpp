@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "cpu_name.hpp"
 #include "delam/coarse/dynamics.hpp"
 #include "delam/scenario/scenario.hpp"
 
@@ -60,13 +61,6 @@ double rate(const scenario::Scenario& s, long steps) {
   return static_cast<double>(sys.state.x.size()) * static_cast<double>(steps) / seconds;
 }
 
-std::string cpu_name() {
-  std::ifstream in("/proc/cpuinfo");
-  for (std::string line; std::getline(in, line);)
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-  return "unknown CPU";
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -91,7 +85,7 @@ int main(int argc, char** argv) {
   std::vector<std::vector<double>> rates(sizes.size());
   for (int r = 0; r < rounds; ++r)
     for (std::size_t k = 0; k < sizes.size(); ++k) rates[k].push_back(rate(scenarios[k], steps[k]));
-  fmt::print("CPU: {}; one thread; medians of {} rounds\n", cpu_name(), rounds);
+  fmt::print("CPU: {}; one thread; medians of {} rounds\n", bench::cpu_name(), rounds);
   fmt::print("{:>10} {:>8} {:>16} {:>12} {:>14}\n", "particles", "steps", "M particle-st/s",
              "us per step", "rate / 115 k");
   std::vector<double> med;
