@@ -9,6 +9,7 @@
 #include "delam/common/error.hpp"
 #include "delam/common/output_path.hpp"
 #include "delam/compare/report.hpp"
+#include "delam/scenario/models.hpp"
 #include "options.hpp"
 
 namespace delam::cli {
@@ -31,8 +32,7 @@ void add_measure_options(CLI::App* cmd, MeasureArgs& a) {
                   "scenario TOML (required for raw dump/data files; overrides a run directory's)");
   cmd->add_option("--frame", a.frame, "dump / H5MD frame: 0 = first, -1 = last")
       ->check(integer_in(-1, kMaxStepCount, "(frame index)"));
-  cmd->add_option("--model", a.model,
-                  "model of a raw file: coarse, coarse-lammps, atomistic-A, atomistic-B, scalar")
+  cmd->add_option("--model", a.model, "model of a raw file: " + scenario::run_model_ids())
       ->default_str("guessed");
   cmd->add_option("--label", a.label,
                   "name of the run in reports: letters, digits, . _ + - (default: the run's name)");
@@ -88,17 +88,16 @@ std::vector<double> numbers(const std::string& what, const std::string& text, st
   return v;
 }
 
+/// The command line's measure options: the texts of --sheet-types, --pair and --line parsed,
+/// the rest as given (compare::measure_options checks the label and model).
 compare::MeasureOptions measure_options(const MeasureArgs& a) {
-  // Checked before any output directory or run is touched.
-  if (!a.label.empty()) compare::check_label("--label", a.label);
-  compare::check_model_name("", "--model", a.model);
-  compare::MeasureOptions o;
-  o.load.scenario = a.scenario;
-  o.load.frame = a.frame;
-  o.load.model = a.model;
-  o.load.label = a.label;
-  o.load.threads = a.threads;
-  o.load.allow_incomplete = a.allow_incomplete;
+  compare::MeasureRequest r;
+  r.scenario = a.scenario;
+  r.frame = a.frame;
+  r.model = a.model;
+  r.label = a.label;
+  r.threads = a.threads;
+  r.allow_incomplete = a.allow_incomplete;
   if (!a.sheet_types.empty()) {
     std::size_t start = 0;
     while (start <= a.sheet_types.size()) {
@@ -109,28 +108,26 @@ compare::MeasureOptions measure_options(const MeasureArgs& a) {
           item.find_first_not_of("0123456789") != std::string::npos)
         throw Error(
             fmt::format("--sheet-types = {}: \"{}\" is not an atom type", a.sheet_types, item));
-      o.load.sheet_types.push_back(std::stoi(item));
+      r.sheet_types.push_back(std::stoi(item));
       start = comma + 1;
     }
   }
-  o.grid_spacing_A = a.spacing;
-  o.wrinkles.threshold_A = a.threshold;
-  o.wrinkles.min_ridge_length_nm = a.min_ridge;
-  o.conformed.fixed_A = a.z_conformed;
+  r.grid_spacing = a.spacing;
+  r.threshold = a.threshold;
+  r.min_ridge_length = a.min_ridge;
+  r.z_conformed = a.z_conformed;
   if (!a.pair.empty()) {
     const auto v = numbers("--pair", a.pair, 2);
-    o.pair = std::pair<int, int>{static_cast<int>(v[0]), static_cast<int>(v[1])};
+    r.pair = std::pair<int, int>{static_cast<int>(v[0]), static_cast<int>(v[1])};
   }
-  int k = 1;
   for (const std::string& l : a.lines) {
     const auto v = numbers("--line", l, 4);
-    o.extra_lines.push_back(
-        compare::line_from_points_nm(fmt::format("line{}", k++), v[0], v[1], v[2], v[3]));
+    r.lines.push_back({v[0], v[1], v[2], v[3]});
   }
-  o.profile_step_A = a.profile_step;
-  o.plots = !a.no_plots;
-  o.quiet = a.quiet;
-  return o;
+  r.profile_step = a.profile_step;
+  r.plots = !a.no_plots;
+  r.quiet = a.quiet;
+  return compare::measure_options(r, "--");
 }
 
 }  // namespace

@@ -22,7 +22,8 @@ std::vector<std::string> split_models(const std::string& list) {
 
 void add_properties_commands(CLI::App& app) {
   struct Args {
-    std::string scenario, out, models = "coarse,coarse-lammps,A,B", target, from;
+    std::string scenario, out, target, from;
+    std::string models = fmt::format("{}", fmt::join(properties::known_models(), ","));
     std::string lmp = "lmp";
     bool no_plots = false, quiet = false;
   };
@@ -36,7 +37,8 @@ void add_properties_commands(CLI::App& app) {
   prop->add_option("-o,--output", args->out, "output directory (must not exist or be empty)")
       ->required();
   prop->add_option("--models", args->models,
-                   "comma-separated: coarse, coarse-lammps, A, B (default: all)");
+                   fmt::format("comma-separated: {} (default: all)",
+                               fmt::join(properties::known_models(), ", ")));
   prop->add_option("--lmp", args->lmp, "LAMMPS executable (default lmp)");
   prop->add_flag("--no-plots", args->no_plots, "skip the PNG figures");
   prop->add_flag("-q,--quiet", args->quiet, "no progress lines");

@@ -5,7 +5,8 @@ add_library(delam_scenario
   src/toml_reader.cpp
   src/lattice.cpp
   src/particle_field.cpp
-  src/identity.cpp)
+  src/identity.cpp
+  src/models.cpp)
 add_library(delam::scenario ALIAS delam_scenario)
 target_include_directories(delam_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(delam_scenario PUBLIC delam::common nlohmann_json::nlohmann_json PRIVATE tomlplusplus::tomlplusplus fmt::fmt)

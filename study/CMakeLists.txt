@@ -4,24 +4,16 @@
 find_package(OpenSSL REQUIRED)
 find_package(tomlplusplus CONFIG REQUIRED)
 
-set(DELAM_GIT_REVISION_CPP ${CMAKE_CURRENT_BINARY_DIR}/git_revision.cpp)
-add_custom_target(delam_study_git_revision
-  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${DELAM_GIT_REVISION_CPP}
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/git_revision.cmake
-  BYPRODUCTS ${DELAM_GIT_REVISION_CPP}
-  COMMENT "git revision for study provenance")
-
 add_library(delam_study
   src/study_file.cpp
   src/runner.cpp
+  src/model_steps.cpp
   src/manifest.cpp
   src/manifest_shape.cpp
   src/report.cpp
   src/slurm.cpp
   src/slurm_options.cpp
-  src/slurm_status.cpp
-  ${DELAM_GIT_REVISION_CPP})
-add_dependencies(delam_study delam_study_git_revision)
+  src/slurm_status.cpp)
 add_library(delam::study ALIAS delam_study)
 target_include_directories(delam_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(delam_study

@@ -99,6 +99,34 @@ MeasuredRun measure_run(const fs::path& run, const MeasureOptions& o, const Grid
   return r;
 }
 
+MeasureOptions measure_options(const MeasureRequest& r, std::string_view key_prefix) {
+  // Checked before any output directory or run is touched.
+  const std::string prefix(key_prefix);
+  if (!r.label.empty()) check_label(prefix + "label", r.label);
+  check_model_name("", prefix + "model", r.model);
+  MeasureOptions o;
+  o.load.scenario = r.scenario;
+  o.load.frame = r.frame;
+  o.load.model = r.model;
+  o.load.label = r.label;
+  o.load.threads = r.threads;
+  o.load.allow_incomplete = r.allow_incomplete;
+  o.load.sheet_types = r.sheet_types;
+  o.grid_spacing_A = r.grid_spacing;
+  o.wrinkles.threshold_A = r.threshold;
+  o.wrinkles.min_ridge_length_nm = r.min_ridge_length;
+  o.conformed.fixed_A = r.z_conformed;
+  o.pair = r.pair;
+  int k = 1;
+  for (const auto& l : r.lines)
+    o.extra_lines.push_back(
+        line_from_points_nm(fmt::format("line{}", k++), l[0], l[1], l[2], l[3]));
+  o.profile_step_A = r.profile_step;
+  o.plots = r.plots;
+  o.quiet = r.quiet;
+  return o;
+}
+
 // ---------------------------------------------------------------------------------------------
 // metrics.json
 

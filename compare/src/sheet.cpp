@@ -21,17 +21,15 @@
 #include "delam/io/lammps_dump.hpp"
 #include "delam/io/mapped_file.hpp"
 #include "delam/scenario/lattice.hpp"
+#include "delam/scenario/models.hpp"
 
 namespace delam::compare {
 namespace fs = std::filesystem;
 
 void check_model_name(const std::string& where, const std::string& key, const std::string& model) {
-  if (model.empty()) return;
-  for (const char* known : kKnownModels)
-    if (model == known) return;
+  if (model.empty() || scenario::model_by_run_id(model)) return;
   const std::string what =
-      fmt::format("{} = {}: unknown model (known: {})", key, model,
-                  fmt::join(std::begin(kKnownModels), std::end(kKnownModels), ", "));
+      fmt::format("{} = {}: unknown model (known: {})", key, model, scenario::run_model_ids());
   throw Error(where.empty() ? what : where + ": " + what);
 }
 
@@ -243,10 +241,19 @@ void select_sheet(Raw& r, const LoadOptions& opt, SheetState& s, const std::stri
   r.stress.swap(out.stress);
 }
 
+/// The sheet kind of a run: its model's registry entry, or (model unknown or empty: a raw file
+/// without one) the lattice whose size matches the number of atoms.
 SheetKind kind_of(const std::string& model, std::size_t atoms, const scenario::Scenario& s) {
-  if (model == "coarse" || model == "coarse-lammps") return SheetKind::coarse;
-  if (model == "scalar") return SheetKind::scalar;
-  if (model.rfind("atomistic", 0) == 0) return SheetKind::atomistic;
+  if (const scenario::ModelInfo* m = scenario::model_by_run_id(model)) switch (m->sheet) {
+      case scenario::ModelSheet::coarse:
+        return SheetKind::coarse;
+      case scenario::ModelSheet::scalar:
+        return SheetKind::scalar;
+      case scenario::ModelSheet::atomistic:
+        return SheetKind::atomistic;
+      case scenario::ModelSheet::none:
+        break;
+    }
   if (atoms == static_cast<std::size_t>(scenario::coarse_lattice(s).count()))
     return SheetKind::coarse;
   if (atoms == static_cast<std::size_t>(scenario::scalar_lattice(s).count()))
@@ -593,6 +600,8 @@ LoadedRun load_run(const fs::path& run, const LoadOptions& opt) {
   out.scenario = dir ? std::move(dir->scenario) : scenario_of_file(file, raw, opt);
   if (model.empty()) model = raw.model;
   check_model_name(file.string(), "model", raw.model);
+  // An alias ("A") is recorded as its run.json id ("atomistic-A"): one model, one name.
+  if (const scenario::ModelInfo* m = scenario::model_by_run_id(model)) model = m->run_id;
   const scenario::Scenario& s = out.scenario;
   const scenario::SheetLattice lat = scenario::coarse_lattice(s);
 

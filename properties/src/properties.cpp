@@ -14,6 +14,7 @@
 #include "delam/common/version.hpp"
 #include "delam/properties/reference_values.hpp"
 #include "delam/scenario/identity.hpp"
+#include "delam/scenario/models.hpp"
 
 namespace delam::properties {
 namespace fs = std::filesystem;
@@ -198,7 +199,12 @@ double particle_radius(const scenario::Scenario& s) {
 }  // namespace
 
 const std::vector<std::string>& known_models() {
-  static const std::vector<std::string> names{"coarse", "coarse-lammps", "A", "B"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v;
+    for (const scenario::ModelInfo& m : scenario::models())
+      if (m.in_properties) v.emplace_back(m.study_name);
+    return v;
+  }();
   return names;
 }
 
@@ -504,14 +510,16 @@ void make_plots(const fs::path& json_file, const fs::path& dir) {
 void run_properties(const scenario::Scenario& s, const fs::path& dir,
                     const PropertiesOptions& options, std::ostream& out) {
   // An empty list ("", ",,,") would write a table of no model: a result of nothing.
+  const std::string known = fmt::format("{}", fmt::join(known_models(), ", "));
   if (options.models.empty())
-    throw Error("--models: no model named (give one or more of coarse, coarse-lammps, A, B)");
+    throw Error(fmt::format("--models: no model named (give one or more of {})", known));
   for (const auto& m : options.models)
     if (std::find(known_models().begin(), known_models().end(), m) == known_models().end())
-      throw Error(
-          fmt::format("--models: unknown model '{}' (known: coarse, coarse-lammps, A, B)", m));
-  const bool atomistic = std::any_of(options.models.begin(), options.models.end(),
-                                     [](const std::string& m) { return m == "A" || m == "B"; });
+      throw Error(fmt::format("--models: unknown model '{}' (known: {})", m, known));
+  const bool atomistic =
+      std::any_of(options.models.begin(), options.models.end(), [](const std::string& m) {
+        return scenario::model_by_study_name(m)->sheet == scenario::ModelSheet::atomistic;
+      });
   if (atomistic && s.sheet.layers != 1)
     throw InputError(s.source.string(), 0, "sheet.layers", std::to_string(s.sheet.layers),
                      "models A and B are monolayer graphene (use --models coarse,coarse-lammps)");

@@ -109,48 +109,21 @@ std::string coarse_run(const scenario::Scenario& s, const std::string& out,
   return report.str();
 }
 
-struct MeasureArgs {
-  std::string scenario, model, label;
-  std::int64_t frame = -1;
-  double grid_spacing = 5.0, threshold = 2.0, min_ridge_length = 2.0, profile_step = 0;
-  std::optional<double> z_conformed;
-  std::optional<std::pair<int, int>> pair;
-  std::vector<std::array<double, 4>> lines;
-  std::vector<int> sheet_types;
-  int threads = 1;
-  bool plots = true, allow_incomplete = false;
-};
+/// Python's measure options: the compare library's typed request (the CLI's too).
+using MeasureArgs = compare::MeasureRequest;
 
-/// The CLI's measure options (cli/compare_commands.cpp measure_options), from typed values.
+/// compare::measure_options (label and model checked there), then the range checks the CLI's
+/// validators make; always quiet.
 compare::MeasureOptions measure_options(const MeasureArgs& a) {
-  if (!a.label.empty()) compare::check_label("label", a.label);
-  compare::check_model_name("", "model", a.model);
+  MeasureArgs quiet = a;
+  quiet.quiet = true;
+  const compare::MeasureOptions o = compare::measure_options(quiet, "");
   auto positive = [](const char* key, double v) {
     if (!(v > 0) || !std::isfinite(v)) throw Error(fmt::format("{} = {}: must be > 0", key, v));
   };
   positive("grid_spacing", a.grid_spacing);
   positive("threshold", a.threshold);
   if (a.profile_step != 0) positive("profile_step", a.profile_step);
-  compare::MeasureOptions o;
-  o.load.scenario = a.scenario;
-  o.load.frame = a.frame;
-  o.load.model = a.model;
-  o.load.label = a.label;
-  o.load.threads = a.threads;
-  o.load.allow_incomplete = a.allow_incomplete;
-  o.load.sheet_types = a.sheet_types;
-  o.grid_spacing_A = a.grid_spacing;
-  o.wrinkles.threshold_A = a.threshold;
-  o.wrinkles.min_ridge_length_nm = a.min_ridge_length;
-  o.conformed.fixed_A = a.z_conformed;
-  o.pair = a.pair;
-  int k = 1;
-  for (const auto& l : a.lines)
-    o.extra_lines.push_back(
-        compare::line_from_points_nm(fmt::format("line{}", k++), l[0], l[1], l[2], l[3]));
-  o.profile_step_A = a.profile_step;
-  o.plots = a.plots;
-  o.quiet = true;
   return o;
 }
 

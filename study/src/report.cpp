@@ -17,6 +17,7 @@
 #include "delam/common/version.hpp"
 #include "delam/compare/metric_table.hpp"
 #include "delam/properties/reference_values.hpp"
+#include "delam/scenario/models.hpp"
 #include "delam/study/manifest.hpp"
 #include "delam/study/runner.hpp"
 
@@ -202,8 +203,8 @@ std::string properties_section(const json& m, const fs::path& dir,
     }
     const json& ms = (*props)["models"];
     std::vector<std::string> order;
-    for (const char* k : {"coarse", "coarse-lammps", "A", "B"})
-      if (ms.contains(k)) order.push_back(k);
+    for (const scenario::ModelInfo& k : scenario::models())
+      if (k.in_properties && ms.contains(k.study_name)) order.emplace_back(k.study_name);
     h += "<table><tr><th>property</th>";
     for (const std::string& k : order) h += fmt::format("<th>{}</th>", esc(k));
     h += "</tr>\n";

@@ -28,7 +28,10 @@
 #include "delam/common/progress.hpp"
 #include "delam/common/run_manifest.hpp"
 #include "delam/common/version.hpp"
+#include "delam/scenario/models.hpp"
+#include "delam/scenario/scenario.hpp"
 #include "delam/study/manifest.hpp"
+#include "model_steps.hpp"
 
 namespace delam::study {
 namespace fs = std::filesystem;
@@ -137,26 +140,32 @@ std::string lammps_version(const std::string& lmp) {
   return version.empty() ? "unknown" : version;
 }
 
-struct Step {
-  std::string id;    ///< "A-open/coarse/run", "compare/<id>"
-  std::string kind;  ///< run, export, lammps, generate, measure, compare
-  std::string case_name, model, comparison;
-  std::vector<std::string> argv;
-  fs::path cwd;
-  fs::path output;  ///< the directory the step creates (relative to the study dir)
-  fs::path log;     ///< relative to the study dir
-  int cores = 1;
-  std::vector<std::size_t> deps;
-  std::vector<fs::path> hashed;  ///< files whose sha256 goes into the manifest (relative to output)
-  std::string scenario_sha256;
-};
-
 std::string rel(const fs::path& p) { return p.generic_string(); }
 
 struct Plan {
   std::vector<Step> steps;
   std::map<std::string, std::size_t> last_run_step;  ///< "case/model" -> its final run step
 };
+
+/// Seconds a step other than a model's run is expected to take before one of its kind has
+/// finished: measured on tour.toml (smoke two particles, 12 x 12 nm) on the 2-core VM of
+/// 2026-12-25 under load: export 0.5 s, generate (model B smoke) 0.7 s, measure 9.9 s, compare
+/// 13.7 s. 0 (properties): no estimate.
+double aux_step_estimate_s(const std::string& kind) {
+  if (kind == "export" || kind == "generate") return 1;
+  if (kind == "measure") return 10;
+  if (kind == "compare") return 14;
+  return 0;
+}
+
+/// scenario::model_seconds_estimate of `model` on the scenario text of its case; 0 when the
+/// model has none.
+double run_estimate_s(const scenario::ModelInfo& model, const std::string& scenario_text,
+                      int cores) {
+  if (model.cost == scenario::CostBasis::none) return 0;
+  const scenario::Scenario s = scenario::parse_scenario(scenario_text, "study case");
+  return scenario::model_seconds_estimate(model, s, cores);
+}
 
 Plan make_plan(const Study& st, const RunOptions& o) {
   Plan plan;
@@ -168,7 +177,7 @@ Plan make_plan(const Study& st, const RunOptions& o) {
   for (const Case& c : st.cases) {
     const fs::path cdir = fs::path("cases") / c.name;
     for (const std::string& m : c.models) {
-      const ModelInfo& info = *find_model(m);
+      const scenario::ModelInfo& info = *scenario::model_by_study_name(m);
       const std::string scen_name =
           c.model_scenarios.at(m) == c.scenario_text ? "scenario.toml" : "scenario-" + m + ".toml";
       const std::string scen = rel(cdir / scen_name);
@@ -184,74 +193,19 @@ Plan make_plan(const Study& st, const RunOptions& o) {
         s.scenario_sha256 = sha;
         return s;
       };
+      const StepContext x{st, c, o, delam, scen, cdir, run_dir, step};
+      std::vector<Step> steps = study_model(m).steps(x);
+      if (steps.empty()) continue;
       std::size_t last = 0;
-      if (m == "properties") {
-        // Once per distinct material: the first case with this material key runs it, the
-        // others share its table (the report lists them).
-        if (!c.properties_run_by.empty()) continue;
-        Step p = step("properties");
-        p.argv = {delam,
-                  "properties",
-                  scen,
-                  "-o",
-                  rel(cdir / "properties"),
-                  "--models",
-                  fmt::format("{}", fmt::join(c.properties_models, ",")),
-                  "--lmp",
-                  o.lmp,
-                  "-q"};
-        p.output = cdir / "properties";
-        add(p);
-        continue;
+      for (std::size_t k = 0; k < steps.size(); ++k) {
+        if (k > 0) steps[k].deps = {last};
+        steps[k].estimate_s = aux_step_estimate_s(steps[k].kind);
+        last = add(std::move(steps[k]));
       }
-      if (m == "scalar") {
-        Step s = step("run");
-        s.argv = {delam, "scalar", "run", scen, "-o", rel(run_dir), "-q"};
-        s.output = run_dir;
-        last = add(s);
-      } else if (m == "coarse") {
-        Step s = step("run");
-        s.argv = {delam,          "coarse",
-                  "run",          scen,
-                  "-o",           rel(run_dir),
-                  "--integrator", st.run.coarse_integrator,
-                  "--threads",    std::to_string(o.threads)};
-        s.output = run_dir;
-        s.cores = o.threads;
-        last = add(s);
-      } else if (m == "coarse-lammps") {
-        Step e = step("export");
-        e.argv = {delam, "coarse", "export-lammps", scen, "-o", rel(run_dir)};
-        e.output = run_dir;
-        const std::size_t ie = add(e);
-        Step l = step("lammps");
-        if (o.np > 1) l.argv = {o.mpirun, "-np", std::to_string(o.np)};
-        for (const std::string& a :
-             {o.lmp, std::string("-in"), std::string("in.coarse.lmp"), std::string("-log"),
-              std::string("log.lammps"), std::string("-nocite")})
-          l.argv.push_back(a);
-        l.cwd = run_dir;
-        l.output = run_dir / "final.dump";
-        l.cores = o.np;
-        l.deps = {ie};
-        last = add(l);
-      } else if (!info.atomistic_model.empty()) {
-        Step g = step("generate");
-        g.argv = {delam, "atomistic", "generate", scen, "-o", rel(run_dir)};
-        g.output = run_dir;
-        const std::size_t ig = add(g);
-        Step r = step("run");
-        r.argv = {delam,   "atomistic", "run",      rel(run_dir), "--np", std::to_string(o.np),
-                  "--lmp", o.lmp,       "--mpirun", o.mpirun};
-        r.output = run_dir / "final.dump";
-        r.cores = o.np;
-        r.deps = {ig};
-        r.hashed = {"CH.airebo"};
-        if (info.atomistic_model == "B") r.hashed.push_back("SiC_CSi.tersoff");
-        last = add(r);
-      } else {
-        throw Error(fmt::format("model {}: the study runner has no steps for it", m));
-      }
+      // The model's run: its cost from the case (registry), until one has been measured.
+      plan.steps[last].estimate_s =
+          run_estimate_s(info, c.model_scenarios.at(m), plan.steps[last].cores);
+      if (info.run_id.empty()) continue;  // a property table: neither measured nor compared
       plan.last_run_step[c.name + "/" + m] = last;
       Step ms = step("measure");
       ms.argv = {delam, "measure", rel(run_dir), "-o", rel(cdir / ("measure-" + m)), "-q"};
@@ -265,6 +219,7 @@ Plan make_plan(const Study& st, const RunOptions& o) {
           ms.argv.push_back(a);
       ms.output = cdir / ("measure-" + m);
       ms.deps = {last};
+      ms.estimate_s = aux_step_estimate_s(ms.kind);
       add(ms);
     }
   }
@@ -275,6 +230,7 @@ Plan make_plan(const Study& st, const RunOptions& o) {
     s.comparison = cmp.id;
     s.output = fs::path("comparisons") / cmp.id;
     s.log = fs::path("comparisons") / "logs" / (cmp.id + ".log");
+    s.estimate_s = aux_step_estimate_s(s.kind);
     const fs::path ref = fs::path("cases") / cmp.reference.case_name / cmp.reference.model;
     const fs::path oth = fs::path("cases") / cmp.other.case_name / cmp.other.model;
     s.argv = {delam, "compare", rel(ref), rel(oth), "-o", rel(s.output), "-q"};
@@ -466,7 +422,8 @@ bool finished_on_disk(const Step& s, const fs::path& dir) {
     while (std::getline(log, line)) total = total || line.rfind("Total wall time", 0) == 0;
     return total;
   }
-  if (s.kind == "run" && find_model(s.model) && !find_model(s.model)->atomistic_model.empty()) {
+  const scenario::ModelInfo* model = scenario::model_by_study_name(s.model);
+  if (s.kind == "run" && model && model->sheet == scenario::ModelSheet::atomistic) {
     try {
       return read_run_manifest(dir / s.output.parent_path()).status == "complete";
     } catch (const Error&) {
@@ -521,9 +478,11 @@ std::string check_lammps(const Study& st, const RunOptions& o) {
   bool lammps_needed = false;
   for (const Case& c : st.cases) {
     for (const std::string& m : c.models)
-      lammps_needed = lammps_needed || find_model(m)->uses_lammps;
+      lammps_needed = lammps_needed || scenario::model_by_study_name(m)->uses_lammps;
+    // `delam properties` runs LAMMPS for the models it measures in LAMMPS.
     for (const std::string& m : c.properties_models)
-      lammps_needed = lammps_needed || (c.properties_run_by.empty() && m != "coarse");
+      lammps_needed = lammps_needed || (c.properties_run_by.empty() &&
+                                        scenario::model_by_study_name(m)->uses_lammps);
   }
   if (!lammps_needed) return "not used";
   if (!find_executable(o.lmp))
@@ -728,8 +687,8 @@ StepOutcome execute_step(const Step& s, const fs::path& dir, const std::string& 
     std::vector<std::string> argv = s.argv;
     const fs::path staging = dir / (s.output.string() + ".partial");
     if (fs::exists(staging)) {
-      const bool resumable =
-          argv.size() > 2 && (argv[1] == "coarse" || argv[1] == "scalar") && argv[2] == "run";
+      const scenario::ModelInfo* model = scenario::model_by_study_name(s.model);
+      const bool resumable = s.kind == "run" && model && model->resumes;
       if (resumable && fs::exists(staging / "scenario.toml")) {
         argv.push_back("--resume");
         log << "# continuing the interrupted run in " << rel(staging) << " (--resume)\n";
@@ -867,8 +826,10 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
     }
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     // ETA: every step still to run is expected to take the mean wall time of the finished steps
-    // of its model and kind ("A/run", "coarse/measure", ...), and the steps so far ran this many
-    // at a time on average.
+    // of its model and kind ("A/run", "coarse/measure", ...), or, before one has finished, its
+    // estimate (Step::estimate_s: the registry's cost of the model's run from the case, a
+    // measured constant for the other kinds); the steps so far ran this many at a time on
+    // average (one before any has finished).
     std::string eta = "ETA unknown";
     // "A/run", "coarse/measure"; comparisons belong to no model: "compare".
     const auto kind_of = [&](std::size_t i) {
@@ -877,7 +838,6 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
     };
     std::map<std::string, std::pair<double, int>> by_kind;
     double all = 0, busy = 0;
-    int finished_steps = 0;
     for (std::size_t i = 0; i < n; ++i) {
       const json& e = entry(m, plan.steps[i]);
       if (selected[i] && (state[i] == "complete" || state[i] == "failed") &&
@@ -886,30 +846,39 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
         k.first += e["wall_s"].get<double>();
         ++k.second;
         all += e["wall_s"].get<double>();
-        ++finished_steps;
       }
     }
-    // A step whose kind has no finished sample has no estimate: the mean of other kinds (a
-    // 2 s measure for a 40 min LAMMPS run) would give a confident, wrong ETA.
-    std::string unsampled;
-    for (std::size_t i = 0; i < n && unsampled.empty(); ++i)
-      if (selected[i] && (state[i] == "pending" || state[i] == "running") &&
-          !by_kind.count(kind_of(i)))
+    // A step whose kind has neither a finished sample nor an estimate (properties) has no ETA:
+    // the mean of other kinds (a 2 s measure for a 40 min LAMMPS run) would give a confident,
+    // wrong one.
+    std::string unsampled, estimated;
+    double work = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!selected[i] || (state[i] != "pending" && state[i] != "running")) continue;
+      double mean = 0;
+      if (auto k = by_kind.find(kind_of(i)); k != by_kind.end()) {
+        mean = k->second.first / k->second.second;
+      } else if (plan.steps[i].estimate_s > 0) {
+        mean = plan.steps[i].estimate_s;
+        if (estimated.empty()) estimated = kind_of(i);
+      } else if (unsampled.empty()) {
         unsampled = kind_of(i);
+      }
+      work += state[i] == "running" ? mean / 2 : mean;
+    }
     if (!unsampled.empty() && finished_now < to_run) {
       eta = fmt::format("ETA unknown until a {} step has finished", unsampled);
-    } else if (finished_steps > 0 && finished_now < to_run) {
-      double work = 0;
-      for (std::size_t i = 0; i < n; ++i) {
-        if (!selected[i] || (state[i] != "pending" && state[i] != "running")) continue;
-        const auto& k = by_kind.at(kind_of(i));
-        const double mean = k.first / k.second;
-        work += state[i] == "running" ? mean / 2 : mean;
-      }
-      busy = std::clamp(all / std::max(el, 1e-9), 1.0, static_cast<double>(std::max(1, o.jobs)));
+    } else if (finished_now < to_run) {
+      busy = all > 0 ? std::clamp(all / std::max(el, 1e-9), 1.0,
+                                  static_cast<double>(std::max(1, o.jobs)))
+                     : 1.0;
       const double left = work / busy;
       eta = eta_text(left);  // the same "ETA hh:mm:ss (in ...)" as every other progress line
-      if (eta.empty()) eta = "ETA unknown";
+      if (eta.empty())
+        eta = "ETA unknown";
+      else if (!estimated.empty())
+        // From step caps and an idle core's rate until the model's first step has been timed.
+        eta += fmt::format(", estimated until a {} step has finished", estimated);
     } else if (finished_now == to_run) {
       eta = "finished";
     }
@@ -1037,6 +1006,14 @@ RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt
       }
       if (started) continue;
       if (running == 0 && !pending_left) break;
+      if (g_ended_by != 0) {
+        // Ended by a signal with steps still running: wait (the lock released) for their
+        // workers to record them. Without this the loop spun holding `mu` and a worker whose
+        // child took over a second to end (a coarse run writing its checkpoint) could never
+        // record it: the study never wrote its manifest nor exited.
+        cv.wait_for(lock, std::chrono::milliseconds(200));
+        continue;
+      }
       // A progress line at least every 30 s, also while long steps run; a signal is seen
       // within a second.
       const auto wait_start = std::chrono::steady_clock::now();

@@ -7,6 +7,7 @@
 
 #include "delam/common/atomic_output.hpp"
 #include "delam/common/error.hpp"
+#include "delam/scenario/models.hpp"
 #include "delam/study/runner.hpp"
 
 namespace delam::study {
@@ -77,19 +78,23 @@ int emit_slurm(const Study& st, const fs::path& study_file, const fs::path& dir,
   StagedDirectory staged(dir, ExistingOutput::refuse);
   const fs::path tmp = staged.path();
 
-  bool lammps = false, coarse = false;
+  // A task gets --np MPI ranks when a model of the study runs under MPI and --threads cores per
+  // task when one runs on threads (the registry's uses_mpi / uses_threads).
+  bool mpi = false, threads = false;
   for (const Case& c : st.cases)
     for (const std::string& m : c.models) {
-      lammps = lammps || find_model(m)->uses_lammps;
-      coarse = coarse || m == "coarse";
+      mpi = mpi || scenario::model_by_study_name(m)->uses_mpi;
+      threads = threads || scenario::model_by_study_name(m)->uses_threads;
     }
-  const int ntasks = lammps ? o.np : 1;
-  const int cpus = coarse ? o.threads : 1;
+  const int ntasks = mpi ? o.np : 1;
+  const int cpus = threads ? o.threads : 1;
   const std::size_t n = st.cases.size();
 
   std::string cases, times;
-  for (const Case& c : st.cases) cases += " " + sh(c.name);
-  for (const std::string& t : case_times(st, o)) times += " " + sh(t);
+  // Appended in two steps: `" " + sh(...)` makes GCC 12 warn -Wrestrict (a false positive,
+  // GCC PR 105329) wherever it inlines that concatenation.
+  for (const Case& c : st.cases) (cases += ' ') += sh(c.name);
+  for (const std::string& t : case_times(st, o)) (times += ' ') += sh(t);
   const std::string common =
       fmt::format("delam={}\nstudy={}\nout={}\nlmp={}\nmpirun={}\n", sh(o.delam.string()),
                   sh(file.string()), sh(study_dir.string()), sh(o.lmp), sh(o.mpirun));

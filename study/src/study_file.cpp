@@ -13,6 +13,7 @@
 #include "delam/common/error.hpp"
 #include "delam/common/input_file.hpp"
 #include "delam/compare/scores.hpp"
+#include "delam/scenario/models.hpp"
 #include "delam/scenario/scenario.hpp"
 #include "delam/scenario/toml_reader.hpp"
 #include "delam/study/study.hpp"
@@ -20,30 +21,6 @@
 namespace delam::study {
 namespace fs = std::filesystem;
 using scenario::TomlTable;
-
-const std::vector<ModelInfo>& known_models() {
-  // The extension point for new models: add a row here and its steps in the runner.
-  static const std::vector<ModelInfo> models = {
-      {"coarse", "coarse", false, "", "the native CG model (delam coarse run)"},
-      {"coarse-lammps", "coarse-lammps", true, "",
-       "the CG model as a LAMMPS deck (delam coarse export-lammps + lmp)"},
-      {"A", "atomistic-A", true, "A", "AIREBO graphene on an LJ wall (delam atomistic, model A)"},
-      {"B", "atomistic-B", true, "B",
-       "AIREBO graphene on frozen Tersoff Si (delam atomistic, model B)"},
-      {"scalar", "scalar", false, "", "the scalar height-field model (delam scalar run)"},
-      {"properties", "", false, "",
-       "material properties (delam properties: E2D, Poisson, kappa, adhesion, derived lengths), "
-       "once per distinct material",
-       false},
-  };
-  return models;
-}
-
-const ModelInfo* find_model(const std::string& name) {
-  for (const ModelInfo& m : known_models())
-    if (m.name == name) return &m;
-  return nullptr;
-}
 
 const Case* Study::find_case(const std::string& n) const {
   for (const Case& c : cases)
@@ -53,11 +30,7 @@ const Case* Study::find_case(const std::string& n) const {
 
 namespace {
 
-std::string model_list() {
-  std::string s;
-  for (const ModelInfo& m : known_models()) s += (s.empty() ? "" : ", ") + m.name;
-  return s;
-}
+std::string model_list() { return scenario::study_model_names(); }
 
 /// A TOML value as TOML text (strings quoted), one line.
 std::string toml_text(const toml::node& n) {
@@ -333,7 +306,8 @@ fs::path resolve(const fs::path& dir, const std::string& p) {
 
 /// The models `delam properties` can measure.
 bool is_properties_model(const std::string& m) {
-  return m == "coarse" || m == "coarse-lammps" || m == "A" || m == "B";
+  const scenario::ModelInfo* info = scenario::model_by_study_name(m);
+  return info && info->in_properties;
 }
 
 /// The scenario inputs the properties of `models` depend on, as TOML text: layers, [coarse] and
@@ -359,8 +333,10 @@ std::string material_key(const toml::table& t, const std::vector<std::string>& m
     if (auto f = t.get_as<toml::table>("particle_field"))
       if (auto d = f->get("diameter_nm")) diameter = d->value<double>().value_or(0.0);
   k.insert("particle_diameter_nm", diameter);
-  const bool atomistic = std::find(models.begin(), models.end(), "A") != models.end() ||
-                         std::find(models.begin(), models.end(), "B") != models.end();
+  const bool atomistic = std::any_of(models.begin(), models.end(), [](const std::string& m) {
+    const scenario::ModelInfo* info = scenario::model_by_study_name(m);
+    return info && info->sheet == scenario::ModelSheet::atomistic;
+  });
   if (atomistic)
     if (auto a = t.get_as<toml::table>("atomistic")) {
       toml::table at = *a;
@@ -422,7 +398,7 @@ void read_group(TomlTable& g, const toml::table& raw, const std::string& group_n
     for (const toml::node& e : *arr) {
       auto s = e.as_string();
       if (!s) g.fail("models", "expected an array of model names (strings)");
-      if (!find_model(s->get()))
+      if (!scenario::model_by_study_name(s->get()))
         g.fail("models", fmt::format("unknown model \"{}\" (known: {})", s->get(), model_list()));
       for (const std::string& x : models)
         if (x == s->get()) g.fail("models", fmt::format("model \"{}\" listed twice", x));
@@ -575,18 +551,18 @@ void read_group(TomlTable& g, const toml::table& raw, const std::string& group_n
         }
     }
     for (const std::string& m : models) {
-      const ModelInfo* info = find_model(m);
-      if (!info->atomistic_model.empty() && atomistic_model_of(t) != info->atomistic_model) {
+      const scenario::ModelInfo* info = scenario::model_by_study_name(m);
+      if (!info->atomistic_letter.empty() && atomistic_model_of(t) != info->atomistic_letter) {
         toml::table v = t;
         toml::table* a = v.get_as<toml::table>("atomistic");
         if (!a) {
           v.insert("atomistic", toml::table{});
           a = v.get_as<toml::table>("atomistic");
         }
-        a->insert_or_assign("model", info->atomistic_model);
+        a->insert_or_assign("model", std::string(info->atomistic_letter));
         const std::string text =
             serialize(v, header + fmt::format("# model {}: atomistic.model = \"{}\"\n", m,
-                                              info->atomistic_model));
+                                              info->atomistic_letter));
         try {
           (void)scenario::parse_scenario(text, fmt::format("case {} model {}", c.name, m));
         } catch (const InputError& e) {
@@ -646,9 +622,9 @@ void read_comparison(TomlTable& t, const toml::table& raw, const fs::path& dir,
   auto model_named = [&](const std::string& key, const toml::node& n) {
     auto s = n.as_string();
     if (!s) t.fail(key, "expected a model name");
-    if (!find_model(s->get()))
+    if (!scenario::model_by_study_name(s->get()))
       t.fail(key, fmt::format("unknown model \"{}\" (known: {})", s->get(), model_list()));
-    if (!find_model(s->get())->has_run)
+    if (!!scenario::model_by_study_name(s->get())->run_id.empty())
       t.fail(key, fmt::format("model \"{}\" writes a property table, not a run: there is nothing "
                               "to compare",
                               s->get()));

@@ -121,6 +121,16 @@ TEST(RunDirectory, UnknownModelsAreRefusedWithTheKnownOnes) {
   EXPECT_EQ(compare::load_run(run, o).sheet.model, "coarse");
 }
 
+TEST(RunDirectory, ModelNamesAreTheRegistrysRunIdsAndAliases) {
+  // The study name of an atomistic model ("A") is read as its run.json id (registry alias).
+  for (const char* ok :
+       {"coarse", "coarse-lammps", "atomistic-A", "A", "atomistic-B", "B", "scalar", ""})
+    EXPECT_NO_THROW(compare::check_model_name("", "--model", ok)) << ok;
+  EXPECT_EQ(error_of([] { compare::check_model_name("f.json", "model", "properties"); }),
+            "f.json: model = properties: unknown model (known: coarse, coarse-lammps, "
+            "atomistic-A, atomistic-B, scalar)");
+}
+
 TEST(RunDirectory, RunningOrFailedRunsAreRefusedUnlessAskedAndThenSaySo) {
   TempDir dir("delam-hard");
   RunManifest m;

@@ -234,6 +234,13 @@ TEST(Calibrate, RoundTripMatchesTheTargetsE2DKappaAndWork) {
   EXPECT_NEAR(sigma * std::pow(2.0, 1.0 / 6), h0, 1e-9);
   EXPECT_EQ(rc, s.atomistic.lj.cutoff);
   EXPECT_NEAR(c.work, work, 0.01 * work);  // its own check includes the harmonic substrate wall
+  // the approach stage: model A's press_force per C atom x the C atoms one CG particle stands for
+  // (0.001 eV/A x 8.543 for the paper's monolayer at a = 5 A)
+  const double push = *(*co)["approach_force"].value<double>();
+  EXPECT_DOUBLE_EQ(push, s.atomistic.protocol.press_force * scenario::lj_carbons_per_particle(s));
+  EXPECT_NEAR(push, 0.008543, 1e-6);
+  // the written file is a scenario the reader accepts, with the stage in it
+  EXPECT_DOUBLE_EQ(scenario::read_scenario(dir / "cal.toml").coarse.approach_force, push);
   EXPECT_NE(log.str().find("Poisson"), std::string::npos);
   // never overwrites
   EXPECT_THROW(calibrate(s, "A", dir / "cal.toml", dir / "properties.json", o, log), Error);

@@ -193,19 +193,39 @@ TEST_F(StudySmoke, KilledStudyResumesWithoutRerunningFinishedSteps) {
             delam::study::without_timings(manifest(dir())).dump(1));
 }
 
-// A scalar step killed together with its study continues from its checkpoint on --resume (the
-// runner passes --resume to `delam scalar run` when the step's .partial holds its scenario) and
-// ends in the result of an uninterrupted run.
-TEST(StudyScalarResume, AKilledScalarStepContinuesFromItsCheckpoint) {
-  delam::test::TempDir tmp("delam-study-scalar-resume");
+// A study of one scalar run of inputs/scalar-smoke.toml, written to dir/s.toml; returns the
+// scalar scenario's path.
+std::string write_scalar_only_study(const fs::path& dir) {
   const std::string scenario =
       (fs::path(DELAM_SOURCE_DIR) / "inputs" / "scalar-smoke.toml").string();
-  delam::test::write_text(tmp / "s.toml",
+  delam::test::write_text(dir / "s.toml",
                           "schema = 1\nname = \"scalar-only\"\n"
                           "description = \"one scalar run\"\nsize = \"smoke\"\n"
                           "cluster_sized = false\nmodels = [\"scalar\"]\n"
                           "scenario = \"" +
                               scenario + "\"\n");
+  return scenario;
+}
+
+// The pid of the first case's running step as the raw manifest of a running study records it,
+// or 0 (not written yet, or no step running).
+int running_step_pid(const fs::path& study_dir) {
+  try {
+    if (!fs::exists(study_dir / "manifest.json")) return 0;
+    const json m = json::parse(read_text(study_dir / "manifest.json"));
+    for (const json& st : m["cases"][0]["steps"])
+      if (st["status"] == "running" && st.contains("pid")) return st["pid"];
+  } catch (const std::exception&) {  // being written
+  }
+  return 0;
+}
+
+// A scalar step killed together with its study continues from its checkpoint on --resume (the
+// runner passes --resume to `delam scalar run` when the step's .partial holds its scenario) and
+// ends in the result of an uninterrupted run.
+TEST(StudyScalarResume, AKilledScalarStepContinuesFromItsCheckpoint) {
+  delam::test::TempDir tmp("delam-study-scalar-resume");
+  const std::string scenario = write_scalar_only_study(tmp.path());
   const fs::path d = tmp / "out";
   const pid_t study = delam::test::spawn_quietly(
       {DELAM_BINARY, "study", "run", (tmp / "s.toml").string(), "-o", d.string(), "--jobs", "1"});
@@ -215,11 +235,7 @@ TEST(StudyScalarResume, AKilledScalarStepContinuesFromItsCheckpoint) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
     try {
       if (fs::exists(checkpoint)) done = json::parse(read_text(checkpoint))["iterations"];
-      // The raw file: the step of a running study carries its pid.
-      if (!fs::exists(d / "manifest.json")) continue;
-      const json m = json::parse(read_text(d / "manifest.json"));
-      for (const json& st : m["cases"][0]["steps"])
-        if (st["status"] == "running" && st.contains("pid")) step_pid = st["pid"];
+      if (step_pid == 0) step_pid = running_step_pid(d);
     } catch (const std::exception&) {  // not written yet
     }
   }
@@ -293,3 +309,41 @@ TEST_F(StudySmoke, EmitSlurmWritesAnArrayOfOneTaskPerCaseAndADependentCollect) {
 }
 
 }  // namespace
+
+// SIGTERM to a study whose running step takes more than a second to end (here: the step is
+// stopped, so it cannot end before SIGCONT) must still end the study with its manifest written.
+// Found on 2026-12-25: the scheduling loop, seeing the signal, stopped waiting on its condition
+// variable and spun holding the lock the step's worker needs to record the step, so a coarse run
+// that took a while to write its checkpoint kept the study alive (100 % CPU) until SIGKILL.
+TEST(StudySignal, SigtermWhileAStepIsStillEndingWritesTheManifestAndExits) {
+  delam::test::TempDir tmp("delam-study-sigterm");
+  write_scalar_only_study(tmp.path());
+  const fs::path d = tmp / "out";
+  const pid_t study = delam::test::spawn_quietly(
+      {DELAM_BINARY, "study", "run", (tmp / "s.toml").string(), "-o", d.string(), "--jobs", "1"});
+  int step_pid = 0;
+  for (int i = 0; i < 2400 && step_pid == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    step_pid = running_step_pid(d);
+  }
+  ASSERT_GT(step_pid, 0);
+  ::kill(-step_pid, SIGSTOP);  // the step cannot act on the study's SIGTERM until SIGCONT
+  ::kill(study, SIGTERM);
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));  // past the 1 s wait
+  ::kill(-step_pid, SIGCONT);
+  int status = 0;
+  pid_t ended = 0;
+  for (int i = 0; i < 300 && ended == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    ended = ::waitpid(study, &status, WNOHANG);
+  }
+  if (ended == 0) {  // stop what the test started
+    ::kill(study, SIGKILL);
+    ::kill(-step_pid, SIGKILL);
+    ::waitpid(study, &status, 0);
+  }
+  ASSERT_EQ(ended, study) << "the study did not exit within 30 s of the step's end";
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM);
+  const json m = json::parse(read_text(d / "manifest.json"));
+  EXPECT_NE(m["cases"][0]["steps"][0]["status"], "running") << m["cases"][0]["steps"][0].dump();
+}

@@ -4,7 +4,7 @@
 namespace delam {
 /// The delam version ("major.minor.patch"), written into every file delam produces.
 std::string_view version();
-/// The git revision the build was configured from (`git describe --always --dirty`, at cmake
-/// time), or "unknown".
+/// The git revision delam was built from ("<40 hex>[-dirty]": `git rev-parse HEAD`, "-dirty" when
+/// tracked files had changes; cmake/DelamGitRevision.cmake at every build), or "unknown".
 std::string_view git_revision();
 }  // namespace delam

@@ -2,10 +2,13 @@
 // `delam measure` and `delam compare`: load, measure, score, and write DIR (built as
 // DIR.partial and renamed when complete): HDF5 (format delam-measure / delam-compare, version
 // 1), metrics.json, CSV tables and PNG figures (matplotlib through /usr/bin/python3).
+#include <array>
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <ostream>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -32,6 +35,27 @@ struct MeasureOptions {
   bool plots = true;
   bool quiet = false;
 };
+
+/// The options of `delam measure` / `delam compare` (and delam.measure / delam.compare in
+/// Python) as typed values: the one place they become MeasureOptions.
+struct MeasureRequest {
+  std::string scenario, model, label;  ///< --scenario, --model (run id or alias), --label
+  std::int64_t frame = -1;             ///< dump / H5MD frame (0 first, -1 last)
+  double grid_spacing = 5.0;           ///< A
+  double threshold = 2.0;              ///< wrinkle threshold, A
+  double min_ridge_length = 2.0;       ///< nm
+  double profile_step = 0;             ///< A; 0: half the grid spacing
+  std::optional<double> z_conformed;   ///< A; unset: from the run
+  std::optional<std::pair<int, int>> pair;
+  std::vector<std::array<double, 4>> lines;  ///< extra profiles, [x0, y0, x1, y1] nm
+  std::vector<int> sheet_types;
+  int threads = 1;
+  bool plots = true, quiet = false, allow_incomplete = false;
+};
+
+/// `r` as MeasureOptions. Refuses (delam::Error naming `key_prefix` + "label" / "model", e.g.
+/// "--label") a label that cannot name files and an unknown model before any work.
+MeasureOptions measure_options(const MeasureRequest& r, std::string_view key_prefix);
 
 struct MeasuredRun {
   LoadedRun run;

@@ -59,12 +59,10 @@ struct LoadOptions {
   bool allow_incomplete = false;
 };
 
-/// The model names a run can carry (run.json "model", --model).
-inline constexpr const char* kKnownModels[] = {"coarse", "coarse-lammps", "atomistic-A",
-                                               "atomistic-B", "scalar"};
-
-/// Throws delam::Error "KEY = VALUE: unknown model (known: ...)" unless `model` is empty or one
-/// of kKnownModels; `where` prefixes the message (a file, or empty for a command-line option).
+/// Throws delam::Error "KEY = VALUE: unknown model (known: ...)" unless `model` is empty or the
+/// run_id or alias of an entry of the model registry (scenario::kModels: "coarse",
+/// "coarse-lammps", "atomistic-A" or "A", "atomistic-B" or "B", "scalar"); `where` prefixes the
+/// message (a file, or empty for a command-line option).
 void check_model_name(const std::string& where, const std::string& key, const std::string& model);
 
 /// A report label becomes a directory/group/column name: 1-64 characters of [A-Za-z0-9._+-],

@@ -49,9 +49,6 @@ std::string sha256_file(const std::filesystem::path& file);
 /// SHA-256 of a byte string, lowercase hex.
 std::string sha256_text(std::string_view bytes);
 
-/// The git revision delam was built from ("<40 hex>[-dirty]", or "unknown").
-std::string_view git_revision();
-
 /// The path of the running executable (/proc/self/exe).
 std::filesystem::path self_executable();
 

@@ -19,20 +19,8 @@ inline constexpr int kStudySchema = 1;
 /// is expanded: every case is a scenario text checked by the scenario reader (~1 ms each).
 inline constexpr std::uint64_t kMaxStudyCases = 10000;
 
-/// A model a case can run. The list is the extension point for new models (scalar, properties):
-/// a name, the run.json model it produces, and what it needs.
-struct ModelInfo {
-  std::string name;       ///< as written in study files: "coarse", "coarse-lammps", "A", "B"
-  std::string run_model;  ///< run.json "model" of its run directory
-  bool uses_lammps = false;
-  std::string atomistic_model;  ///< "A" / "B" for atomistic models, else empty
-  std::string description;
-  /// false for "properties": it writes a property table, not a run directory, so it is neither
-  /// measured nor compared.
-  bool has_run = true;
-};
-const std::vector<ModelInfo>& known_models();
-const ModelInfo* find_model(const std::string& name);
+// The models a case can run, their names and what they need: the model registry,
+// delam/scenario/models.hpp (scenario::kModels); their steps: study/src/model_steps.cpp.
 
 /// How a coarse run is integrated in a study (`delam coarse run --integrator`).
 struct RunSettings {
