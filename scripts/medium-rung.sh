@@ -65,6 +65,9 @@ for phase in "${phases[@]}"; do
       [ -f "$cga/$bc.toml" ] ||
         nice "$delam" calibrate "$out/cases/$bc/scenario.toml" --to A \
           --properties "$cga/properties/properties.json" -o "$cga/$bc.toml"
+      # calibrate now writes the deck's own approach stage (approach_force, docs/model.md); this
+      # rung's two drives come from approach.lmp below, as measured: keep the file without it.
+      sed -i '/^approach_force = /d' "$cga/$bc.toml"
       # Two approach drives (inputs/studies/cg-lj-approach.lmp), both reported:
       #   cgA-*      0.001 eV/A per CG particle, the paper's CG adhesion force;
       #   cgApress-* 0.008543 eV/A per CG particle = model A's press_force (0.001 eV/A per C atom)

@@ -71,8 +71,9 @@ def particle_axis(spacings):
     return f"[group.axes.particles]\nlabels = [{labels}]\nvalues = [\n{values},\n]\n"
 
 
-def four_group(name, title, size, layers, spacings, mass=None):
+def four_group(name, title, size, layers, spacings, mass=None, coarsening=None):
     extra = f"mass = {mass}\n" if mass else ""
+    extra += f"coarsening = {coarsening}\n" if coarsening else ""
     return (f"\n[[group]]\nname = \"{name}\"\nmodels = [\"coarse\"]\ncombine = \"cross\"\n"
             f"[group.scenario]\nschema = 1\nname = \"{title}\"\n[group.scenario.sheet]\n"
             f"size_nm = [{size}, {size}]\nboundary = \"open\"\n[[group.scenario.particles]]\n"
@@ -130,6 +131,39 @@ def four_particles_medium():
             "[run]\ncoarse_integrator = \"fast\"\n")
     body += four_group("n", "four-particles-medium", 150, "[1, 2, 5]", s)
     body += four_group("n10", "four-particles-medium", 150, "[10]", s, mass=2.7)
+    return head + body
+
+
+HERE_C = 4  # the coarsening the ladder validates for the centre height (docs/validation/resolution-ladder.md)
+
+
+def four_particles_here():
+    """The deciding first wave of four-particles-paper.toml at coarsening HERE_C (fits 2 cores)."""
+    waves = [("n1", "[1]", [60, 100, 160], None), ("n2", "[2]", [60, 120, 160], None),
+             ("n5", "[5]", [80, 160, 240], None), ("n10", "[10]", [100, 180, 260], 2.7)]
+    c = HERE_C
+    n = particles(600 / c, 600 / c)
+    head = comment([
+        "Claim 1 (paper Fig. 5, LaTeX numbering) as it runs here: the first wave of the deciding",
+        "subset of four-particles-paper.toml (the same 600 x 600 nm sheet, particles and",
+        f"criterion) at [coarse] coarsening = {c} (a' = {5 * c} A, {n:,} CG particles per case),",
+        "the coarsest c the resolution ladder validates for the centre height",
+        "(docs/validation/resolution-ladder.md: within the comparison's 3 A of c = 1 on the drape,",
+        "0.2 A, and the nucleus, 2.7 A). 2 lattice spacings per 8 nm particle radius: the profiles near the",
+        "particles are NOT validated at this c (they are at c = 1 only), so this file decides the",
+        "centre height verdict (delaminated / conformed) and nothing that needs the profiles.",
+        "Cases: n = 1 at s = 60, 100, 160 nm; n = 2 at 60, 120, 160; n = 5 at 80, 160, 240;",
+        "n = 10 (coarse.mass = 2.7 g/mol, as in the paper file) at 100, 180, 260. Run in that",
+        "order (`--case n1-...` first); each case resumes from its checkpoint.",
+        f"Cost per case: ~{n:,} particles x the measured steps (results page:",
+        "docs/validation/paper-claims.md).",
+    ])
+    body = ("schema = 1\nname = \"four-particles-here\"\n"
+            f"description = \"Fig. 5 first wave at coarsening {c}: 600 x 600 nm, four 8 nm particles, "
+            "n = 1, 2, 5, 10\"\nsize = \"paper\"\ncluster_sized = false\n\n"
+            "[run]\ncoarse_integrator = \"fast\"\n")
+    for name, layers, spacings, mass in waves:
+        body += four_group(name, "four-particles-here", 600, layers, spacings, mass=mass, coarsening=c)
     return head + body
 
 
@@ -242,6 +276,7 @@ if __name__ == "__main__":
     out = {
         "inputs/studies/four-particles-paper.toml": four_particles_paper(),
         "inputs/studies/four-particles-medium.toml": four_particles_medium(),
+        "inputs/studies/four-particles-here.toml": four_particles_here(),
         "inputs/studies/nuclei-pairs-paper.toml": nuclei_pairs_paper(),
         "inputs/studies/single-wrinkle-paper.toml": single_wrinkle_paper(),
     }
