@@ -122,6 +122,7 @@ json scores_json(const Tolerances& tol, const CompareResult& result) {
                         {"kind", c.kind},
                         {"tolerance", std::isinf(c.tolerance) ? json("inf") : json(c.tolerance)},
                         {"pass", c.pass},
+                        {"scored", c.scored},
                         {"note", c.note}});
     json profiles = json::array();
     for (const ProfileScore& ps : p.profiles)
@@ -152,7 +153,7 @@ std::string scores_csv(const CompareResult& result) {
       csv += fmt::format("{},{},{},{},{},{},{},{},{},\"{}\"\n", p.reference, p.other, c.name,
                          csv_num(c.a), csv_num(c.b), csv_num(c.value), c.kind,
                          std::isinf(c.tolerance) ? "inf" : csv_num(c.tolerance),
-                         c.pass ? "pass" : "FAIL", c.note);
+                         !c.scored ? "not scored" : c.pass ? "pass" : "FAIL", c.note);
   return csv;
 }
 

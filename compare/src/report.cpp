@@ -75,6 +75,7 @@ void measure_loaded(MeasuredRun& r, const MeasureOptions& o, const Grid& grid, s
         o.conformed.fixed_A ? "" : " (use --z-conformed to set the level)"));
   RunMeasurement& m = r.m;
   m.label = sh.label;
+  m.attached = r.conformed.attached;
   m.field = build_height_field(sh, tri, grid, r.conformed.z_A);
   m.wrinkles = measure_wrinkles(m.field, s, o.wrinkles);
   m.edges = measure_edges(sh, s);

@@ -183,7 +183,29 @@ struct CheckList {
   }
   /// |b - a| against a "max" tolerance.
   void diff(Metric m, double a, double b) { add(m, a, b, std::abs(b - a)); }
+  /// Marks the checks added since `first` as not scored, with `why` in front of their notes.
+  void unscore_since(std::size_t first, const std::string& why) {
+    for (std::size_t k = first; k < checks.size(); ++k) {
+      checks[k].scored = false;
+      checks[k].pass = true;
+      checks[k].note = checks[k].note.empty() ? why : why + "; " + checks[k].note;
+    }
+  }
 };
+
+/// Why the wrinkle features of A against B are not meaningful (empty when they are): a sheet
+/// that is not attached has no wrinkles on the substrate, only its own lifted shape, so its
+/// ridges, joins and nuclei are not comparable with anything (compare's report says the same in
+/// metrics.json's not_meaningful).
+std::string wrinkle_features_not_meaningful(const RunMeasurement& A, const RunMeasurement& B) {
+  std::vector<std::string> detached;
+  for (const RunMeasurement* r : {&A, &B})
+    if (!r->attached) detached.push_back(r->label);
+  if (detached.empty()) return "";
+  return fmt::format("not scored: no sheet attached in {} (ridges and joins are then the lifted "
+                     "sheet's own shape)",
+                     fmt::join(detached, " and "));
+}
 
 /// The height-field checks: common fraction, RMSE (A), max |dh| (A), Pearson r.
 void height_checks(CheckList& checks, const FieldScores& F) {
@@ -245,16 +267,22 @@ double mean_ridge_fwhm_nm(const WrinkleMetrics& w) {
   return n ? s / n : kNaN;
 }
 
-/// The wrinkle-metric checks (differences): z_conformed (A), delaminated fraction, max and
-/// centre height (A), ridge count, total length and mean FWHM (nm), ridges per particle (the
-/// largest difference) and the particle pairs joined in only one run.
-void wrinkle_checks(CheckList& checks, const RunMeasurement& A, const RunMeasurement& B) {
+/// The sheet-level checks (differences): z_conformed (A), delaminated fraction, max and centre
+/// height (A). Meaningful whether or not a sheet is attached.
+void sheet_level_checks(CheckList& checks, const RunMeasurement& A, const RunMeasurement& B) {
   const WrinkleMetrics& wa = A.wrinkles;
   const WrinkleMetrics& wb = B.wrinkles;
   checks.diff(Metric::z_conformed, A.field.z_conformed_A, B.field.z_conformed_A);
   checks.diff(Metric::delaminated_fraction, wa.delaminated_fraction, wb.delaminated_fraction);
   checks.diff(Metric::max_height, wa.max_height_A, wb.max_height_A);
   checks.diff(Metric::center_height, wa.center_height_A, wb.center_height_A);
+}
+
+/// The ridge checks (differences): ridge count, total length and mean FWHM (nm), ridges per
+/// particle (the largest difference) and the particle pairs joined in only one run.
+void ridge_checks(CheckList& checks, const RunMeasurement& A, const RunMeasurement& B) {
+  const WrinkleMetrics& wa = A.wrinkles;
+  const WrinkleMetrics& wb = B.wrinkles;
   checks.diff(Metric::ridge_count, static_cast<double>(wa.ridges.size()),
               static_cast<double>(wb.ridges.size()));
   checks.diff(Metric::total_ridge_length, total_ridge_length_nm(wa), total_ridge_length_nm(wb));
@@ -334,8 +362,12 @@ PairScores score_pair(const RunMeasurement& A, const RunMeasurement& B, const To
   CheckList checks{t, p.checks};
   height_checks(checks, p.field);
   profile_checks(checks, A, B, p.profiles);
-  wrinkle_checks(checks, A, B);
+  sheet_level_checks(checks, A, B);
+  const std::size_t first_wrinkle_feature = p.checks.size();
+  ridge_checks(checks, A, B);
   nucleus_checks(checks, A.wrinkles, B.wrinkles);
+  if (const std::string why = wrinkle_features_not_meaningful(A, B); !why.empty())
+    checks.unscore_since(first_wrinkle_feature, why);
   edge_checks(checks, A, B);
   stress_check(checks, A, B);
   for (const Check& c : p.checks)

@@ -92,6 +92,41 @@ TEST(Scores, AnOffsetAndAMissingRidgeFailWithTheirNames) {
   EXPECT_TRUE(compare::score_pair(a, b, t).pass);
 }
 
+TEST(Scores, WrinkleFeaturesOfASheetThatIsNotAttachedAreNotScored) {
+  // The pair of the test above; now the run without the ridge rests on the particles (not
+  // attached): its missing join is not a difference of wrinkles, so the joined-pairs check is
+  // reported but not scored, while the heights still are.
+  const auto& s = pair_scenario();
+  const auto a = measured("cg", s, pair_field);
+  auto other = [](double x, double y) {
+    return 1.5 * std::exp(-(x * x + y * y) / 20000.0) +
+           std::max(tent(x, y, -75, 0, 20, 12), tent(x, y, 75, 0, 20, 12));
+  };
+  auto b = measured("tent", s, other);
+  b.attached = false;
+  const compare::PairScores p = compare::score_pair(a, b, compare::default_tolerances());
+  auto find = [&](const std::string& name) -> const compare::Check& {
+    for (const auto& c : p.checks)
+      if (c.name == name) return c;
+    throw std::runtime_error("no check " + name);
+  };
+  const compare::Check& joined = find("metrics.joined_particle_pairs");
+  EXPECT_FALSE(joined.scored);
+  EXPECT_TRUE(joined.pass);
+  EXPECT_EQ(joined.value, 1) << "the value is still reported";
+  EXPECT_NE(joined.note.find("no sheet attached in tent"), std::string::npos) << joined.note;
+  EXPECT_FALSE(find("metrics.ridge_count").scored);
+  EXPECT_TRUE(find("metrics.center_height_A").scored);
+  EXPECT_FALSE(find("metrics.center_height_A").pass) << "heights are scored: still a FAIL";
+  EXPECT_FALSE(p.pass);
+  for (const std::string& f : p.failures)
+    EXPECT_EQ(f.find("joined_particle_pairs"), std::string::npos) << f;
+  // Both attached (the default): scored, as above.
+  b.attached = true;
+  for (const auto& c : compare::score_pair(a, b, compare::default_tolerances()).checks)
+    EXPECT_TRUE(c.scored) << c.name;
+}
+
 TEST(Tolerances, FileAndOverridesAreStrict) {
   TempDir dir("delam-tol");
   write_text(dir / "t.toml",

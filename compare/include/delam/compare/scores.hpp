@@ -42,6 +42,10 @@ struct RunMeasurement {
   EdgeReport edges;
   std::vector<Profile> profiles;
   StressSummary stress;
+  /// Some of the sheet lies on the substrate (ConformedLevel::attached). Without it the wrinkle
+  /// features (ridges, joins, nuclei) are the lifted sheet's own shape, and checks on them are
+  /// not scored (Check::scored).
+  bool attached = true;
 };
 
 struct FieldScores {
@@ -66,6 +70,10 @@ struct Check {
   double a = 0, b = 0, value = 0, tolerance = 0;
   std::string kind = "max";
   bool pass = true;
+  /// false: the check is not meaningful for this pair (a wrinkle feature of a sheet that is not
+  /// attached in one run); it is reported with its value and the reason in `note`, and it does
+  /// not enter the verdict (pass stays true, like a check with an infinite tolerance).
+  bool scored = true;
   std::string note;
 };
 
