@@ -11,6 +11,7 @@ add_library(delam_study
   src/manifest.cpp
   src/manifest_shape.cpp
   src/report.cpp
+  src/html.cpp
   src/slurm.cpp
   src/slurm_options.cpp
   src/slurm_status.cpp)

@@ -1,8 +1,9 @@
 # study/: studies, reports, validate, Slurm (issue 12).
 add_executable(delam_study_unit_tests unit/study_unit_test.cpp unit/study_report_unit_test.cpp
-               unit/study_slurm_unit_test.cpp unit/model_steps_unit_test.cpp)
+               unit/study_slurm_unit_test.cpp unit/model_steps_unit_test.cpp
+               unit/html_unit_test.cpp)
 target_link_libraries(delam_study_unit_tests PRIVATE delam::study delam_test_support GTest::gtest_main)
-# model_steps.hpp: the study's internal half of the model registry.
+# model_steps.hpp: the study's internal half of the model registry; html.hpp: the report's writer.
 target_include_directories(delam_study_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/study/src)
 delam_set_target_options(delam_study_unit_tests)
 gtest_discover_tests(delam_study_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
