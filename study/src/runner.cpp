@@ -6,6 +6,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -14,8 +15,10 @@
 #include <ctime>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <random>
 #include <set>
 #include <sstream>
@@ -735,310 +738,439 @@ StepOutcome execute_step(const Step& s, const fs::path& dir, const std::string& 
   return out;
 }
 
+/// One invocation of run_study: the plan and which of its steps this process runs, their
+/// states, the manifest as this process knows it, and the job pool's bookkeeping. run() is
+/// run_study; the other member functions are its steps. Worker threads (one per running step)
+/// share the state under `mu_`.
+class StudyExecution {
+ public:
+  /// Checks LAMMPS, plans the study and starts (or, with --resume, reopens) its directory;
+  /// throws before any step runs when one of them refuses.
+  StudyExecution(const Study& st, const fs::path& dir, const RunOptions& o, std::ostream& report);
+  RunSummary run();
+
+ private:
+  void merge_and_write(bool finished);
+  void save() { merge_and_write(false); }
+  void announce_start();
+  void install_signal_handlers();
+  void restore_signal_handlers();
+  /// What one pass of the job pool did: started or skipped a step (`started`), and whether a
+  /// step of this run is still waiting for its dependencies or for cores (`pending_left`).
+  struct PoolPass {
+    bool started = false, pending_left = false;
+  };
+  /// Whether every dependency of a step completed, and why the step can never run (nullopt:
+  /// it still can).
+  struct Readiness {
+    bool ready = true;
+    std::optional<std::string> blocked_why;
+  };
+  /// This run's finished steps' wall time per kind (kind_of: total and count), and in all.
+  struct WallTimes {
+    std::map<std::string, std::pair<double, int>> by_kind;
+    double all = 0;
+  };
+  void schedule();
+  PoolPass start_ready_steps();
+  Readiness readiness(std::size_t i) const;
+  void skip_step(std::size_t i, const std::string& why);
+  void wait_for_a_step(std::unique_lock<std::mutex>& lock);
+  void launch(std::size_t i);
+  void run_step(std::size_t i);
+  void record_outcome(std::size_t i, StepOutcome outcome, double wall);
+  void mark_not_run(const Step& s);
+  void progress();
+  std::string kind_of(std::size_t i) const;
+  WallTimes finished_wall_times();
+  std::string eta(double elapsed);
+  json potentials_sha256(const Step& step) const;
+  bool finished_this_run(std::size_t i) const {
+    return selected_[i] && (state_[i] == "complete" || state_[i] == "failed");
+  }
+
+  const Study& st_;
+  const fs::path dir_, manifest_file_;
+  const RunOptions o_;
+  std::ostream& report_;
+  std::string lammps_;
+  Plan plan_;
+  std::size_t n_ = 0;
+  std::vector<bool> selected_;
+  json m_;
+  json invocation_;
+  bool invocation_recorded_ = false;
+  std::vector<std::string> state_;  ///< each step's status in this process
+  RunSummary summary_;
+  struct sigaction old_int_ {
+  }, old_term_{};
+  std::mutex mu_;
+  std::condition_variable cv_;
+  int used_cores_ = 0, running_ = 0;
+  std::chrono::steady_clock::time_point t0_;
+  std::size_t finished_now_ = 0, to_run_ = 0;
+  std::vector<std::thread> workers_;
+};
+
+StudyExecution::StudyExecution(const Study& st, const fs::path& dir, const RunOptions& o,
+                               std::ostream& report)
+    : st_(st), dir_(dir), manifest_file_(dir / "manifest.json"), o_(o), report_(report) {
+  lammps_ = check_lammps(st_, o_);
+  plan_ = make_plan(st_, o_);
+  n_ = plan_.steps.size();
+  selected_ = select_steps(st_, plan_, o_);
+  m_ = o_.resume ? resume_manifest(st_, plan_, dir_, selected_, lammps_, report_)
+                 : start_study_directory(st_, plan_, dir_, lammps_);
+  invocation_ = {{"command_line", o_.command_line},
+                 {"started", now_utc()},
+                 {"host", host_name()},
+                 {"pid", static_cast<int>(::getpid())},
+                 {"resume", o_.resume}};
+}
+
+/// Writes the manifest: this invocation's steps from memory, every other step as another
+/// process may have written it meanwhile (Slurm array tasks share one study directory). The
+/// first write records this invocation; `finished` stamps its end.
+void StudyExecution::merge_and_write(bool finished) {
+  const ManifestLock lock(dir_);  // fcntl: across nodes on NFS, see manifest.hpp
+  json disk = fs::exists(manifest_file_) ? read_study_manifest(manifest_file_) : m_;
+  if (!fs::exists(manifest_file_)) disk["invocations"] = json::array();
+  for (std::size_t i = 0; i < n_; ++i) {
+    if (!selected_[i]) continue;
+    entry(disk, plan_.steps[i]) = entry(m_, plan_.steps[i]);
+    if (plan_.steps[i].kind == "compare")
+      for (json& c : disk["comparisons"])
+        if (c["id"] == plan_.steps[i].comparison)
+          for (const json& mine : m_["comparisons"])
+            if (mine["id"] == c["id"]) c = mine;
+  }
+  if (!invocation_recorded_) {
+    disk["invocations"].push_back(invocation_);
+    invocation_recorded_ = true;
+  }
+  if (finished)
+    for (json& inv : disk["invocations"])
+      if (inv["pid"] == invocation_["pid"] && inv["started"] == invocation_["started"])
+        inv["finished"] = now_utc();
+  update_case_status(disk);
+  write_study_manifest(manifest_file_, disk);
+  m_ = std::move(disk);
+}
+
+/// The first manifest write, each step's state from it, and the opening lines: the steps kept
+/// from an earlier run, and the cluster-sized note.
+void StudyExecution::announce_start() {
+  if (!o_.resume) write_study_manifest(manifest_file_, m_);
+  merge_and_write(false);
+  state_.resize(n_);
+  for (std::size_t i = 0; i < n_; ++i) state_[i] = entry(m_, plan_.steps[i])["status"];
+  for (std::size_t i = 0; i < n_; ++i)
+    if (state_[i] == "complete") ++summary_.steps_reused;
+  if (summary_.steps_reused > 0)
+    report_ << fmt::format("study {}: {} step(s) complete from the first run, kept\n", st_.name,
+                           summary_.steps_reused);
+  if (st_.cluster_sized)
+    report_ << fmt::format(
+        "study {}: note: this study is cluster-sized; `delam study emit-slurm` writes its batch "
+        "jobs\n",
+        st_.name);
+}
+
+/// SIGINT and SIGTERM end the children (end_children_and_exit); the earlier handlers are kept
+/// for restore_signal_handlers.
+void StudyExecution::install_signal_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = end_children_and_exit;
+  sigemptyset(&sa.sa_mask);
+  ::sigaction(SIGINT, &sa, &old_int_);
+  ::sigaction(SIGTERM, &sa, &old_term_);
+}
+
+void StudyExecution::restore_signal_handlers() {
+  ::sigaction(SIGINT, &old_int_, nullptr);
+  ::sigaction(SIGTERM, &old_term_, nullptr);
+}
+
+RunSummary StudyExecution::run() {
+  announce_start();
+  install_signal_handlers();
+  t0_ = std::chrono::steady_clock::now();
+  for (std::size_t i = 0; i < n_; ++i)
+    if (selected_[i] && state_[i] == "pending") ++to_run_;
+  schedule();
+  for (auto& w : workers_) w.join();
+  restore_signal_handlers();
+  merge_and_write(true);
+  if (const int sig = g_ended_by; sig != 0) {
+    // The manifest now says what the signal ended; then end as the signal says.
+    report_ << fmt::format("study {}: ended by signal {}; manifest {} written\n", st_.name, sig,
+                           fs::absolute(manifest_file_).string())
+            << std::flush;
+    ::signal(sig, SIG_DFL);
+    ::raise(sig);
+  }
+  finish_summary(st_, dir_, plan_, selected_, state_, m_, summary_, report_);
+  return summary_;
+}
+
+/// The job pool: starts every step whose dependencies completed while cores and jobs allow,
+/// skips those a failed, skipped or unselected dependency blocks, and waits for running steps,
+/// until no step is pending or running.
+void StudyExecution::schedule() {
+  std::unique_lock<std::mutex> lock(mu_);
+  progress();
+  for (;;) {
+    const PoolPass pass = start_ready_steps();
+    if (pass.started) continue;
+    if (running_ == 0 && !pass.pending_left) break;
+    wait_for_a_step(lock);
+  }
+}
+
+/// One pass over this run's pending steps: skips those that can never run, launches the ready
+/// ones that fit in the free cores and jobs (a step always runs when nothing else does).
+StudyExecution::PoolPass StudyExecution::start_ready_steps() {
+  PoolPass pass;
+  for (std::size_t i = 0; i < n_; ++i) {
+    if (!selected_[i] || state_[i] != "pending") continue;
+    const Step& s = plan_.steps[i];
+    const Readiness r = readiness(i);
+    if (r.blocked_why) {
+      skip_step(i, *r.blocked_why);
+      pass.started = true;
+      continue;
+    }
+    pass.pending_left = true;
+    if (!r.ready) continue;
+    const bool fits = running_ == 0 || (running_ < o_.jobs && used_cores_ + s.cores <= o_.cores);
+    if (!fits) continue;
+    launch(i);
+    pass.started = true;
+  }
+  return pass;
+}
+
+/// Step i's readiness: blocked when the study was ended by a signal, or a dependency failed,
+/// was skipped or is not part of this run (the last such dependency names the reason).
+StudyExecution::Readiness StudyExecution::readiness(std::size_t i) const {
+  Readiness r;
+  if (g_ended_by != 0)
+    r.blocked_why = fmt::format("not run: the study was ended by {}",
+                                g_ended_by == SIGINT ? "SIGINT" : "SIGTERM");
+  for (std::size_t d : plan_.steps[i].deps) {
+    if (state_[d] == "complete") continue;
+    r.ready = false;
+    if (state_[d] == "failed" || state_[d] == "skipped")
+      r.blocked_why = fmt::format("not run: {} {}", plan_.steps[d].id, state_[d]);
+    else if (!selected_[d])
+      r.blocked_why = fmt::format("not run: {} is not part of this run", plan_.steps[d].id);
+  }
+  return r;
+}
+
+/// Records step i as skipped for `why` (a comparison's verdict: NOT RUN).
+void StudyExecution::skip_step(std::size_t i, const std::string& why) {
+  const Step& s = plan_.steps[i];
+  state_[i] = "skipped";
+  json& e = entry(m_, s);
+  e["status"] = "skipped";
+  e["reason"] = why;
+  if (s.kind == "compare") mark_not_run(s);
+  ++finished_now_;
+  save();
+}
+
+void StudyExecution::mark_not_run(const Step& s) {
+  for (json& c : m_["comparisons"])
+    if (c["id"] == s.comparison) c["verdict"] = "NOT RUN";
+}
+
+/// Waits, `lock` released, until a worker records a step, printing a progress line at least
+/// every 30 s while long steps run; a signal is seen within a second.
+void StudyExecution::wait_for_a_step(std::unique_lock<std::mutex>& lock) {
+  if (g_ended_by != 0) {
+    // Ended by a signal with steps still running: wait (the lock released) for their workers
+    // to record them. Without this the loop spun holding `mu_` and a worker whose child took
+    // over a second to end (a coarse run writing its checkpoint) could never record it: the
+    // study never wrote its manifest nor exited.
+    cv_.wait_for(lock, std::chrono::milliseconds(200));
+    return;
+  }
+  const auto wait_start = std::chrono::steady_clock::now();
+  bool woken = false;
+  while (!woken && g_ended_by == 0 &&
+         std::chrono::steady_clock::now() - wait_start < std::chrono::seconds(30))
+    woken = cv_.wait_for(lock, std::chrono::seconds(1)) == std::cv_status::no_timeout;
+  if (!woken && g_ended_by == 0) progress();
+}
+
+/// Marks step i running (called with `mu_` held) and starts its worker thread.
+void StudyExecution::launch(std::size_t i) {
+  const Step& s = plan_.steps[i];
+  state_[i] = "running";
+  json& e = entry(m_, s);
+  e["status"] = "running";
+  e["started"] = now_utc();
+  e["host"] = host_name();
+  used_cores_ += s.cores;
+  ++running_;
+  save();
+  workers_.emplace_back([this, i] { run_step(i); });
+}
+
+/// A worker: runs step i's command (without `mu_`), recording the child's pid and identity in
+/// the manifest as soon as it starts (for --resume), then the outcome.
+void StudyExecution::run_step(std::size_t i) {
+  const Step& step = plan_.steps[i];
+  const auto start = std::chrono::steady_clock::now();
+  const std::string identity = step_identity(step);
+  StepOutcome outcome = execute_step(step, dir_, identity, [&](int pid) {
+    remember_child(pid);
+    const auto started_ticks = process_start_ticks(pid);
+    std::lock_guard<std::mutex> lock(mu_);
+    json& running_entry = entry(m_, step);
+    running_entry["pid"] = pid;
+    running_entry["pid_start_ticks"] = started_ticks ? json(*started_ticks) : json(nullptr);
+    running_entry["pid_identity"] = identity;
+    save();
+  });
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  record_outcome(i, std::move(outcome), wall);
+}
+
+/// Records how step i ended: status, reason (naming the signal when the study was ended by
+/// one), wall time in seconds, the potentials' sha256 and a comparison's verdict; then saves
+/// the manifest, prints a progress line and wakes the job pool.
+void StudyExecution::record_outcome(std::size_t i, StepOutcome outcome, double wall) {
+  const Step& step = plan_.steps[i];
+  std::lock_guard<std::mutex> lock(mu_);
+  json& done = entry(m_, step);
+  if (g_ended_by != 0 && outcome.status == "failed")
+    outcome.reason =
+        fmt::format("ended with the study by {} (a Slurm time limit or scancel, or a kill): {}",
+                    g_ended_by == SIGINT ? "SIGINT" : "SIGTERM", outcome.reason);
+  if (done.contains("pid")) {
+    forget_child(done["pid"].get<int>());
+    for (const char* k : {"pid", "pid_start_ticks", "pid_identity"}) done.erase(k);
+  }
+  done["status"] = outcome.status;
+  done["reason"] = outcome.reason;
+  done["wall_s"] = wall;
+  done["finished"] = now_utc();
+  if (outcome.status == "complete" && !step.hashed.empty())
+    done["potentials_sha256"] = potentials_sha256(step);
+  if (step.kind == "compare") {
+    if (outcome.status == "complete")
+      record_verdict(m_, step, dir_, outcome.exit_code);
+    else
+      mark_not_run(step);
+  }
+  state_[i] = outcome.status;
+  used_cores_ -= step.cores;
+  --running_;
+  ++finished_now_;
+  save();
+  progress();
+  cv_.notify_all();
+}
+
+/// The sha256 of each file a completed step hashes (its potentials), "(missing)" for one that
+/// is not there.
+json StudyExecution::potentials_sha256(const Step& step) const {
+  json h = json::object();
+  for (const fs::path& f : step.hashed) {
+    const fs::path p = dir_ / step.output.parent_path() / f;
+    h[f.string()] = fs::exists(p) ? sha256_file(p) : "(missing)";
+  }
+  return h;
+}
+
+/// A progress line (unless --quiet): cases done, running and failed, steps finished of this
+/// run's, the time elapsed and the ETA.
+void StudyExecution::progress() {
+  if (o_.quiet) return;
+  int done = 0, fail = 0, run = 0;
+  for (const json& c : m_["cases"]) {
+    const std::string s = c["status"];
+    done += s == "complete";
+    fail += s == "failed";
+    run += s == "running";
+  }
+  const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+  report_ << fmt::format(
+                 "study {}: cases {} done / {} running / {} failed of {}; steps {}/{}; {} "
+                 "elapsed; {}\n",
+                 st_.name, done, run, fail, m_["cases"].size(), finished_now_, to_run_,
+                 fmt_duration(el), eta(el))
+          << std::flush;
+}
+
+/// "A/run", "coarse/measure"; comparisons belong to no model: "compare".
+std::string StudyExecution::kind_of(std::size_t i) const {
+  const Step& s = plan_.steps[i];
+  return s.model.empty() ? s.kind : s.model + "/" + s.kind;
+}
+
+StudyExecution::WallTimes StudyExecution::finished_wall_times() {
+  WallTimes t;
+  for (std::size_t i = 0; i < n_; ++i) {
+    const json& e = entry(m_, plan_.steps[i]);  // const: e["wall_s"] adds no key
+    if (finished_this_run(i) && e["wall_s"].is_number()) {
+      auto& k = t.by_kind[kind_of(i)];
+      k.first += e["wall_s"].get<double>();
+      ++k.second;
+      t.all += e["wall_s"].get<double>();
+    }
+  }
+  return t;
+}
+
+/// The ETA of a progress line, `elapsed` seconds into the run: every step still to run is
+/// expected to take the mean wall time of the finished steps of its kind (kind_of), or, before
+/// one has finished, its estimate (Step::estimate_s: the registry's cost of the model's run
+/// from the case, a measured constant for the other kinds); a running step half that. The
+/// steps so far ran this many at a time on average (one before any has finished).
+std::string StudyExecution::eta(double elapsed) {
+  if (finished_now_ == to_run_) return "finished";
+  if (finished_now_ > to_run_) return "ETA unknown";
+  const WallTimes done = finished_wall_times();
+  // A step whose kind has neither a finished sample nor an estimate (properties) has no ETA:
+  // the mean of other kinds (a 2 s measure for a 40 min LAMMPS run) would give a confident,
+  // wrong one.
+  std::string unsampled, estimated;
+  double work = 0;
+  for (std::size_t i = 0; i < n_; ++i) {
+    if (!selected_[i] || (state_[i] != "pending" && state_[i] != "running")) continue;
+    double mean = 0;
+    if (auto k = done.by_kind.find(kind_of(i)); k != done.by_kind.end()) {
+      mean = k->second.first / k->second.second;
+    } else if (plan_.steps[i].estimate_s > 0) {
+      mean = plan_.steps[i].estimate_s;
+      if (estimated.empty()) estimated = kind_of(i);
+    } else if (unsampled.empty()) {
+      unsampled = kind_of(i);
+    }
+    work += state_[i] == "running" ? mean / 2 : mean;
+  }
+  if (!unsampled.empty()) return fmt::format("ETA unknown until a {} step has finished", unsampled);
+  const double busy = done.all > 0 ? std::clamp(done.all / std::max(elapsed, 1e-9), 1.0,
+                                                static_cast<double>(std::max(1, o_.jobs)))
+                                   : 1.0;
+  std::string text = eta_text(work / busy);  // the "ETA hh:mm:ss (in ...)" of every progress line
+  if (text.empty()) return "ETA unknown";
+  // From step caps and an idle core's rate until the model's first step has been timed.
+  if (!estimated.empty())
+    text += fmt::format(", estimated until a {} step has finished", estimated);
+  return text;
+}
+
 }  // namespace
 
 RunSummary run_study(const Study& st, const fs::path& dir, const RunOptions& opt,
                      std::ostream& report) {
-  const RunOptions o = with_defaults(opt);
-  const std::string lammps = check_lammps(st, o);
-  const fs::path manifest_file = dir / "manifest.json";
-  Plan plan = make_plan(st, o);
-  const std::size_t n = plan.steps.size();
-  const std::vector<bool> selected = select_steps(st, plan, o);
-  json m = o.resume ? resume_manifest(st, plan, dir, selected, lammps, report)
-                    : start_study_directory(st, plan, dir, lammps);
-  const json invocation = {{"command_line", o.command_line},
-                           {"started", now_utc()},
-                           {"host", host_name()},
-                           {"pid", static_cast<int>(::getpid())},
-                           {"resume", o.resume}};
-  bool invocation_recorded = false;
-  // Write the manifest: this invocation's steps from memory, every other step as another process
-  // may have written it meanwhile (Slurm array tasks share one study directory).
-  auto merge_and_write = [&](bool finished) {
-    const ManifestLock lock(dir);  // fcntl: across nodes on NFS, see manifest.hpp
-    json disk = fs::exists(manifest_file) ? read_study_manifest(manifest_file) : m;
-    if (!fs::exists(manifest_file)) disk["invocations"] = json::array();
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!selected[i]) continue;
-      entry(disk, plan.steps[i]) = entry(m, plan.steps[i]);
-      if (plan.steps[i].kind == "compare")
-        for (json& c : disk["comparisons"])
-          if (c["id"] == plan.steps[i].comparison)
-            for (const json& mine : m["comparisons"])
-              if (mine["id"] == c["id"]) c = mine;
-    }
-    if (!invocation_recorded) {
-      disk["invocations"].push_back(invocation);
-      invocation_recorded = true;
-    }
-    if (finished)
-      for (json& inv : disk["invocations"])
-        if (inv["pid"] == invocation["pid"] && inv["started"] == invocation["started"])
-          inv["finished"] = now_utc();
-    update_case_status(disk);
-    write_study_manifest(manifest_file, disk);
-    m = std::move(disk);
-  };
-  if (!o.resume) write_study_manifest(manifest_file, m);
-  merge_and_write(false);
-
-  std::vector<std::string> state(n);
-  for (std::size_t i = 0; i < n; ++i) state[i] = entry(m, plan.steps[i])["status"];
-
-  RunSummary summary;
-  for (std::size_t i = 0; i < n; ++i)
-    if (state[i] == "complete") ++summary.steps_reused;
-  if (summary.steps_reused > 0)
-    report << fmt::format("study {}: {} step(s) complete from the first run, kept\n", st.name,
-                          summary.steps_reused);
-  if (st.cluster_sized)
-    report << fmt::format(
-        "study {}: note: this study is cluster-sized; `delam study emit-slurm` writes its batch "
-        "jobs\n",
-        st.name);
-
-  struct sigaction sa {};
-  sa.sa_handler = end_children_and_exit;
-  sigemptyset(&sa.sa_mask);
-  struct sigaction old_int {
-  }, old_term{};
-  ::sigaction(SIGINT, &sa, &old_int);
-  ::sigaction(SIGTERM, &sa, &old_term);
-
-  std::mutex mu;
-  std::condition_variable cv;
-  int used_cores = 0, running = 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  std::size_t finished_now = 0, to_run = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    if (selected[i] && state[i] == "pending") ++to_run;
-
-  auto save = [&] { merge_and_write(false); };
-  auto progress = [&] {
-    if (o.quiet) return;
-    int done = 0, fail = 0, run = 0;
-    for (const json& c : m["cases"]) {
-      const std::string s = c["status"];
-      done += s == "complete";
-      fail += s == "failed";
-      run += s == "running";
-    }
-    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    // ETA: every step still to run is expected to take the mean wall time of the finished steps
-    // of its model and kind ("A/run", "coarse/measure", ...), or, before one has finished, its
-    // estimate (Step::estimate_s: the registry's cost of the model's run from the case, a
-    // measured constant for the other kinds); the steps so far ran this many at a time on
-    // average (one before any has finished).
-    std::string eta = "ETA unknown";
-    // "A/run", "coarse/measure"; comparisons belong to no model: "compare".
-    const auto kind_of = [&](std::size_t i) {
-      const Step& s = plan.steps[i];
-      return s.model.empty() ? s.kind : s.model + "/" + s.kind;
-    };
-    std::map<std::string, std::pair<double, int>> by_kind;
-    double all = 0, busy = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const json& e = entry(m, plan.steps[i]);
-      if (selected[i] && (state[i] == "complete" || state[i] == "failed") &&
-          e["wall_s"].is_number()) {
-        auto& k = by_kind[kind_of(i)];
-        k.first += e["wall_s"].get<double>();
-        ++k.second;
-        all += e["wall_s"].get<double>();
-      }
-    }
-    // A step whose kind has neither a finished sample nor an estimate (properties) has no ETA:
-    // the mean of other kinds (a 2 s measure for a 40 min LAMMPS run) would give a confident,
-    // wrong one.
-    std::string unsampled, estimated;
-    double work = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!selected[i] || (state[i] != "pending" && state[i] != "running")) continue;
-      double mean = 0;
-      if (auto k = by_kind.find(kind_of(i)); k != by_kind.end()) {
-        mean = k->second.first / k->second.second;
-      } else if (plan.steps[i].estimate_s > 0) {
-        mean = plan.steps[i].estimate_s;
-        if (estimated.empty()) estimated = kind_of(i);
-      } else if (unsampled.empty()) {
-        unsampled = kind_of(i);
-      }
-      work += state[i] == "running" ? mean / 2 : mean;
-    }
-    if (!unsampled.empty() && finished_now < to_run) {
-      eta = fmt::format("ETA unknown until a {} step has finished", unsampled);
-    } else if (finished_now < to_run) {
-      busy = all > 0 ? std::clamp(all / std::max(el, 1e-9), 1.0,
-                                  static_cast<double>(std::max(1, o.jobs)))
-                     : 1.0;
-      const double left = work / busy;
-      eta = eta_text(left);  // the same "ETA hh:mm:ss (in ...)" as every other progress line
-      if (eta.empty())
-        eta = "ETA unknown";
-      else if (!estimated.empty())
-        // From step caps and an idle core's rate until the model's first step has been timed.
-        eta += fmt::format(", estimated until a {} step has finished", estimated);
-    } else if (finished_now == to_run) {
-      eta = "finished";
-    }
-    report << fmt::format(
-                  "study {}: cases {} done / {} running / {} failed of {}; steps {}/{}; {} "
-                  "elapsed; {}\n",
-                  st.name, done, run, fail, m["cases"].size(), finished_now, to_run,
-                  fmt_duration(el), eta)
-           << std::flush;
-  };
-
-  std::vector<std::thread> workers;
-  auto launch = [&](std::size_t i) {
-    Step& s = plan.steps[i];
-    state[i] = "running";
-    json& e = entry(m, s);
-    e["status"] = "running";
-    e["started"] = now_utc();
-    e["host"] = host_name();
-    used_cores += s.cores;
-    ++running;
-    save();
-    workers.emplace_back([&, i] {
-      Step& step = plan.steps[i];
-      const auto start = std::chrono::steady_clock::now();
-      const std::string identity = step_identity(step);
-      const StepOutcome outcome = execute_step(step, dir, identity, [&](int pid) {
-        remember_child(pid);
-        const auto started_ticks = process_start_ticks(pid);
-        std::lock_guard<std::mutex> lock(mu);
-        json& running_entry = entry(m, step);
-        running_entry["pid"] = pid;
-        running_entry["pid_start_ticks"] = started_ticks ? json(*started_ticks) : json(nullptr);
-        running_entry["pid_identity"] = identity;
-        save();
-      });
-      const std::string& status = outcome.status;
-      std::string reason = outcome.reason;
-      const int exit_code = outcome.exit_code;
-      const double wall =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      std::lock_guard<std::mutex> lock(mu);
-      json& done = entry(m, step);
-      if (g_ended_by != 0 && status == "failed")
-        reason = fmt::format(
-            "ended with the study by {} (a Slurm time limit or scancel, or a "
-            "kill): {}",
-            g_ended_by == SIGINT ? "SIGINT" : "SIGTERM", reason);
-      if (done.contains("pid")) {
-        forget_child(done["pid"].get<int>());
-        for (const char* k : {"pid", "pid_start_ticks", "pid_identity"}) done.erase(k);
-      }
-      done["status"] = status;
-      done["reason"] = reason;
-      done["wall_s"] = wall;
-      done["finished"] = now_utc();
-      if (status == "complete" && !step.hashed.empty()) {
-        json h = json::object();
-        for (const fs::path& f : step.hashed) {
-          const fs::path p = dir / step.output.parent_path() / f;
-          h[f.string()] = fs::exists(p) ? sha256_file(p) : "(missing)";
-        }
-        done["potentials_sha256"] = h;
-      }
-      if (step.kind == "compare") {
-        if (status == "complete") {
-          record_verdict(m, step, dir, exit_code);
-        } else {
-          for (json& c : m["comparisons"])
-            if (c["id"] == step.comparison) c["verdict"] = "NOT RUN";
-        }
-      }
-      state[i] = status;
-      used_cores -= step.cores;
-      --running;
-      ++finished_now;
-      save();
-      progress();
-      cv.notify_all();
-    });
-  };
-
-  {
-    std::unique_lock<std::mutex> lock(mu);
-    progress();
-    for (;;) {
-      bool pending_left = false, started = false;
-      for (std::size_t i = 0; i < n; ++i) {
-        if (!selected[i] || state[i] != "pending") continue;
-        const Step& s = plan.steps[i];
-        bool ready = true, blocked = g_ended_by != 0;
-        std::string why = blocked ? fmt::format("not run: the study was ended by {}",
-                                                g_ended_by == SIGINT ? "SIGINT" : "SIGTERM")
-                                  : "";
-        for (std::size_t d : s.deps) {
-          if (state[d] == "complete") continue;
-          ready = false;
-          if (state[d] == "failed" || state[d] == "skipped") {
-            blocked = true;
-            why = fmt::format("not run: {} {}", plan.steps[d].id, state[d]);
-          } else if (!selected[d]) {
-            blocked = true;
-            why = fmt::format("not run: {} is not part of this run", plan.steps[d].id);
-          }
-        }
-        if (blocked) {
-          state[i] = "skipped";
-          json& e = entry(m, s);
-          e["status"] = "skipped";
-          e["reason"] = why;
-          if (s.kind == "compare")
-            for (json& c : m["comparisons"])
-              if (c["id"] == s.comparison) c["verdict"] = "NOT RUN";
-          ++finished_now;
-          save();
-          started = true;
-          continue;
-        }
-        pending_left = true;
-        if (!ready) continue;
-        const bool fits = running == 0 || (running < o.jobs && used_cores + s.cores <= o.cores);
-        if (!fits) continue;
-        launch(i);
-        started = true;
-      }
-      if (started) continue;
-      if (running == 0 && !pending_left) break;
-      if (g_ended_by != 0) {
-        // Ended by a signal with steps still running: wait (the lock released) for their
-        // workers to record them. Without this the loop spun holding `mu` and a worker whose
-        // child took over a second to end (a coarse run writing its checkpoint) could never
-        // record it: the study never wrote its manifest nor exited.
-        cv.wait_for(lock, std::chrono::milliseconds(200));
-        continue;
-      }
-      // A progress line at least every 30 s, also while long steps run; a signal is seen
-      // within a second.
-      const auto wait_start = std::chrono::steady_clock::now();
-      bool woken = false;
-      while (!woken && g_ended_by == 0 &&
-             std::chrono::steady_clock::now() - wait_start < std::chrono::seconds(30))
-        woken = cv.wait_for(lock, std::chrono::seconds(1)) == std::cv_status::no_timeout;
-      if (!woken && g_ended_by == 0) progress();
-    }
-  }
-  for (auto& w : workers) w.join();
-  ::sigaction(SIGINT, &old_int, nullptr);
-  ::sigaction(SIGTERM, &old_term, nullptr);
-  merge_and_write(true);
-  if (const int sig = g_ended_by; sig != 0) {
-    // The manifest now says what the signal ended; then end as the signal says.
-    report << fmt::format("study {}: ended by signal {}; manifest {} written\n", st.name, sig,
-                          fs::absolute(manifest_file).string())
-           << std::flush;
-    ::signal(sig, SIG_DFL);
-    ::raise(sig);
-  }
-
-  finish_summary(st, dir, plan, selected, state, m, summary, report);
-  return summary;
+  StudyExecution execution(st, dir, with_defaults(opt), report);
+  return execution.run();
 }
 
 }  // namespace delam::study
