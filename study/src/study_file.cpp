@@ -348,95 +348,123 @@ std::string material_key(const toml::table& t, const std::vector<std::string>& m
   return out.str();
 }
 
-void read_group(TomlTable& g, const toml::table& raw, const std::string& group_name,
-                const fs::path& dir, const std::string& file, const std::string& where, Study& st) {
-  // Base scenario: a path or an inline table.
-  toml::table base;
-  fs::path base_file;
-  const toml::node* sc = raw.get("scenario");
+/// Where a group (or the study's top level) is read from: its TOML table, the raw table under
+/// it, its name (empty at the top level), the study file's folder and name, and `where`, the
+/// prefix of its keys in messages ("group[1]"; empty at the top level).
+struct GroupSource {
+  TomlTable& g;
+  const toml::table& raw;
+  const std::string& group_name;
+  const fs::path& dir;
+  const std::string& file;
+  const std::string& where;
+  /// "KEY" at the top level, "WHERE.KEY" in a group.
+  std::string key(const std::string& k) const { return where.empty() ? k : where + "." + k; }
+};
+
+/// A group's base scenario: the table every case starts from, the file it was read from (empty:
+/// inline), and the line of `scenario` in the study file.
+struct BaseScenario {
+  toml::table table;
+  fs::path file;
+  int line = 0;
+};
+
+/// The group's `scenario`: a path (read and validated by the scenario reader, and recorded in
+/// st.inputs) or an inline table. Throws delam::InputError when it is missing or invalid.
+BaseScenario read_base_scenario(const GroupSource& src, Study& st) {
+  BaseScenario base;
+  const toml::node* sc = src.raw.get("scenario");
   if (!sc)
-    throw InputError(file, g.line(),
-                     fmt::format("{}scenario: required key is missing (a path or an inline table)",
-                                 where.empty() ? "" : where + "."));
+    throw InputError(src.file, src.g.line(),
+                     src.key("scenario") + ": required key is missing (a path or an inline table)");
   if (sc->is_string()) {
-    base_file = resolve(dir, g.string("scenario"));
+    base.file = resolve(src.dir, src.g.string("scenario"));
     // The scenario reader's own checks and cap (a directory, a device, > 16 MiB: refused).
     std::string text;
     try {
-      text = read_input_file(base_file, "scenario file", kMaxScenarioBytes);
+      text = read_input_file(base.file, "scenario file", kMaxScenarioBytes);
     } catch (const InputError& e) {
-      g.fail("scenario", fmt::format("the base scenario cannot be read: {}", e.what()));
+      src.g.fail("scenario", fmt::format("the base scenario cannot be read: {}", e.what()));
     }
     try {
-      (void)scenario::parse_scenario(text, base_file.string());
-      base = toml::parse(text, base_file.string());
+      (void)scenario::parse_scenario(text, base.file.string());
+      base.table = toml::parse(text, base.file.string());
     } catch (const InputError& e) {
-      g.fail("scenario", fmt::format("the base scenario is invalid: {}", e.what()));
+      src.g.fail("scenario", fmt::format("the base scenario is invalid: {}", e.what()));
     } catch (const toml::parse_error& e) {
-      g.fail("scenario", fmt::format("the base scenario is invalid: {}", e.description()));
+      src.g.fail("scenario", fmt::format("the base scenario is invalid: {}", e.description()));
     }
-    st.inputs.push_back(base_file);
+    st.inputs.push_back(base.file);
   } else if (sc->is_table()) {
-    (void)g.table("scenario");
-    base = *sc->as_table();
+    (void)src.g.table("scenario");
+    base.table = *sc->as_table();
   } else {
-    g.fail("scenario", "expected a path (string) or an inline table");
+    src.g.fail("scenario", "expected a path (string) or an inline table");
   }
-  const int scenario_line = g.line("scenario");
+  base.line = src.g.line("scenario");
+  return base;
+}
 
+/// The group's `models`: a non-empty array of distinct known model names. Throws
+/// delam::InputError otherwise.
+std::vector<std::string> read_models(const GroupSource& src) {
+  const toml::node* m = src.raw.get("models");
+  if (!m) throw InputError(src.file, src.g.line(), src.key("models") + ": required key is missing");
+  (void)src.g.has("models");
+  auto arr = m->as_array();
+  if (!arr || arr->empty())
+    src.g.fail("models",
+               fmt::format("expected a non-empty array of model names ({})", model_list()));
   std::vector<std::string> models;
-  {
-    const toml::node* m = raw.get("models");
-    if (!m)
-      throw InputError(
-          file, g.line(),
-          fmt::format("{}models: required key is missing", where.empty() ? "" : where + "."));
-    (void)g.has("models");
-    auto arr = m->as_array();
-    if (!arr || arr->empty())
-      g.fail("models", fmt::format("expected a non-empty array of model names ({})", model_list()));
-    for (const toml::node& e : *arr) {
-      auto s = e.as_string();
-      if (!s) g.fail("models", "expected an array of model names (strings)");
-      if (!scenario::model_by_study_name(s->get()))
-        g.fail("models", fmt::format("unknown model \"{}\" (known: {})", s->get(), model_list()));
-      for (const std::string& x : models)
-        if (x == s->get()) g.fail("models", fmt::format("model \"{}\" listed twice", x));
-      models.push_back(s->get());
-    }
+  for (const toml::node& e : *arr) {
+    auto s = e.as_string();
+    if (!s) src.g.fail("models", "expected an array of model names (strings)");
+    if (!scenario::model_by_study_name(s->get()))
+      src.g.fail("models", fmt::format("unknown model \"{}\" (known: {})", s->get(), model_list()));
+    for (const std::string& x : models)
+      if (x == s->get()) src.g.fail("models", fmt::format("model \"{}\" listed twice", x));
+    models.push_back(s->get());
   }
-  // Mark keys read through raw access.
-  const int combine = g.choice("combine", {"cross", "zip"}, 0);
+  return models;
+}
+
+/// The group's axes in the order they appear in the file (toml++ keeps keys sorted; cases are
+/// named in file order), after refusing a group's unknown keys (the root's own keys are checked
+/// by parse_study) and, with combine = "zip", axes of different lengths.
+std::vector<Axis> read_axes(const GroupSource& src, bool zip) {
   std::vector<Axis> axes;
-  if (auto a = g.table("axes")) {
-    collect_axes(*raw.get_as<toml::table>("axes"), "", file,
-                 where.empty() ? "axes" : where + ".axes", axes);
-    // toml++ keeps keys sorted; cases are named in the order the axes appear in the file.
+  if (auto a = src.g.table("axes")) {
+    collect_axes(*src.raw.get_as<toml::table>("axes"), "", src.file, src.key("axes"), axes);
     std::stable_sort(axes.begin(), axes.end(),
                      [](const Axis& x, const Axis& y) { return x.line < y.line; });
   }
-  // Unknown keys of the group (the root's own keys are checked by parse_study).
-  if (!where.empty())
-    for (auto&& [k, v] : raw) {
+  if (!src.where.empty())
+    for (auto&& [k, v] : src.raw) {
       const std::string key(k.str());
       if (key != "name" && key != "scenario" && key != "models" && key != "combine" &&
           key != "axes")
-        throw InputError(file, static_cast<int>(k.source().begin.line), where + "." + key,
+        throw InputError(src.file, static_cast<int>(k.source().begin.line), src.key(key),
                          toml_text(v), "unknown key");
     }
-  if (combine == 1 && !axes.empty())
+  if (zip && !axes.empty())
     for (const Axis& a : axes)
       if (a.values.size() != axes.front().values.size())
         throw InputError(
-            file, a.line, a.path, a.value_text,
+            src.file, a.line, a.path, a.value_text,
             fmt::format("combine = \"zip\" needs axes of one length ({} has {}, {} has {})",
                         axes.front().key, axes.front().values.size(), a.key, a.values.size()));
+  return axes;
+}
 
-  // The number of cases, counted in checked arithmetic before anything is expanded: every case
-  // is a complete scenario text validated by the scenario reader, so 10^9 of them would exhaust
-  // memory (and 10^6 take minutes) before any refusal.
+/// Refuses a group whose cases would take the study past kMaxStudyCases, counted in checked
+/// arithmetic before anything is expanded: every case is a complete scenario text validated by
+/// the scenario reader, so 10^9 of them would exhaust memory (and 10^6 take minutes) before any
+/// refusal.
+void check_case_count(const GroupSource& src, const std::vector<Axis>& axes, bool zip,
+                      const Study& st) {
   std::uint64_t count = 1;
-  if (combine == 1 && !axes.empty()) {
+  if (zip && !axes.empty()) {
     count = axes.front().values.size();
   } else {
     for (const Axis& a : axes) {
@@ -449,19 +477,22 @@ void read_group(TomlTable& g, const toml::table& raw, const std::string& group_n
     }
   }
   if (st.cases.size() + count > kMaxStudyCases)
-    throw InputError(file, g.line(), where.empty() ? "axes" : where + ".axes",
+    throw InputError(src.file, src.g.line(), src.key("axes"),
                      fmt::format("{} case(s)", count > kMaxStudyCases
                                                    ? fmt::format("more than {}", kMaxStudyCases)
                                                    : std::to_string(st.cases.size() + count)),
                      fmt::format("a study expands into at most {} cases (README \"Input "
                                  "limits\"); split it into several studies",
                                  kMaxStudyCases));
+}
 
-  // Every combination: indices into each axis.
+/// Every combination of the axes' values, as one index into each axis: all of them (cross) or
+/// the i-th value of every axis (zip); one empty combination when there are no axes.
+std::vector<std::vector<std::size_t>> combinations(const std::vector<Axis>& axes, bool zip) {
   std::vector<std::vector<std::size_t>> combos;
   if (axes.empty()) {
     combos.push_back({});
-  } else if (combine == 1) {
+  } else if (zip) {
     for (std::size_t i = 0; i < axes.front().values.size(); ++i)
       combos.push_back(std::vector<std::size_t>(axes.size(), i));
   } else {
@@ -477,104 +508,143 @@ void read_group(TomlTable& g, const toml::table& raw, const std::string& group_n
       combos = std::move(next);
     }
   }
+  return combos;
+}
 
-  for (const auto& combo : combos) {
-    Case c;
-    c.group = group_name;
-    c.models = models;
-    c.base_scenario = base_file;
-    std::vector<std::string> labels;
-    if (!group_name.empty()) labels.push_back(group_name);
-    toml::table t = base;
-    for (std::size_t k = 0; k < axes.size(); ++k) {
-      const Axis& a = axes[k];
-      const toml::node& v = *a.values[combo[k]];
-      labels.push_back(a.labels[combo[k]]);
-      c.axes.push_back({a.key, a.labels[combo[k]], toml_text(v)});
-    }
-    if (labels.empty()) labels.push_back(st.name);
-    c.name = fmt::format("{}", fmt::join(labels, "-"));
-    // A case name is a directory below DIR/cases: "." or ".." would be the study itself or
-    // above it, and a leading '.' a hidden file.
-    if (c.name.empty() || c.name.front() == '.') {
-      std::size_t k = 0;
-      while (k < axes.size() && axes[k].labels[combo[k]].rfind(".", 0) != 0) ++k;
-      if (!group_name.empty() && group_name.front() == '.')
-        throw InputError(file, g.line(), where + ".name", group_name,
-                         "a group name starts every case name, which names a directory: it may "
-                         "not start with '.'");
-      if (k == axes.size())
-        throw InputError(file, 0, "name", st.name,
-                         "the study name names its only case's directory: it may not start with "
-                         "'.'");
-      const Axis& a = axes[k];
-      throw InputError(
-          file, a.line, a.path, a.value_text,
-          fmt::format("the case name \"{}\" would start with '.' (it names a directory "
-                      "below cases/; \"..\" is the study's parent): give this value "
-                      "a label",
-                      c.name));
-    }
-    for (std::size_t k = 0; k < axes.size(); ++k) {
-      const std::string err = set_key(t, axes[k].key, *axes[k].values[combo[k]]);
-      if (!err.empty())
-        throw InputError(file, axes[k].line, axes[k].path, axes[k].value_text,
-                         fmt::format("not a key of the base scenario: {}", err));
-    }
-    t.insert_or_assign("name", c.name);
-    if (st.find_case(c.name))
-      throw InputError(
-          file, g.line(),
-          fmt::format("two cases are named \"{}\" (name the groups or label the axes)", c.name));
-    std::string header = fmt::format(
-        "# Case \"{}\" of study \"{}\" ({}), written by delam study; base scenario: {}\n", c.name,
-        st.name, file, base_file.empty() ? std::string("inline") : base_file.string());
-    for (const AxisSetting& s : c.axes) header += fmt::format("#   {} = {}\n", s.key, s.value);
-    c.scenario_text = serialize(t, header);
-    validate_case(c.scenario_text, c.name, axes, file, scenario_line, "case");
-    if (std::find(models.begin(), models.end(), "properties") != models.end()) {
-      if (!st.properties.models.empty()) {
-        c.properties_models = st.properties.models;
-      } else {
-        for (const std::string& m : models)
-          if (is_properties_model(m)) c.properties_models.push_back(m);
-      }
-      if (c.properties_models.empty())
-        g.fail("models",
+/// Refuses a case name that is empty or starts with '.': it names a directory below DIR/cases
+/// ("." or ".." would be the study itself or above it, a leading '.' a hidden file). The
+/// message names what gave the dot: the group name, the study name or an axis value's label.
+void check_case_name(const GroupSource& src, const std::string& name, const std::vector<Axis>& axes,
+                     const std::vector<std::size_t>& combo, const Study& st) {
+  if (!name.empty() && name.front() != '.') return;
+  std::size_t k = 0;
+  while (k < axes.size() && axes[k].labels[combo[k]].rfind(".", 0) != 0) ++k;
+  if (!src.group_name.empty() && src.group_name.front() == '.')
+    throw InputError(src.file, src.g.line(), src.where + ".name", src.group_name,
+                     "a group name starts every case name, which names a directory: it may "
+                     "not start with '.'");
+  if (k == axes.size())
+    throw InputError(src.file, 0, "name", st.name,
+                     "the study name names its only case's directory: it may not start with "
+                     "'.'");
+  const Axis& a = axes[k];
+  throw InputError(src.file, a.line, a.path, a.value_text,
+                   fmt::format("the case name \"{}\" would start with '.' (it names a directory "
+                               "below cases/; \"..\" is the study's parent): give this value "
+                               "a label",
+                               name));
+}
+
+/// With "properties" among the case's models: which models delam properties measures for it
+/// ([properties] models, else its own models that it can measure), its material key, and the
+/// earlier case with that material whose properties run it shares. Throws delam::InputError
+/// when it measures none.
+void plan_properties(const GroupSource& src, const toml::table& t, Case& c, const Study& st) {
+  if (std::find(c.models.begin(), c.models.end(), "properties") == c.models.end()) return;
+  if (!st.properties.models.empty()) {
+    c.properties_models = st.properties.models;
+  } else {
+    for (const std::string& m : c.models)
+      if (is_properties_model(m)) c.properties_models.push_back(m);
+  }
+  if (c.properties_models.empty())
+    src.g.fail("models",
                "the case runs no model that delam properties measures (coarse, coarse-lammps, A, "
                "B): list one, or give [properties] models = [...]");
-      c.material_key = material_key(t, c.properties_models);
-      for (const Case& o : st.cases)
-        if (o.material_key == c.material_key && o.properties_run_by.empty()) {
-          c.properties_run_by = o.name;
-          break;
-        }
+  c.material_key = material_key(t, c.properties_models);
+  for (const Case& o : st.cases)
+    if (o.material_key == c.material_key && o.properties_run_by.empty()) {
+      c.properties_run_by = o.name;
+      break;
     }
-    for (const std::string& m : models) {
-      const scenario::ModelInfo* info = scenario::model_by_study_name(m);
-      if (!info->atomistic_letter.empty() && atomistic_model_of(t) != info->atomistic_letter) {
-        toml::table v = t;
-        toml::table* a = v.get_as<toml::table>("atomistic");
-        if (!a) {
-          v.insert("atomistic", toml::table{});
-          a = v.get_as<toml::table>("atomistic");
-        }
-        a->insert_or_assign("model", std::string(info->atomistic_letter));
-        const std::string text =
-            serialize(v, header + fmt::format("# model {}: atomistic.model = \"{}\"\n", m,
-                                              info->atomistic_letter));
-        try {
-          (void)scenario::parse_scenario(text, fmt::format("case {} model {}", c.name, m));
-        } catch (const InputError& e) {
-          g.fail("models", fmt::format("model {} cannot run case {}: {}", m, c.name, e.what()));
-        }
-        c.model_scenarios[m] = text;
-      } else {
-        c.model_scenarios[m] = c.scenario_text;
-      }
+}
+
+/// Each model's scenario text of the case: the case's own, or, for an atomistic model whose
+/// letter (A, B) the case's atomistic.model differs from, a variant with that letter (checked by
+/// the scenario reader; delam::InputError when the model cannot run the case).
+void plan_model_scenarios(const GroupSource& src, const toml::table& t, const std::string& header,
+                          Case& c) {
+  for (const std::string& m : c.models) {
+    const scenario::ModelInfo* info = scenario::model_by_study_name(m);
+    if (info->atomistic_letter.empty() || atomistic_model_of(t) == info->atomistic_letter) {
+      c.model_scenarios[m] = c.scenario_text;
+      continue;
     }
-    st.cases.push_back(std::move(c));
+    toml::table v = t;
+    toml::table* a = v.get_as<toml::table>("atomistic");
+    if (!a) {
+      v.insert("atomistic", toml::table{});
+      a = v.get_as<toml::table>("atomistic");
+    }
+    a->insert_or_assign("model", std::string(info->atomistic_letter));
+    const std::string text = serialize(
+        v,
+        header + fmt::format("# model {}: atomistic.model = \"{}\"\n", m, info->atomistic_letter));
+    try {
+      (void)scenario::parse_scenario(text, fmt::format("case {} model {}", c.name, m));
+    } catch (const InputError& e) {
+      src.g.fail("models", fmt::format("model {} cannot run case {}: {}", m, c.name, e.what()));
+    }
+    c.model_scenarios[m] = text;
   }
+}
+
+/// The case of one combination of the axes' values: its name (the group name and the values'
+/// labels, joined by '-'; the study name when there are neither), its scenario (the base with
+/// every axis key set, checked by the scenario reader), its properties and model scenarios.
+/// Throws delam::InputError naming the axis, key or name at fault.
+Case expand_case(const GroupSource& src, const BaseScenario& base,
+                 const std::vector<std::string>& models, const std::vector<Axis>& axes,
+                 const std::vector<std::size_t>& combo, const Study& st) {
+  Case c;
+  c.group = src.group_name;
+  c.models = models;
+  c.base_scenario = base.file;
+  std::vector<std::string> labels;
+  if (!src.group_name.empty()) labels.push_back(src.group_name);
+  for (std::size_t k = 0; k < axes.size(); ++k) {
+    labels.push_back(axes[k].labels[combo[k]]);
+    c.axes.push_back({axes[k].key, axes[k].labels[combo[k]], toml_text(*axes[k].values[combo[k]])});
+  }
+  if (labels.empty()) labels.push_back(st.name);
+  c.name = fmt::format("{}", fmt::join(labels, "-"));
+  check_case_name(src, c.name, axes, combo, st);
+  toml::table t = base.table;
+  for (std::size_t k = 0; k < axes.size(); ++k) {
+    const std::string err = set_key(t, axes[k].key, *axes[k].values[combo[k]]);
+    if (!err.empty())
+      throw InputError(src.file, axes[k].line, axes[k].path, axes[k].value_text,
+                       fmt::format("not a key of the base scenario: {}", err));
+  }
+  t.insert_or_assign("name", c.name);
+  if (st.find_case(c.name))
+    throw InputError(
+        src.file, src.g.line(),
+        fmt::format("two cases are named \"{}\" (name the groups or label the axes)", c.name));
+  std::string header = fmt::format(
+      "# Case \"{}\" of study \"{}\" ({}), written by delam study; base scenario: {}\n", c.name,
+      st.name, src.file, base.file.empty() ? std::string("inline") : base.file.string());
+  for (const AxisSetting& s : c.axes) header += fmt::format("#   {} = {}\n", s.key, s.value);
+  c.scenario_text = serialize(t, header);
+  validate_case(c.scenario_text, c.name, axes, src.file, base.line, "case");
+  plan_properties(src, t, c, st);
+  plan_model_scenarios(src, t, header, c);
+  return c;
+}
+
+/// Reads one group (or the study's top level: `group_name` and `where` empty) and appends its
+/// cases to st.cases: the base scenario, models and axes, expanded into every combination of
+/// the axes' values (cross, or zip).
+void read_group(TomlTable& g, const toml::table& raw, const std::string& group_name,
+                const fs::path& dir, const std::string& file, const std::string& where, Study& st) {
+  const GroupSource src{g, raw, group_name, dir, file, where};
+  const BaseScenario base = read_base_scenario(src, st);
+  const std::vector<std::string> models = read_models(src);
+  const bool zip = g.choice("combine", {"cross", "zip"}, 0) == 1;
+  const std::vector<Axis> axes = read_axes(src, zip);
+  check_case_count(src, axes, zip, st);
+  for (const auto& combo : combinations(axes, zip))
+    st.cases.push_back(expand_case(src, base, models, axes, combo, st));
 }
 
 void read_comparison(TomlTable& t, const toml::table& raw, const fs::path& dir,
