@@ -170,94 +170,105 @@ double run_estimate_s(const scenario::ModelInfo& model, const std::string& scena
   return scenario::model_seconds_estimate(model, s, cores);
 }
 
+/// The --grid-spacing and --z-conformed arguments of the study's [measure] table, the same for
+/// delam measure and delam compare (none when the table gives neither).
+std::vector<std::string> measure_grid_args(const Study& st) {
+  std::vector<std::string> args;
+  if (st.measure.grid_spacing_A)
+    for (const std::string& a :
+         {std::string("--grid-spacing"), fmt::format("{}", *st.measure.grid_spacing_A)})
+      args.push_back(a);
+  if (st.measure.z_conformed_A)
+    for (const std::string& a :
+         {std::string("--z-conformed"), fmt::format("{}", *st.measure.z_conformed_A)})
+      args.push_back(a);
+  return args;
+}
+
+/// Appends model `m`'s steps of case `c` to `plan` (model_steps.cpp; each after the one before,
+/// the last its run, whose estimate is the registry's cost of the case) and, when the model
+/// has a run directory, the measure step after it, recorded in plan.last_run_step.
+void plan_model(Plan& plan, const Study& st, const Case& c, const std::string& m,
+                const RunOptions& o) {
+  const std::string delam = o.delam.string();
+  const fs::path cdir = fs::path("cases") / c.name;
+  const scenario::ModelInfo& info = *scenario::model_by_study_name(m);
+  const std::string scen_name =
+      c.model_scenarios.at(m) == c.scenario_text ? "scenario.toml" : "scenario-" + m + ".toml";
+  const std::string scen = rel(cdir / scen_name);
+  const std::string sha = sha256_text(c.model_scenarios.at(m));
+  const fs::path run_dir = cdir / m;
+  auto step = [&](const std::string& kind) {
+    Step s;
+    s.id = fmt::format("{}/{}/{}", c.name, m, kind);
+    s.kind = kind;
+    s.case_name = c.name;
+    s.model = m;
+    s.log = cdir / "logs" / fmt::format("{}-{}.log", m, kind);
+    s.scenario_sha256 = sha;
+    return s;
+  };
+  const StepContext x{st, c, o, delam, scen, cdir, run_dir, step};
+  std::vector<Step> steps = study_model(m).steps(x);
+  if (steps.empty()) return;
+  std::size_t last = 0;
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    if (k > 0) steps[k].deps = {last};
+    steps[k].estimate_s = aux_step_estimate_s(steps[k].kind);
+    plan.steps.push_back(std::move(steps[k]));
+    last = plan.steps.size() - 1;
+  }
+  // The model's run: its cost from the case (registry), until one has been measured.
+  plan.steps[last].estimate_s =
+      run_estimate_s(info, c.model_scenarios.at(m), plan.steps[last].cores);
+  if (info.run_id.empty()) return;  // a property table: neither measured nor compared
+  plan.last_run_step[c.name + "/" + m] = last;
+  Step ms = step("measure");
+  ms.argv = {delam, "measure", rel(run_dir), "-o", rel(cdir / ("measure-" + m)), "-q"};
+  for (const std::string& a : measure_grid_args(st)) ms.argv.push_back(a);
+  ms.output = cdir / ("measure-" + m);
+  ms.deps = {last};
+  ms.estimate_s = aux_step_estimate_s(ms.kind);
+  plan.steps.push_back(std::move(ms));
+}
+
+/// The compare step of comparison `cmp` (delam compare of its two runs, with its tolerances),
+/// after the run steps of both sides, which `plan` already holds.
+Step compare_step(const Study& st, const Comparison& cmp, const Plan& plan,
+                  const std::string& delam) {
+  Step s;
+  s.id = "compare/" + cmp.id;
+  s.kind = "compare";
+  s.comparison = cmp.id;
+  s.output = fs::path("comparisons") / cmp.id;
+  s.log = fs::path("comparisons") / "logs" / (cmp.id + ".log");
+  s.estimate_s = aux_step_estimate_s(s.kind);
+  const fs::path ref = fs::path("cases") / cmp.reference.case_name / cmp.reference.model;
+  const fs::path oth = fs::path("cases") / cmp.other.case_name / cmp.other.model;
+  s.argv = {delam, "compare", rel(ref), rel(oth), "-o", rel(s.output), "-q"};
+  if (cmp.across_cases)
+    // Cases differ in one scenario key: both runs are measured on the reference case's grid
+    // (delam compare compares runs of one scenario).
+    for (const std::string& a : {std::string("--scenario"), rel(ref / "scenario.toml")})
+      s.argv.push_back(a);
+  for (const std::string& t : cmp.tolerances)
+    for (const std::string& a : {std::string("--tol"), t}) s.argv.push_back(a);
+  if (!cmp.tolerances_file.empty())
+    for (const std::string& a : {std::string("--tolerances"), cmp.tolerances_file.string()})
+      s.argv.push_back(a);
+  for (const std::string& a : measure_grid_args(st)) s.argv.push_back(a);
+  s.deps = {plan.last_run_step.at(cmp.reference.id()), plan.last_run_step.at(cmp.other.id())};
+  return s;
+}
+
+/// Every step of the study: per case and model its steps and measure step, then one compare
+/// step per comparison.
 Plan make_plan(const Study& st, const RunOptions& o) {
   Plan plan;
-  const std::string delam = o.delam.string();
-  auto add = [&](Step s) {
-    plan.steps.push_back(std::move(s));
-    return plan.steps.size() - 1;
-  };
-  for (const Case& c : st.cases) {
-    const fs::path cdir = fs::path("cases") / c.name;
-    for (const std::string& m : c.models) {
-      const scenario::ModelInfo& info = *scenario::model_by_study_name(m);
-      const std::string scen_name =
-          c.model_scenarios.at(m) == c.scenario_text ? "scenario.toml" : "scenario-" + m + ".toml";
-      const std::string scen = rel(cdir / scen_name);
-      const std::string sha = sha256_text(c.model_scenarios.at(m));
-      const fs::path run_dir = cdir / m;
-      auto step = [&](const std::string& kind) {
-        Step s;
-        s.id = fmt::format("{}/{}/{}", c.name, m, kind);
-        s.kind = kind;
-        s.case_name = c.name;
-        s.model = m;
-        s.log = cdir / "logs" / fmt::format("{}-{}.log", m, kind);
-        s.scenario_sha256 = sha;
-        return s;
-      };
-      const StepContext x{st, c, o, delam, scen, cdir, run_dir, step};
-      std::vector<Step> steps = study_model(m).steps(x);
-      if (steps.empty()) continue;
-      std::size_t last = 0;
-      for (std::size_t k = 0; k < steps.size(); ++k) {
-        if (k > 0) steps[k].deps = {last};
-        steps[k].estimate_s = aux_step_estimate_s(steps[k].kind);
-        last = add(std::move(steps[k]));
-      }
-      // The model's run: its cost from the case (registry), until one has been measured.
-      plan.steps[last].estimate_s =
-          run_estimate_s(info, c.model_scenarios.at(m), plan.steps[last].cores);
-      if (info.run_id.empty()) continue;  // a property table: neither measured nor compared
-      plan.last_run_step[c.name + "/" + m] = last;
-      Step ms = step("measure");
-      ms.argv = {delam, "measure", rel(run_dir), "-o", rel(cdir / ("measure-" + m)), "-q"};
-      if (st.measure.grid_spacing_A)
-        for (const std::string& a :
-             {std::string("--grid-spacing"), fmt::format("{}", *st.measure.grid_spacing_A)})
-          ms.argv.push_back(a);
-      if (st.measure.z_conformed_A)
-        for (const std::string& a :
-             {std::string("--z-conformed"), fmt::format("{}", *st.measure.z_conformed_A)})
-          ms.argv.push_back(a);
-      ms.output = cdir / ("measure-" + m);
-      ms.deps = {last};
-      ms.estimate_s = aux_step_estimate_s(ms.kind);
-      add(ms);
-    }
-  }
-  for (const Comparison& cmp : st.comparisons) {
-    Step s;
-    s.id = "compare/" + cmp.id;
-    s.kind = "compare";
-    s.comparison = cmp.id;
-    s.output = fs::path("comparisons") / cmp.id;
-    s.log = fs::path("comparisons") / "logs" / (cmp.id + ".log");
-    s.estimate_s = aux_step_estimate_s(s.kind);
-    const fs::path ref = fs::path("cases") / cmp.reference.case_name / cmp.reference.model;
-    const fs::path oth = fs::path("cases") / cmp.other.case_name / cmp.other.model;
-    s.argv = {delam, "compare", rel(ref), rel(oth), "-o", rel(s.output), "-q"};
-    if (cmp.across_cases)
-      // Cases differ in one scenario key: both runs are measured on the reference case's grid
-      // (delam compare compares runs of one scenario).
-      for (const std::string& a : {std::string("--scenario"), rel(ref / "scenario.toml")})
-        s.argv.push_back(a);
-    for (const std::string& t : cmp.tolerances)
-      for (const std::string& a : {std::string("--tol"), t}) s.argv.push_back(a);
-    if (!cmp.tolerances_file.empty())
-      for (const std::string& a : {std::string("--tolerances"), cmp.tolerances_file.string()})
-        s.argv.push_back(a);
-    if (st.measure.grid_spacing_A)
-      for (const std::string& a :
-           {std::string("--grid-spacing"), fmt::format("{}", *st.measure.grid_spacing_A)})
-        s.argv.push_back(a);
-    if (st.measure.z_conformed_A)
-      for (const std::string& a :
-           {std::string("--z-conformed"), fmt::format("{}", *st.measure.z_conformed_A)})
-        s.argv.push_back(a);
-    s.deps = {plan.last_run_step.at(cmp.reference.id()), plan.last_run_step.at(cmp.other.id())};
-    plan.steps.push_back(std::move(s));
-  }
+  for (const Case& c : st.cases)
+    for (const std::string& m : c.models) plan_model(plan, st, c, m, o);
+  for (const Comparison& cmp : st.comparisons)
+    plan.steps.push_back(compare_step(st, cmp, plan, o.delam.string()));
   return plan;
 }
 
@@ -283,6 +294,53 @@ json step_json(const Step& s) {
   return j;
 }
 
+/// A case's manifest entry, pending: its axes, models, scenario and its steps of `plan`, and
+/// where its material's properties run writes (null when it measures no properties).
+json case_json(const Case& c, const Plan& plan) {
+  json axes = json::array();
+  for (const AxisSetting& a : c.axes)
+    axes.push_back({{"key", a.key}, {"label", a.label}, {"value", a.value}});
+  json steps = json::array();
+  for (const Step& s : plan.steps)
+    if (s.case_name == c.name) steps.push_back(step_json(s));
+  json properties = nullptr;
+  if (!c.material_key.empty()) {
+    const std::string owner = c.properties_run_by.empty() ? c.name : c.properties_run_by;
+    properties = {{"models", c.properties_models},
+                  {"run_by", owner},
+                  {"output", rel(fs::path("cases") / owner / "properties")},
+                  {"material_key", c.material_key}};
+  }
+  return {{"properties", properties},
+          {"name", c.name},
+          {"group", c.group},
+          {"axes", axes},
+          {"models", c.models},
+          {"scenario", rel(fs::path("cases") / c.name / "scenario.toml")},
+          {"scenario_sha256", sha256_text(c.scenario_text)},
+          {"status", "pending"},
+          {"steps", steps}};
+}
+
+/// A comparison's manifest entry, not yet run: its sides, rule, tolerances and its step of
+/// `plan`.
+json comparison_json(const Comparison& c, const Plan& plan) {
+  json j = {{"id", c.id},
+            {"rule", c.rule},
+            {"reference", {{"case", c.reference.case_name}, {"model", c.reference.model}}},
+            {"other", {{"case", c.other.case_name}, {"model", c.other.model}}},
+            {"across_cases", c.across_cases},
+            {"axis", c.axis},
+            {"required", c.required},
+            {"reason_not_required", c.reason},
+            {"tolerances", c.tolerances},
+            {"verdict", nullptr},
+            {"failures", json::array()}};
+  for (const Step& s : plan.steps)
+    if (s.comparison == c.id) j["step"] = step_json(s);
+  return j;
+}
+
 /// A new manifest for the plan (every step pending).
 json new_manifest(const Study& st, const Plan& plan, const std::string& lammps) {
   json m = {{"format", "delam-study"}, {"version", kManifestVersion}};
@@ -303,49 +361,10 @@ json new_manifest(const Study& st, const Plan& plan, const std::string& lammps) 
                      {"host", host_name()}};
   m["invocations"] = json::array();
   json cases = json::array();
-  for (const Case& c : st.cases) {
-    json axes = json::array();
-    for (const AxisSetting& a : c.axes)
-      axes.push_back({{"key", a.key}, {"label", a.label}, {"value", a.value}});
-    json steps = json::array();
-    for (const Step& s : plan.steps)
-      if (s.case_name == c.name) steps.push_back(step_json(s));
-    json properties = nullptr;
-    if (!c.material_key.empty()) {
-      const std::string owner = c.properties_run_by.empty() ? c.name : c.properties_run_by;
-      properties = {{"models", c.properties_models},
-                    {"run_by", owner},
-                    {"output", rel(fs::path("cases") / owner / "properties")},
-                    {"material_key", c.material_key}};
-    }
-    cases.push_back({{"properties", properties},
-                     {"name", c.name},
-                     {"group", c.group},
-                     {"axes", axes},
-                     {"models", c.models},
-                     {"scenario", rel(fs::path("cases") / c.name / "scenario.toml")},
-                     {"scenario_sha256", sha256_text(c.scenario_text)},
-                     {"status", "pending"},
-                     {"steps", steps}});
-  }
+  for (const Case& c : st.cases) cases.push_back(case_json(c, plan));
   m["cases"] = cases;
   json comps = json::array();
-  for (const Comparison& c : st.comparisons) {
-    json j = {{"id", c.id},
-              {"rule", c.rule},
-              {"reference", {{"case", c.reference.case_name}, {"model", c.reference.model}}},
-              {"other", {{"case", c.other.case_name}, {"model", c.other.model}}},
-              {"across_cases", c.across_cases},
-              {"axis", c.axis},
-              {"required", c.required},
-              {"reason_not_required", c.reason},
-              {"tolerances", c.tolerances},
-              {"verdict", nullptr},
-              {"failures", json::array()}};
-    for (const Step& s : plan.steps)
-      if (s.comparison == c.id) j["step"] = step_json(s);
-    comps.push_back(j);
-  }
+  for (const Comparison& c : st.comparisons) comps.push_back(comparison_json(c, plan));
   m["comparisons"] = comps;
   return m;
 }
