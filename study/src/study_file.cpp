@@ -800,28 +800,20 @@ void read_comparison(TomlTable& t, const toml::table& raw, const fs::path& dir,
   (void)t.has("cases");
 }
 
-}  // namespace
-
-Study parse_study(const std::string& text, const std::string& origin, const fs::path& dir) {
-  toml::table root;
-  try {
-    root = toml::parse(text, origin);
-  } catch (const toml::parse_error& e) {
-    throw InputError(origin, static_cast<int>(e.source().begin.line),
-                     fmt::format("TOML syntax error: {}", e.description()));
-  }
-  TomlTable r(root, origin, "");
-  Study st;
-  st.file = origin;
-  st.text = text;
-  for (auto&& [k, v] : root) {
-    static const std::set<std::string> allowed = {
-        "schema", "name",       "description", "size",   "cluster_sized", "run",  "measure",
-        "group",  "comparison", "scenario",    "models", "combine",       "axes", "properties"};
+/// Refuses a top-level key the study file format does not have.
+void check_study_keys(const toml::table& root, const std::string& origin) {
+  static const std::set<std::string> allowed = {
+      "schema", "name",       "description", "size",   "cluster_sized", "run",  "measure",
+      "group",  "comparison", "scenario",    "models", "combine",       "axes", "properties"};
+  for (auto&& [k, v] : root)
     if (!allowed.count(std::string(k.str())))
       throw InputError(origin, static_cast<int>(k.source().begin.line), std::string(k.str()),
                        toml_text(v), "unknown key");
-  }
+}
+
+/// The study's own keys: schema (kStudySchema only), name (it names files), description, size
+/// and cluster_sized.
+void read_study_header(TomlTable& r, Study& st) {
   st.schema = static_cast<int>(r.integer("schema"));
   if (st.schema != kStudySchema)
     r.fail("schema",
@@ -833,6 +825,11 @@ Study parse_study(const std::string& text, const std::string& origin, const fs::
   st.size = std::vector<std::string>{"smoke", "medium",
                                      "paper"}[r.choice("size", {"smoke", "medium", "paper"}, 0)];
   st.cluster_sized = r.boolean("cluster_sized", false);
+}
+
+/// [run] (the CG integrator of every run) and [measure] (the grid spacing in A and z_conformed
+/// in A of every measure and compare step).
+void read_run_and_measure(TomlTable& r, Study& st) {
   if (auto run = r.table("run")) {
     st.run.coarse_integrator = std::vector<std::string>{
         "damped", "fast", "fire"}[run->choice("coarse_integrator", {"damped", "fast", "fire"}, 0)];
@@ -855,25 +852,37 @@ Study parse_study(const std::string& text, const std::string& origin, const fs::
     }
     m->finish();
   }
-  if (auto p = r.table("properties")) {
-    const toml::table& raw = *root.get_as<toml::table>("properties");
-    // Unknown keys first: `model = [...]` is a typo, not a missing models.
-    for (auto&& [k, v] : raw)
-      if (k.str() != "models")
-        throw InputError(origin, static_cast<int>(k.source().begin.line), p->path(k.str()),
-                         toml_text(v), "unknown key (the table has models)");
-    const toml::array* arr = raw.get_as<toml::array>("models");
-    if (!arr || arr->empty())
-      p->fail("models", "expected a non-empty array of models (coarse, coarse-lammps, A, B)");
-    for (const toml::node& e : *arr) {
-      auto s = e.as_string();
-      if (!s || !is_properties_model(s->get()))
-        p->fail("models",
-                fmt::format("delam properties measures coarse, coarse-lammps, A and B, not {}",
-                            toml_text(e)));
-      st.properties.models.push_back(s->get());
-    }
+}
+
+/// [properties] models = [...]: the models delam properties measures for every case that runs
+/// "properties" (instead of each case's own).
+void read_properties_table(TomlTable& r, const toml::table& root, const std::string& origin,
+                           Study& st) {
+  auto p = r.table("properties");
+  if (!p) return;
+  const toml::table& raw = *root.get_as<toml::table>("properties");
+  // Unknown keys first: `model = [...]` is a typo, not a missing models.
+  for (auto&& [k, v] : raw)
+    if (k.str() != "models")
+      throw InputError(origin, static_cast<int>(k.source().begin.line), p->path(k.str()),
+                       toml_text(v), "unknown key (the table has models)");
+  const toml::array* arr = raw.get_as<toml::array>("models");
+  if (!arr || arr->empty())
+    p->fail("models", "expected a non-empty array of models (coarse, coarse-lammps, A, B)");
+  for (const toml::node& e : *arr) {
+    auto s = e.as_string();
+    if (!s || !is_properties_model(s->get()))
+      p->fail("models",
+              fmt::format("delam properties measures coarse, coarse-lammps, A and B, not {}",
+                          toml_text(e)));
+    st.properties.models.push_back(s->get());
   }
+}
+
+/// The study's cases: from its [[group]] tables, or from one top-level scenario/models/axes
+/// (not both; one of them is required).
+void read_cases(TomlTable& r, const toml::table& root, const fs::path& dir,
+                const std::string& origin, Study& st) {
   const bool groups = root.contains("group");
   const bool top = root.contains("scenario") || root.contains("models") || root.contains("axes");
   if (groups && top)
@@ -897,6 +906,11 @@ Study parse_study(const std::string& text, const std::string& origin, const fs::
   } else {
     throw InputError(origin, 0, "scenario: required key is missing (or [[group]] tables)");
   }
+}
+
+/// The [[comparison]] tables, after the cases they name; two with one name are refused.
+void read_comparisons(TomlTable& r, const toml::table& root, const fs::path& dir,
+                      const std::string& origin, Study& st) {
   if (auto arr = root.get_as<toml::array>("comparison")) {
     std::vector<TomlTable> cs = r.tables("comparison");
     std::set<std::string> rules;
@@ -908,6 +922,28 @@ Study parse_study(const std::string& text, const std::string& origin, const fs::
   } else if (root.contains("comparison")) {
     r.fail("comparison", "expected an array of tables ([[comparison]])");
   }
+}
+
+}  // namespace
+
+Study parse_study(const std::string& text, const std::string& origin, const fs::path& dir) {
+  toml::table root;
+  try {
+    root = toml::parse(text, origin);
+  } catch (const toml::parse_error& e) {
+    throw InputError(origin, static_cast<int>(e.source().begin.line),
+                     fmt::format("TOML syntax error: {}", e.description()));
+  }
+  TomlTable r(root, origin, "");
+  Study st;
+  st.file = origin;
+  st.text = text;
+  check_study_keys(root, origin);
+  read_study_header(r, st);
+  read_run_and_measure(r, st);
+  read_properties_table(r, root, origin, st);
+  read_cases(r, root, dir, origin, st);
+  read_comparisons(r, root, dir, origin, st);
   return st;
 }
 
