@@ -97,6 +97,7 @@ void print_study_check(const std::string& file) {
                c.required ? "required" : "not required: ", c.reason);
 }
 
+/// `delam study check STUDY`: print_study_check.
 void add_check_command(CLI::App* study) {
   auto* check = study->add_subcommand("check", "Validate a study; list its cases and comparisons");
   auto file = std::make_shared<std::string>();
@@ -131,6 +132,7 @@ void print_study_status(const std::string& dir, bool array_indices) {
                c["verdict"].is_string() ? c["verdict"].get<std::string>() : "NOT RUN");
 }
 
+/// `delam study status DIR [--array-indices]`: print_study_status.
 void add_status_command(CLI::App* study) {
   auto* status = study->add_subcommand("status", "Print the state of a study directory");
   auto dir = std::make_shared<std::string>();
@@ -203,6 +205,7 @@ void emit_slurm_scripts(const CLI::App* emit, EmitSlurmArgs& a) {
   }
 }
 
+/// `delam study emit-slurm STUDY -o DIR [sbatch options]`: emit_slurm_scripts.
 void add_emit_slurm_command(CLI::App* study) {
   auto* emit = study->add_subcommand(
       "emit-slurm",
@@ -264,6 +267,7 @@ void run_validation(StudyArgs& a) {
   }
 }
 
+/// `delam validate [STUDY] [-o DIR] [--junit FILE] [run options]`: run_validation.
 void add_validate_command(CLI::App& app, const std::vector<std::string>& cmdline) {
   auto* validate = app.add_subcommand("validate",
                                       "Run a validation study and its report (default: the smoke "

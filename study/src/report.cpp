@@ -27,6 +27,7 @@ using json = nlohmann::json;
 
 namespace {
 
+/// `j[key]` as text: a string as it is, another value as JSON, "" when absent or null.
 std::string str(const json& j, const char* key) {
   if (!j.contains(key) || j[key].is_null()) return "";
   if (j[key].is_string()) return j[key].get<std::string>();
@@ -208,6 +209,7 @@ std::string junit_xml(const fs::path& dir) {
       html::escape(suite), m["comparisons"].size(), failures, errors, skipped, cases);
 }
 
+// The page's sections, in the order write_report puts them, and their parts.
 namespace {
 
 using html::Attrs;
@@ -711,6 +713,7 @@ Markup comparison_detail(const json& c, const fs::path& dir, ReportImages& image
   return h;
 }
 
+/// Every comparison in detail (comparison_detail), each linked from the comparisons table.
 Markup comparisons_in_detail(const json& m, const fs::path& dir, ReportImages& images) {
   Markup h = html::element("h2", "Comparisons in detail") + html::newline();
   for (const json& c : m["comparisons"]) h += comparison_detail(c, dir, images);
