@@ -383,7 +383,11 @@ json& entry(json& m, const Step& s) {
   throw Error(fmt::format("study manifest: no entry for step {}", s.id));
 }
 
-void update_case_status(json& m) {
+/// Each case's status from its steps. While the study runs, a case with some steps complete and
+/// the rest pending is "running"; once this invocation has ended (`study_live` false: the last
+/// manifest write, after a signal or with cases not selected), it is "pending": nothing of it
+/// runs, and --resume continues it.
+void update_case_status(json& m, bool study_live) {
   for (json& c : m["cases"]) {
     bool all = true, failed = false, running = false, started = false;
     for (const json& s : c["steps"]) {
@@ -393,7 +397,7 @@ void update_case_status(json& m) {
       running = running || st == "running";
       started = started || st == "complete";
     }
-    running = running || (started && !all);
+    running = running || (started && !all && study_live);
     c["status"] = all ? "complete" : failed ? "failed" : running ? "running" : "pending";
   }
 }
@@ -794,6 +798,7 @@ class StudyExecution {
   PoolPass start_ready_steps();
   Readiness readiness(std::size_t i) const;
   void skip_step(std::size_t i, const std::string& why);
+  void leave_not_started(std::size_t i);
   void wait_for_a_step(std::unique_lock<std::mutex>& lock);
   void launch(std::size_t i);
   void run_step(std::size_t i);
@@ -871,7 +876,7 @@ void StudyExecution::merge_and_write(bool finished) {
     for (json& inv : disk["invocations"])
       if (inv["pid"] == invocation_["pid"] && inv["started"] == invocation_["started"])
         inv["finished"] = now_utc();
-  update_case_status(disk);
+  update_case_status(disk, !finished);
   write_study_manifest(manifest_file_, disk);
   m_ = std::move(disk);
 }
@@ -934,7 +939,8 @@ RunSummary StudyExecution::run() {
 
 /// The job pool: starts every step whose dependencies completed while cores and jobs allow,
 /// skips those a failed, skipped or unselected dependency blocks, and waits for running steps,
-/// until no step is pending or running.
+/// until no step is pending or running (after a signal: until none is running; the steps not
+/// yet started stay pending).
 void StudyExecution::schedule() {
   std::unique_lock<std::mutex> lock(mu_);
   progress();
@@ -953,6 +959,10 @@ StudyExecution::PoolPass StudyExecution::start_ready_steps() {
   for (std::size_t i = 0; i < n_; ++i) {
     if (!selected_[i] || state_[i] != "pending") continue;
     const Step& s = plan_.steps[i];
+    if (g_ended_by != 0) {
+      leave_not_started(i);
+      continue;
+    }
     const Readiness r = readiness(i);
     if (r.blocked_why) {
       skip_step(i, *r.blocked_why);
@@ -969,13 +979,10 @@ StudyExecution::PoolPass StudyExecution::start_ready_steps() {
   return pass;
 }
 
-/// Step i's readiness: blocked when the study was ended by a signal, or a dependency failed,
-/// was skipped or is not part of this run (the last such dependency names the reason).
+/// Step i's readiness: blocked when a dependency failed, was skipped or is not part of this run
+/// (the last such dependency names the reason).
 StudyExecution::Readiness StudyExecution::readiness(std::size_t i) const {
   Readiness r;
-  if (g_ended_by != 0)
-    r.blocked_why = fmt::format("not run: the study was ended by {}",
-                                g_ended_by == SIGINT ? "SIGINT" : "SIGTERM");
   for (std::size_t d : plan_.steps[i].deps) {
     if (state_[d] == "complete") continue;
     r.ready = false;
@@ -997,6 +1004,15 @@ void StudyExecution::skip_step(std::size_t i, const std::string& why) {
   if (s.kind == "compare") mark_not_run(s);
   ++finished_now_;
   save();
+}
+
+/// The study was ended by a signal before step i started: it stays pending (a step the signal
+/// ended is "failed"; one it prevented is neither failed nor skipped, and --resume runs it),
+/// with the reason in its entry.
+void StudyExecution::leave_not_started(std::size_t i) {
+  json& e = entry(m_, plan_.steps[i]);
+  e["reason"] = fmt::format("not started: the study was ended by {} (--resume runs it)",
+                            g_ended_by == SIGINT ? "SIGINT" : "SIGTERM");
 }
 
 void StudyExecution::mark_not_run(const Step& s) {
@@ -1135,7 +1151,7 @@ StudyExecution::WallTimes StudyExecution::finished_wall_times() {
   WallTimes t;
   for (std::size_t i = 0; i < n_; ++i) {
     const json& e = entry(m_, plan_.steps[i]);  // const: e["wall_s"] adds no key
-    if (finished_this_run(i) && e["wall_s"].is_number()) {
+    if (finished_this_run(i) && e.contains("wall_s") && e["wall_s"].is_number()) {
       auto& k = t.by_kind[kind_of(i)];
       k.first += e["wall_s"].get<double>();
       ++k.second;

@@ -97,10 +97,11 @@ for c in m["cases"]:
     assert run["status"] == "failed", (c["name"], run)
     assert "ended with the study by SIGTERM" in run["reason"], run["reason"]
     states = [s["status"] for s in c["steps"]]
-    # Steps before the run completed, those after it were not started: nothing left running.
+    # Steps before the run completed, those after it were not started (pending: a resume or
+    # resubmission runs them): nothing left running.
     k = states.index("failed")
     assert all(s == "complete" for s in states[:k]), (c["name"], states)
-    assert states[k + 1:] and all(s == "skipped" for s in states[k + 1:]), (c["name"], states)
+    assert states[k + 1:] and all(s == "pending" for s in states[k + 1:]), (c["name"], states)
     assert c["status"] == "failed", c
     print(f"{c['name']}: run failed: {run['reason']}")
 PY

@@ -347,3 +347,58 @@ TEST(StudySignal, SigtermWhileAStepIsStillEndingWritesTheManifestAndExits) {
   const json m = json::parse(read_text(d / "manifest.json"));
   EXPECT_NE(m["cases"][0]["steps"][0]["status"], "running") << m["cases"][0]["steps"][0].dump();
 }
+
+// A SIGTERM ends what runs ("failed", naming the signal) and leaves what it prevented pending:
+// the not-started case is "pending", not "failed", its steps say why, and --resume runs it to
+// the end (before, every not-started step was "skipped" and its case "failed").
+TEST(StudySignal, SigtermLeavesTheCasesItPreventedPendingAndResumeRunsThem) {
+  delam::test::TempDir tmp("delam-study-sigterm-pending");
+  const std::string scenario =
+      (fs::path(DELAM_SOURCE_DIR) / "inputs" / "scalar-smoke.toml").string();
+  delam::test::write_text(tmp / "s.toml",
+                          "schema = 1\nname = \"scalar-two\"\ndescription = \"two scalar runs\"\n"
+                          "size = \"smoke\"\ncluster_sized = false\nmodels = [\"scalar\"]\n"
+                          "scenario = \"" +
+                              scenario + "\"\n[axes]\nscalar.z_star_nm = [0.5, 0.25]\n");
+  const fs::path d = tmp / "out";
+  const pid_t study = delam::test::spawn_quietly(
+      {DELAM_BINARY, "study", "run", (tmp / "s.toml").string(), "-o", d.string(), "--jobs", "1"});
+  int step_pid = 0;
+  for (int i = 0; i < 2400 && step_pid == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    step_pid = running_step_pid(d);
+  }
+  ASSERT_GT(step_pid, 0);
+  ::kill(study, SIGTERM);
+  int status = 0;
+  pid_t ended = 0;
+  for (int i = 0; i < 300 && ended == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    ended = ::waitpid(study, &status, WNOHANG);
+  }
+  if (ended == 0) {  // stop what the test started
+    ::kill(study, SIGKILL);
+    ::kill(-step_pid, SIGKILL);
+    ::waitpid(study, &status, 0);
+  }
+  ASSERT_EQ(ended, study) << "the study did not exit within 30 s";
+  const json m = json::parse(read_text(d / "manifest.json"));
+  ASSERT_EQ(m["cases"].size(), 2u);
+  const json& ended_case = m["cases"][0];
+  EXPECT_EQ(ended_case["steps"][0]["status"], "failed") << ended_case.dump();
+  EXPECT_NE(ended_case["steps"][0]["reason"].get<std::string>().find("SIGTERM"),
+            std::string::npos);
+  const json& prevented = m["cases"][1];
+  EXPECT_EQ(prevented["status"], "pending") << prevented.dump();
+  for (const json& s : prevented["steps"]) {
+    EXPECT_EQ(s["status"], "pending") << s.dump();
+    EXPECT_NE(s["reason"].get<std::string>().find("not started: the study was ended by SIGTERM"),
+              std::string::npos)
+        << s.dump();
+  }
+  // --resume runs both cases to the end.
+  const auto r = run_delam({"study", "run", (tmp / "s.toml").string(), "-o", d.string(), "--resume"});
+  EXPECT_TRUE(r.result.ok()) << r.output;
+  const json after = json::parse(read_text(d / "manifest.json"));
+  for (const json& c : after["cases"]) EXPECT_EQ(c["status"], "complete") << c.dump();
+}
