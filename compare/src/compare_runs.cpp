@@ -153,7 +153,10 @@ std::string scores_csv(const CompareResult& result) {
       csv += fmt::format("{},{},{},{},{},{},{},{},{},\"{}\"\n", p.reference, p.other, c.name,
                          csv_num(c.a), csv_num(c.b), csv_num(c.value), c.kind,
                          std::isinf(c.tolerance) ? "inf" : csv_num(c.tolerance),
-                         !c.scored ? "not scored" : c.pass ? "pass" : "FAIL", c.note);
+                         !c.scored ? "not scored"
+                         : c.pass  ? "pass"
+                                   : "FAIL",
+                         c.note);
   return csv;
 }
 

@@ -202,9 +202,10 @@ std::string wrinkle_features_not_meaningful(const RunMeasurement& A, const RunMe
   for (const RunMeasurement* r : {&A, &B})
     if (!r->attached) detached.push_back(r->label);
   if (detached.empty()) return "";
-  return fmt::format("not scored: no sheet attached in {} (ridges and joins are then the lifted "
-                     "sheet's own shape)",
-                     fmt::join(detached, " and "));
+  return fmt::format(
+      "not scored: no sheet attached in {} (ridges and joins are then the lifted "
+      "sheet's own shape)",
+      fmt::join(detached, " and "));
 }
 
 /// The height-field checks: common fraction, RMSE (A), max |dh| (A), Pearson r.

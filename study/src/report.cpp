@@ -660,9 +660,15 @@ Markup score_table(const json& scores) {
       if (!k.is_object()) continue;
       const auto field = [&](const char* key) { return k.contains(key) ? k[key] : json(); };
       const bool pass = field("pass").is_boolean() && field("pass").get<bool>();
+      // "scored": false (compare: a wrinkle feature of a sheet that is not attached) is shown
+      // as such, not as a PASS; scores.json before that field scored every check.
+      const bool scored = !field("scored").is_boolean() || field("scored").get<bool>();
+      const html::Cell result = !scored ? td("notreq", text("not scored"))
+                                : pass  ? td("pass", text("PASS"))
+                                        : td("fail", text("FAIL"));
       t.row({td(str(k, "name")), td(number(field("a"))), td(number(field("b"))),
-             td(number(field("value"))), td(str(k, "kind")), td(number(field("tolerance"))),
-             td(pass ? "pass" : "fail", text(pass ? "PASS" : "FAIL")), td(str(k, "note"))});
+             td(number(field("value"))), td(str(k, "kind")), td(number(field("tolerance"))), result,
+             td(str(k, "note"))});
     }
   return t.markup();
 }

@@ -386,8 +386,7 @@ TEST(StudySignal, SigtermLeavesTheCasesItPreventedPendingAndResumeRunsThem) {
   ASSERT_EQ(m["cases"].size(), 2u);
   const json& ended_case = m["cases"][0];
   EXPECT_EQ(ended_case["steps"][0]["status"], "failed") << ended_case.dump();
-  EXPECT_NE(ended_case["steps"][0]["reason"].get<std::string>().find("SIGTERM"),
-            std::string::npos);
+  EXPECT_NE(ended_case["steps"][0]["reason"].get<std::string>().find("SIGTERM"), std::string::npos);
   const json& prevented = m["cases"][1];
   EXPECT_EQ(prevented["status"], "pending") << prevented.dump();
   for (const json& s : prevented["steps"]) {
@@ -397,7 +396,8 @@ TEST(StudySignal, SigtermLeavesTheCasesItPreventedPendingAndResumeRunsThem) {
         << s.dump();
   }
   // --resume runs both cases to the end.
-  const auto r = run_delam({"study", "run", (tmp / "s.toml").string(), "-o", d.string(), "--resume"});
+  const auto r =
+      run_delam({"study", "run", (tmp / "s.toml").string(), "-o", d.string(), "--resume"});
   EXPECT_TRUE(r.result.ok()) << r.output;
   const json after = json::parse(read_text(d / "manifest.json"));
   for (const json& c : after["cases"]) EXPECT_EQ(c["status"], "complete") << c.dump();
