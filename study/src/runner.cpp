@@ -825,6 +825,8 @@ class StudyExecution {
   json invocation_;
   bool invocation_recorded_ = false;
   std::vector<std::string> state_;  ///< each step's status in this process
+  /// When this process started each step (launch); read by the ETA for running steps.
+  std::vector<std::chrono::steady_clock::time_point> started_at_;
   RunSummary summary_;
   struct sigaction old_int_ {
   }, old_term_{};
@@ -887,6 +889,7 @@ void StudyExecution::announce_start() {
   if (!o_.resume) write_study_manifest(manifest_file_, m_);
   merge_and_write(false);
   state_.resize(n_);
+  started_at_.resize(n_);
   for (std::size_t i = 0; i < n_; ++i) state_[i] = entry(m_, plan_.steps[i])["status"];
   for (std::size_t i = 0; i < n_; ++i)
     if (state_[i] == "complete") ++summary_.steps_reused;
@@ -1043,6 +1046,7 @@ void StudyExecution::wait_for_a_step(std::unique_lock<std::mutex>& lock) {
 void StudyExecution::launch(std::size_t i) {
   const Step& s = plan_.steps[i];
   state_[i] = "running";
+  started_at_[i] = std::chrono::steady_clock::now();
   json& e = entry(m_, s);
   e["status"] = "running";
   e["started"] = now_utc();
@@ -1173,7 +1177,7 @@ std::string StudyExecution::eta(double elapsed) {
   // A step whose kind has neither a finished sample nor an estimate (properties) has no ETA:
   // the mean of other kinds (a 2 s measure for a 40 min LAMMPS run) would give a confident,
   // wrong one.
-  std::string unsampled, estimated;
+  std::string unsampled, estimated, overrun;
   double work = 0;
   for (std::size_t i = 0; i < n_; ++i) {
     if (!selected_[i] || (state_[i] != "pending" && state_[i] != "running")) continue;
@@ -1186,7 +1190,16 @@ std::string StudyExecution::eta(double elapsed) {
     } else if (unsampled.empty()) {
       unsampled = kind_of(i);
     }
-    work += state_[i] == "running" ? mean / 2 : mean;
+    if (state_[i] != "running") {
+      work += mean;
+      continue;
+    }
+    // A running step has its mean less what it has run; one past its mean is counted as
+    // ending now and named, since how much longer it takes is not known.
+    const double ran =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started_at_[i]).count();
+    work += std::max(mean - ran, 0.0);
+    if (ran > mean && overrun.empty()) overrun = kind_of(i);
   }
   if (!unsampled.empty()) return fmt::format("ETA unknown until a {} step has finished", unsampled);
   const double busy = done.all > 0 ? std::clamp(done.all / std::max(elapsed, 1e-9), 1.0,
@@ -1197,6 +1210,7 @@ std::string StudyExecution::eta(double elapsed) {
   // From step caps and an idle core's rate until the model's first step has been timed.
   if (!estimated.empty())
     text += fmt::format(", estimated until a {} step has finished", estimated);
+  if (!overrun.empty()) text += fmt::format(" (a {} step has run past its estimate)", overrun);
   return text;
 }
 
