@@ -315,33 +315,46 @@ TEST_F(StudySmoke, EmitSlurmWritesAnArrayOfOneTaskPerCaseAndADependentCollect) {
 // Found on 2026-12-25: the scheduling loop, seeing the signal, stopped waiting on its condition
 // variable and spun holding the lock the step's worker needs to record the step, so a coarse run
 // that took a while to write its checkpoint kept the study alive (100 % CPU) until SIGKILL.
+// The pid of the first case's running step once the study has recorded it (up to 12 s), or 0.
+int wait_for_running_step_pid(const fs::path& study_dir) {
+  int step_pid = 0;
+  for (int i = 0; i < 2400 && step_pid == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    step_pid = running_step_pid(study_dir);
+  }
+  return step_pid;
+}
+
+// Waits up to 30 s for `study` to exit and returns its pid with its wait status in `status`;
+// 0 when it did not exit, after killing it and its step's process group (what the test started).
+pid_t wait_for_study_end(pid_t study, int step_pid, int& status) {
+  pid_t ended = 0;
+  for (int i = 0; i < 300 && ended == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    ended = ::waitpid(study, &status, WNOHANG);
+  }
+  if (ended == 0) {
+    ::kill(study, SIGKILL);
+    ::kill(-step_pid, SIGKILL);
+    ::waitpid(study, &status, 0);
+  }
+  return ended;
+}
+
 TEST(StudySignal, SigtermWhileAStepIsStillEndingWritesTheManifestAndExits) {
   delam::test::TempDir tmp("delam-study-sigterm");
   write_scalar_only_study(tmp.path());
   const fs::path d = tmp / "out";
   const pid_t study = delam::test::spawn_quietly(
       {DELAM_BINARY, "study", "run", (tmp / "s.toml").string(), "-o", d.string(), "--jobs", "1"});
-  int step_pid = 0;
-  for (int i = 0; i < 2400 && step_pid == 0; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    step_pid = running_step_pid(d);
-  }
+  const int step_pid = wait_for_running_step_pid(d);
   ASSERT_GT(step_pid, 0);
   ::kill(-step_pid, SIGSTOP);  // the step cannot act on the study's SIGTERM until SIGCONT
   ::kill(study, SIGTERM);
   std::this_thread::sleep_for(std::chrono::milliseconds(2500));  // past the 1 s wait
   ::kill(-step_pid, SIGCONT);
   int status = 0;
-  pid_t ended = 0;
-  for (int i = 0; i < 300 && ended == 0; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    ended = ::waitpid(study, &status, WNOHANG);
-  }
-  if (ended == 0) {  // stop what the test started
-    ::kill(study, SIGKILL);
-    ::kill(-step_pid, SIGKILL);
-    ::waitpid(study, &status, 0);
-  }
+  const pid_t ended = wait_for_study_end(study, step_pid, status);
   ASSERT_EQ(ended, study) << "the study did not exit within 30 s of the step's end";
   EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM);
   const json m = json::parse(read_text(d / "manifest.json"));
@@ -363,24 +376,11 @@ TEST(StudySignal, SigtermLeavesTheCasesItPreventedPendingAndResumeRunsThem) {
   const fs::path d = tmp / "out";
   const pid_t study = delam::test::spawn_quietly(
       {DELAM_BINARY, "study", "run", (tmp / "s.toml").string(), "-o", d.string(), "--jobs", "1"});
-  int step_pid = 0;
-  for (int i = 0; i < 2400 && step_pid == 0; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    step_pid = running_step_pid(d);
-  }
+  const int step_pid = wait_for_running_step_pid(d);
   ASSERT_GT(step_pid, 0);
   ::kill(study, SIGTERM);
   int status = 0;
-  pid_t ended = 0;
-  for (int i = 0; i < 300 && ended == 0; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    ended = ::waitpid(study, &status, WNOHANG);
-  }
-  if (ended == 0) {  // stop what the test started
-    ::kill(study, SIGKILL);
-    ::kill(-step_pid, SIGKILL);
-    ::waitpid(study, &status, 0);
-  }
+  const pid_t ended = wait_for_study_end(study, step_pid, status);
   ASSERT_EQ(ended, study) << "the study did not exit within 30 s";
   const json m = json::parse(read_text(d / "manifest.json"));
   ASSERT_EQ(m["cases"].size(), 2u);
