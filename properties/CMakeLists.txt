@@ -9,6 +9,7 @@ add_library(delam_properties
   src/lammps_runner.cpp
   src/coarse_experiments.cpp
   src/atomistic_experiments.cpp
+  src/model_experiments.cpp
   src/properties.cpp
   src/calibrate.cpp
   src/reference_values.cpp

@@ -15,6 +15,7 @@
 #include "delam/properties/reference_values.hpp"
 #include "delam/scenario/identity.hpp"
 #include "delam/scenario/models.hpp"
+#include "model_experiments.hpp"
 
 namespace delam::properties {
 namespace fs = std::filesystem;
@@ -24,41 +25,6 @@ namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-std::vector<double> range(double from, double to, double step) {
-  std::vector<double> v;
-  for (int k = 0;; ++k) {
-    const double h = from + k * step;
-    if (h > to + 1e-9) break;
-    v.push_back(h);
-  }
-  return v;
-}
-
-std::vector<double> join(std::vector<double> a, const std::vector<double>& b) {
-  for (double x : b)
-    if (a.empty() || x > a.back() + 1e-9) a.push_back(x);
-  return a;
-}
-
-/// Model A: through the well finely, then out past the cutoff (the last two beyond it: flat).
-std::vector<double> heights_a(const scenario::Scenario& s) {
-  const double sg = s.atomistic.lj.sigma, rc = s.atomistic.lj.cutoff;
-  // 0.002 sigma around the minimum (2^(1/6) sigma) so that the parabola there is accurate
-  const auto well =
-      join(join(range(0.85 * sg, 1.06 * sg, 0.01 * sg), range(1.06 * sg, 1.2 * sg, 0.002 * sg)),
-           range(1.2 * sg, 1.6 * sg, 0.01 * sg));
-  return join(join(well, range(1.6 * sg, 4 * sg, 0.05 * sg)),
-              join(range(4 * sg, rc, 0.5), {rc + 1, rc + 2}));
-}
-/// Model B: C-Si Tersoff reaches 2.51 A; the last heights are beyond it.
-std::vector<double> heights_b() { return join(range(1.0, 3.0, 0.02), {3.25, 3.5, 4.0, 4.5}); }
-/// The CG: its substrate wall (r_c) and whatever adhesion term, out to 40 A.
-std::vector<double> heights_cg(const scenario::Scenario& s) {
-  const double rc = s.coarse.wall_cutoff;
-  return join(join(range(0.5 * rc, 1.5 * rc, 0.005 * rc), range(1.5 * rc, 3 * rc, 0.05 * rc)),
-              range(3 * rc, 40.0, 0.5));
 }
 
 json elastic_json(const ElasticExperiment& e) {
@@ -208,23 +174,29 @@ const std::vector<std::string>& known_models() {
   return names;
 }
 
+std::vector<std::string> models_with_experiments() {
+  std::vector<std::string> names;
+  for (const detail::PropertiesModelRow& row : detail::properties_models())
+    names.emplace_back(row.name);
+  return names;
+}
+
 std::vector<ModelProperties> compute_properties(const scenario::Scenario& s,
                                                 const PropertiesOptions& options,
                                                 const fs::path& work, std::ostream& log) {
-  const auto& o = options.experiments;
   const auto t_start = std::chrono::steady_clock::now();
-  auto wants = [&](const char* m) {
+  auto wants = [&](std::string_view m) {
     return std::find(options.models.begin(), options.models.end(), m) != options.models.end();
   };
-  // progress: one line per experiment, with an ETA from the typical cost of each (measured
-  // here: CG ~1 unit per experiment, AIREBO cells / tubes ~1.5, model B's slab and four registries
-  // ~8)
+  // progress: one line per experiment, with an ETA from the typical cost of each
   double planned = 0, done = 0;
-  if (wants("coarse")) planned += 3;
-  if (wants("coarse-lammps")) planned += 3;
-  if (wants("A") || wants("B")) planned += 1.5 * (static_cast<double>(o.airebo_cells.size()) + 1);
-  if (wants("A")) planned += 1;
-  if (wants("B")) planned += 8;
+  bool sheet_planned = false;
+  for (const detail::PropertiesModelRow& row : detail::properties_models()) {
+    if (!wants(row.name)) continue;
+    planned += row.cost(options.experiments);
+    if (row.airebo_sheet && !sheet_planned)
+      planned += detail::airebo_sheet_cost(options.experiments), sheet_planned = true;
+  }
   auto note = [&](const std::string& m, double cost) {
     done += cost;
     if (options.quiet) return;
@@ -234,74 +206,10 @@ std::vector<ModelProperties> compute_properties(const scenario::Scenario& s,
                        eta > 0 ? fmt::format(" (ETA ~{:.0f} s)", eta) : "")
         << std::flush;
   };
+  detail::ExperimentContext context(s, options.experiments, work, note);
   std::vector<ModelProperties> out;
-  if (wants("coarse")) {
-    const auto t0 = std::chrono::steady_clock::now();
-    ModelProperties m;
-    m.model = "coarse";
-    m.elastic.push_back(coarse_elastic(s, o));
-    note("coarse: elastic constants", 1);
-    m.bending = coarse_bending(s, o);
-    note("coarse: bending (cylinders)", 1.5);
-    m.adhesion = coarse_adhesion(s, heights_cg(s));
-    note("coarse: adhesion curve", 0.5);
-    m.seconds = seconds_since(t0);
-    out.push_back(std::move(m));
-  }
-  if (wants("coarse-lammps")) {
-    const auto t0 = std::chrono::steady_clock::now();
-    ModelProperties m;
-    m.model = "coarse-lammps";
-    m.elastic.push_back(coarse_lammps_elastic(s, o, work / "coarse-lammps" / "elastic"));
-    note("coarse-lammps: elastic constants", 1);
-    m.bending = coarse_lammps_bending(s, o, work / "coarse-lammps" / "bending");
-    note("coarse-lammps: bending (cylinders)", 2);
-    m.seconds = seconds_since(t0);
-    m.notes.push_back(
-        "adhesion: the deck's fixes are the native terms (xval parity); not rescanned");
-    out.push_back(std::move(m));
-  }
-  const bool a = wants("A"), b = wants("B");
-  if (a || b) {
-    if (s.sheet.layers != 1)
-      throw Error(fmt::format("{}: sheet.layers = {}: the atomistic models are monolayer graphene",
-                              s.source.string(), s.sheet.layers));
-    const auto t0 = std::chrono::steady_clock::now();
-    ModelProperties ma;
-    ma.model = "A";
-    AireboReference ref;
-    for (std::size_t k = 0; k < o.airebo_cells.size(); ++k) {
-      AireboReference r;
-      const auto& cells = o.airebo_cells[k];
-      ma.elastic.push_back(airebo_elastic(
-          s, o, cells, work / "airebo" / fmt::format("elastic-{}x{}", cells[0], cells[1]), &r));
-      if (k == 0) ref = r;
-      note(fmt::format("AIREBO: elastic constants, {} x {} cells", cells[0], cells[1]), 1.5);
-    }
-    ma.bending = airebo_bending(s, o, ref, work / "airebo" / "nanotubes");
-    note("AIREBO: nanotubes", 1.5);
-    const double sheet_seconds = seconds_since(t0);
-    if (a) {
-      const auto t1 = std::chrono::steady_clock::now();
-      ma.adhesion = model_a_adhesion(s, o, heights_a(s), work / "A" / "adhesion");
-      note("model A: adhesion curve", 1);
-      ma.seconds = sheet_seconds + seconds_since(t1);
-      out.push_back(ma);
-    }
-    if (b) {
-      const auto t1 = std::chrono::steady_clock::now();
-      ModelProperties mb;
-      mb.model = "B";
-      mb.elastic = ma.elastic;
-      mb.bending = ma.bending;
-      mb.sheet_from = "A";
-      mb.adhesion = model_b_adhesion(s, o, heights_b(), work / "B" / "adhesion");
-      note("model B: adhesion curve", 8);
-      mb.seconds = (a ? 0 : sheet_seconds) + seconds_since(t1);
-      mb.notes.push_back("elastic constants and bending are model A's: the same AIREBO sheet");
-      out.push_back(std::move(mb));
-    }
-  }
+  for (const detail::PropertiesModelRow& row : detail::properties_models())
+    if (wants(row.name)) out.push_back(row.run(context));
   return out;
 }
 

@@ -257,5 +257,49 @@ TEST(Calibrate, RefusesAPropertiesFileWithoutTheTarget) {
   EXPECT_FALSE(std::filesystem::exists(dir / "x.toml"));
 }
 
+TEST(PropertiesRegistry, EveryModelThePropertiesCommandAcceptsHasExperiments) {
+  // a model registry row with in_properties but no experiments row would be accepted by
+  // --models and then measure nothing
+  EXPECT_EQ(models_with_experiments(), known_models());
+}
+
+TEST(PropertiesRegistry, RunsOnlyTheRequestedRowsWithOneProgressLinePerExperiment) {
+  PropertiesOptions o;
+  o.models = {"coarse"};
+  o.experiments = quick();
+  test::TempDir work("delam-properties-rows");
+  std::ostringstream log;
+  const auto out = compute_properties(builtin(), o, work.path(), log);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].model, "coarse");
+  EXPECT_EQ(out[0].elastic.size(), 1u);
+  EXPECT_TRUE(out[0].bending && out[0].adhesion);
+  const std::string text = log.str();
+  EXPECT_NE(text.find("coarse: elastic constants (ETA"), std::string::npos) << text;
+  EXPECT_NE(text.find("coarse: bending (cylinders) (ETA"), std::string::npos) << text;
+  // the last experiment completes the plan: no ETA on it
+  EXPECT_NE(text.find("coarse: adhesion curve\n"), std::string::npos) << text;
+  EXPECT_EQ(text.find("AIREBO"), std::string::npos) << text;
+}
+
+TEST(PropertiesRegistry, AtomisticRowsRefuseAMultilayerSheetBeforeAnyLammpsWork) {
+  auto s = builtin();
+  s.sheet.layers = 2;
+  for (const char* model : {"A", "B"}) {
+    PropertiesOptions o;
+    o.models = {model};
+    o.quiet = true;
+    test::TempDir work("delam-properties-layers");
+    std::ostringstream log;
+    try {
+      compute_properties(s, o, work.path(), log);
+      ADD_FAILURE() << model << ": a bilayer was accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("sheet.layers = 2"), std::string::npos) << e.what();
+    }
+    EXPECT_TRUE(std::filesystem::is_empty(work.path())) << model;
+  }
+}
+
 }  // namespace
 }  // namespace delam::properties

@@ -30,6 +30,10 @@ struct ModelProperties {
 /// (scenario::kModels), in its order.
 const std::vector<std::string>& known_models();
 
+/// The models compute_properties has experiments for: the rows of its registry
+/// (properties/src/model_experiments.cpp), in their order; equal to known_models() (a unit test).
+std::vector<std::string> models_with_experiments();
+
 struct PropertiesOptions {
   std::vector<std::string> models = known_models();  ///< default: every model it measures
   ExperimentOptions experiments;
