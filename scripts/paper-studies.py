@@ -167,6 +167,26 @@ def four_particles_here():
     return head + body
 
 
+def four_particles_bisect_here():
+    """The first bisection step of s*(1) after the first wave, at coarsening HERE_C."""
+    c = HERE_C
+    n = particles(600 / c, 600 / c)
+    head = comment([
+        "Claim 1 (paper Fig. 5, LaTeX numbering): the first bisection step of s*(1), the n = 1",
+        "transition spacing, after the first wave of four-particles-here.toml (same sheet, particles,",
+        f"criterion and coarsening {c}, {n:,} CG particles per case). The first wave brackets s*(1)",
+        "between 60 nm (delaminated) and 160 nm (conformed); s = 100 nm decides the half:",
+        "run s080 if s = 100 nm conformed, s130 if it delaminated (`--case n1-layers1-s080` or",
+        "`--case n1-layers1-s130`); the other case is listed for the record and not needed.",
+        "Cost per case: as four-particles-here.toml (docs/validation/paper-claims.md).",
+    ])
+    body = ("schema = 1\nname = \"four-particles-bisect-here\"\n"
+            f"description = \"Fig. 5, n = 1: the first bisection of s*(1) at coarsening {c}\"\n"
+            "size = \"paper\"\ncluster_sized = false\n\n[run]\ncoarse_integrator = \"fast\"\n")
+    body += four_group("n1", "four-particles-bisect-here", 600, "[1]", [80, 130], coarsening=c)
+    return head + body
+
+
 # ---- Fig. 2 / Figs. 3-4: nuclei -------------------------------------------------------------
 NUCLEUS_W = 2.0    # nm, width (derivation: docs/validation/paper-claims.md "Nucleus size")
 NUCLEUS_L = 140.0  # nm, length: the longest that fits every case of the grid (R = 300 nm, X/Y = 0.25: outer end at 285.5 nm)
@@ -277,6 +297,7 @@ if __name__ == "__main__":
         "inputs/studies/four-particles-paper.toml": four_particles_paper(),
         "inputs/studies/four-particles-medium.toml": four_particles_medium(),
         "inputs/studies/four-particles-here.toml": four_particles_here(),
+        "inputs/studies/four-particles-bisect-here.toml": four_particles_bisect_here(),
         "inputs/studies/nuclei-pairs-paper.toml": nuclei_pairs_paper(),
         "inputs/studies/single-wrinkle-paper.toml": single_wrinkle_paper(),
     }
