@@ -59,11 +59,21 @@ def read_profiles(path):
 
 
 def spacing_nm(scenario_file):
+    """(smallest particle spacing in nm or None, layer count n, series key) of a case scenario.
+
+    The series key is the scenario without what a centre-height-vs-spacing series varies: the
+    particles, the layer count, the mass (the paper's 10-layer sheet needs its own) and the name.
+    Cases with the same key are one series, whichever study group they come from (the paper's
+    Fig. 5 files put each n in its own group, and the collapse needs them on one figure)."""
     with open(scenario_file, "rb") as f:
         sc = tomllib.load(f)
     ps = [p["center_nm"] for p in sc.get("particles", [])]
     d = [math.dist(a, b) for i, a in enumerate(ps) for b in ps[:i]]
-    return (min(d) if d else None), int(sc.get("sheet", {}).get("layers", 1))
+    base = {k: v for k, v in sc.items() if k not in ("particles", "name")}
+    base["sheet"] = {k: v for k, v in sc.get("sheet", {}).items() if k != "layers"}
+    base["coarse"] = {k: v for k, v in sc.get("coarse", {}).items() if k != "mass"}
+    key = json.dumps(base, sort_keys=True, default=str)
+    return (min(d) if d else None), int(sc.get("sheet", {}).get("layers", 1)), key
 
 
 def nucleus_pair_geometry(scenario_file):
@@ -186,6 +196,31 @@ def plot_nucleus_pairs(points, label):
 SKIPPED = []
 
 
+def plot_center_heights(by_n, label):
+    """The paper's Fig. 5 (i)-(j): centre height (A) against the particle spacing s (nm), one
+    series per layer count n (by_n: {n: [(s_nm, height_A), ...]}), and, for two or more n,
+    against s / n^(1/4) (the collapse the paper's stretching-only argument predicts)."""
+    collapse = len(by_n) >= 2
+    fig, axes = plt.subplots(1, 2 if collapse else 1, figsize=(11 if collapse else 6, 4), squeeze=False)
+    for n, pts in sorted(by_n.items()):
+        pts = sorted(pts)
+        # Dotted: between two measured spacings nothing is measured (the transition is sharp).
+        axes[0][0].plot([p[0] for p in pts], [p[1] for p in pts], "o:", label=f"n = {n}")
+        if collapse:
+            axes[0][1].plot([p[0] / n ** 0.25 for p in pts], [p[1] for p in pts], "o:", label=f"n = {n}")
+    axes[0][0].set_xlabel("particle spacing s (nm)")
+    axes[0][0].set_ylabel("centre height (A)")
+    axes[0][0].set_title(f"{label}: centre height against spacing")
+    axes[0][0].legend()
+    if collapse:
+        axes[0][1].set_xlabel("s / n^(1/4) (nm)")
+        axes[0][1].set_ylabel("centre height (A)")
+        axes[0][1].set_title(f"{label}: collapse with s / n^(1/4)")
+        axes[0][1].legend()
+    fig.tight_layout()
+    return fig
+
+
 def load_metrics(path):
     """The JSON object in `path`, or None (with a note in SKIPPED) when it is not valid JSON."""
     try:
@@ -245,7 +280,7 @@ def main():
         scen = os.path.join(study_dir, case["scenario"])
         if not os.path.exists(scen):
             continue
-        s, n = spacing_nm(scen)
+        s, n, series = spacing_nm(scen)
         for model in case["models"]:
             mf = os.path.join(study_dir, "cases", case["name"], f"measure-{model}", "metrics.json")
             if s is None or not os.path.exists(mf):
@@ -253,34 +288,24 @@ def main():
             met = load_metrics(mf)
             hc = find_key(met, "center_height_A") if met is not None else None
             if isinstance(hc, (int, float)):
-                # Spacings are compared only within a group (one base scenario).
-                points.setdefault((case.get("group", ""), model), {}).setdefault(n, []).append((s, hc))
-    for (group, model), by_n in points.items():
+                # Spacings are compared only within one series (one base scenario).
+                entry = points.setdefault((series, model), {"groups": [], "by_n": {}})
+                if case.get("group", "") not in entry["groups"]:
+                    entry["groups"].append(case.get("group", ""))
+                entry["by_n"].setdefault(n, []).append((s, hc))
+    for (_, model), entry in points.items():
+        by_n = entry["by_n"]
+        group = "+".join(g for g in entry["groups"] if g)
         spacings = {s for pts in by_n.values() for s, _ in pts}
         if len(spacings) < 2:
             continue
         collapse = len(by_n) >= 2
-        fig, axes = plt.subplots(1, 2 if collapse else 1, figsize=(11 if collapse else 6, 4), squeeze=False)
-        for n, pts in sorted(by_n.items()):
-            pts.sort()
-            axes[0][0].plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=f"n = {n}")
-            if collapse:
-                axes[0][1].plot([p[0] / n ** 0.25 for p in pts], [p[1] for p in pts], "o-", label=f"n = {n}")
-        axes[0][0].set_xlabel("particle spacing s (nm)")
-        axes[0][0].set_ylabel("centre height (A)")
         label = f"{group} / {model}" if group else model
-        axes[0][0].set_title(f"{label}: centre height against spacing")
-        axes[0][0].legend()
-        if collapse:
-            axes[0][1].set_xlabel("s / n^(1/4) (nm)")
-            axes[0][1].set_ylabel("centre height (A)")
-            axes[0][1].set_title(f"{label}: collapse with s / n^(1/4)")
-            axes[0][1].legend()
-        fig.tight_layout()
+        fig = plot_center_heights(by_n, label)
         name = f"study-center-height-{group + '-' if group else ''}{model}.png"
         fig.savefig(os.path.join(out, name), dpi=100)
         plt.close(fig)
-        made.append((name, f"{label}: height at the centre of the particle group against the particle spacing s per layer count n" + (", and against s / n^(1/4)" if collapse else "")))
+        made.append((name, f"{label}: height at the centre of the particle group against the particle spacing s per layer count n" + (", and against s / n^(1/4)" if collapse else "") + "; the dotted lines only join the measured spacings"))
 
     # Ridges per particle over every measured run, one bar per model (pooling models would mix
     # e.g. the CG's ridges with the scalar model's none).

@@ -38,3 +38,10 @@ add_test(NAME StudyLadderSmoke.CoarseningLadderRunsAndReports
           ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/ladder-smoke)
 set_tests_properties(StudyLadderSmoke.CoarseningLadderRunsAndReports PROPERTIES
   LABELS "smoke;python" PROCESSORS 1 TIMEOUT 300)
+# The report's centre-height figure puts every group of one base scenario on one figure, so
+# that the paper's Fig. 5 files (one group per layer count) get the s / n^(1/4) collapse.
+add_test(NAME StudyPlots.CentreHeightFigureSpansGroupsOfOneBaseScenario
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/unit/study_plots_test.py ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/study-plots-unit)
+set_tests_properties(StudyPlots.CentreHeightFigureSpansGroupsOfOneBaseScenario PROPERTIES
+  LABELS "unit;python" TIMEOUT 120)
