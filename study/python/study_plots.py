@@ -208,6 +208,11 @@ def plot_center_heights(by_n, label):
         axes[0][0].plot([p[0] for p in pts], [p[1] for p in pts], "o:", label=f"n = {n}")
         if collapse:
             axes[0][1].plot([p[0] / n ** 0.25 for p in pts], [p[1] for p in pts], "o:", label=f"n = {n}")
+    # From zero: a conformed centre (0 A) must read as the bottom of the axis, not a mid value.
+    heights = [h for pts in by_n.values() for _, h in pts]
+    low, top = min([0.0] + heights), max([1.0] + heights)
+    for ax in axes[0]:
+        ax.set_ylim(low - 0.03 * (top - low), top + 0.05 * (top - low))
     axes[0][0].set_xlabel("particle spacing s (nm)")
     axes[0][0].set_ylabel("centre height (A)")
     axes[0][0].set_title(f"{label}: centre height against spacing")
