@@ -187,6 +187,29 @@ def four_particles_bisect_here():
     return head + body
 
 
+def four_particles_bisect2_here():
+    """The second bisection step of s*(1) and the first test of the n = 2 collapse, at HERE_C."""
+    c = HERE_C
+    n = particles(600 / c, 600 / c)
+    head = comment([
+        "Claim 1 (paper Fig. 5, LaTeX numbering): the second bisection step of s*(1) and the first",
+        "test of the s / n^(1/4) collapse for n = 2, after four-particles-here.toml and",
+        f"four-particles-bisect-here.toml (same sheet, particles, criterion and coarsening {c},",
+        f"{n:,} CG particles per case). At the criterion, n = 1 was delaminated at s = 80 nm (centre",
+        "19.9 A) and conformed at 100 nm, so s*(1) lies in (80, 100) nm: s = 90 nm halves that.",
+        "The collapse s*(2) = 2^(1/4) s*(1) = 1.19 s*(1) then puts s*(2) in (95, 119) nm, so n = 2",
+        "must be delaminated at s = 95 nm (1.19 x 80) if the collapse holds; conformed there refutes",
+        "it (s*(2) / s*(1) < 95 / 80). Cost per case: as four-particles-here.toml",
+        "(docs/validation/paper-claims.md).",
+    ])
+    body = ("schema = 1\nname = \"four-particles-bisect2-here\"\n"
+            f"description = \"Fig. 5: s*(1) between 80 and 100 nm halved, n = 2 at 1.19 x 80 nm, coarsening {c}\"\n"
+            "size = \"paper\"\ncluster_sized = false\n\n[run]\ncoarse_integrator = \"fast\"\n")
+    body += four_group("n1", "four-particles-bisect2-here", 600, "[1]", [90], coarsening=c)
+    body += four_group("n2", "four-particles-bisect2-here", 600, "[2]", [95], coarsening=c)
+    return head + body
+
+
 # ---- Fig. 2 / Figs. 3-4: nuclei -------------------------------------------------------------
 NUCLEUS_W = 2.0    # nm, width (derivation: docs/validation/paper-claims.md "Nucleus size")
 NUCLEUS_L = 140.0  # nm, length: the longest that fits every case of the grid (R = 300 nm, X/Y = 0.25: outer end at 285.5 nm)
@@ -298,6 +321,7 @@ if __name__ == "__main__":
         "inputs/studies/four-particles-medium.toml": four_particles_medium(),
         "inputs/studies/four-particles-here.toml": four_particles_here(),
         "inputs/studies/four-particles-bisect-here.toml": four_particles_bisect_here(),
+        "inputs/studies/four-particles-bisect2-here.toml": four_particles_bisect2_here(),
         "inputs/studies/nuclei-pairs-paper.toml": nuclei_pairs_paper(),
         "inputs/studies/single-wrinkle-paper.toml": single_wrinkle_paper(),
     }
