@@ -61,6 +61,7 @@ MODEL_ANCHORS=(
   'edit~its library in the build~^add_subdirectory\(scalar\)~CMakeLists.txt'
   'edit~the kModels row~^inline constexpr ModelInfo kModels\[\]~scenario'
   'edit~its steps function and the kStudyModels row~^constexpr StudyModel kStudyModels\[\]~study'
+  'edit~its experiments row, for a model with in_properties~^constexpr PropertiesModelRow kPropertiesModels\[\]~properties'
   'edit~its row in the expected registry table~EveryStudyNameAndRunIdRoundTrips~tests'
 )
 METRIC_ANCHORS=(
