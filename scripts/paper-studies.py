@@ -137,6 +137,12 @@ def four_particles_medium():
 HERE_C = 4  # the coarsening the ladder validates for the centre height (docs/validation/resolution-ladder.md)
 
 
+def here_study_head(name, description):
+    """The top of a claim-1 study file that runs here: name, description, size and integrator."""
+    return (f"schema = 1\nname = \"{name}\"\ndescription = \"{description}\"\n"
+            "size = \"paper\"\ncluster_sized = false\n\n[run]\ncoarse_integrator = \"fast\"\n")
+
+
 def four_particles_here():
     """The deciding first wave of four-particles-paper.toml at coarsening HERE_C (fits 2 cores)."""
     waves = [("n1", "[1]", [60, 100, 160], None), ("n2", "[2]", [60, 120, 160], None),
@@ -158,10 +164,8 @@ def four_particles_here():
         f"Cost per case: ~{n:,} particles x the measured steps (results page:",
         "docs/validation/paper-claims.md).",
     ])
-    body = ("schema = 1\nname = \"four-particles-here\"\n"
-            f"description = \"Fig. 5 first wave at coarsening {c}: 600 x 600 nm, four 8 nm particles, "
-            "n = 1, 2, 5, 10\"\nsize = \"paper\"\ncluster_sized = false\n\n"
-            "[run]\ncoarse_integrator = \"fast\"\n")
+    body = here_study_head("four-particles-here", f"Fig. 5 first wave at coarsening {c}: 600 x 600 nm, "
+                           "four 8 nm particles, n = 1, 2, 5, 10")
     for name, layers, spacings, mass in waves:
         body += four_group(name, "four-particles-here", 600, layers, spacings, mass=mass, coarsening=c)
     return head + body
@@ -180,9 +184,8 @@ def four_particles_bisect_here():
         "`--case n1-layers1-s130`); the other case is listed for the record and not needed.",
         "Cost per case: as four-particles-here.toml (docs/validation/paper-claims.md).",
     ])
-    body = ("schema = 1\nname = \"four-particles-bisect-here\"\n"
-            f"description = \"Fig. 5, n = 1: the first bisection of s*(1) at coarsening {c}\"\n"
-            "size = \"paper\"\ncluster_sized = false\n\n[run]\ncoarse_integrator = \"fast\"\n")
+    body = here_study_head("four-particles-bisect-here",
+                           f"Fig. 5, n = 1: the first bisection of s*(1) at coarsening {c}")
     body += four_group("n1", "four-particles-bisect-here", 600, "[1]", [80, 130], coarsening=c)
     return head + body
 
@@ -202,9 +205,8 @@ def four_particles_bisect2_here():
         "it (s*(2) / s*(1) < 95 / 80). Cost per case: as four-particles-here.toml",
         "(docs/validation/paper-claims.md).",
     ])
-    body = ("schema = 1\nname = \"four-particles-bisect2-here\"\n"
-            f"description = \"Fig. 5: s*(1) between 80 and 100 nm halved, n = 2 at 1.19 x 80 nm, coarsening {c}\"\n"
-            "size = \"paper\"\ncluster_sized = false\n\n[run]\ncoarse_integrator = \"fast\"\n")
+    body = here_study_head("four-particles-bisect2-here",
+                           f"Fig. 5: s*(1) between 80 and 100 nm halved, n = 2 at 1.19 x 80 nm, coarsening {c}")
     body += four_group("n1", "four-particles-bisect2-here", 600, "[1]", [90], coarsening=c)
     body += four_group("n2", "four-particles-bisect2-here", 600, "[2]", [95], coarsening=c)
     return head + body
